@@ -1,0 +1,91 @@
+//! The one error type of the core. Each variant says what was wrong and what is accepted,
+//! so a binding can show it to a person unchanged.
+
+use std::fmt;
+
+/// Everything the core can refuse.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// The world description is inconsistent (a start on a wall, goal = trap, gamma outside (0, 1), ...).
+    InvalidWorld(String),
+    /// A setting is out of range: `name` is the setting, `expected` what it accepts, `got` what came.
+    InvalidSetting {
+        /// The setting's name as a person would type it (e.g. `alpha`).
+        name: &'static str,
+        /// What it accepts, in words.
+        expected: &'static str,
+        /// The rejected value, rendered.
+        got: String,
+    },
+    /// A vector had the wrong length for this world.
+    Shape {
+        /// What was being read.
+        what: &'static str,
+        /// The length this world needs.
+        expected: usize,
+        /// The length that came.
+        got: usize,
+    },
+    /// No preset has this name.
+    UnknownPreset(String),
+    /// A linear system had a (numerically) zero pivot; with gamma < 1 this means a bug or bad input.
+    Singular,
+    /// A step would have put NaN or infinity into theta; the simulation kept its last good state.
+    NonFinite(&'static str),
+    /// A cell outside the grid.
+    OutOfGrid {
+        /// Row asked for.
+        row: usize,
+        /// Column asked for.
+        col: usize,
+        /// Grid rows.
+        rows: usize,
+        /// Grid columns.
+        cols: usize,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::InvalidWorld(why) => write!(f, "invalid world: {why}"),
+            Error::InvalidSetting {
+                name,
+                expected,
+                got,
+            } => write!(f, "{name} must be {expected}, got {got}"),
+            Error::Shape {
+                what,
+                expected,
+                got,
+            } => write!(f, "{what} needs {expected} values for this world, got {got}"),
+            Error::UnknownPreset(name) => write!(
+                f,
+                "unknown preset '{name}'; use one of: {}",
+                crate::preset::PRESET_NAMES.join(", ")
+            ),
+            Error::Singular => write!(
+                f,
+                "the policy's linear system is singular; check that gamma is below 1"
+            ),
+            Error::NonFinite(what) => write!(
+                f,
+                "{what} is not finite (NaN or infinity); the step was refused and the last good state kept; try a smaller step size"
+            ),
+            Error::OutOfGrid {
+                row,
+                col,
+                rows,
+                cols,
+            } => write!(
+                f,
+                "cell ({row}, {col}) is outside the {rows} x {cols} grid; rows are 0..{rows} and columns 0..{cols}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Shorthand used across the core.
+pub type Result<T> = std::result::Result<T, Error>;

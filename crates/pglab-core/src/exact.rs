@@ -1,0 +1,121 @@
+//! The exact quantities of a policy, solved rather than sampled.
+//!
+//! - V: (I - gamma P_pi) V = r_pi over the live states;
+//! - Q(s, a) = r(s, a) + gamma V(next(s, a)), A = Q - V;
+//! - d: (I - gamma P_pi)^T d = e_start, so d(s) = sum_t gamma^t Pr(s_t = s) (not normalised);
+//! - J(theta) = V(start); Theorem 1 for the tabular softmax: g*(s, a) = d(s) pi(a|s) A(s, a).
+
+use crate::error::{Error, Result};
+use crate::linalg::BandLu;
+use crate::policy::Policy;
+use crate::world::{World, N_ACTIONS};
+
+/// Everything the exact solve knows about one policy. Vectors are indexed by cell
+/// (`v[s]`, `d[s]`) or by cell and action (`q[s * 4 + a]`); non-live cells hold zeros.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// V_pi(s).
+    pub v: Vec<f64>,
+    /// Q_pi(s, a).
+    pub q: Vec<f64>,
+    /// A_pi(s, a) = Q - V.
+    pub adv: Vec<f64>,
+    /// Discounted visitation from the start, d(s).
+    pub d: Vec<f64>,
+    /// J(theta) = V_pi(start).
+    pub j: f64,
+}
+
+/// Solve V, Q, A and d for `policy` with one banded LU of I - gamma P_pi.
+pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
+    let n = world.n_states();
+    let gamma = world.gamma();
+    // Live states keep their order, so a move still changes the (compacted) index by <= cols.
+    let mut live_of = vec![usize::MAX; n];
+    let mut cells = Vec::with_capacity(n);
+    for s in (0..n).filter(|&s| world.is_live(s)) {
+        live_of[s] = cells.len();
+        cells.push(s);
+    }
+    let m = cells.len();
+    let mut lu = BandLu::zeros(m, world.cols().min(m.saturating_sub(1)));
+    let mut r_pi = vec![0.0; m];
+    for (i, &s) in cells.iter().enumerate() {
+        lu.add(i, i, 1.0);
+        for a in 0..N_ACTIONS {
+            let p = policy.prob(s, a);
+            r_pi[i] += p * world.reward(s, a);
+            let j = live_of[world.next(s, a)];
+            if j != usize::MAX {
+                lu.add(i, j, -gamma * p);
+            }
+        }
+    }
+    lu.factor()?;
+    let mut v_live = r_pi;
+    lu.solve(&mut v_live);
+    let mut d_live = vec![0.0; m];
+    let start = live_of[world.start_index()];
+    d_live[start] = 1.0;
+    lu.solve_transposed(&mut d_live);
+
+    let mut v = vec![0.0; n];
+    let mut d = vec![0.0; n];
+    for (i, &s) in cells.iter().enumerate() {
+        v[s] = v_live[i];
+        d[s] = d_live[i];
+    }
+    let mut q = vec![0.0; n * N_ACTIONS];
+    let mut adv = vec![0.0; n * N_ACTIONS];
+    for &s in &cells {
+        for a in 0..N_ACTIONS {
+            let k = s * N_ACTIONS + a;
+            q[k] = world.reward(s, a) + gamma * v[world.next(s, a)];
+            adv[k] = q[k] - v[s];
+        }
+    }
+    let j = v[world.start_index()];
+    if !j.is_finite() || v.iter().chain(&d).any(|x| !x.is_finite()) {
+        return Err(Error::NonFinite("the exact solve"));
+    }
+    Ok(Evaluation { v, q, adv, d, j })
+}
+
+/// Theorem 1 for the tabular softmax: g*(s, a) = d(s) pi(a|s) A(s, a).
+pub fn policy_gradient(world: &World, policy: &Policy, eval: &Evaluation) -> Vec<f64> {
+    let mut g = vec![0.0; world.n_states() * N_ACTIONS];
+    for s in (0..world.n_states()).filter(|&s| world.is_live(s)) {
+        for a in 0..N_ACTIONS {
+            let k = s * N_ACTIONS + a;
+            g[k] = eval.d[s] * policy.prob(s, a) * eval.adv[k];
+        }
+    }
+    g
+}
+
+/// J* = max_pi V_pi(start), by value iteration until successive sweeps differ by < 1e-12.
+pub fn optimal_return(world: &World) -> f64 {
+    optimal_values(world)[world.start_index()]
+}
+
+/// V* for every cell by value iteration (Bellman optimality) to 1e-12.
+pub fn optimal_values(world: &World) -> Vec<f64> {
+    let n = world.n_states();
+    let gamma = world.gamma();
+    let mut v = vec![0.0; n];
+    // The contraction factor gamma bounds the sweeps: gamma^k < 1e-12 * (1 - gamma).
+    for _ in 0..100_000 {
+        let mut delta: f64 = 0.0;
+        for s in (0..n).filter(|&s| world.is_live(s)) {
+            let best = (0..N_ACTIONS)
+                .map(|a| world.reward(s, a) + gamma * v[world.next(s, a)])
+                .fold(f64::NEG_INFINITY, f64::max);
+            delta = delta.max((best - v[s]).abs());
+            v[s] = best;
+        }
+        if delta < 1e-12 {
+            break;
+        }
+    }
+    v
+}

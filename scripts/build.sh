@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Build the static site into dist/: the wasm module (optimised by wasm-opt), its JS glue and
+# the page. Any static host can serve dist/ as it is.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+
+cargo build --quiet --release -p pglab-wasm --target wasm32-unknown-unknown
+rm -rf dist
+mkdir -p dist/pkg
+wasm-bindgen --target web --no-typescript --out-dir dist/pkg \
+  target/wasm32-unknown-unknown/release/pglab_wasm.wasm
+node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
+  --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
+  dist/pkg/pglab_wasm_bg.wasm -o dist/pkg/pglab_wasm_bg.wasm
+cp -r web/. dist/
+if [ -f scripts/render-article.mjs ]; then
+  node scripts/render-article.mjs dist
+fi
+printf 'built dist/ (wasm %s bytes)\n' "$(wc -c < dist/pkg/pglab_wasm_bg.wasm)"

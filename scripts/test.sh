@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The one test command: installs what is missing, builds, and runs every suite.
+#   formatting, clippy (-D warnings), docs (-D warnings), the core on wasm32, cargo tests,
+#   the static site build, and the browser tests in headless Chromium.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+
+step() { printf '\n== %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all --check
+step "cargo clippy (all targets, -D warnings)"
+cargo clippy --quiet --workspace --all-targets -- -D warnings
+step "the core builds for wasm32 (pure: no I/O, no OS entropy)"
+cargo check --quiet -p pglab-core --target wasm32-unknown-unknown
+step "cargo doc (-D warnings)"
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --workspace --no-deps
+step "cargo test"
+cargo test --workspace --release
+step "build the site"
+bash scripts/build.sh
+if [ -d tests ] && ls tests/*.test.mjs >/dev/null 2>&1; then
+  step "browser tests (headless Chromium)"
+  node --test --test-concurrency=1 tests/
+fi
+echo
+echo "pglab: all suites passed"
