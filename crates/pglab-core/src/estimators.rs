@@ -242,8 +242,11 @@ pub fn cosine(x: &[f64], y: &[f64]) -> Option<f64> {
 /// The Euclidean norm, scaled against overflow and underflow.
 pub fn norm(x: &[f64]) -> f64 {
     let m = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if !(m > 0.0) || !m.is_finite() {
-        return if m.is_finite() { 0.0 } else { f64::INFINITY };
+    if m == 0.0 {
+        return 0.0;
+    }
+    if !m.is_finite() {
+        return f64::INFINITY;
     }
     m * x.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
 }

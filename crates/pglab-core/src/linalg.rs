@@ -41,22 +41,27 @@ impl BandLu {
     /// Factor M = L U in place (L unit lower). A pivot that is not clearly nonzero is `Singular`.
     pub fn factor(&mut self) -> Result<()> {
         let (n, bw) = (self.n, self.bw);
+        let width = 2 * bw + 1;
         for k in 0..n {
-            let piv = self.band[self.at(k, k)];
-            if !(piv.abs() > 1e-14) {
+            let piv = self.band[k * width + bw];
+            if piv.is_nan() || piv.abs() <= 1e-14 {
                 return Err(Error::Singular);
             }
             let end = (k + bw).min(n - 1);
+            // Row k's entries (k, k+1..=end) are contiguous, and so are row i's.
+            let (upper, lower) = self.band.split_at_mut((k + 1) * width);
+            let row_k = &upper[k * width + bw + 1..k * width + bw + 1 + (end - k)];
             for i in k + 1..=end {
-                let ik = self.at(i, k);
-                let l = self.band[ik] / piv;
-                self.band[ik] = l;
+                let base = (i - k - 1) * width;
+                let ik = base + (k + bw - i);
+                let l = lower[ik] / piv;
+                lower[ik] = l;
                 if l == 0.0 {
                     continue;
                 }
-                for j in k + 1..=end {
-                    let (ij, kj) = (self.at(i, j), self.at(k, j));
-                    self.band[ij] -= l * self.band[kj];
+                let row_i = &mut lower[ik + 1..ik + 1 + (end - k)];
+                for (x, &u) in row_i.iter_mut().zip(row_k) {
+                    *x -= l * u;
                 }
             }
         }
@@ -66,38 +71,50 @@ impl BandLu {
     /// Solve M x = b with the factors; b is overwritten by x.
     pub fn solve(&self, x: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
+        let width = 2 * bw + 1;
+        // Forward: L y = b, row i's L entries (i, i-bw..i) sit just left of its diagonal.
         for i in 0..n {
-            let mut acc = x[i];
-            for j in i.saturating_sub(bw)..i {
-                acc -= self.band[self.at(i, j)] * x[j];
-            }
-            x[i] = acc;
+            let lo = i.saturating_sub(bw);
+            let row = &self.band[i * width + bw - (i - lo)..i * width + bw];
+            let acc: f64 = row.iter().zip(&x[lo..i]).map(|(l, y)| l * y).sum();
+            x[i] -= acc;
         }
+        // Backward: U x = y, row i's U entries (i, i+1..=i+bw) sit just right of it.
         for i in (0..n).rev() {
-            let mut acc = x[i];
-            for j in i + 1..=(i + bw).min(n - 1) {
-                acc -= self.band[self.at(i, j)] * x[j];
-            }
-            x[i] = acc / self.band[self.at(i, i)];
+            let hi = (i + bw).min(n - 1);
+            let row = &self.band[i * width + bw..i * width + bw + 1 + (hi - i)];
+            let acc: f64 = row[1..]
+                .iter()
+                .zip(&x[i + 1..=hi])
+                .map(|(u, v)| u * v)
+                .sum();
+            x[i] = (x[i] - acc) / row[0];
         }
     }
 
     /// Solve M^T x = b with the same factors (U^T z = b, then L^T x = z); b is overwritten.
+    ///
+    /// Column-oriented: once `x[i]` is known, it is pushed into the later (earlier) entries
+    /// along row i of U (of L), which is contiguous in the band.
     pub fn solve_transposed(&self, x: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
+        let width = 2 * bw + 1;
         for i in 0..n {
-            let mut acc = x[i];
-            for j in i.saturating_sub(bw)..i {
-                acc -= self.band[self.at(j, i)] * x[j];
+            let hi = (i + bw).min(n - 1);
+            let row = &self.band[i * width + bw..i * width + bw + 1 + (hi - i)];
+            let xi = x[i] / row[0];
+            x[i] = xi;
+            for (v, u) in x[i + 1..=hi].iter_mut().zip(&row[1..]) {
+                *v -= u * xi;
             }
-            x[i] = acc / self.band[self.at(i, i)];
         }
         for i in (0..n).rev() {
-            let mut acc = x[i];
-            for j in i + 1..=(i + bw).min(n - 1) {
-                acc -= self.band[self.at(j, i)] * x[j];
+            let lo = i.saturating_sub(bw);
+            let row = &self.band[i * width + bw - (i - lo)..i * width + bw];
+            let xi = x[i];
+            for (v, l) in x[lo..i].iter_mut().zip(row) {
+                *v -= l * xi;
             }
-            x[i] = acc;
         }
     }
 }
@@ -111,7 +128,7 @@ impl BandLu {
 pub fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f64; K] {
     let max_diag = (0..K).map(|i| g[i][i]).fold(0.0, f64::max);
     let mut w = [0.0; K];
-    if !(max_diag > 0.0) || !max_diag.is_finite() {
+    if !(max_diag.is_finite() && max_diag > 0.0) {
         return w;
     }
     let tol = 1e-11 * max_diag;
@@ -166,10 +183,12 @@ pub fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f
     let mut ch = [[0.0; K]; K];
     for i in 0..r {
         for j in 0..=i {
-            let mut s = c[i][j];
-            for k in 0..j {
-                s -= ch[i][k] * ch[j][k];
-            }
+            let s = c[i][j]
+                - ch[i][..j]
+                    .iter()
+                    .zip(&ch[j][..j])
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>();
             ch[i][j] = if i == j {
                 s.max(f64::MIN_POSITIVE).sqrt()
             } else {

@@ -1,4 +1,4 @@
-//! The tabular softmax (Gibbs) policy: pi(a|s) = exp(theta[s,a]) / sum_b exp(theta[s,b]).
+//! The tabular softmax (Gibbs) policy: pi(a|s) = exp(`theta[s,a]`) / sum_b exp(`theta[s,b]`).
 //!
 //! theta is one flat vector, `theta[s * 4 + a]`, for every cell (entries of non-live cells are
 //! carried but never used), so it has the shape of the gradient and of every estimate.

@@ -22,6 +22,21 @@ fn js_err(e: core::Error) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// Most steps one `step(n)` call takes: enough for any fast-forward, small enough that a typo
+/// cannot freeze the page.
+pub const MAX_STEPS_PER_CALL: f64 = 1_000_000.0;
+
+/// A whole number from JavaScript in `[lo, hi]`, or an error naming `what` and the range.
+fn whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, JsError> {
+    if x.is_finite() && x.fract() == 0.0 && x >= lo && x <= hi {
+        Ok(x as u64)
+    } else {
+        Err(JsError::new(&format!(
+            "{what} must be a whole number from {lo} to {hi}, got {x}"
+        )))
+    }
+}
+
 /// A seed from JavaScript: a whole number in [0, 2^53).
 fn seed_from_js(seed: f64) -> Result<u64, JsError> {
     const MAX: f64 = 9_007_199_254_740_992.0; // 2^53: every integer below is exact in a JS number
@@ -61,9 +76,10 @@ impl Simulation {
         })
     }
 
-    /// Take up to `n` steps and return how many were taken. A refused step (it would make
-    /// theta non-finite) throws; the steps before it are kept.
-    pub fn step(&mut self, n: u32) -> Result<u32, JsError> {
+    /// Take `n` steps (a whole number, 0 to 1000000) and return how many were taken. A
+    /// refused step (it would make theta non-finite) throws; the steps before it are kept.
+    pub fn step(&mut self, n: f64) -> Result<f64, JsError> {
+        let n = whole("the number of steps", n, 0.0, MAX_STEPS_PER_CALL)?;
         for taken in 0..n {
             if let Err(e) = self.inner.step() {
                 return Err(JsError::new(&format!(
@@ -71,7 +87,7 @@ impl Simulation {
                 )));
             }
         }
-        Ok(n)
+        Ok(n as f64)
     }
 
     /// Choose the estimator: "true", "compatible", "incompatible" or "sampled".
@@ -97,12 +113,15 @@ impl Simulation {
     /// Set K, episodes per sampled estimate (1..=10000).
     #[wasm_bindgen(js_name = setEpisodes)]
     pub fn set_episodes(&mut self, k: f64) -> Result<(), JsError> {
-        if !(k.is_finite() && k.fract() == 0.0 && (1.0..=1e4).contains(&k)) {
-            return Err(JsError::new(&format!(
-                "episodes must be a whole number from 1 to 10000, got {k}"
-            )));
-        }
+        let k = whole("episodes", k, 1.0, core::settings::MAX_EPISODES as f64)?;
         self.inner.set_episodes(k as usize).map_err(js_err)
+    }
+
+    /// Set H, the cut of each sampled episode (1..=10000).
+    #[wasm_bindgen(js_name = setHorizon)]
+    pub fn set_horizon(&mut self, h: f64) -> Result<(), JsError> {
+        let h = whole("horizon", h, 1.0, core::settings::MAX_HORIZON as f64)?;
+        self.inner.set_horizon(h as usize).map_err(js_err)
     }
 
     /// theta back to 0, the step count to 0, the episode stream to the start of its seed.
@@ -131,7 +150,10 @@ impl Simulation {
 
     /// Select the cell shown in the inspector (row 0 at the top).
     #[wasm_bindgen(js_name = selectCell)]
-    pub fn select_cell(&mut self, row: u32, col: u32) -> Result<(), JsError> {
+    pub fn select_cell(&mut self, row: f64, col: f64) -> Result<(), JsError> {
+        let w = self.inner.world();
+        let row = whole("row", row, 0.0, w.rows().saturating_sub(1) as f64)?;
+        let col = whole("column", col, 0.0, w.cols().saturating_sub(1) as f64)?;
         let cell = core::Cell::new(row as usize, col as usize);
         self.selected = Some(self.inner.world().index(cell).map_err(js_err)?);
         Ok(())
@@ -144,8 +166,34 @@ impl Simulation {
     }
 
     /// The view model: grid, probabilities, d, V, A, J, J*, alignment, history, event log.
-    pub fn snapshot(&self) -> Result<JsValue, JsError> {
-        view::to_js(&Snapshot::new(&self.inner, self.selected))
+    ///
+    /// `eventsAfter` (optional) is how many events the caller has already seen (a previous
+    /// snapshot's `eventsTotal`): only newer events are included, so a page drawing every
+    /// frame copies just what changed. Without it, every kept event is included.
+    pub fn snapshot(&self, events_after: Option<f64>) -> Result<JsValue, JsError> {
+        let after = events_after
+            .map(|n| whole("eventsAfter", n, 0.0, 9_007_199_254_740_991.0))
+            .transpose()?
+            .unwrap_or(0);
+        view::to_js(&Snapshot::new(&self.inner, self.selected, after))
+    }
+
+    /// The largest |theta_self - theta_other| over all entries (0 for identical runs); for
+    /// comparing two runs step by step.
+    #[wasm_bindgen(js_name = maxThetaDiff)]
+    pub fn max_theta_diff(&self, other: &Simulation) -> Result<f64, JsError> {
+        let (a, b) = (self.inner.theta(), other.inner.theta());
+        if a.len() != b.len() {
+            return Err(JsError::new(&format!(
+                "the two runs have different worlds ({} and {} parameters)",
+                a.len(),
+                b.len()
+            )));
+        }
+        Ok(a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max))
     }
 
     /// theta as a Float64Array (`theta[s * 4 + a]`), a copy, for comparing runs.

@@ -113,7 +113,9 @@ pub struct Snapshot {
     seed: u64,
     preset: Option<&'static str>,
     history: HistoryView,
+    /// The kept events (at most 200), oldest first, less those the caller has seen.
     events: Vec<EventView>,
+    /// How many events were ever logged; pass it back as `eventsAfter`.
     events_total: u64,
 }
 
@@ -127,7 +129,9 @@ fn kind_name(k: CellKind) -> &'static str {
 }
 
 impl Snapshot {
-    pub(crate) fn new(sim: &core::Simulation, selected: Option<usize>) -> Self {
+    /// The view of `sim`; `events_after` of the events ever logged are left out (the caller
+    /// has them already).
+    pub(crate) fn new(sim: &core::Simulation, selected: Option<usize>, events_after: u64) -> Self {
         let world = sim.world();
         let eval = sim.evaluation();
         let policy = sim.policy();
@@ -161,8 +165,14 @@ impl Snapshot {
             returns: points.iter().map(|p| p.ret).collect(),
             alignments: points.iter().map(|p| p.alignment).collect(),
         };
+        let total = sim.events_total();
+        let kept = sim.events().count() as u64;
+        // The first kept event's ordinal among all events ever logged.
+        let first = total.saturating_sub(kept);
+        let skip = events_after.saturating_sub(first).min(kept) as usize;
         let events = sim
             .events()
+            .skip(skip)
             .map(|e| EventView {
                 step: e.step,
                 kind: match e.kind {
@@ -201,7 +211,7 @@ impl Snapshot {
             preset: sim.preset().map(|p| p.name),
             history,
             events,
-            events_total: sim.events_total(),
+            events_total: total,
         }
     }
 }

@@ -1,0 +1,12 @@
+//! Integration tests of pglab-core: each quantity checked against an independent method.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+mod util;
+
+mod tests {
+    mod estimators;
+    mod exact;
+    mod properties;
+    mod simulation;
+    mod theorems;
+}

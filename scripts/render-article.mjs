@@ -1,0 +1,316 @@
+#!/usr/bin/env node
+// Render the explainer article into a built page.
+//
+//   node scripts/render-article.mjs DIST [--src DIR] [--quiet]
+//
+// Reads DIST/index.html and fills its article regions with the fragments in web/article/
+// (or --src DIR): TeX between $...$ (inline) and $$...$$ (display) becomes MathML via temml,
+// headings get ids and visible "#" anchor links, and HTML comments in the sources are dropped.
+//
+// Marker contract (each marker is an HTML comment on a line of its own in DIST/index.html):
+//   <!-- ARTICLE:BEFORE -->  required: title, one-line idea, executive summary, the six reading
+//                            levels and, unless ARTICLE:TOUR is present, the "Try it" tour last,
+//                            so that the tour sits right above the simulation.
+//   <!-- ARTICLE:TOUR -->    optional: where the "Try it" tour goes, if the page wants it apart.
+//   <!-- ARTICLE:AFTER -->   required: "How it works", the assessment and the references.
+// Each marker line is replaced by <!-- ARTICLE:NAME:BEGIN --> ... <!-- ARTICLE:NAME:END -->;
+// on a later run the text between BEGIN and END is replaced again, so the script is idempotent.
+// It also copies article.css and article.js to DIST/article/ and, if the page does not already
+// reference them, adds <link rel="stylesheet" href="article/article.css"> and
+// <script type="module" src="article/article.js"> to the head. Nothing loads from outside the
+// origin: the math is plain MathML, rendered natively by the browser.
+//
+// Failures are loud: a missing marker, a formula temml cannot parse, an unbalanced $, math in
+// an attribute, or an id that clashes print "render-article: FILE:LINE: ..." and exit 1.
+
+import { readFileSync, writeFileSync, renameSync, mkdirSync, copyFileSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import temml from 'temml';
+
+const HERE = path.dirname(fileURLToPath(import.meta.url));
+const DEFAULT_SRC = path.resolve(HERE, '..', 'web', 'article');
+
+/** Source fragments, in order, for each region. */
+export const FRAGMENTS = { BEFORE: ['before.html'], TOUR: ['tour.html'], AFTER: ['after.html'] };
+/** Static files copied next to the page. */
+export const ASSETS = ['article.css', 'article.js'];
+
+/** Notation shared by every formula. */
+const MACROS = {
+  '\\E': '\\mathbb{E}',
+  '\\dd': '\\partial',
+};
+
+export class RenderError extends Error {}
+
+function lineOf(text, offset) {
+  let line = 1;
+  for (let i = 0; i < offset && i < text.length; i++) if (text.charCodeAt(i) === 10) line++;
+  return line;
+}
+
+function decodeEntities(tex) {
+  return tex
+    .replace(/&lt;/g, '<')
+    .replace(/&gt;/g, '>')
+    .replace(/&nbsp;/g, ' ')
+    .replace(/&amp;/g, '&');
+}
+
+function stripTags(html) {
+  return html.replace(/<math[\s\S]*?<\/math>/g, ' ').replace(/<[^>]*>/g, '').replace(/&[a-z#0-9]+;/gi, ' ');
+}
+
+function slugify(text) {
+  const slug = stripTags(text)
+    .toLowerCase()
+    .normalize('NFKD')
+    .replace(/[\u0300-\u036f]/g, '')
+    .replace(/[^a-z0-9]+/g, '-')
+    .replace(/^-+|-+$/g, '');
+  return slug || 'section';
+}
+
+/**
+ * Render the math of one fragment. `file` is only used in messages.
+ * Protected elements (pre, code, script, style) and comments are left alone or dropped.
+ */
+export function renderMath(src, file) {
+  const where = (offset) => `${file}:${lineOf(src, offset)}`;
+  const token =
+    /<!--[\s\S]*?-->|<(pre|code|script|style|textarea)\b[\s\S]*?<\/\1\s*>|\$\$([\s\S]*?)\$\$|\\\$|\$((?:\\[\s\S]|[^$\\])*?)\$|\$/g;
+  let out = '';
+  let last = 0;
+  let count = 0;
+  for (let m; (m = token.exec(src)); ) {
+    out += src.slice(last, m.index);
+    last = token.lastIndex;
+    const [whole, protectedTag, display, inline] = m;
+    if (whole.startsWith('<!--')) {
+      out += '\n'.repeat((whole.match(/\n/g) || []).length); // keep the line count honest
+      continue;
+    }
+    if (protectedTag) {
+      out += whole;
+      continue;
+    }
+    if (whole === '\\$') {
+      out += '&#36;';
+      continue;
+    }
+    if (whole === '$') throw new RenderError(`${where(m.index)}: unbalanced $ (no closing delimiter)`);
+    const displayMode = display !== undefined;
+    const tex = displayMode ? display : inline;
+    if (!tex.trim()) throw new RenderError(`${where(m.index)}: empty formula ${JSON.stringify(whole)}`);
+    if (!displayMode && /\n[ \t]*\n/.test(tex)) {
+      throw new RenderError(`${where(m.index)}: unbalanced $ (inline formula spans a blank line): ${JSON.stringify(whole.slice(0, 60))}`);
+    }
+    // `out` holds everything before this formula with earlier formulas already rendered, so a
+    // '<' written inside TeX cannot confuse this test.
+    if (out.lastIndexOf('<') > out.lastIndexOf('>')) {
+      throw new RenderError(`${where(m.index)}: math inside a tag or attribute: ${JSON.stringify(whole)}`);
+    }
+    let mathml;
+    try {
+      mathml = temml.renderToString(decodeEntities(tex).trim(), {
+        displayMode,
+        throwOnError: true,
+        macros: { ...MACROS },
+        strict: false,
+      });
+    } catch (err) {
+      const msg = String(err && err.message ? err.message : err).split('\n')[0].trim();
+      throw new RenderError(`${where(m.index)}: bad TeX ${whole.replace(/\s+/g, ' ')} (${msg})`);
+    }
+    count++;
+    out += displayMode ? `<span class="math-display">${mathml}</span>` : mathml;
+  }
+  out += src.slice(last);
+  return { html: out, count };
+}
+
+/** Give every h1-h4 an id (kept if given) and a visible anchor link; return the ids. */
+export function anchorHeadings(html, file, used) {
+  const ids = [];
+  const result = html.replace(/<h([1-4])(\s[^>]*)?>([\s\S]*?)<\/h\1>/g, (whole, level, attrs = '', inner) => {
+    let id = (attrs.match(/\sid="([^"]+)"/) || [])[1];
+    if (id) {
+      if (used.has(id)) throw new RenderError(`${file}: duplicate id "${id}" on an h${level}`);
+    } else {
+      const base = slugify(inner);
+      id = base;
+      for (let n = 2; used.has(id); n++) id = `${base}-${n}`;
+      attrs = ` id="${id}"${attrs}`;
+    }
+    used.add(id);
+    ids.push(id);
+    if (inner.includes('class="heading-anchor"')) return whole;
+    const label = stripTags(inner).replace(/\s+/g, ' ').trim().replace(/"/g, '&quot;');
+    return `<h${level}${attrs}>${inner} <a class="heading-anchor" href="#${id}" aria-label="Link to “${label}”">#</a></h${level}>`;
+  });
+  return { html: result, ids };
+}
+
+function collectIds(html) {
+  const ids = [];
+  for (const m of html.matchAll(/\sid="([^"]+)"/g)) ids.push(m[1]);
+  return ids;
+}
+
+/** Render every region from the source directory. Returns {BEFORE, TOUR, AFTER, formulas}. */
+export function renderRegions(srcDir, { withTour }) {
+  const used = new Set();
+  const regions = {};
+  let formulas = 0;
+  for (const [name, files] of Object.entries(FRAGMENTS)) {
+    const parts = [];
+    for (const f of files) {
+      const file = path.join(srcDir, f);
+      if (!existsSync(file)) throw new RenderError(`${file}: source fragment not found`);
+      const { html, count } = renderMath(readFileSync(file, 'utf8'), file);
+      formulas += count;
+      const prior = new Set(used);
+      const anchored = anchorHeadings(html, file, used);
+      const seen = new Set();
+      for (const id of collectIds(anchored.html)) {
+        if (seen.has(id) || (prior.has(id) && !anchored.ids.includes(id))) {
+          throw new RenderError(`${file}: duplicate id "${id}"`);
+        }
+        seen.add(id);
+        used.add(id);
+      }
+      parts.push(anchored.html.replace(/\n{3,}/g, '\n\n').trim());
+    }
+    regions[name] = parts.join('\n');
+  }
+  const wrap = (name, body) => `<div class="article article-${name.toLowerCase()}">\n${body}\n</div>`;
+  const out = { formulas, ids: used };
+  if (withTour) {
+    out.BEFORE = wrap('BEFORE', regions.BEFORE);
+    out.TOUR = wrap('TOUR', regions.TOUR);
+  } else {
+    out.BEFORE = wrap('BEFORE', `${regions.BEFORE}\n${regions.TOUR}`);
+  }
+  out.AFTER = wrap('AFTER', regions.AFTER);
+  return out;
+}
+
+function markerRe(name) {
+  return new RegExp(`^([ \\t]*)<!--\\s*ARTICLE:${name}\\s*-->[ \\t]*$`, 'm');
+}
+function regionRe(name) {
+  return new RegExp(`<!-- ARTICLE:${name}:BEGIN -->[\\s\\S]*?<!-- ARTICLE:${name}:END -->`);
+}
+function hasRegion(page, name) {
+  return markerRe(name).test(page) || regionRe(name).test(page);
+}
+
+function fillRegion(page, name, body, pagePath) {
+  const block = `<!-- ARTICLE:${name}:BEGIN -->\n${body}\n<!-- ARTICLE:${name}:END -->`;
+  const marker = markerRe(name);
+  const bare = page.match(new RegExp(`<!--\\s*ARTICLE:${name}\\s*-->`, 'g')) || [];
+  if (bare.length > 1) throw new RenderError(`${pagePath}: marker <!-- ARTICLE:${name} --> appears ${bare.length} times`);
+  if (marker.test(page)) return page.replace(marker, (_, indent) => indent + block);
+  const region = regionRe(name);
+  if (region.test(page)) return page.replace(region, () => block);
+  if (bare.length) throw new RenderError(`${pagePath}: marker <!-- ARTICLE:${name} --> must be on a line of its own`);
+  throw new RenderError(`${pagePath}: marker <!-- ARTICLE:${name} --> not found (expected a line "<!-- ARTICLE:${name} -->")`);
+}
+
+function injectHead(page) {
+  const tags = [];
+  if (!/href="(\.\/)?article\/article\.css"/.test(page)) tags.push('<link rel="stylesheet" href="article/article.css">');
+  if (!/src="(\.\/)?article\/article\.js"/.test(page)) tags.push('<script type="module" src="article/article.js"></script>');
+  if (!tags.length) return page;
+  const text = tags.join('\n');
+  if (/<\/head>/i.test(page)) return page.replace(/<\/head>/i, `${text}\n</head>`);
+  if (/<\/title>/i.test(page)) return page.replace(/<\/title>/i, (t) => `${t}\n${text}`);
+  if (/<body[\s>]/i.test(page)) return page.replace(/<body[\s>]/i, (t) => `${text}\n${t}`);
+  return page.replace(/<!-- ARTICLE:BEFORE:BEGIN -->/, (t) => `${text}\n${t}`);
+}
+
+/** Render into DIST. Returns a summary; throws RenderError on any problem. */
+export function render(dist, { src = DEFAULT_SRC } = {}) {
+  const pagePath = path.join(dist, 'index.html');
+  if (!existsSync(pagePath)) throw new RenderError(`${pagePath}: not found (run the build first)`);
+  let page = readFileSync(pagePath, 'utf8');
+  for (const name of ['BEFORE', 'AFTER']) {
+    if (!hasRegion(page, name)) fillRegion(page, name, '', pagePath); // throws the precise message
+  }
+  const withTour = hasRegion(page, 'TOUR');
+  const regions = renderRegions(src, { withTour });
+
+  // Ids in the article must not clash with ids elsewhere on the page.
+  let rest = page;
+  for (const name of ['BEFORE', 'TOUR', 'AFTER']) rest = rest.replace(regionRe(name), '').replace(markerRe(name), '');
+  for (const id of collectIds(rest)) {
+    if (regions.ids.has(id)) throw new RenderError(`${pagePath}: id "${id}" is used by the page and by the article`);
+  }
+
+  for (const name of ['BEFORE', 'TOUR', 'AFTER']) {
+    if (name === 'TOUR' && !withTour) continue;
+    page = fillRegion(page, name, regions[name], pagePath);
+  }
+  page = injectHead(page);
+
+  const assetDir = path.join(dist, 'article');
+  mkdirSync(assetDir, { recursive: true });
+  for (const asset of ASSETS) {
+    const from = path.join(src, asset);
+    const to = path.join(assetDir, asset);
+    if (!existsSync(from)) throw new RenderError(`${from}: asset not found`);
+    if (path.resolve(from) !== path.resolve(to)) copyFileSync(from, to);
+  }
+
+  const tmp = `${pagePath}.tmp-${process.pid}`;
+  writeFileSync(tmp, page);
+  renameSync(tmp, pagePath);
+  return { page: pagePath, formulas: regions.formulas, headings: regions.ids.size, tour: withTour ? 'TOUR' : 'BEFORE' };
+}
+
+function main(argv) {
+  const args = argv.slice(2);
+  let dist;
+  let src = DEFAULT_SRC;
+  let quiet = false;
+  for (let i = 0; i < args.length; i++) {
+    const a = args[i];
+    if (a === '--src') src = path.resolve(args[++i] ?? '');
+    else if (a === '--quiet') quiet = true;
+    else if (a === '-h' || a === '--help') {
+      console.log('usage: node scripts/render-article.mjs DIST [--src DIR] [--quiet]');
+      return 0;
+    } else if (a.startsWith('-')) {
+      console.error(`render-article: unknown option ${a} (accepts --src DIR, --quiet)`);
+      return 2;
+    } else if (dist === undefined) dist = a;
+    else {
+      console.error(`render-article: unexpected argument ${a}`);
+      return 2;
+    }
+  }
+  if (dist === undefined) {
+    console.error('usage: node scripts/render-article.mjs DIST [--src DIR] [--quiet]');
+    return 2;
+  }
+  try {
+    const t0 = process.hrtime.bigint();
+    const r = render(path.resolve(dist), { src });
+    const ms = Number(process.hrtime.bigint() - t0) / 1e6;
+    if (!quiet) {
+      console.log(`render-article: ${r.page}: ${r.formulas} formulas, ${r.headings} ids, tour in ${r.tour} (${ms.toFixed(0)} ms)`);
+    }
+    return 0;
+  } catch (err) {
+    if (err instanceof RenderError) {
+      console.error(`render-article: ${err.message}`);
+      return 1;
+    }
+    throw err;
+  }
+}
+
+if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
+  process.exitCode = main(process.argv);
+}

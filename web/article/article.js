@@ -1,0 +1,171 @@
+// pglab article enhancements (progressive: the article reads fully without this script).
+//  1. The six reading levels become an ARIA tablist (role=tablist/tab/tabpanel), with arrow
+//     keys, Home and End, deep links (#level-phd or any heading inside a panel) and a
+//     remembered choice.
+//  2. Tour buttons (data-tour-* attributes, documented in web/article/tour.html) dispatch
+//        new CustomEvent('pglab-tour', { bubbles: true, cancelable: true, detail })
+//     from the button. The simulation page listens for it and calls preventDefault() once it
+//     has acted.
+
+const STORE_KEY = 'pglab.article.level';
+const PRESETS = ['true-gradient', 'compatible-critic', 'incompatible-critic', 'reinforce'];
+const CRITICS = ['true', 'compatible', 'incompatible', 'sampled'];
+
+function remember(id) {
+  try { localStorage.setItem(STORE_KEY, id); } catch { /* storage may be unavailable */ }
+}
+function recall() {
+  try { return localStorage.getItem(STORE_KEY); } catch { return null; }
+}
+
+/** Turn one `.levels` container into a tablist. Returns an object with select(id). */
+export function enhanceLevels(container) {
+  if (!container || container.classList.contains('is-enhanced')) return null;
+  const panels = [...container.querySelectorAll(':scope > section.level')];
+  if (panels.length < 2) return null;
+
+  const list = document.createElement('div');
+  list.className = 'level-tabs';
+  list.setAttribute('role', 'tablist');
+  list.setAttribute('aria-label', 'Reading level');
+
+  const tabs = panels.map((panel, i) => {
+    const heading = panel.querySelector('h3');
+    const tab = document.createElement('button');
+    tab.type = 'button';
+    tab.id = `tab-${panel.id}`;
+    tab.setAttribute('role', 'tab');
+    tab.setAttribute('aria-controls', panel.id);
+    tab.textContent = panel.dataset.levelLabel || (heading ? heading.textContent.replace(/#\s*$/, '').trim() : `Level ${i + 1}`);
+    panel.setAttribute('role', 'tabpanel');
+    panel.setAttribute('aria-labelledby', tab.id);
+    panel.tabIndex = 0;
+    list.append(tab);
+    return tab;
+  });
+
+  const index = container.querySelector(':scope > .level-index');
+  if (index) index.hidden = true;
+  container.insertBefore(list, panels[0]);
+  container.classList.add('is-enhanced');
+
+  function select(i, { focus = false, store = true } = {}) {
+    tabs.forEach((tab, j) => {
+      const on = i === j;
+      tab.setAttribute('aria-selected', String(on));
+      tab.tabIndex = on ? 0 : -1;
+      panels[j].hidden = !on;
+    });
+    if (focus) tabs[i].focus();
+    if (store) remember(panels[i].id);
+  }
+
+  list.addEventListener('click', (e) => {
+    const i = tabs.indexOf(e.target.closest('[role="tab"]'));
+    if (i >= 0) select(i);
+  });
+  list.addEventListener('keydown', (e) => {
+    const i = tabs.indexOf(document.activeElement);
+    if (i < 0) return;
+    const n = tabs.length;
+    const next = { ArrowRight: (i + 1) % n, ArrowLeft: (i - 1 + n) % n, Home: 0, End: n - 1 }[e.key];
+    if (next === undefined) return;
+    e.preventDefault();
+    select(next, { focus: true });
+  });
+
+  function panelForHash() {
+    const id = decodeURIComponent(location.hash.slice(1));
+    if (!id) return -1;
+    const target = document.getElementById(id);
+    return target ? panels.findIndex((p) => p.contains(target)) : -1;
+  }
+  function followHash() {
+    const i = panelForHash();
+    if (i < 0) return;
+    select(i, { store: false });
+    const target = document.getElementById(decodeURIComponent(location.hash.slice(1)));
+    if (target) target.scrollIntoView();
+  }
+
+  const fromHash = panelForHash();
+  const stored = panels.findIndex((p) => p.id === recall());
+  select(fromHash >= 0 ? fromHash : stored >= 0 ? stored : 0, { store: false });
+  if (fromHash >= 0) requestAnimationFrame(followHash);
+  window.addEventListener('hashchange', followHash);
+  return { select: (id) => select(Math.max(0, panels.findIndex((p) => p.id === id))) };
+}
+
+/** Read a tour button's data-tour-* attributes into an event detail (throws on bad values). */
+export function tourDetail(button) {
+  const d = button.dataset;
+  const detail = { label: button.textContent.trim() };
+  for (const key of Object.keys(d)) {
+    if (key.startsWith('tour') && !['tourPreset', 'tourCritic', 'tourBaseline', 'tourCompare', 'tourPlay'].includes(key)) {
+      throw new Error(`unknown tour attribute data-${key.replace(/[A-Z]/g, (c) => `-${c.toLowerCase()}`)}`);
+    }
+  }
+  if (d.tourPreset !== undefined) {
+    if (!PRESETS.includes(d.tourPreset)) throw new Error(`unknown preset "${d.tourPreset}"`);
+    detail.preset = d.tourPreset;
+  }
+  if (d.tourCritic !== undefined) {
+    if (!CRITICS.includes(d.tourCritic)) throw new Error(`unknown critic "${d.tourCritic}"`);
+    detail.critic = d.tourCritic;
+  }
+  if (d.tourBaseline !== undefined) {
+    if (!['on', 'off'].includes(d.tourBaseline)) throw new Error(`baseline must be on or off, not "${d.tourBaseline}"`);
+    detail.baseline = d.tourBaseline === 'on';
+  }
+  if (d.tourCompare !== undefined) {
+    const keys = d.tourCompare.split(',').map((s) => s.trim()).filter(Boolean);
+    if (keys.length < 2 || keys.length > 4 || keys.some((k) => !PRESETS.includes(k))) {
+      throw new Error(`compare needs 2 to 4 preset keys, not "${d.tourCompare}"`);
+    }
+    detail.compare = keys;
+  }
+  if (d.tourPlay !== undefined) {
+    if (!['true', 'false'].includes(d.tourPlay)) throw new Error(`play must be true or false, not "${d.tourPlay}"`);
+    detail.play = d.tourPlay === 'true';
+  }
+  return detail;
+}
+
+const TOUR_SELECTOR = 'button[data-tour-preset], button[data-tour-critic], button[data-tour-baseline], button[data-tour-compare], button[data-tour-play]';
+
+/** Make tour buttons dispatch 'pglab-tour' events. */
+export function wireTour(root = document) {
+  root.addEventListener('click', (e) => {
+    const button = e.target.closest(TOUR_SELECTOR);
+    if (!button || !root.contains(button) || !button.closest('.article')) return;
+    const tour = button.closest('.tour');
+    const status = tour ? tour.querySelector('.tour-status') : null;
+    let detail;
+    try {
+      detail = tourDetail(button);
+    } catch (err) {
+      console.error('pglab tour:', err.message, button);
+      return;
+    }
+    const event = new CustomEvent('pglab-tour', { bubbles: true, cancelable: true, detail });
+    const handled = !button.dispatchEvent(event);
+    if (tour) {
+      for (const step of tour.querySelectorAll('.tour-step[aria-current]')) step.removeAttribute('aria-current');
+      const step = button.closest('.tour-step');
+      if (step && handled) step.setAttribute('aria-current', 'step');
+    }
+    if (status) {
+      status.textContent = handled ? `Done: ${detail.label}.` : 'The simulation is not available, so this step cannot run here.';
+    }
+  });
+}
+
+function init() {
+  for (const el of document.querySelectorAll('.article [data-levels]')) enhanceLevels(el);
+  wireTour(document);
+}
+
+if (typeof document !== 'undefined') {
+  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', init, { once: true });
+  else init();
+}
