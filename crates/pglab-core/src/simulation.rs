@@ -10,6 +10,7 @@ use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
 use crate::history::{History, Point};
 use crate::policy::Policy;
 use crate::preset::{preset, Preset};
+use crate::recipe::{Change, Recipe};
 use crate::rng::{generator, Generator};
 use crate::settings::{check_alpha, check_episodes, check_horizon, Settings};
 use crate::world::{World, N_ACTIONS};
@@ -128,6 +129,9 @@ pub struct Simulation {
     history: History,
     events: VecDeque<Event>,
     events_total: u64,
+    /// Settings at step 0, and every change since, for [`Simulation::recipe`].
+    start: Settings,
+    changes: Vec<(u64, Change)>,
 }
 
 impl Simulation {
@@ -155,6 +159,8 @@ impl Simulation {
             history: History::new(HISTORY_POINTS),
             events: VecDeque::new(),
             events_total: 0,
+            start: settings,
+            changes: Vec::new(),
         })
     }
 
@@ -258,6 +264,8 @@ impl Simulation {
         self.reached = false;
         self.last = None;
         self.history.clear();
+        self.start = self.settings;
+        self.changes.clear();
         self.log(EventKind::Reset);
     }
 
@@ -265,6 +273,7 @@ impl Simulation {
     pub fn new_sample(&mut self, seed: u64) {
         self.settings.seed = seed;
         self.rng = generator(seed);
+        self.record(Change::Seed(seed));
         self.log(EventKind::NewSample { seed });
     }
 
@@ -273,6 +282,7 @@ impl Simulation {
         if critic != self.settings.critic {
             let from = self.settings.critic.name().to_string();
             self.settings.critic = critic;
+            self.record(Change::Critic(critic));
             self.changed("critic", from, critic.name().to_string());
         }
     }
@@ -281,6 +291,7 @@ impl Simulation {
     pub fn set_baseline(&mut self, on: bool) {
         if on != self.settings.baseline {
             self.settings.baseline = on;
+            self.record(Change::Baseline(on));
             self.changed("baseline", on_off(!on).into(), on_off(on).into());
         }
     }
@@ -291,6 +302,7 @@ impl Simulation {
         if alpha != self.settings.alpha {
             let from = self.settings.alpha.to_string();
             self.settings.alpha = alpha;
+            self.record(Change::Alpha(alpha));
             self.changed("step size", from, alpha.to_string());
         }
         Ok(())
@@ -302,6 +314,7 @@ impl Simulation {
         if k != self.settings.episodes {
             let from = self.settings.episodes.to_string();
             self.settings.episodes = k;
+            self.record(Change::Episodes(k));
             self.changed("episodes", from, k.to_string());
         }
         Ok(())
@@ -313,7 +326,60 @@ impl Simulation {
         if h != self.settings.horizon {
             let from = self.settings.horizon.to_string();
             self.settings.horizon = h;
+            self.record(Change::Horizon(h));
             self.changed("horizon", from, h.to_string());
+        }
+        Ok(())
+    }
+
+    fn record(&mut self, change: Change) {
+        self.changes.push((self.step, change));
+    }
+
+    /// What fixes this run's state: replay it with [`Simulation::from_recipe`].
+    pub fn recipe(&self) -> Recipe {
+        Recipe {
+            preset: self.preset.map(|p| p.name),
+            start: self.start,
+            changes: self.changes.clone(),
+            steps: self.step,
+        }
+    }
+
+    /// Rebuild a run by replaying its recipe on the classic world: the same bits as the
+    /// original, generator included. Fails on an invalid recipe or a refused step.
+    pub fn from_recipe(recipe: &Recipe) -> Result<Self> {
+        recipe.validate()?;
+        let mut sim = match recipe.preset {
+            Some(name) => {
+                let mut sim = Simulation::from_preset(name, Some(recipe.start.seed))?;
+                sim.settings = recipe.start;
+                sim.start = recipe.start;
+                sim
+            }
+            None => Simulation::new(World::classic(), recipe.start)?,
+        };
+        let mut pending = recipe.changes.iter().peekable();
+        for k in 0..=recipe.steps {
+            while let Some(&(_, change)) = pending.next_if(|(at, _)| *at == k) {
+                sim.apply(change)?;
+            }
+            if k < recipe.steps {
+                sim.step()?;
+            }
+        }
+        Ok(sim)
+    }
+
+    /// Apply one change through its setter (so it is logged and recorded again).
+    pub fn apply(&mut self, change: Change) -> Result<()> {
+        match change {
+            Change::Critic(c) => self.set_critic(c),
+            Change::Baseline(b) => self.set_baseline(b),
+            Change::Alpha(a) => self.set_alpha(a)?,
+            Change::Episodes(k) => self.set_episodes(k)?,
+            Change::Horizon(h) => self.set_horizon(h)?,
+            Change::Seed(s) => self.new_sample(s),
         }
         Ok(())
     }

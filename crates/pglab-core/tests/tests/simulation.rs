@@ -177,3 +177,45 @@ fn history_and_log_stay_bounded() {
     // The curve's points are real returns of the run: they rise for the true gradient.
     assert!(points.last().unwrap().ret > points[0].ret);
 }
+
+#[test]
+fn a_recipe_replays_the_same_bits() {
+    use pglab_core::{Change, Recipe};
+    let mut sim = Simulation::from_preset("incompatible-critic", None).unwrap();
+    sim.run(30).unwrap();
+    sim.set_critic(Critic::Sampled);
+    sim.set_episodes(3).unwrap();
+    sim.run(20).unwrap();
+    sim.new_sample(77);
+    sim.set_baseline(false);
+    sim.run(25).unwrap();
+    sim.set_alpha(3.5).unwrap();
+    let recipe = sim.recipe();
+    assert_eq!(recipe.steps, 75);
+    assert_eq!(recipe.changes.len(), 5);
+    let again = Simulation::from_recipe(&recipe).unwrap();
+    assert_eq!(again.theta(), sim.theta());
+    assert_eq!(again.settings(), sim.settings());
+    assert_eq!(again.step_count(), 75);
+    // The generator position came along too: the next sampled steps agree.
+    let (mut a, mut b) = (sim.clone(), again);
+    a.run(5).unwrap();
+    b.run(5).unwrap();
+    assert_eq!(a.theta(), b.theta());
+    // After a reset the recipe starts over from the settings of that moment.
+    a.reset();
+    a.run(4).unwrap();
+    let r = a.recipe();
+    assert!(r.changes.is_empty() && r.steps == 4 && r.start.alpha == 3.5);
+    // Out-of-order or out-of-range changes are refused.
+    let bad = Recipe {
+        changes: vec![(10, Change::Baseline(true)), (5, Change::Baseline(false))],
+        ..recipe.clone()
+    };
+    assert!(Simulation::from_recipe(&bad).is_err());
+    let bad = Recipe {
+        steps: 2_000_000,
+        ..recipe
+    };
+    assert!(Simulation::from_recipe(&bad).is_err());
+}
