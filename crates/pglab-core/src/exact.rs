@@ -31,11 +31,10 @@ pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
     let n = world.n_states();
     let gamma = world.gamma();
     // Live states keep their order, so a move still changes the (compacted) index by <= cols.
+    let cells = world.live_states();
     let mut live_of = vec![usize::MAX; n];
-    let mut cells = Vec::with_capacity(n);
-    for s in (0..n).filter(|&s| world.is_live(s)) {
-        live_of[s] = cells.len();
-        cells.push(s);
+    for (i, &s) in cells.iter().enumerate() {
+        live_of[s] = i;
     }
     let m = cells.len();
     let mut lu = BandLu::zeros(m, world.cols().min(m.saturating_sub(1)));
@@ -67,7 +66,7 @@ pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
     }
     let mut q = vec![0.0; n * N_ACTIONS];
     let mut adv = vec![0.0; n * N_ACTIONS];
-    for &s in &cells {
+    for &s in cells {
         for a in 0..N_ACTIONS {
             let k = s * N_ACTIONS + a;
             q[k] = world.reward(s, a) + gamma * v[world.next(s, a)];

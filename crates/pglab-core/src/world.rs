@@ -69,6 +69,10 @@ pub struct World {
     kinds: Vec<CellKind>,
     /// `next[s * 4 + a]`: the state a move leads to (only meaningful for live s).
     next: Vec<usize>,
+    /// `rewards[s * 4 + a]` = r(s, a).
+    rewards: Vec<f64>,
+    /// The live states in index order.
+    live: Vec<usize>,
 }
 
 /// The description of a world before validation.
@@ -211,6 +215,17 @@ impl World {
                 next[s * N_ACTIONS + a as usize] = to;
             }
         }
+        let rewards = next
+            .iter()
+            .map(|&to| match kinds[to] {
+                CellKind::Goal => 1.0,
+                CellKind::Trap => -1.0,
+                _ => 0.0,
+            })
+            .collect();
+        let live = (0..rows * cols)
+            .filter(|&s| kinds[s] == CellKind::Open)
+            .collect();
         let mut walls = walls;
         walls.sort();
         Ok(World {
@@ -223,6 +238,8 @@ impl World {
             gamma,
             kinds,
             next,
+            rewards,
+            live,
         })
     }
 
@@ -293,11 +310,11 @@ impl World {
     }
     /// r(s, a): +1 for entering the goal, -1 for the trap, 0 otherwise.
     pub fn reward(&self, s: usize, a: usize) -> f64 {
-        match self.kinds[self.next(s, a)] {
-            CellKind::Goal => 1.0,
-            CellKind::Trap => -1.0,
-            _ => 0.0,
-        }
+        self.rewards[s * N_ACTIONS + a]
+    }
+    /// The live (decision) states in index order.
+    pub fn live_states(&self) -> &[usize] {
+        &self.live
     }
     /// The description this world was built from.
     pub fn spec(&self) -> WorldSpec {
