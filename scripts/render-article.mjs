@@ -115,6 +115,7 @@ export function renderMath(src, file) {
     try {
       mathml = temml.renderToString(decodeEntities(tex).trim(), {
         displayMode,
+        wrap: 'none',
         throwOnError: true,
         macros: { ...MACROS },
         strict: false,

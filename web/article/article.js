@@ -155,7 +155,9 @@ export function wireTour(root = document) {
       if (step && handled) step.setAttribute('aria-current', 'step');
     }
     if (status) {
-      status.textContent = handled ? `Done: ${detail.label}.` : 'The simulation is not available, so this step cannot run here.';
+      status.textContent = handled
+        ? `Done: ${detail.label}.`
+        : 'The simulation could not run this step: it may still be loading, or this page lacks the view the step needs.';
     }
   });
 }
