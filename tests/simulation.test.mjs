@@ -166,6 +166,11 @@ describe('the simulation page', () => {
     assert.ok(r1 > r0 + 0.3, `return ${r0} -> ${r1}`);
     assert.ok((await page.locator('.pg-arrow.pg-fav').count()) >= 15);
     assert.ok((await page.locator('.pg-line').getAttribute('d')).length > 50, 'the return curve is drawn');
+    // Hover to read a point of the curve.
+    const plot = await page.locator('.pg-hit').boundingBox();
+    await page.mouse.move(plot.x + plot.width * 0.3, plot.y + plot.height / 2);
+    assert.match(await page.locator('.pg-tip').textContent(), /^step \d+ {2}\u00b7 {2}J = \u2212?\d\.\d{4}$/);
+    assert.equal(await page.locator('.pg-opt-label').textContent(), 'optimal J* = 0.478');
     // The compatible critic moves identically (Theorem 2).
     await choosePreset(page, 'compatible-critic');
     await steps(page, 25);
@@ -249,6 +254,25 @@ describe('the simulation page', () => {
     await waitForStep(page, (n) => n >= k + 200);
     await button(page, 'Pause').click();
     assert.match(await logText(page), /Reached optimal/);
+  });
+
+  test('the article\'s "Try it" buttons drive the simulation', async (t) => {
+    const page = await open();
+    const load = page.locator('button[data-tour-preset="incompatible-critic"]').first();
+    if ((await load.count()) === 0) {
+      t.skip('no article rendered into dist/');
+      return;
+    }
+    await load.click();
+    assert.equal(await page.getByLabel('Preset', { exact: true }).inputValue(), 'incompatible-critic');
+    assert.equal(await button(page, 'Pause').count(), 1, 'the tour step starts playback');
+    const k0 = await waitForStep(page, (k) => k >= 2);
+    await page.locator('button[data-tour-critic="compatible"]').first().click();
+    await waitForStep(page, (k) => k >= k0 + 3);
+    await button(page, 'Pause').click();
+    assert.equal(await page.getByLabel('Critic', { exact: true }).inputValue(), 'compatible');
+    assert.equal(await readout(page, 'Alignment'), '1.00');
+    assert.match(await logText(page), /critic: incompatible \u2192 compatible/);
   });
 
   test('bad input is refused with a message and the run keeps its last good state', async () => {

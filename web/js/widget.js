@@ -15,7 +15,7 @@ import { createLog } from './views/log.js';
 import { createReadouts } from './views/readouts.js';
 
 /** At full speed, stepping stops after this long in a frame, leaving room to draw at 60 fps. */
-const FULL_SPEED_BUDGET_MS = 7;
+const FULL_SPEED_BUDGET_MS = 5;
 /** Render-time samples kept for `stats()`. */
 const STATS_KEEP = 600;
 
@@ -80,7 +80,11 @@ export class SimulationWidget {
     this.animator = createAnimator((dt) => this.tick(dt));
     this.loadPreset(this.state.preset, options);
     this.render();
-    if (!performance.getEntriesByName('pglab:first-grid').length) performance.mark('pglab:first-grid');
+    if (!performance.getEntriesByName('pglab:first-grid').length) {
+      // Drawn into the DOM; and, one frame later, painted on screen.
+      performance.mark('pglab:first-grid');
+      requestAnimationFrame(() => requestAnimationFrame(() => performance.mark('pglab:first-grid-painted')));
+    }
   }
 
   /** Subscribe to state changes (`fn(state)`), e.g. to write a permalink. Returns unsubscribe. */

@@ -28,7 +28,7 @@ pub const MAX_STEPS_PER_CALL: f64 = 1_000_000.0;
 
 /// A whole number from JavaScript in `[lo, hi]`, or an error naming `what` and the range.
 fn whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, JsError> {
-    if x.is_finite() && x.fract() == 0.0 && x >= lo && x <= hi {
+    if x.is_finite() && x.fract() == 0.0 && (lo..=hi).contains(&x) {
         Ok(x as u64)
     } else {
         Err(JsError::new(&format!(
@@ -40,7 +40,7 @@ fn whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, JsError> {
 /// A seed from JavaScript: a whole number in [0, 2^53).
 fn seed_from_js(seed: f64) -> Result<u64, JsError> {
     const MAX: f64 = 9_007_199_254_740_992.0; // 2^53: every integer below is exact in a JS number
-    if seed.is_finite() && seed >= 0.0 && seed < MAX && seed.fract() == 0.0 {
+    if seed.is_finite() && (0.0..MAX).contains(&seed) && seed.fract() == 0.0 {
         Ok(seed as u64)
     } else {
         Err(JsError::new(&format!(

@@ -55,21 +55,32 @@ export function createCurve() {
   let scale = null;
   let axesKey = '';
 
-  function layout() {
-    const r = svg.getBoundingClientRect();
-    width = Math.max(120, Math.round(r.width));
-    height = Math.max(100, Math.round(r.height));
+  function layout(w, hgt) {
+    if (!(w > 0 && hgt > 0)) return;
+    width = Math.max(120, Math.round(w));
+    height = Math.max(100, Math.round(hgt));
     svg.setAttribute('viewBox', `0 0 ${width} ${height}`);
     axesKey = '';
     if (last) update(last);
   }
 
-  const ro = typeof ResizeObserver === 'function' ? new ResizeObserver(layout) : null;
+  // The size arrives after layout and before paint, so the first frame is drawn at the right
+  // size without forcing a synchronous layout.
+  const ro =
+    typeof ResizeObserver === 'function'
+      ? new ResizeObserver((entries) => {
+          const box = entries[entries.length - 1].contentRect;
+          layout(box.width, box.height);
+        })
+      : null;
   ro?.observe(svg);
 
   function update(view) {
     last = view;
-    if (!width) layout();
+    if (!width && !ro) {
+      const r = svg.getBoundingClientRect();
+      layout(r.width, r.height);
+    }
     if (!width) return;
     const h = view.history;
     pts = h.steps.map((k, i) => [k, h.returns[i]]);

@@ -5,7 +5,6 @@
 import { s, setAttr, uniqueId } from '../dom.js';
 
 const CELL = 100;
-const MOVES = ['up', 'right', 'down', 'left'];
 const ANGLE = [-90, 0, 90, 180];
 const R0 = 9; // arrows start this far from the centre
 const REACH = 35; // extra length at probability 1
@@ -26,7 +25,6 @@ export function createGrid({ onSelect }) {
     class: 'pg-grid',
     role: 'group',
     'aria-label': 'Gridworld',
-    'aria-describedby': null,
     focusable: 'false',
   });
   let cells = []; // per state: { g, bg, arrows, sel, kind, row, col, lastP }
@@ -202,4 +200,3 @@ function starPath(cx, cy, R, r) {
   return `${d}Z`;
 }
 
-export { MOVES };

@@ -1,0 +1,200 @@
+#!/usr/bin/env node
+// Measure the simulation page in headless Chromium and print the figures (no assertions):
+//   - wasm size, raw and gzip; the gzipped weight of everything the page loads
+//   - time from navigation to the first drawn grid (the 'pglab:first-grid' mark), on localhost
+//   - steps per second of each estimator inside the page
+//   - the time to draw one frame (render(): snapshot + DOM/SVG updates), median and p95
+//   - frames per second while playing at full speed
+//
+//   bash scripts/build.sh && node scripts/bench-page.mjs [--json]
+//
+// Targets (issue 3): under 150 KB gzipped in total, first grid under 300 ms, a frame under
+// 4 ms at p95, 60 fps while playing at full speed.
+
+import { existsSync, readFileSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
+
+import { launch } from '../tests/helpers/browser.mjs';
+import { DIST, serveStatic } from '../tests/helpers/server.mjs';
+
+const asJson = process.argv.includes('--json');
+const kb = (n) => `${(n / 1024).toFixed(1)} KB`;
+const median = (xs) => quantile(xs, 0.5);
+function quantile(xs, q) {
+  const s = [...xs].sort((a, b) => a - b);
+  if (!s.length) return NaN;
+  const i = (s.length - 1) * q;
+  const lo = Math.floor(i);
+  return s[lo] + (s[Math.min(lo + 1, s.length - 1)] - s[lo]) * (i - lo);
+}
+
+if (!existsSync(`${DIST}/index.html`)) {
+  console.error('bench-page: dist/ is missing; run scripts/build.sh first');
+  process.exit(2);
+}
+
+// --root DIR measures another build of the site (e.g. one without the article).
+const rootArg = process.argv.indexOf('--root');
+const server = await serveStatic(rootArg > 0 ? process.argv[rootArg + 1] : DIST);
+const browser = await launch();
+const results = {};
+
+try {
+  // Sizes: the wasm, and every file the page actually requests, gzipped at level 9.
+  const wasm = readFileSync(`${DIST}/pkg/pglab_wasm_bg.wasm`);
+  results.wasmRaw = wasm.length;
+  results.wasmGzip = gzipSync(wasm, { level: 9 }).length;
+
+  // First grid: fresh contexts (no cache), median of several loads.
+  const firstGrid = [];
+  const firstPaint = [];
+  let files = [];
+  for (let run = 0; run < 9; run++) {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const urls = [];
+    page.on('request', (r) => urls.push(r.url()));
+    await page.goto(`${server.origin}/`);
+    await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid-painted').length > 0);
+    const t = await page.evaluate(() => ['pglab:first-grid', 'pglab:first-grid-painted'].map((n) => performance.getEntriesByName(n)[0].startTime));
+    firstGrid.push(t[0]);
+    firstPaint.push(t[1]);
+    if (run === 0) files = urls;
+    await context.close();
+  }
+  results.firstGridMs = { median: median(firstGrid), min: Math.min(...firstGrid), max: Math.max(...firstGrid), runs: firstGrid.length };
+  results.firstGridPaintedMs = { median: median(firstPaint), min: Math.min(...firstPaint), max: Math.max(...firstPaint) };
+
+  let total = 0;
+  let simOnly = 0;
+  const perFile = [];
+  for (const u of new Set(files)) {
+    const path = decodeURIComponent(new URL(u).pathname);
+    const file = `${DIST}${path.endsWith('/') ? `${path}index.html` : path}`;
+    if (!existsSync(file)) continue;
+    const gz = gzipSync(readFileSync(file), { level: 9 }).length;
+    total += gz;
+    if (!path.startsWith('/article/')) simOnly += gz;
+    perFile.push([path, gz]);
+  }
+  results.pageGzip = total;
+  results.pageGzipWithoutArticleAssets = simOnly;
+  results.files = perFile;
+
+  // In-page figures on one page.
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const page = await context.newPage();
+  await page.goto(`${server.origin}/`);
+  await page.waitForFunction(() => window.pglab?.widget);
+
+  results.stepsPerSecond = await page.evaluate(() => {
+    const { core } = window.pglab.widget.model;
+    const out = {};
+    const cases = [
+      ['true', 'true-gradient'],
+      ['compatible', 'compatible-critic'],
+      ['incompatible', 'incompatible-critic'],
+      ['sampled (K=4, baseline)', 'reinforce'],
+    ];
+    // Warm up every estimator first, so V8 has tiered the wasm up before anything is timed.
+    for (const [, preset] of cases) {
+      const sim = new core.Simulation(preset);
+      const t0 = performance.now();
+      while (performance.now() - t0 < 400) sim.step(20);
+      sim.free();
+    }
+    for (const [label, preset] of cases) {
+      const sim = new core.Simulation(preset);
+      let n = 0;
+      const t0 = performance.now();
+      while (performance.now() - t0 < 600) {
+        sim.step(50);
+        n += 50;
+      }
+      out[label] = Math.round(n / ((performance.now() - t0) / 1000));
+      sim.free();
+    }
+    return out;
+  });
+
+  // One frame's drawing: step once, then time render() (snapshot + DOM/SVG updates), many times.
+  results.renderMs = await page.evaluate(() => {
+    const w = window.pglab.widget;
+    w.dispatch({ type: 'preset', value: 'reinforce' });
+    const times = [];
+    for (let i = 0; i < 1500; i++) {
+      w.model.step(1);
+      const t0 = performance.now();
+      w.render();
+      times.push(performance.now() - t0);
+    }
+    return times;
+  });
+
+  // Playing at full speed: frame intervals from requestAnimationFrame, render times from the widget.
+  const play = await page.evaluate(
+    () =>
+      new Promise((done) => {
+        const w = window.pglab.widget;
+        w.dispatch({ type: 'preset', value: 'true-gradient' });
+        w.dispatch({ type: 'speed', value: 10 });
+        const stamps = [];
+        const startStep = w.model.stepCount;
+        w.renderTimes.length = 0;
+        w.play();
+        const t0 = performance.now();
+        const tick = (t) => {
+          stamps.push(t);
+          if (t - t0 < 4000) requestAnimationFrame(tick);
+          else {
+            w.pause();
+            const gaps = stamps.slice(2).map((s, i) => s - stamps[i + 1]);
+            done({ gaps, render: w.stats().renderMs, steps: w.model.stepCount - startStep, seconds: (t - t0) / 1000 });
+          }
+        };
+        requestAnimationFrame(tick);
+      }),
+  );
+  results.playing = {
+    fps: play.gaps.length / (play.gaps.reduce((a, b) => a + b, 0) / 1000),
+    frameGapMedianMs: median(play.gaps),
+    frameGapP95Ms: quantile(play.gaps, 0.95),
+    renderMedianMs: median(play.render),
+    renderP95Ms: quantile(play.render, 0.95),
+    stepsPerSecond: play.steps / play.seconds,
+  };
+  await context.close();
+} finally {
+  await browser.close();
+  await server.close();
+}
+
+const r = results;
+if (asJson) {
+  console.log(JSON.stringify({ ...r, renderMs: { median: median(r.renderMs), p95: quantile(r.renderMs, 0.95) } }, null, 2));
+} else {
+  const chromium = await (async () => {
+    try {
+      const { execFileSync } = await import('node:child_process');
+      return execFileSync('/usr/bin/chromium', ['--version'], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).trim();
+    } catch {
+      return 'chromium';
+    }
+  })();
+  console.log(`pglab page bench (${chromium}, headless, localhost)`);
+  console.log(`  wasm                      ${kb(r.wasmRaw)} raw, ${kb(r.wasmGzip)} gzip`);
+  console.log(`  page weight (gzip)        ${kb(r.pageGzip)} total, of which ${kb(r.pageGzipWithoutArticleAssets)} outside article/   [target < 150 KB]`);
+  for (const [p, gz] of r.files) console.log(`      ${p.padEnd(28)} ${kb(gz)}`);
+  console.log(
+    `  navigation -> first grid  ${r.firstGridMs.median.toFixed(0)} ms median in the DOM (${r.firstGridMs.min.toFixed(0)}-${r.firstGridMs.max.toFixed(0)}), ${r.firstGridPaintedMs.median.toFixed(0)} ms painted (${r.firstGridPaintedMs.min.toFixed(0)}-${r.firstGridPaintedMs.max.toFixed(0)}), ${r.firstGridMs.runs} loads   [target < 300 ms]`,
+  );
+  console.log('  steps per second in the page');
+  for (const [k, v] of Object.entries(r.stepsPerSecond)) console.log(`      ${k.padEnd(26)} ${v.toLocaleString('en-US')}`);
+  console.log(
+    `  render one frame          ${median(r.renderMs).toFixed(3)} ms median, ${quantile(r.renderMs, 0.95).toFixed(3)} ms p95 (${r.renderMs.length} frames, REINFORCE)   [target p95 < 4 ms]`,
+  );
+  const p = r.playing;
+  console.log(
+    `  playing at full speed     ${p.fps.toFixed(1)} fps, frame gap ${p.frameGapMedianMs.toFixed(1)} ms median / ${p.frameGapP95Ms.toFixed(1)} ms p95, render ${p.renderMedianMs.toFixed(3)} / ${p.renderP95Ms.toFixed(3)} ms, ${Math.round(p.stepsPerSecond).toLocaleString('en-US')} steps/s   [target 60 fps]`,
+  );
+}
