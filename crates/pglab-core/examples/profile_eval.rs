@@ -1,13 +1,30 @@
-//! Profiling driver: `valgrind --tool=callgrind target/release/examples/profile_eval`.
+//! Profiling driver, deterministic under callgrind (instruction counts, not seconds):
+//! `valgrind --tool=callgrind target/release/examples/profile_eval [eval|true|compatible|incompatible|sampled]`.
 #![allow(missing_docs, clippy::unwrap_used)]
-use pglab_core::{evaluate, Policy, World};
+use pglab_core::{evaluate, Critic, Policy, Simulation, World};
+
 fn main() {
-    let world = World::classic();
-    let theta: Vec<f64> = (0..100).map(|i| (i as f64 * 0.37).sin()).collect();
-    let policy = Policy::from_theta(&world, &theta).unwrap();
-    let mut acc = 0.0;
-    for _ in 0..20_000 {
-        acc += evaluate(&world, std::hint::black_box(&policy)).unwrap().j;
+    let what = std::env::args().nth(1).unwrap_or_else(|| "eval".into());
+    let reps = 20_000;
+    if what == "eval" {
+        let world = World::classic();
+        let theta: Vec<f64> = (0..100).map(|i| (i as f64 * 0.37).sin()).collect();
+        let policy = Policy::from_theta(&world, &theta).unwrap();
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            acc += evaluate(&world, std::hint::black_box(&policy)).unwrap().j;
+        }
+        println!("{acc}");
+        return;
     }
-    println!("{acc}");
+    let critic = Critic::from_name(&what).unwrap();
+    let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
+    sim.set_alpha(1e-9).unwrap(); // a fixed policy, so every step costs the same
+    sim.run(1).unwrap();
+    sim.set_critic(critic);
+    sim.set_episodes(1).unwrap();
+    for _ in 0..reps {
+        sim.step().unwrap();
+    }
+    println!("{}", sim.ret());
 }

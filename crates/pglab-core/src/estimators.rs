@@ -221,27 +221,39 @@ pub fn sample_action(pi_s: &[f64; N_ACTIONS], rng: &mut impl RngCore) -> usize {
 }
 
 /// cos(x, y), or `None` when either vector is zero (the alignment is then undefined).
-/// Both are scaled by their largest entry first, so tiny gradients do not underflow.
+/// Sums of squares that underflow or overflow are redone on vectors scaled by their largest
+/// entry, so tiny gradients still get a cosine.
 pub fn cosine(x: &[f64], y: &[f64]) -> Option<f64> {
-    let mx = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let my = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if !(mx > 0.0 && my > 0.0 && mx.is_finite() && my.is_finite()) {
-        return None;
-    }
     let (mut xy, mut xx, mut yy) = (0.0, 0.0, 0.0);
     for (a, b) in x.iter().zip(y) {
-        let (a, b) = (a / mx, b / my);
         xy += a * b;
         xx += a * a;
         yy += b * b;
+    }
+    if !(well_scaled(xx) && well_scaled(yy)) {
+        let (mx, my) = (max_abs(x), max_abs(y));
+        if !(mx > 0.0 && my > 0.0 && mx.is_finite() && my.is_finite()) {
+            return None;
+        }
+        (xy, xx, yy) = (0.0, 0.0, 0.0);
+        for (a, b) in x.iter().zip(y) {
+            let (a, b) = (a / mx, b / my);
+            xy += a * b;
+            xx += a * a;
+            yy += b * b;
+        }
     }
     let c = xy / (xx.sqrt() * yy.sqrt());
     c.is_finite().then(|| c.clamp(-1.0, 1.0))
 }
 
-/// The Euclidean norm, scaled against overflow and underflow.
+/// The Euclidean norm, rescaled when the plain sum of squares would under- or overflow.
 pub fn norm(x: &[f64]) -> f64 {
-    let m = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let ss: f64 = x.iter().map(|v| v * v).sum();
+    if well_scaled(ss) {
+        return ss.sqrt();
+    }
+    let m = max_abs(x);
     if m == 0.0 {
         return 0.0;
     }
@@ -249,4 +261,35 @@ pub fn norm(x: &[f64]) -> f64 {
         return f64::INFINITY;
     }
     m * x.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
+}
+
+/// A sum of squares far enough from underflow and overflow to be used as it is.
+fn well_scaled(ss: f64) -> bool {
+    ss.is_finite() && ss > 1e-250
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cosine_and_norm_survive_extreme_scales() {
+        for scale in [1e-300, 1e-160, 1.0, 1e150, 1e300] {
+            let x = [3.0 * scale, 4.0 * scale];
+            let y = [4.0 * scale, 3.0 * scale];
+            let c = cosine(&x, &y).unwrap();
+            assert!((c - 24.0 / 25.0).abs() < 1e-15, "scale {scale}: {c}");
+            let n = norm(&x);
+            assert!(
+                (n / (5.0 * scale) - 1.0).abs() < 1e-15,
+                "scale {scale}: {n}"
+            );
+        }
+        assert_eq!(cosine(&[0.0, 0.0], &[1.0, 2.0]), None);
+        assert_eq!(norm(&[0.0; 3]), 0.0);
+    }
 }

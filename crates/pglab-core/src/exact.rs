@@ -27,46 +27,38 @@ pub struct Evaluation {
 }
 
 /// Solve V, Q, A and d for `policy` with one banded LU of I - gamma P_pi.
+///
+/// The system is set up over every cell: a non-live cell (goal, trap, wall) gets the row and
+/// column of the identity with a zero right-hand side, which pins V = 0 and d = 0 there
+/// without a separate index of live states. Moves change the index by 1 or `cols`, so the
+/// half-bandwidth is `cols`.
 pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
     let n = world.n_states();
     let gamma = world.gamma();
-    // Live states keep their order, so a move still changes the (compacted) index by <= cols.
-    let cells = world.live_states();
-    let mut live_of = vec![usize::MAX; n];
-    for (i, &s) in cells.iter().enumerate() {
-        live_of[s] = i;
+    let mut lu = BandLu::zeros(n, world.cols().min(n - 1));
+    let mut v = vec![0.0; n];
+    for s in 0..n {
+        lu.add(s, s, 1.0);
     }
-    let m = cells.len();
-    let mut lu = BandLu::zeros(m, world.cols().min(m.saturating_sub(1)));
-    let mut r_pi = vec![0.0; m];
-    for (i, &s) in cells.iter().enumerate() {
-        lu.add(i, i, 1.0);
+    for &s in world.live_states() {
         for a in 0..N_ACTIONS {
             let p = policy.prob(s, a);
-            r_pi[i] += p * world.reward(s, a);
-            let j = live_of[world.next(s, a)];
-            if j != usize::MAX {
-                lu.add(i, j, -gamma * p);
+            v[s] += p * world.reward(s, a);
+            let t = world.next(s, a);
+            if world.is_live(t) {
+                lu.add(s, t, -gamma * p);
             }
         }
     }
     lu.factor()?;
-    let mut v_live = r_pi;
-    lu.solve(&mut v_live);
-    let mut d_live = vec![0.0; m];
-    let start = live_of[world.start_index()];
-    d_live[start] = 1.0;
-    lu.solve_transposed(&mut d_live);
-
-    let mut v = vec![0.0; n];
+    lu.solve(&mut v);
     let mut d = vec![0.0; n];
-    for (i, &s) in cells.iter().enumerate() {
-        v[s] = v_live[i];
-        d[s] = d_live[i];
-    }
+    d[world.start_index()] = 1.0;
+    lu.solve_transposed(&mut d);
+
     let mut q = vec![0.0; n * N_ACTIONS];
     let mut adv = vec![0.0; n * N_ACTIONS];
-    for &s in cells {
+    for &s in world.live_states() {
         for a in 0..N_ACTIONS {
             let k = s * N_ACTIONS + a;
             q[k] = world.reward(s, a) + gamma * v[world.next(s, a)];
