@@ -1,28 +1,92 @@
-// The page's entry point: mount one simulation widget into the simulation section and let
-// the article's "Try it" buttons drive it (the 'pglab-tour' events of web/article/tour.html).
+// The page's entry point: mount one simulation widget into the simulation section, keep the
+// address bar holding its permalink, open the side-by-side view on demand, and let the
+// article's "Try it" buttons drive both (the 'pglab-tour' events of web/article/tour.html).
 
 import { mountSimulation } from './widget.js';
 
 const host = document.querySelector('[data-pglab-sim]');
 const section = host.closest('section') ?? host;
+const compareSection = document.getElementById('compare');
+const compareHost = document.querySelector('[data-pglab-compare]');
+const compareOpen = document.querySelector('[data-compare-open]');
 
-/** Apply one tour step to the widget; false when it asks for something this page lacks. */
+/** Address-bar updates at most this often (browsers throttle replaceState themselves). */
+const URL_EVERY_MS = 500;
+
+const still = () => matchMedia('(prefers-reduced-motion: reduce)').matches;
+const scrollTo = (el) => el.scrollIntoView({ behavior: still() ? 'auto' : 'smooth', block: 'start' });
+
+// The compare view loads only when opened, so the first grid never waits for it.
+let compare = null;
+function openCompare(presets) {
+  if (!compare) {
+    compareOpen.hidden = true;
+    compareHost.hidden = false;
+    compare = import('./compare.js').then((m) => m.mountCompare(compareHost, presets ? { presets } : {}));
+    compare.catch((e) => {
+      compareHost.textContent = `The side-by-side view could not start: ${e instanceof Error ? e.message : e}`;
+      compareHost.classList.add('pg-failed');
+    });
+    return compare;
+  }
+  return compare.then((view) => {
+    if (presets) view.setPresets(presets);
+    return view;
+  });
+}
+compareOpen?.addEventListener('click', () => openCompare());
+
+/** Keep the address bar on the widget's permalink, throttled, keeping any #fragment. */
+function keepAddress(widget) {
+  let last = 0;
+  let timer = 0;
+  let written = location.search.slice(1);
+  const write = () => {
+    timer = 0;
+    last = performance.now();
+    const q = widget.query();
+    if (q === written) return;
+    written = q;
+    history.replaceState(history.state, '', `${location.pathname}?${q}${location.hash}`);
+  };
+  widget.onChange(() => {
+    if (timer) return;
+    timer = setTimeout(write, Math.max(0, URL_EVERY_MS - (performance.now() - last)));
+  });
+}
+
+/** Apply one tour step; false when it asks for something this page lacks. */
 function runTour(widget, detail) {
-  if (detail.compare) return false; // the side-by-side view arrives with the compare issue
+  if (detail.compare) {
+    scrollTo(compareSection);
+    openCompare(detail.compare).then((view) => {
+      if (detail.play === true) view.play();
+      if (detail.play === false) view.pause();
+      // Once built, the view is taller than its placeholder: settle the scroll on it.
+      scrollTo(compareSection);
+    });
+    return true;
+  }
   if (detail.preset) widget.dispatch({ type: 'preset', value: detail.preset });
   if (detail.critic) widget.dispatch({ type: 'critic', value: detail.critic });
   if (typeof detail.baseline === 'boolean') widget.dispatch({ type: 'baseline', value: detail.baseline });
   if (detail.play === true) widget.play();
   if (detail.play === false) widget.pause();
-  const still = matchMedia('(prefers-reduced-motion: reduce)').matches;
-  section.scrollIntoView({ behavior: still ? 'auto' : 'smooth', block: 'start' });
+  scrollTo(section);
   return true;
 }
 
-mountSimulation(host, { preset: host.dataset.preset || 'true-gradient' })
+mountSimulation(host, {
+  preset: host.dataset.preset || 'true-gradient',
+  query: location.search,
+  copyLink: true,
+})
   .then((widget) => {
-    // A deliberate handle for debugging and for scripts/bench-page.mjs; nothing reads it.
-    window.pglab = Object.freeze({ widget });
+    // A deliberate handle for debugging, the tests and scripts/bench-page.mjs.
+    window.pglab = Object.freeze({ widget, compare: () => compare });
+    keepAddress(widget);
+    // A shared link is about the simulation: show it (unless the link points elsewhere).
+    if (widget.fromLink && !location.hash) section.scrollIntoView({ block: 'start' });
     document.addEventListener('pglab-tour', (e) => {
       if (e.detail && runTour(widget, e.detail)) e.preventDefault();
     });

@@ -34,6 +34,30 @@ export class SimModel {
     }
   }
 
+  /** Rebuild a run from a recipe (a permalink); on error the old run stays. */
+  loadRecipe(recipe) {
+    try {
+      const next = this.core.Simulation.fromRecipe(recipe);
+      this.sim?.free();
+      this.sim = next;
+      this.eventsSeen = 0;
+      this.generation += 1;
+      return null;
+    } catch (e) {
+      return message(e);
+    }
+  }
+
+  /** What fixes the current run (for permalinks), or null. */
+  recipe() {
+    if (!this.sim) return null;
+    try {
+      return this.sim.recipe();
+    } catch {
+      return null;
+    }
+  }
+
   /** Call `fn(sim)`; a thrown error becomes the returned message. */
   attempt(fn) {
     if (!this.sim) return 'no simulation loaded';

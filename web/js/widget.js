@@ -5,7 +5,7 @@
 import { createAnimator } from './animation.js';
 import { h } from './dom.js';
 import { SimModel } from './model.js';
-import { createState, SPEEDS } from './state.js';
+import { createState, queryToRecipe, recipeToQuery, SPEEDS } from './state.js';
 import { loadCore } from './wasm.js';
 import { createControls } from './views/controls.js';
 import { createCurve } from './views/curve.js';
@@ -28,7 +28,11 @@ export async function mountSimulation(container, options = {}) {
 export class SimulationWidget {
   /**
    * options: `preset`, `seed`, `critic`, `baseline`, `alpha`, `episodes`, `steps`, `speed`
-   * (initial state; invalid values are ignored), `controls` ("full" or "minimal").
+   * (initial state; invalid values are ignored), `controls` ("full" or "minimal"),
+   * `presetMenu` (show the Preset menu even when minimal), `query` (a permalink query string
+   * to rebuild: it wins over the other settings; what it gets wrong is shown as a notice),
+   * `knownKeys` (query keys the host page reads itself), `copyLink` (a "Copy link" button;
+   * `linkBase` is the address the link starts with, by default this page's).
    */
   constructor(container, core, options = {}) {
     this.container = container;
@@ -41,7 +45,14 @@ export class SimulationWidget {
 
     const minimal = options.controls === 'minimal';
     const send = (action) => this.dispatch(action);
-    this.controls = createControls({ presets: this.model.presets, send, minimal });
+    this.linkBase = options.linkBase ?? null;
+    this.controls = createControls({
+      presets: this.model.presets,
+      send,
+      minimal,
+      presetMenu: options.presetMenu ?? !minimal,
+      copyLink: Boolean(options.copyLink),
+    });
     this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
     this.curve = createCurve();
     this.readouts = createReadouts();
@@ -49,10 +60,18 @@ export class SimulationWidget {
     this.log = createLog();
     this.story = h('p', { class: 'pg-story' });
     this.status = h('p', { class: 'pg-status', role: 'alert', hidden: true });
+    this.noticeText = h('span', { class: 'pg-notice-text' });
+    this.notice = h(
+      'div',
+      { class: 'pg-notice', role: 'status', hidden: true },
+      this.noticeText,
+      h('button', { type: 'button', class: 'pg-btn pg-dismiss', onclick: () => this.showNotices([]) }, 'Dismiss'),
+    );
 
     this.root = h(
       'div',
       { class: `pg${minimal ? ' pg-minimal' : ''}` },
+      this.notice,
       this.controls.bar,
       minimal ? null : this.story,
       h(
@@ -78,7 +97,12 @@ export class SimulationWidget {
     container.replaceChildren(this.root);
 
     this.animator = createAnimator((dt) => this.tick(dt));
-    this.loadPreset(this.state.preset, options);
+    const link = options.query ? queryToRecipe(options.query, { presets: this.model.presets, fallback: this.state.preset, known: options.knownKeys ?? [] }) : null;
+    /** True when the run was rebuilt from a permalink query. */
+    this.fromLink = Boolean(link?.recipe);
+    if (link?.recipe) this.loadRecipe(link.recipe, options);
+    else this.loadPreset(this.state.preset, options);
+    if (link?.notices.length) this.showNotices(link.notices);
     this.render();
     if (!performance.getEntriesByName('pglab:first-grid').length) {
       // Drawn into the DOM; and, one frame later, painted on screen.
@@ -120,6 +144,63 @@ export class SimulationWidget {
     if (init.episodes !== undefined) this.apply({ type: 'episodes', value: init.episodes });
     if (init.steps) this.apply({ type: 'steps', value: init.steps });
     this.model.select(this.state.selected);
+  }
+
+  /** Rebuild a run from a recipe (a permalink); on error, the preset's fresh run instead. */
+  loadRecipe(recipe, fallback = {}) {
+    const err = this.model.loadRecipe(recipe);
+    if (err) {
+      this.loadPreset(recipe.preset ?? this.state.preset, fallback);
+      this.fail(`this link could not be replayed, so the preset starts afresh: ${err}`);
+      return;
+    }
+    const v = this.model.sim.snapshot(0);
+    const p = this.model.preset(v.preset) ?? this.model.presets[0];
+    Object.assign(this.state, {
+      preset: p.name,
+      critic: v.critic,
+      baseline: v.baseline,
+      alpha: v.alpha,
+      episodes: v.episodes,
+      seed: v.seed,
+    });
+    this.setStory(p);
+    this.model.select(this.state.selected);
+  }
+
+  /** Show polite notices (e.g. what a link got wrong); an empty list hides them. */
+  showNotices(list) {
+    const text = list.length ? `Some of this link was not used, so those settings keep their defaults: ${list.join('; ')}.` : '';
+    this.noticeText.textContent = text;
+    this.notice.hidden = list.length === 0;
+    this.notices = list.slice();
+  }
+
+  /** The permalink query of the current run ("" when nothing is loaded). */
+  query() {
+    const r = this.model.recipe();
+    return r ? recipeToQuery(r) : '';
+  }
+
+  /** The full permalink of the current run. */
+  permalink() {
+    const base = new URL(this.linkBase ?? location.href, location.href);
+    base.search = this.query();
+    return base.href;
+  }
+
+  /** Put the permalink on the clipboard (or, failing that, show where to find it). */
+  async copyLink() {
+    const link = this.permalink();
+    this.controls.linked(link, '');
+    try {
+      if (!navigator.clipboard?.writeText) throw new Error('no clipboard');
+      await navigator.clipboard.writeText(link);
+      this.controls.linked(link, 'Link copied');
+    } catch {
+      this.controls.linked(link, 'Copying was blocked; the address bar holds the link');
+    }
+    for (const fn of this.listeners) fn(this.state, { copied: link });
   }
 
   setStory(p) {
@@ -184,6 +265,9 @@ export class SimulationWidget {
       case 'speed':
         if (Number.isInteger(v) && v >= 1 && v <= SPEEDS.length) st.speed = v;
         break;
+      case 'copyLink':
+        this.copyLink();
+        break;
       case 'select':
         err = this.model.select(v);
         if (!err) st.selected = v;
@@ -238,7 +322,22 @@ export class SimulationWidget {
     }
     if (err) this.fail(err);
     this.render();
+    for (const fn of this.listeners) fn(this.state);
     return this.state.playing;
+  }
+
+  /** Take `n` steps now and draw once (the compare view steps its panels this way). */
+  advance(n) {
+    if (this.destroyed) return;
+    const err = this.model.step(n);
+    if (err) this.fail(err);
+    this.render();
+    for (const fn of this.listeners) fn(this.state);
+  }
+
+  /** Steps taken since the start or the last reset. */
+  get stepCount() {
+    return this.model.stepCount;
   }
 
   /** Draw everything from one snapshot. */

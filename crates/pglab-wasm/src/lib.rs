@@ -8,8 +8,10 @@
 use pglab_core as core;
 use wasm_bindgen::prelude::*;
 
+mod recipe;
 mod view;
 
+pub use recipe::{ChangeValue, ChangeView, RecipeView, StartView};
 pub use view::{PresetView, Snapshot};
 
 /// Install the panic hook once, so an internal bug shows as a readable console error.
@@ -26,27 +28,37 @@ fn js_err(e: core::Error) -> JsError {
 /// cannot freeze the page.
 pub const MAX_STEPS_PER_CALL: f64 = 1_000_000.0;
 
-/// A whole number from JavaScript in `[lo, hi]`, or an error naming `what` and the range.
-fn whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, JsError> {
+/// A whole number from JavaScript in `[lo, hi]`, or a message naming `what` and the range.
+fn check_whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, String> {
     if x.is_finite() && x.fract() == 0.0 && (lo..=hi).contains(&x) {
         Ok(x as u64)
     } else {
-        Err(JsError::new(&format!(
+        Err(format!(
             "{what} must be a whole number from {lo} to {hi}, got {x}"
-        )))
+        ))
     }
 }
 
-/// A seed from JavaScript: a whole number in [0, 2^53).
-fn seed_from_js(seed: f64) -> Result<u64, JsError> {
+/// [`check_whole`] as a JS exception.
+fn whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, JsError> {
+    check_whole(what, x, lo, hi).map_err(|e| JsError::new(&e))
+}
+
+/// A seed from JavaScript: a whole number in [0, 2^53), or a message.
+fn check_seed(seed: f64) -> Result<u64, String> {
     const MAX: f64 = 9_007_199_254_740_992.0; // 2^53: every integer below is exact in a JS number
     if seed.is_finite() && (0.0..MAX).contains(&seed) && seed.fract() == 0.0 {
         Ok(seed as u64)
     } else {
-        Err(JsError::new(&format!(
+        Err(format!(
             "seed must be a whole number from 0 to 2^53 - 1, got {seed}"
-        )))
+        ))
     }
+}
+
+/// [`check_seed`] as a JS exception.
+fn seed_from_js(seed: f64) -> Result<u64, JsError> {
+    check_seed(seed).map_err(|e| JsError::new(&e))
 }
 
 /// The presets, for building menus: `[{name, title, story, critic, baseline, alpha, episodes, seed}]`.
@@ -74,6 +86,29 @@ impl Simulation {
             inner,
             selected: None,
         })
+    }
+
+    /// Rebuild a run from a recipe object (see [`Simulation::recipe`]): the same state, bit for
+    /// bit, as the run it was read from. Throws, naming the field, on anything invalid.
+    #[wasm_bindgen(js_name = fromRecipe)]
+    pub fn from_recipe(recipe: JsValue) -> Result<Simulation, JsError> {
+        let recipe = RecipeView::from_js(recipe)?.to_core()?;
+        let inner = core::Simulation::from_recipe(&recipe).map_err(js_err)?;
+        Ok(Simulation {
+            inner,
+            selected: None,
+        })
+    }
+
+    /// What fixes this run's state, as a plain object:
+    /// `{preset, start: {critic, baseline, alpha, episodes, horizon, seed}, changes: [{step, kind, value}], steps}`.
+    pub fn recipe(&self) -> Result<JsValue, JsError> {
+        view::to_js(&RecipeView::from(&self.inner.recipe()))
+    }
+
+    /// The episode cut H of the current settings.
+    pub fn horizon(&self) -> f64 {
+        self.inner.settings().horizon as f64
     }
 
     /// Take `n` steps (a whole number, 0 to 1000000) and return how many were taken. A

@@ -18,7 +18,7 @@ export function speedText(index) {
   return v === Infinity ? 'full speed' : `${v} step${v === 1 ? '' : 's'}/s`;
 }
 
-export function createControls({ presets, send, minimal = false }) {
+export function createControls({ presets, send, minimal = false, presetMenu = !minimal, copyLink = false }) {
   const preset = h(
     'select',
     { class: 'pg-select', onchange: () => send({ type: 'preset', value: preset.value }) },
@@ -70,6 +70,10 @@ export function createControls({ presets, send, minimal = false }) {
   });
   const speedOut = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
   const seed = h('span', { class: 'pg-seed' });
+  const copied = h('span', { class: 'pg-copied', role: 'status', 'aria-live': 'polite' });
+  const copy = copyLink
+    ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link')
+    : null;
 
   const baselineId = uniqueId('pg-f');
   baseline.id = baselineId;
@@ -77,13 +81,14 @@ export function createControls({ presets, send, minimal = false }) {
   const bar = h(
     'div',
     { class: 'pg-toolbar' },
-    minimal ? null : h('div', { class: 'pg-field pg-preset' }, (() => {
+    presetMenu ? h('div', { class: 'pg-field pg-preset' }, (() => {
       const id = uniqueId('pg-f');
       preset.id = id;
       return [h('label', { for: id }, 'Preset'), preset];
-    })()),
+    })()) : null,
     transport,
     minimal ? null : h('span', { class: 'pg-seed-note', title: 'The seed of the sampled episodes' }, 'episode seed ', seed),
+    copy ? h('span', { class: 'pg-share' }, copy, copied) : null,
   );
 
   const settings = minimal
@@ -117,7 +122,7 @@ export function createControls({ presets, send, minimal = false }) {
     setAttr(play, 'data-playing', state.playing);
     if (critic.value !== state.critic) critic.value = state.critic;
     baseline.checked = state.baseline;
-    if (document.activeElement !== episodes) episodes.value = String(state.episodes);
+    if (episodes.getRootNode().activeElement !== episodes) episodes.value = String(state.episodes);
     if (Number(alpha.value) !== state.alpha) alpha.value = String(state.alpha);
     setText(alphaOut, `\u03b1 = ${alphaText(state.alpha)}`);
     setAttr(alpha, 'aria-valuetext', alphaText(state.alpha));
@@ -129,5 +134,12 @@ export function createControls({ presets, send, minimal = false }) {
     settings?.classList.toggle('pg-not-sampled', !sampled);
   }
 
-  return { bar, settings, update };
+  /** After "Copy link": the link on the button (data-link) and a short word beside it. */
+  function linked(link, note) {
+    if (!copy) return;
+    copy.dataset.link = link;
+    setText(copied, note);
+  }
+
+  return { bar, settings, update, linked };
 }
