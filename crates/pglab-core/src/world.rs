@@ -227,7 +227,7 @@ impl World {
             .filter(|&s| kinds[s] == CellKind::Open)
             .collect();
         let mut walls = walls;
-        walls.sort();
+        walls.sort_unstable(); // smaller code than the stable sort, and equal cells were refused above
         Ok(World {
             rows,
             cols,

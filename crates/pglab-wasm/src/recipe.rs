@@ -14,7 +14,10 @@ use wasm_bindgen::prelude::*;
 use crate::{check_seed, check_whole};
 
 /// A change's value: a critic name, a switch, or a number.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+///
+/// Read by a hand-written visitor rather than `#[serde(untagged)]`, whose buffering adds
+/// tens of kilobytes to the wasm module.
+#[derive(Serialize, Debug, Clone, PartialEq)]
 #[serde(untagged)]
 pub enum ChangeValue {
     /// `baseline`.
@@ -23,6 +26,34 @@ pub enum ChangeValue {
     Number(f64),
     /// `critic`.
     Name(String),
+}
+
+impl<'de> Deserialize<'de> for ChangeValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = ChangeValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a critic name, a boolean or a number")
+            }
+            fn visit_bool<E>(self, b: bool) -> Result<ChangeValue, E> {
+                Ok(ChangeValue::Switch(b))
+            }
+            fn visit_f64<E>(self, x: f64) -> Result<ChangeValue, E> {
+                Ok(ChangeValue::Number(x))
+            }
+            fn visit_i64<E>(self, x: i64) -> Result<ChangeValue, E> {
+                Ok(ChangeValue::Number(x as f64))
+            }
+            fn visit_u64<E>(self, x: u64) -> Result<ChangeValue, E> {
+                Ok(ChangeValue::Number(x as f64))
+            }
+            fn visit_str<E>(self, t: &str) -> Result<ChangeValue, E> {
+                Ok(ChangeValue::Name(t.to_owned()))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// One timed change.
