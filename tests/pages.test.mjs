@@ -5,26 +5,16 @@
 //   bash scripts/build.sh && node --test --test-concurrency=1 tests/
 
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync } from 'node:fs';
 import { after, afterEach, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
 import { launch, openPage } from './helpers/browser.mjs';
 import { DIST, serveStatic } from './helpers/server.mjs';
+import { buildCli, cli, fix, num } from './helpers/reference.mjs';
 
-const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const ARTIFACTS = fileURLToPath(new URL('./artifacts/', import.meta.url));
 
-function cli(...args) {
-  const out = execFileSync(`${ROOT}target/debug/pglab`, ['run', ...args], { encoding: 'utf8' });
-  return out.trim().split('\n').map((l) => JSON.parse(l));
-}
-const num = (t) => Number(String(t).replace(/\u2212/g, '-').replace(/[\u2009\s]/g, ''));
-const fix = (x, d) => {
-  const t = x.toFixed(d);
-  return /^-0\.?0*$/.test(t) ? t.slice(1) : t;
-};
 
 let server;
 let browser;
@@ -32,7 +22,7 @@ let sessions = [];
 
 before(async () => {
   assert.ok(existsSync(`${DIST}/index.html`), 'dist/ is missing: run scripts/build.sh first');
-  execFileSync('cargo', ['build', '--quiet', '-p', 'pglab-cli'], { cwd: ROOT, stdio: 'inherit' });
+  buildCli();
   mkdirSync(ARTIFACTS, { recursive: true });
   server = await serveStatic();
   browser = await launch();

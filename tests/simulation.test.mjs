@@ -5,15 +5,14 @@
 //   node --test --test-concurrency=1 tests/      (scripts/test.sh builds dist/ first)
 
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync } from 'node:fs';
 import { after, afterEach, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
 import { launch, openPage } from './helpers/browser.mjs';
 import { DIST, serveStatic } from './helpers/server.mjs';
+import { buildCli, cli, fix, num } from './helpers/reference.mjs';
 
-const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const ARTIFACTS = fileURLToPath(new URL('./artifacts/', import.meta.url));
 
 const TITLES = {
@@ -23,22 +22,8 @@ const TITLES = {
   reinforce: 'Sampled returns (REINFORCE)',
 };
 
-/** `pglab run` as parsed JSON lines (the native reference). */
-function cli(...args) {
-  const bin = `${ROOT}target/debug/pglab`;
-  const out = execFileSync(bin, ['run', ...args], { encoding: 'utf8' });
-  return out.trim().split('\n').map((l) => JSON.parse(l));
-}
 
-/** A readout's text as a number (typographic minus and thin spaces undone). */
-function num(text) {
-  return Number(String(text).replace(/\u2212/g, '-').replace(/[\u2009\s]/g, ''));
-}
 
-const fix = (x, d) => {
-  const t = x.toFixed(d);
-  return /^-0\.?0*$/.test(t) ? t.slice(1) : t;
-};
 
 let server;
 let browser;
@@ -46,7 +31,7 @@ let session; // { context, page, problems } of the current test
 
 before(async () => {
   assert.ok(existsSync(`${DIST}/index.html`), 'dist/ is missing: run scripts/build.sh first');
-  execFileSync('cargo', ['build', '--quiet', '-p', 'pglab-cli'], { cwd: ROOT, stdio: 'inherit' });
+  buildCli();
   mkdirSync(ARTIFACTS, { recursive: true });
   server = await serveStatic();
   browser = await launch();

@@ -22,22 +22,18 @@ export class SimModel {
 
   /** Load a preset (optionally with a seed); on error the old run stays. */
   load(name, seed) {
-    try {
-      const next = new this.core.Simulation(name, seed ?? undefined);
-      this.sim?.free();
-      this.sim = next;
-      this.eventsSeen = 0;
-      this.generation += 1;
-      return null;
-    } catch (e) {
-      return message(e);
-    }
+    return this.replace(() => new this.core.Simulation(name, seed ?? undefined));
   }
 
   /** Rebuild a run from a recipe (a permalink); on error the old run stays. */
   loadRecipe(recipe) {
+    return this.replace(() => this.core.Simulation.fromRecipe(recipe));
+  }
+
+  /** Swap in the handle `make()` builds, freeing the old one; a throw keeps the old run. */
+  replace(make) {
     try {
-      const next = this.core.Simulation.fromRecipe(recipe);
+      const next = make();
       this.sim?.free();
       this.sim = next;
       this.eventsSeen = 0;
