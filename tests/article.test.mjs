@@ -91,14 +91,16 @@ test('title, one-line idea, executive summary and the other sections are present
   const after = region(page, 'AFTER');
   assert.equal((before.match(/<h1[\s>]/g) || []).length, 1, 'exactly one h1');
   assert.match(before, /<p class="idea">/);
-  for (const id of ['executive-summary', 'try-it']) assert.match(before, new RegExp(`<h2 id="${id}"`));
-  // The reading levels follow the simulation, so the first screen is not held up by their math.
-  for (const id of ['read-at-your-level', 'how-it-works', 'assessment', 'the-problem', 'the-key-idea', 'reinforce', 'limitations']) {
+  assert.match(before, /<h2 id="try-it"/);
+  // The summary and the reading levels follow the simulation: the first screen is the title,
+  // the idea and the simulation, and it is not held up by laying out their math.
+  for (const id of ['executive-summary', 'read-at-your-level', 'how-it-works', 'assessment', 'the-problem', 'the-key-idea', 'reinforce', 'limitations']) {
     assert.match(after, new RegExp(`<h[23] id="${id}"`), id);
   }
   for (const n of [1, 2, 3]) assert.match(after, new RegExp(`<div class="theorem" id="theorem-${n}">`), `Theorem ${n}`);
   // the tour sits right above the simulation (end of BEFORE), the levels below it
   assert.ok(before.includes('class="tour"') && !before.includes('class="level"'));
+  assert.ok(after.indexOf('id="executive-summary"') < after.indexOf('class="level"'));
   assert.ok(after.indexOf('class="level"') < after.indexOf('id="how-it-works"'));
 });
 

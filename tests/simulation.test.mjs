@@ -152,6 +152,7 @@ describe('the simulation page', () => {
     assert.ok((await page.locator('.pg-arrow.pg-fav').count()) >= 15);
     assert.ok((await page.locator('.pg-line').getAttribute('d')).length > 50, 'the return curve is drawn');
     // Hover to read a point of the curve.
+    await page.locator('.pg-hit').scrollIntoViewIfNeeded();
     const plot = await page.locator('.pg-hit').boundingBox();
     await page.mouse.move(plot.x + plot.width * 0.3, plot.y + plot.height / 2);
     assert.match(await page.locator('.pg-tip').textContent(), /^step \d+ {2}\u00b7 {2}J = \u2212?\d\.\d{4}$/);
