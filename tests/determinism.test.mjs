@@ -6,14 +6,12 @@
 
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync } from 'node:fs';
-import { after, before, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
+import { test } from 'node:test';
 
-import { launch, openPage } from './helpers/browser.mjs';
-import { DIST, serveStatic } from './helpers/server.mjs';
+import { openPage } from './helpers/browser.mjs';
+import { ROOT } from './helpers/reference.mjs';
+import { browserSuite } from './helpers/suite.mjs';
 
-const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const STEPS = 60;
 
 /** theta_N and J(theta_N) from the native binary: `--trace` prints theta_k at step k. */
@@ -25,27 +23,20 @@ function native(preset, seed) {
   return { theta: last.theta.flat(), ret: last.return };
 }
 
-let server;
-let browser;
-let session;
+const suite = browserSuite();
+let session; // one page for every run, opened by the first
 
-before(async () => {
-  assert.ok(existsSync(`${DIST}/index.html`), 'dist/ is missing: run scripts/build.sh first');
-  execFileSync('cargo', ['build', '--quiet', '-p', 'pglab-cli'], { cwd: ROOT, stdio: 'inherit' });
-  server = await serveStatic();
-  browser = await launch();
-  session = await openPage(browser, server.origin);
-  await session.page.goto(`${server.origin}/index.html`);
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+async function page() {
+  if (!session) {
+    session = await openPage(suite.browser, suite.server.origin);
+    await session.page.goto(`${suite.server.origin}/index.html`);
+  }
+  return session.page;
+}
 
 /** The same run inside the page's wasm module. */
-function inBrowser(preset, seed) {
-  return session.page.evaluate(
+async function inBrowser(preset, seed) {
+  return (await page()).evaluate(
     async ({ preset, seed, steps }) => {
       const mod = await import('/pkg/pglab_wasm.js');
       await mod.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });

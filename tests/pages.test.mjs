@@ -5,33 +5,15 @@
 //   bash scripts/build.sh && node --test --test-concurrency=1 tests/
 
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync } from 'node:fs';
-import { after, afterEach, before, describe, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
+import { afterEach, describe, test } from 'node:test';
 
-import { launch, openPage } from './helpers/browser.mjs';
-import { DIST, serveStatic } from './helpers/server.mjs';
-import { buildCli, cli, fix, num } from './helpers/reference.mjs';
+import { openPage } from './helpers/browser.mjs';
+import { cli, fix, num } from './helpers/reference.mjs';
+import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
-const ARTIFACTS = fileURLToPath(new URL('./artifacts/', import.meta.url));
+const suite = browserSuite();
 
-
-let server;
-let browser;
 let sessions = [];
-
-before(async () => {
-  assert.ok(existsSync(`${DIST}/index.html`), 'dist/ is missing: run scripts/build.sh first');
-  buildCli();
-  mkdirSync(ARTIFACTS, { recursive: true });
-  server = await serveStatic();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
 
 afterEach(async () => {
   const open = sessions;
@@ -46,9 +28,9 @@ afterEach(async () => {
 
 /** Open `path` in a fresh context and wait for `ready` (a selector). */
 async function open(path = '/', { ready = '.pg-grid .pg-cell', ...options } = {}) {
-  const s = await openPage(browser, server.origin, { viewport: { width: 1280, height: 800 }, ...options });
+  const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options });
   sessions.push(s);
-  await s.page.goto(`${server.origin}${path}`);
+  await s.page.goto(`${suite.server.origin}${path}`);
   if (ready) await s.page.locator(ready).first().waitFor();
   return s.page;
 }
@@ -214,7 +196,7 @@ describe('permalinks', () => {
     const link = await page.evaluate(() => navigator.clipboard.readText());
     assert.equal(await button(sim, 'Copy link').getAttribute('data-link'), link);
     const url = new URL(link);
-    assert.equal(url.origin + url.pathname, `${server.origin}/`);
+    assert.equal(url.origin + url.pathname, `${suite.server.origin}/`);
     const q = url.searchParams;
     assert.equal(q.get('preset'), 'reinforce');
     assert.equal(q.get('critic'), 'sampled');

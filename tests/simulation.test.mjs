@@ -5,15 +5,11 @@
 //   node --test --test-concurrency=1 tests/      (scripts/test.sh builds dist/ first)
 
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync } from 'node:fs';
-import { after, afterEach, before, describe, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
+import { afterEach, describe, test } from 'node:test';
 
-import { launch, openPage } from './helpers/browser.mjs';
-import { DIST, serveStatic } from './helpers/server.mjs';
-import { buildCli, cli, fix, num } from './helpers/reference.mjs';
-
-const ARTIFACTS = fileURLToPath(new URL('./artifacts/', import.meta.url));
+import { openPage } from './helpers/browser.mjs';
+import { cli, fix, num } from './helpers/reference.mjs';
+import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const TITLES = {
   'true-gradient': 'Follow the true gradient',
@@ -22,25 +18,9 @@ const TITLES = {
   reinforce: 'Sampled returns (REINFORCE)',
 };
 
+const suite = browserSuite();
 
-
-
-let server;
-let browser;
 let session; // { context, page, problems } of the current test
-
-before(async () => {
-  assert.ok(existsSync(`${DIST}/index.html`), 'dist/ is missing: run scripts/build.sh first');
-  buildCli();
-  mkdirSync(ARTIFACTS, { recursive: true });
-  server = await serveStatic();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
 
 afterEach(async () => {
   if (!session) return;
@@ -51,9 +31,9 @@ afterEach(async () => {
 });
 
 async function open(options = {}) {
-  session = await openPage(browser, server.origin, { viewport: { width: 1280, height: 800 }, ...options });
+  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options });
   const { page } = session;
-  await page.goto(`${server.origin}/`);
+  await page.goto(`${suite.server.origin}/`);
   await page.locator('.pg-grid .pg-cell').first().waitFor();
   return page;
 }

@@ -237,63 +237,34 @@ fn estimate_reads_a_theta_file_and_compatible_equals_true() {
 
 #[test]
 fn bad_input_is_one_line_exit_2_and_no_stdout() {
+    // (arguments after `run --preset true-gradient`, the flag the message must name)
+    let run_cases: &[(&[&str], &str)] = &[
+        (&["--steps", "x"], "--steps"),
+        (&["--alpha", "-1"], "--alpha"),
+        (&["--alpha", "nan"], "--alpha"),
+        (&["--critic", "greedy"], "--critic"),
+        (&["--baseline", "maybe"], "--baseline"),
+        (&["--episodes", "0"], "--episodes"),
+        (&["--bogus"], "--bogus"),
+    ];
+    for (extra, flag) in run_cases {
+        let mut args = vec!["run", "--preset", "true-gradient"];
+        args.extend_from_slice(extra);
+        assert_usage_error(&args, flag);
+    }
+    // (arguments after `estimate --critic true --samples 1`, the flag the message must name)
+    let estimate_cases: &[(&[&str], &str)] = &[
+        (&[], "--theta"),
+        (&["--theta-seed", "1", "--theta", "f"], "--theta"),
+        (&["--theta", "/no/such/file"], "--theta"),
+    ];
+    for (extra, flag) in estimate_cases {
+        let mut args = vec!["estimate", "--critic", "true", "--samples", "1"];
+        args.extend_from_slice(extra);
+        assert_usage_error(&args, flag);
+    }
     assert_usage_error(&["run", "--preset", "nope"], "--preset");
     assert_usage_error(&["run"], "--preset");
-    assert_usage_error(
-        &["run", "--preset", "true-gradient", "--steps", "x"],
-        "--steps",
-    );
-    assert_usage_error(
-        &["run", "--preset", "true-gradient", "--alpha", "-1"],
-        "--alpha",
-    );
-    assert_usage_error(
-        &["run", "--preset", "true-gradient", "--alpha", "nan"],
-        "--alpha",
-    );
-    assert_usage_error(
-        &["run", "--preset", "true-gradient", "--critic", "greedy"],
-        "--critic",
-    );
-    assert_usage_error(
-        &["run", "--preset", "true-gradient", "--baseline", "maybe"],
-        "--baseline",
-    );
-    assert_usage_error(
-        &["run", "--preset", "true-gradient", "--episodes", "0"],
-        "--episodes",
-    );
-    assert_usage_error(&["run", "--preset", "true-gradient", "--bogus"], "--bogus");
-    assert_usage_error(
-        &["estimate", "--critic", "true", "--samples", "1"],
-        "--theta",
-    );
-    assert_usage_error(
-        &[
-            "estimate",
-            "--critic",
-            "true",
-            "--samples",
-            "1",
-            "--theta-seed",
-            "1",
-            "--theta",
-            "f",
-        ],
-        "--theta",
-    );
-    assert_usage_error(
-        &[
-            "estimate",
-            "--critic",
-            "true",
-            "--samples",
-            "1",
-            "--theta",
-            "/no/such/file",
-        ],
-        "--theta",
-    );
     assert_usage_error(&["frobnicate"], "frobnicate");
 }
 
