@@ -12,8 +12,9 @@ step "cargo fmt --check"
 cargo fmt --all --check
 step "cargo clippy (all targets, -D warnings)"
 cargo clippy --quiet --workspace --all-targets -- -D warnings
-step "the core builds for wasm32 (pure: no I/O, no OS entropy)"
+step "the core builds for wasm32 (pure: no I/O, no OS entropy); clippy on the wasm layer there"
 cargo check --quiet -p pglab-core --target wasm32-unknown-unknown
+cargo clippy --quiet -p pglab-wasm --target wasm32-unknown-unknown -- -D warnings
 step "cargo doc (-D warnings)"
 RUSTDOCFLAGS="-D warnings" cargo doc --quiet --workspace --no-deps
 step "cargo test"
