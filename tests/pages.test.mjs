@@ -7,7 +7,7 @@
 import assert from 'node:assert/strict';
 import { afterEach, describe, test } from 'node:test';
 
-import { openPage } from './helpers/browser.mjs';
+import { fullPageShot, openPage } from './helpers/browser.mjs';
 import { cli, fix, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -425,12 +425,12 @@ describe('screenshots', () => {
       const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
       assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
       await page.locator('#compare').screenshot({ path: `${ARTIFACTS}compare-${width}x${height}.png` });
-      await page.screenshot({ path: `${ARTIFACTS}article-${width}x${height}.png`, fullPage: true });
+      await fullPageShot(page, `${ARTIFACTS}article-${width}x${height}.png`);
       const ex = await open('/examples/', { viewport: { width, height }, ready: '#demo-reinforce .pg-grid .pg-cell' });
       await ex.frameLocator('#demo-frame').locator('.pg-grid .pg-cell').first().waitFor();
       const exOverflow = await ex.evaluate(() => document.documentElement.scrollWidth - innerWidth);
       assert.ok(exOverflow <= 0, `the examples page scrolls sideways by ${exOverflow}px`);
-      await ex.screenshot({ path: `${ARTIFACTS}examples-${width}x${height}.png`, fullPage: true });
+      await fullPageShot(ex, `${ARTIFACTS}examples-${width}x${height}.png`);
     });
   }
 });

@@ -7,7 +7,7 @@
 import assert from 'node:assert/strict';
 import { afterEach, describe, test } from 'node:test';
 
-import { openPage } from './helpers/browser.mjs';
+import { fullPageShot, openPage } from './helpers/browser.mjs';
 import { cli, fix, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -304,7 +304,7 @@ describe('the simulation page', () => {
         // Nothing may stick out sideways on a phone.
         const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
         assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
-        await page.screenshot({ path: `${ARTIFACTS}page-${width}x${height}-${scheme}.png`, fullPage: true });
+        await fullPageShot(page, `${ARTIFACTS}page-${width}x${height}-${scheme}.png`);
         await page.locator('#simulation').screenshot({ path: `${ARTIFACTS}simulation-${width}x${height}-${scheme}.png` });
       });
     }

@@ -39,3 +39,13 @@ export async function openPage(browser, origin, contextOptions = {}) {
   });
   return { context, page, problems };
 }
+
+/**
+ * A full-page screenshot with every section drawn: the page defers sections far below the
+ * viewport (`content-visibility: auto`), which a full-page capture would otherwise show blank.
+ */
+export async function fullPageShot(page, path) {
+  const style = await page.addStyleTag({ content: '* { content-visibility: visible !important; }' });
+  await page.screenshot({ path, fullPage: true });
+  await style.evaluate((el) => el.remove());
+}
