@@ -8,15 +8,12 @@
 //! `episodes`, `horizon`, `seed`, and `value` is a critic name, a boolean or a number.
 
 use pglab_core as core;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use crate::{check_seed, check_whole};
 
 /// A change's value: a critic name, a switch, or a number.
-///
-/// Read by a hand-written visitor rather than `#[serde(untagged)]`, whose buffering adds
-/// tens of kilobytes to the wasm module.
 #[derive(Serialize, Debug, Clone, PartialEq)]
 #[serde(untagged)]
 pub enum ChangeValue {
@@ -28,36 +25,8 @@ pub enum ChangeValue {
     Name(String),
 }
 
-impl<'de> Deserialize<'de> for ChangeValue {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = ChangeValue;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a critic name, a boolean or a number")
-            }
-            fn visit_bool<E>(self, b: bool) -> Result<ChangeValue, E> {
-                Ok(ChangeValue::Switch(b))
-            }
-            fn visit_f64<E>(self, x: f64) -> Result<ChangeValue, E> {
-                Ok(ChangeValue::Number(x))
-            }
-            fn visit_i64<E>(self, x: i64) -> Result<ChangeValue, E> {
-                Ok(ChangeValue::Number(x as f64))
-            }
-            fn visit_u64<E>(self, x: u64) -> Result<ChangeValue, E> {
-                Ok(ChangeValue::Number(x as f64))
-            }
-            fn visit_str<E>(self, t: &str) -> Result<ChangeValue, E> {
-                Ok(ChangeValue::Name(t.to_owned()))
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
 /// One timed change.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 pub struct ChangeView {
     step: f64,
     kind: String,
@@ -65,25 +34,22 @@ pub struct ChangeView {
 }
 
 /// The settings at step 0.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 pub struct StartView {
     critic: String,
     baseline: bool,
     alpha: f64,
     episodes: f64,
     /// Optional coming in (the default cut H = 200 when absent).
-    #[serde(default)]
     horizon: Option<f64>,
     seed: f64,
 }
 
 /// A recipe as JavaScript sees it.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 pub struct RecipeView {
-    #[serde(default)]
     preset: Option<String>,
     start: StartView,
-    #[serde(default)]
     changes: Vec<ChangeView>,
     steps: f64,
 }
@@ -164,13 +130,119 @@ fn number(v: &ChangeValue, what: &str) -> Result<f64, JsError> {
     }
 }
 
+/// `obj[key]`, or `undefined` when it cannot be read.
+fn get(obj: &JsValue, key: &str) -> JsValue {
+    js_sys::Reflect::get(obj, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+}
+
+fn number_field(obj: &JsValue, key: &str, what: &str) -> Result<f64, JsError> {
+    let v = get(obj, key);
+    v.as_f64()
+        .ok_or_else(|| err(format!("{what} must be a number, got {}", describe(&v))))
+}
+
+fn string_field(obj: &JsValue, key: &str, what: &str) -> Result<String, JsError> {
+    let v = get(obj, key);
+    v.as_string()
+        .ok_or_else(|| err(format!("{what} must be a string, got {}", describe(&v))))
+}
+
+/// A short description of a JS value for messages.
+fn describe(v: &JsValue) -> String {
+    if let Some(t) = v.as_string() {
+        format!("\"{t}\"")
+    } else if let Some(x) = v.as_f64() {
+        x.to_string()
+    } else if let Some(b) = v.as_bool() {
+        b.to_string()
+    } else if v.is_null() {
+        "null".into()
+    } else if v.is_undefined() {
+        "missing".into()
+    } else if js_sys::Array::is_array(v) {
+        "an array".into()
+    } else {
+        "an object".into()
+    }
+}
+
 impl RecipeView {
-    /// Read a recipe object from JavaScript.
+    /// Read a recipe object from JavaScript, field by field.
+    ///
+    /// Read with `Reflect` rather than serde-wasm-bindgen's deserializer, which would add
+    /// tens of kilobytes to the module for one object read once per permalink.
     pub fn from_js(value: JsValue) -> Result<Self, JsError> {
-        serde_wasm_bindgen::from_value(value).map_err(|e| {
-            err(format!(
-                "expected {{preset, start: {{critic, baseline, alpha, episodes, seed}}, changes, steps}}: {e}"
-            ))
+        const SHAPE: &str =
+            "expected {preset, start: {critic, baseline, alpha, episodes, seed}, changes, steps}";
+        if !value.is_object() {
+            return Err(err(format!("{SHAPE}, got {}", describe(&value))));
+        }
+        let preset = match get(&value, "preset") {
+            v if v.is_undefined() || v.is_null() => None,
+            v => Some(v.as_string().ok_or_else(|| {
+                err(format!(
+                    "preset must be a preset key or null, got {}",
+                    describe(&v)
+                ))
+            })?),
+        };
+        let start = get(&value, "start");
+        if !start.is_object() {
+            return Err(err(format!("{SHAPE}: start is {}", describe(&start))));
+        }
+        let horizon = match get(&start, "horizon") {
+            v if v.is_undefined() || v.is_null() => None,
+            _ => Some(number_field(&start, "horizon", "start.horizon")?),
+        };
+        let start = StartView {
+            critic: string_field(&start, "critic", "start.critic")?,
+            baseline: get(&start, "baseline")
+                .as_bool()
+                .ok_or_else(|| err("start.baseline must be true or false".into()))?,
+            alpha: number_field(&start, "alpha", "start.alpha")?,
+            episodes: number_field(&start, "episodes", "start.episodes")?,
+            horizon,
+            seed: number_field(&start, "seed", "start.seed")?,
+        };
+        let list = get(&value, "changes");
+        let mut changes = Vec::new();
+        if !(list.is_undefined() || list.is_null()) {
+            if !js_sys::Array::is_array(&list) {
+                return Err(err(format!(
+                    "changes must be an array, got {}",
+                    describe(&list)
+                )));
+            }
+            for (i, c) in js_sys::Array::from(&list).iter().enumerate() {
+                let what = format!("changes[{i}]");
+                if !c.is_object() {
+                    return Err(err(format!("{what} must be {{step, kind, value}}")));
+                }
+                let v = get(&c, "value");
+                let value = if let Some(b) = v.as_bool() {
+                    ChangeValue::Switch(b)
+                } else if let Some(x) = v.as_f64() {
+                    ChangeValue::Number(x)
+                } else if let Some(t) = v.as_string() {
+                    ChangeValue::Name(t)
+                } else {
+                    return Err(err(format!(
+                        "{what}.value must be a critic name, a boolean or a number, got {}",
+                        describe(&v)
+                    )));
+                };
+                changes.push(ChangeView {
+                    step: number_field(&c, "step", &format!("{what}.step"))?,
+                    kind: string_field(&c, "kind", &format!("{what}.kind"))?,
+                    value,
+                });
+            }
+        }
+        Ok(RecipeView {
+            preset,
+            start,
+            changes,
+            steps: number_field(&value, "steps", "steps")?,
         })
     }
 
