@@ -183,8 +183,9 @@ export function createGrid({ onSelect }) {
 
 function cellLabel(c, view) {
   const where = `Cell (${c.row}, ${c.col})`;
-  if (c.kind === 'goal') return `${where}, goal, reward +1`;
-  if (c.kind === 'trap') return `${where}, trap, reward \u22121`;
+  // The goal and trap names contain their visible text ("goal +1"), as assistive tech expects.
+  if (c.kind === 'goal') return `${where}, goal +1`;
+  if (c.kind === 'trap') return `${where}, trap \u22121`;
   if (c.kind === 'wall') return `${where}, wall`;
   if (c.row === view.start[0] && c.col === view.start[1]) return `${where}, start`;
   return where;

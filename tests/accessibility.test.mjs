@@ -1,0 +1,63 @@
+// Accessibility audit with axe-core (injected from node_modules, so nothing leaves the origin):
+// the main page in light and dark schemes, with the side-by-side view open, the embedding
+// example and the iframe page must have no serious or critical violation.
+//
+//   node --test tests/accessibility.test.mjs      (after scripts/build.sh)
+
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { afterEach, test } from 'node:test';
+
+import { openPage } from './helpers/browser.mjs';
+import { browserSuite } from './helpers/suite.mjs';
+
+const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+const suite = browserSuite();
+let session;
+
+afterEach(async () => {
+  const s = session;
+  session = null;
+  await s?.context.close();
+  assert.deepEqual(s?.problems ?? [], [], 'console errors, failed requests or requests outside the origin');
+});
+
+/** Serious and critical violations on the page as it stands, one line each. */
+async function audit(page) {
+  // Deferred sections (content-visibility: auto) are audited too.
+  await page.addStyleTag({ content: '* { content-visibility: visible !important; }' });
+  await page.addScriptTag({ content: AXE });
+  return page.evaluate(async () => {
+    const r = await globalThis.axe.run(document, { resultTypes: ['violations'] });
+    return r.violations
+      .filter((v) => v.impact === 'serious' || v.impact === 'critical')
+      .map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+  });
+}
+
+async function open(path, ready, options = {}) {
+  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options });
+  await session.page.goto(`${suite.server.origin}${path}`);
+  await session.page.locator(ready).first().waitFor();
+  return session.page;
+}
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`the main page, stepped, with the side-by-side view open (${colorScheme})`, async () => {
+    const page = await open('/', '.pg-grid .pg-cell', { colorScheme });
+    await page.locator('#simulation').getByRole('button', { name: 'Step', exact: true }).click();
+    await page.getByRole('button', { name: 'Open the side-by-side view' }).click();
+    await page.locator('.cmp .cmp-panel .pg-grid').nth(1).waitFor();
+    assert.deepEqual(await audit(page), []);
+  });
+}
+
+test('the embedding example and the iframe page', async () => {
+  const page = await open('/examples/', '#demo-reinforce .pg-grid .pg-cell');
+  assert.deepEqual(await audit(page), []);
+  const embed = await page.context().newPage();
+  await embed.goto(`${suite.server.origin}/embed.html?preset=reinforce&controls=full`);
+  await embed.locator('.pg-grid .pg-cell').first().waitFor();
+  assert.deepEqual(await audit(embed), []);
+});
