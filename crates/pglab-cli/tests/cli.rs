@@ -205,10 +205,10 @@ fn estimate_reads_a_theta_file_and_compatible_equals_true() {
     for i in 0..100 {
         assert!((gt[i] - gc[i]).abs() <= 1e-9 * scale);
     }
-    // A file of the wrong shape is a usage error naming the flag.
-    std::fs::write(&path, "[[1,2,3,4]]").unwrap();
-    assert_usage_error(
-        &[
+    // A file of the wrong shape, or not JSON at all, is a usage error naming the flag.
+    for bad in ["[[1,2,3,4]]", "not json"] {
+        std::fs::write(&path, bad).unwrap();
+        let args = [
             "estimate",
             "--critic",
             "true",
@@ -216,22 +216,9 @@ fn estimate_reads_a_theta_file_and_compatible_equals_true() {
             "1",
             "--theta",
             p,
-        ],
-        "--theta",
-    );
-    std::fs::write(&path, "not json").unwrap();
-    assert_usage_error(
-        &[
-            "estimate",
-            "--critic",
-            "true",
-            "--samples",
-            "1",
-            "--theta",
-            p,
-        ],
-        "--theta",
-    );
+        ];
+        assert_usage_error(&args, "--theta");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
