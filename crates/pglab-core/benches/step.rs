@@ -3,39 +3,56 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use pglab_core::{evaluate, Critic, Policy, Simulation, World};
+use pglab_core::{evaluate, Change, Critic, FeatureSet, Features, Policy, Simulation, World};
 
 /// A mid-run state (20 steps of the true gradient), so every estimator sees a typical policy.
-fn mid_run(critic: Critic) -> Simulation {
-    let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
-    sim.set_alpha(5.0).unwrap();
+fn mid_run(preset: &str, features: FeatureSet, critic: Critic) -> Simulation {
+    let mut r = pglab_core::Recipe::fresh(Some(pglab_core::preset(preset).unwrap()));
+    r.features = features;
+    let mut sim = Simulation::from_recipe(&r).unwrap();
+    sim.set(Change::Critic(Critic::True)).unwrap();
+    sim.set(Change::Alpha(5.0)).unwrap();
     sim.run(20).unwrap();
-    sim.set_critic(critic);
-    sim.set_episodes(1).unwrap();
+    sim.set(Change::Critic(critic)).unwrap();
+    sim.set(Change::Episodes(1)).unwrap();
     sim
 }
 
 fn benches(c: &mut Criterion) {
     let world = World::classic();
-    let theta = mid_run(Critic::True).theta().to_vec();
+    let features = Features::new(FeatureSet::Tabular, &world);
+    let theta = mid_run("true-gradient", FeatureSet::Tabular, Critic::True)
+        .theta()
+        .to_vec();
     c.bench_function("softmax policy", |b| {
-        b.iter(|| Policy::from_theta(&world, black_box(&theta)).unwrap())
+        b.iter(|| Policy::new(&world, &features, black_box(&theta)).unwrap())
     });
-    let policy = Policy::from_theta(&world, &theta).unwrap();
+    let policy = Policy::new(&world, &features, &theta).unwrap();
     c.bench_function("exact solve (given pi)", |b| {
         b.iter(|| evaluate(&world, black_box(&policy)).unwrap())
     });
     c.bench_function("exact evaluation", |b| {
         b.iter(|| {
-            let policy = Policy::from_theta(&world, black_box(&theta)).unwrap();
+            let policy = Policy::new(&world, &features, black_box(&theta)).unwrap();
             evaluate(&world, &policy).unwrap()
         })
     });
-    for critic in Critic::ALL {
-        let sim = mid_run(critic);
-        c.bench_function(&format!("step {}", critic.name()), |b| {
-            b.iter_batched_ref(|| sim.clone(), |s| s.step().unwrap(), BatchSize::SmallInput)
-        });
+    // Every estimator on every feature set of the classic world, and the corridor.
+    for (preset, features) in [
+        ("true-gradient", FeatureSet::Tabular),
+        ("true-gradient", FeatureSet::RowCol),
+        ("true-gradient", FeatureSet::Coords),
+        ("true-gradient", FeatureSet::Aliased),
+        ("stochastic-optimum", FeatureSet::Aliased),
+        ("stochastic-optimum", FeatureSet::Tabular),
+    ] {
+        for critic in Critic::ALL {
+            let sim = mid_run(preset, features, critic);
+            let world = if preset == "true-gradient" { "classic" } else { "corridor" };
+            c.bench_function(&format!("step {world} {} {}", features.name(), critic.name()), |b| {
+                b.iter_batched_ref(|| sim.clone(), |s| s.step().unwrap(), BatchSize::SmallInput)
+            });
+        }
     }
 }
 

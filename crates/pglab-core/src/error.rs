@@ -6,7 +6,7 @@ use std::fmt;
 /// Everything the core can refuse.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
-    /// The world description is inconsistent (a start on a wall, goal = trap, gamma outside (0, 1), ...).
+    /// The world description is inconsistent (a start on a wall, two roles for one cell, gamma outside (0, 1], ...).
     InvalidWorld(String),
     /// A setting is out of range: `name` is the setting, `expected` what it accepts, `got` what came.
     InvalidSetting {
@@ -26,9 +26,25 @@ pub enum Error {
         /// The length that came.
         got: usize,
     },
+    /// A setting of the knob table refused a value: `expected` is read from the table.
+    Knob {
+        /// The setting's name (e.g. `alpha`).
+        name: &'static str,
+        /// What it accepts, in words.
+        expected: String,
+        /// The rejected value, rendered and clipped.
+        got: String,
+    },
+    /// A text (JSON, a link) could not be read: `what` it was, `why` not.
+    Parse {
+        /// What was being read ("the world", "the run description").
+        what: String,
+        /// Why it could not be read, with the place when known.
+        why: String,
+    },
     /// No preset has this name.
     UnknownPreset(String),
-    /// A linear system had a (numerically) zero pivot; with gamma < 1 this means a bug or bad input.
+    /// A linear system had a (numerically) zero pivot: with gamma = 1, a policy that almost never ends.
     Singular,
     /// A step would have put NaN or infinity into theta; the simulation kept its last good state.
     NonFinite(&'static str),
@@ -54,6 +70,12 @@ impl fmt::Display for Error {
                 expected,
                 got,
             } => write!(f, "{name} must be {expected}, got {got}"),
+            Error::Knob {
+                name,
+                expected,
+                got,
+            } => write!(f, "{name} must be {expected}, got {got}"),
+            Error::Parse { what, why } => write!(f, "cannot read {what}: {why}"),
             Error::Shape {
                 what,
                 expected,
@@ -61,12 +83,13 @@ impl fmt::Display for Error {
             } => write!(f, "{what} needs {expected} values for this world, got {got}"),
             Error::UnknownPreset(name) => write!(
                 f,
-                "unknown preset '{name}'; use one of: {}",
+                "unknown preset '{}'; use one of: {}",
+                crate::json::clip(name),
                 crate::preset::PRESET_NAMES.join(", ")
             ),
             Error::Singular => write!(
                 f,
-                "the policy's linear system is singular; check that gamma is below 1"
+                "the policy almost never reaches a terminal, so its return is unbounded (the linear system is singular); the step was refused; try a smaller step size"
             ),
             Error::NonFinite(what) => write!(
                 f,

@@ -1,36 +1,46 @@
 //! The estimators of the "critic" control. Each returns an estimate g_hat of the policy
-//! gradient g*; the simulation then steps theta <- theta + alpha g_hat.
+//! gradient g*; the simulation then steps theta <- theta + alpha_k g_hat.
 //!
+//! What an estimator may see is in its type: the exact ones take an [`Oracle`] (V, Q, A, d,
+//! g*), the sampling one only a [`Sampler`] (the world to simulate, the policy, a baseline).
 //! Adding an estimator means adding a [`Critic`] variant and one pure function here.
 
 use rand_core::RngCore;
 
-use crate::critic::{fit_critic, AxisFeatures, CompatibleFeatures, CriticFit};
+use crate::critic::{fit_critic, Basis, CriticFit, Weighting};
 use crate::error::{Error, Result};
-use crate::exact::{policy_gradient, Evaluation};
+use crate::exact::Evaluation;
+use crate::features::Features;
+use crate::json;
 use crate::policy::Policy;
 use crate::rng::uniform01;
 use crate::world::{World, N_ACTIONS};
 
-/// Which estimator produces the step.
+/// Which estimator produces the step (the page's "Critic" control).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Critic {
     /// The exact gradient of Theorem 1.
     True,
-    /// A compatible critic fit by weighted least squares (Theorem 2: the same step).
+    /// A critic fit on the score features psi with weights d pi (Theorem 2: the same step).
     Compatible,
-    /// A critic on axis-lumped features: biased.
+    /// A critic fit on features that are not the score: biased in general.
     Incompatible,
+    /// The compatible features fit with weights d(s) / 4: the weighting is part of Theorem 2.
+    Unweighted,
+    /// The step along the compatible critic's w = F^+ g*: the natural gradient.
+    Natural,
     /// REINFORCE from sampled episodes, with or without the exact value as baseline.
     Sampled,
 }
 
 impl Critic {
     /// Every critic, in menu order.
-    pub const ALL: [Critic; 4] = [
+    pub const ALL: [Critic; 6] = [
         Critic::True,
         Critic::Compatible,
         Critic::Incompatible,
+        Critic::Unweighted,
+        Critic::Natural,
         Critic::Sampled,
     ];
 
@@ -40,6 +50,8 @@ impl Critic {
             Critic::True => "true",
             Critic::Compatible => "compatible",
             Critic::Incompatible => "incompatible",
+            Critic::Unweighted => "unweighted",
+            Critic::Natural => "natural",
             Critic::Sampled => "sampled",
         }
     }
@@ -51,8 +63,8 @@ impl Critic {
             .find(|c| c.name() == name)
             .ok_or_else(|| Error::InvalidSetting {
                 name: "critic",
-                expected: "one of true, compatible, incompatible, sampled",
-                got: format!("'{name}'"),
+                expected: "one of true, compatible, incompatible, unweighted, natural, sampled",
+                got: format!("'{}'", json::clip(name)),
             })
     }
 
@@ -62,15 +74,34 @@ impl Critic {
     }
 }
 
-/// What every estimator may look at: the world, the policy and its exact evaluation.
+/// What the exact estimators may look at: the world, the features, the policy, its exact
+/// evaluation and the exact gradient g* (already solved for the step).
 #[derive(Debug, Clone, Copy)]
-pub struct Exact<'a> {
+pub struct Oracle<'a> {
     /// The world.
     pub world: &'a World,
+    /// The policy's features phi.
+    pub features: &'a Features,
     /// pi_theta.
     pub policy: &'a Policy,
     /// V, Q, A, d of pi_theta.
     pub eval: &'a Evaluation,
+    /// g*(theta), Theorem 1.
+    pub grad: &'a [f64],
+}
+
+/// What a sampling estimator may look at: the world to run episodes in, the policy to draw
+/// actions from, its features for the score, and a baseline b(s). No Q, no d, no g*.
+#[derive(Debug, Clone, Copy)]
+pub struct Sampler<'a> {
+    /// The world (transitions and rewards, to simulate).
+    pub world: &'a World,
+    /// The policy's features phi.
+    pub features: &'a Features,
+    /// pi_theta.
+    pub policy: &'a Policy,
+    /// b(s) per cell, or `None` for b = 0.
+    pub baseline: Option<&'a [f64]>,
 }
 
 /// Options of the sampled estimator.
@@ -87,112 +118,139 @@ pub struct SampleOptions {
 /// An estimate, with the critic it came from when there is one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
-    /// g_hat, laid out like theta.
+    /// g_hat, in R^K like theta.
     pub g_hat: Vec<f64>,
-    /// The fitted critic (compatible and incompatible only).
+    /// The fitted critic (every estimator except `true` and `sampled`).
     pub fit: Option<CriticFit>,
 }
 
-/// Produce g_hat with the chosen critic. Only `Sampled` draws from `rng`.
+/// Produce g_hat with the chosen critic; `incompatible` is the basis of the incompatible
+/// critic. Only `Sampled` draws from `rng`, and it sees the world only through a [`Sampler`].
 pub fn estimate(
     critic: Critic,
-    exact: Exact<'_>,
+    oracle: Oracle<'_>,
+    incompatible: Basis<'_>,
     opts: SampleOptions,
     rng: &mut impl RngCore,
 ) -> Estimate {
+    let fitted = |basis, weighting| {
+        let fit = fit_critic(basis, weighting, oracle.world, oracle.policy, oracle.eval);
+        Estimate {
+            g_hat: critic_gradient(oracle, &fit.f),
+            fit: Some(fit),
+        }
+    };
+    let score = Basis::Score(oracle.features);
     match critic {
         Critic::True => Estimate {
-            g_hat: true_gradient(exact),
+            g_hat: true_gradient(oracle),
             fit: None,
         },
-        Critic::Compatible => {
-            let fit = fit_critic(&CompatibleFeatures, exact.world, exact.policy, exact.eval);
+        Critic::Compatible => fitted(score, Weighting::OnPolicy),
+        Critic::Incompatible => fitted(incompatible, Weighting::OnPolicy),
+        Critic::Unweighted => fitted(score, Weighting::Uniform),
+        Critic::Natural => {
+            let fit = fit_critic(score, Weighting::OnPolicy, oracle.world, oracle.policy, oracle.eval);
             Estimate {
-                g_hat: critic_gradient(exact, &fit.f),
+                g_hat: natural_gradient(&fit),
                 fit: Some(fit),
             }
         }
-        Critic::Incompatible => {
-            let fit = fit_critic(&AxisFeatures, exact.world, exact.policy, exact.eval);
+        Critic::Sampled => {
+            let sampler = Sampler {
+                world: oracle.world,
+                features: oracle.features,
+                policy: oracle.policy,
+                baseline: opts.baseline.then_some(oracle.eval.v.as_slice()),
+            };
             Estimate {
-                g_hat: critic_gradient(exact, &fit.f),
-                fit: Some(fit),
+                g_hat: reinforce(sampler, opts, rng),
+                fit: None,
             }
         }
-        Critic::Sampled => Estimate {
-            g_hat: reinforce(exact, opts, rng),
-            fit: None,
-        },
     }
 }
 
-/// Theorem 1: the exact policy gradient g*(s, a) = d(s) pi(a|s) A(s, a).
-pub fn true_gradient(exact: Exact<'_>) -> Vec<f64> {
-    policy_gradient(exact.world, exact.policy, exact.eval)
+/// Theorem 1: the exact policy gradient g* = sum_s d(s) sum_a pi(a|s) A(s, a) psi(s, a).
+pub fn true_gradient(oracle: Oracle<'_>) -> Vec<f64> {
+    oracle.grad.to_vec()
 }
 
-/// The policy gradient with a critic's f_w in place of Q (Theorem 2's form):
-/// g_hat(s, b) = d(s) pi(b|s) (f_w(s, b) - sum_a pi(a|s) f_w(s, a)).
-pub fn critic_gradient(exact: Exact<'_>, f: &[f64]) -> Vec<f64> {
-    let Exact {
+/// Theorem 2's form: the policy gradient with a critic's centred values f in place of A,
+/// g_hat = sum_s d(s) sum_a pi(a|s) f(s, a) psi(s, a).
+pub fn critic_gradient(oracle: Oracle<'_>, f: &[f64]) -> Vec<f64> {
+    let Oracle {
         world,
+        features,
         policy,
         eval,
-    } = exact;
-    let mut g = vec![0.0; world.n_states() * N_ACTIONS];
-    for s in (0..world.n_states()).filter(|&s| world.is_live(s)) {
-        let pi_s = policy.row(s);
-        let mean: f64 = (0..N_ACTIONS).map(|a| pi_s[a] * f[s * N_ACTIONS + a]).sum();
-        for b in 0..N_ACTIONS {
-            g[s * N_ACTIONS + b] = eval.d[s] * pi_s[b] * (f[s * N_ACTIONS + b] - mean);
+        ..
+    } = oracle;
+    // As in `exact::policy_gradient`: phi in place of psi, since f is centred under pi.
+    let mut g = vec![0.0; features.dim()];
+    for &s in world.live_states() {
+        for a in 0..N_ACTIONS {
+            let x = eval.d[s] * policy.prob(s, a) * f[s * N_ACTIONS + a];
+            features.add_phi(&mut g, s, a, x);
         }
     }
     g
 }
 
+/// The natural gradient: the compatible critic's weights themselves, w = F^+ g*, where
+/// F = sum_s d(s) sum_a pi psi psi^T is the (discounted) Fisher information of the policy.
+pub fn natural_gradient(compatible: &CriticFit) -> Vec<f64> {
+    compatible.w.clone()
+}
+
 /// REINFORCE (Williams): over K episodes from the start, cut at H steps,
-/// g_hat = (1/K) sum_ep sum_t gamma^t (G_t - b(s_t)) grad_theta log pi(a_t|s_t),
-/// where grad log pi(a|s) = e_{s,a} - pi(.|s) and b = V when the baseline is on, else 0.
-pub fn reinforce(exact: Exact<'_>, opts: SampleOptions, rng: &mut impl RngCore) -> Vec<f64> {
-    let Exact {
+/// g_hat = (1/K) sum_ep sum_t gamma^t (G_t - b(s_t)) psi(s_t, a_t).
+///
+/// gamma^t is accumulated forward along the episode (never as gamma^H / gamma^(H - t), which
+/// underflows to 0 for long episodes and would zero the whole estimate).
+pub fn reinforce(sampler: Sampler<'_>, opts: SampleOptions, rng: &mut impl RngCore) -> Vec<f64> {
+    let Sampler {
         world,
+        features,
         policy,
-        eval,
-    } = exact;
+        baseline,
+    } = sampler;
     let gamma = world.gamma();
-    let mut g = vec![0.0; world.n_states() * N_ACTIONS];
-    let mut states = Vec::with_capacity(opts.horizon.min(1024));
-    let mut actions = Vec::with_capacity(opts.horizon.min(1024));
-    let mut rewards = Vec::with_capacity(opts.horizon.min(1024));
+    let mut g = vec![0.0; features.dim()];
+    let cap = opts.horizon.min(1024);
+    let (mut states, mut actions, mut rewards, mut discounts) = (
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+    );
     for _ in 0..opts.episodes {
         states.clear();
         actions.clear();
         rewards.clear();
+        discounts.clear();
         let mut s = world.start_index();
+        let mut discount = 1.0;
         for _ in 0..opts.horizon {
             let a = sample_action(&policy.row(s), rng);
             states.push(s);
             actions.push(a);
             rewards.push(world.reward(s, a));
+            discounts.push(discount);
+            discount *= gamma;
             s = world.next(s, a);
             if !world.is_live(s) {
                 break;
             }
         }
-        // Walk backwards: G_t = r_{t+1} + gamma G_{t+1}; gamma^t from the front.
+        // Walk backwards: G_t = r_{t+1} + gamma G_{t+1}.
         let mut ret = 0.0;
-        let mut discount = libm::pow(gamma, states.len() as f64);
         for t in (0..states.len()).rev() {
             ret = rewards[t] + gamma * ret;
-            discount /= gamma;
             let s = states[t];
-            let b = if opts.baseline { eval.v[s] } else { 0.0 };
-            let scale = discount * (ret - b);
-            let pi_s = policy.row(s);
-            for (k, &p) in pi_s.iter().enumerate() {
-                let score = f64::from(u8::from(k == actions[t])) - p;
-                g[s * N_ACTIONS + k] += scale * score;
-            }
+            let b = baseline.map_or(0.0, |v| v[s]);
+            let scale = discounts[t] * (ret - b);
+            features.add_score(&mut g, &policy.row(s), s, actions[t], scale);
         }
     }
     let inv_k = 1.0 / opts.episodes.max(1) as f64;

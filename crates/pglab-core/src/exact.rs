@@ -3,9 +3,10 @@
 //! - V: (I - gamma P_pi) V = r_pi over the live states;
 //! - Q(s, a) = r(s, a) + gamma V(next(s, a)), A = Q - V;
 //! - d: (I - gamma P_pi)^T d = e_start, so d(s) = sum_t gamma^t Pr(s_t = s) (not normalised);
-//! - J(theta) = V(start); Theorem 1 for the tabular softmax: g*(s, a) = d(s) pi(a|s) A(s, a).
+//! - J(theta) = V(start); Theorem 1: g* = sum_s d(s) sum_a pi(a|s) A(s, a) psi(s, a).
 
 use crate::error::{Error, Result};
+use crate::features::Features;
 use crate::linalg::BandLu;
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};
@@ -72,13 +73,22 @@ pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
     Ok(Evaluation { v, q, adv, d, j })
 }
 
-/// Theorem 1 for the tabular softmax: g*(s, a) = d(s) pi(a|s) A(s, a).
-pub fn policy_gradient(world: &World, policy: &Policy, eval: &Evaluation) -> Vec<f64> {
-    let mut g = vec![0.0; world.n_states() * N_ACTIONS];
-    for s in (0..world.n_states()).filter(|&s| world.is_live(s)) {
+/// Theorem 1: g* = sum_s d(s) sum_a pi(a|s) A(s, a) psi(s, a), with the score psi.
+///
+/// Written with phi in place of psi = phi - sum_b pi(b|s) phi(s, b): the two agree because
+/// sum_a pi(a|s) A(s, a) = 0 in every state, and phi is cheaper. For `tabular` features this is
+/// d(s) pi(a|s) A(s, a) componentwise.
+pub fn policy_gradient(
+    world: &World,
+    features: &Features,
+    policy: &Policy,
+    eval: &Evaluation,
+) -> Vec<f64> {
+    let mut g = vec![0.0; features.dim()];
+    for &s in world.live_states() {
         for a in 0..N_ACTIONS {
-            let k = s * N_ACTIONS + a;
-            g[k] = eval.d[s] * policy.prob(s, a) * eval.adv[k];
+            let x = eval.d[s] * policy.prob(s, a) * eval.adv[s * N_ACTIONS + a];
+            features.add_phi(&mut g, s, a, x);
         }
     }
     g
@@ -90,11 +100,14 @@ pub fn optimal_return(world: &World) -> f64 {
 }
 
 /// V* for every cell by value iteration (Bellman optimality) to 1e-12.
+///
+/// With gamma = 1 this is a shortest-path problem: the world guarantees every live cell can
+/// reach a terminal and a step reward of at most 0, so the sweeps still converge from V = 0.
 pub fn optimal_values(world: &World) -> Vec<f64> {
     let n = world.n_states();
     let gamma = world.gamma();
     let mut v = vec![0.0; n];
-    // The contraction factor gamma bounds the sweeps: gamma^k < 1e-12 * (1 - gamma).
+    // With gamma < 1 the contraction bounds the sweeps; with gamma = 1 the longest path does.
     for _ in 0..100_000 {
         let mut delta: f64 = 0.0;
         for s in (0..n).filter(|&s| world.is_live(s)) {

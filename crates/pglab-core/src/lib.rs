@@ -3,10 +3,12 @@
 //! The mathematics of Sutton, McAllester, Singh and Mansour, "Policy Gradient Methods for
 //! Reinforcement Learning with Function Approximation", solved exactly on a gridworld.
 //!
-//! A tabular softmax policy pi(a|s) = softmax(theta[s, .]) is evaluated exactly at every step
-//! (V, Q, A and the discounted visitation d by a banded linear solve) and stepped with one of
-//! four estimators: the true gradient (Theorem 1), a compatible critic (Theorem 2: the same
-//! step), an incompatible critic (biased) or sampled returns (REINFORCE).
+//! A linear Gibbs policy pi(a|s) = softmax_a(theta . phi(s, a)) over a feature set (tabular,
+//! rows and columns, coordinates, or one aliased state) is evaluated exactly at every step
+//! (V, Q, A and the discounted visitation d by a banded linear solve) and stepped with one
+//! estimator: the true gradient (Theorem 1), a compatible critic (Theorem 2: the same step,
+//! however wrong the critic is), an incompatible or unweighted critic (biased), the natural
+//! gradient, or sampled returns (REINFORCE). A [`Recipe`] describes a run and replays it.
 //!
 //! Pure: no I/O, no clock, no OS entropy; it builds for `wasm32-unknown-unknown`.
 //!
@@ -27,7 +29,9 @@ pub mod critic;
 pub mod error;
 pub mod estimators;
 pub mod exact;
+pub mod features;
 pub mod history;
+pub mod json;
 pub mod linalg;
 pub mod policy;
 pub mod preset;
@@ -38,11 +42,13 @@ pub mod simulation;
 pub mod world;
 
 pub use error::{Error, Result};
-pub use estimators::{Critic, Estimate, Exact, SampleOptions};
+pub use critic::{CriticBasis, CriticFit};
+pub use estimators::{Critic, Estimate, Oracle, SampleOptions, Sampler};
 pub use exact::{evaluate, optimal_return, policy_gradient, Evaluation};
+pub use features::{FeatureSet, Features};
 pub use policy::Policy;
 pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};
-pub use recipe::{Change, Recipe};
-pub use settings::Settings;
+pub use recipe::{Edit, LinkRead, Recipe};
+pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
 pub use simulation::{Event, EventKind, Simulation, StepRecord, StepReport};
-pub use world::{Action, Cell, CellKind, World, WorldSpec, ACTIONS, N_ACTIONS};
+pub use world::{Action, Cell, CellKind, Terminal, World, WorldSpec, ACTIONS, N_ACTIONS};

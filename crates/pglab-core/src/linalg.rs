@@ -1,8 +1,9 @@
 //! Small, dependency-free linear algebra for the exact solve and the critic fits.
 //!
-//! The policy system M = I - gamma P_pi is strictly diagonally dominant by rows (each row's
-//! off-diagonal mass is at most gamma < 1 below its diagonal), so Gaussian elimination needs no
-//! pivoting and keeps the band: a grid move changes the state index by at most `cols`, so LU
+//! The policy system M = I - gamma P_pi is diagonally dominant by rows (strictly when
+//! gamma < 1; with gamma = 1 it is a nonsingular M-matrix because every live cell can reach a
+//! terminal, and every Schur complement of an M-matrix is one too), so Gaussian elimination
+//! needs no pivoting and keeps the band: a grid move changes the state index by at most `cols`, so LU
 //! costs O(n * cols^2) instead of O(n^3). That is what keeps larger worlds interactive.
 
 use crate::error::{Error, Result};
@@ -222,6 +223,99 @@ pub fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f
     w
 }
 
+/// [`min_norm_psd_solve`] for a K x K system of any size, `g` row-major (K^2 entries).
+///
+/// Pivoted Cholesky gives G = B B^T with B (K x r) of full column rank; the minimum-norm
+/// solution is w = B C^-2 B^T b with C = B^T B. Cost: about K^2 r + K r^2 multiply-adds.
+pub fn min_norm_psd_solve_dyn(g: &[f64], b: &[f64]) -> Vec<f64> {
+    let k = b.len();
+    debug_assert_eq!(g.len(), k * k);
+    let mut w = vec![0.0; k];
+    let max_diag = (0..k).map(|i| g[i * k + i]).fold(0.0, f64::max);
+    if !(max_diag.is_finite() && max_diag > 0.0) {
+        return w;
+    }
+    let tol = 1e-11 * max_diag;
+    let mut a = g.to_vec();
+    // Columns of B, each of length K, stored one after another.
+    let mut cols: Vec<f64> = Vec::new();
+    let mut used = vec![false; k];
+    let mut r = 0;
+    loop {
+        let mut p = k;
+        let mut best = tol;
+        for (i, &u) in used.iter().enumerate() {
+            if !u && a[i * k + i] > best {
+                best = a[i * k + i];
+                p = i;
+            }
+        }
+        if p == k {
+            break;
+        }
+        used[p] = true;
+        let root = best.sqrt();
+        let mut col = vec![0.0; k];
+        for (i, c) in col.iter_mut().enumerate() {
+            if i == p {
+                *c = root;
+            } else if !used[i] {
+                *c = a[i * k + p] / root;
+            }
+        }
+        // Only the rows and columns not yet pivoted are read again.
+        for i in (0..k).filter(|&i| !used[i]) {
+            let ci = col[i];
+            if ci == 0.0 {
+                continue;
+            }
+            let row = &mut a[i * k..(i + 1) * k];
+            for (j, x) in row.iter_mut().enumerate() {
+                *x -= ci * col[j];
+            }
+        }
+        cols.extend_from_slice(&col);
+        r += 1;
+    }
+    if r == 0 {
+        return w;
+    }
+    let col = |i: usize| &cols[i * k..(i + 1) * k];
+    let dotv = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    // C = B^T B (r x r, positive definite), y = B^T b; its Cholesky factor in `ch` (lower).
+    let mut y: Vec<f64> = (0..r).map(|i| dotv(col(i), b)).collect();
+    let mut ch = vec![0.0; r * r];
+    for i in 0..r {
+        for j in 0..=i {
+            let c = dotv(col(i), col(j));
+            let s = c - (0..j).map(|t| ch[i * r + t] * ch[j * r + t]).sum::<f64>();
+            ch[i * r + j] = if i == j {
+                s.max(f64::MIN_POSITIVE).sqrt()
+            } else {
+                s / ch[j * r + j]
+            };
+        }
+    }
+    let chol_solve = |v: &mut [f64]| {
+        for i in 0..r {
+            let s = v[i] - (0..i).map(|t| ch[i * r + t] * v[t]).sum::<f64>();
+            v[i] = s / ch[i * r + i];
+        }
+        for i in (0..r).rev() {
+            let s = v[i] - (i + 1..r).map(|t| ch[t * r + i] * v[t]).sum::<f64>();
+            v[i] = s / ch[i * r + i];
+        }
+    };
+    chol_solve(&mut y);
+    chol_solve(&mut y);
+    for (i, &yi) in y.iter().enumerate() {
+        for (wk, &bk) in w.iter_mut().zip(col(i)) {
+            *wk += bk * yi;
+        }
+    }
+    w
+}
+
 fn dot<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -285,8 +379,11 @@ mod tests {
             }
         }
         let w = min_norm_psd_solve(&g, &b);
+        let flat: Vec<f64> = g.iter().flatten().copied().collect();
+        let wd = min_norm_psd_solve_dyn(&flat, &b);
         for i in 0..4 {
             assert!((w[i] - w_true[i]).abs() < 1e-10, "{w:?}");
+            assert!((wd[i] - w_true[i]).abs() < 1e-10, "{wd:?}");
         }
     }
 }

@@ -1,9 +1,10 @@
-//! The tabular softmax (Gibbs) policy: pi(a|s) = exp(`theta[s,a]`) / sum_b exp(`theta[s,b]`).
+//! The linear Gibbs (softmax) policy: pi(a|s) = exp(theta . phi(s, a)) / sum_b exp(theta . phi(s, b)).
 //!
-//! theta is one flat vector, `theta[s * 4 + a]`, for every cell (entries of non-live cells are
-//! carried but never used), so it has the shape of the gradient and of every estimate.
+//! theta lives in R^K, K set by the features ([`crate::features`]); with `tabular` features
+//! it is the table `theta[s * 4 + a]`, one entry per cell and action.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::features::Features;
 use crate::world::{World, N_ACTIONS};
 
 /// Softmax of one row, computed stably by subtracting the row max first.
@@ -31,20 +32,22 @@ pub struct Policy {
 }
 
 impl Policy {
-    /// pi = softmax(theta) row by row. theta must have `4 * n_states` finite entries.
-    pub fn from_theta(world: &World, theta: &[f64]) -> Result<Self> {
-        check_theta(world, theta)?;
-        let mut probs = vec![0.25; theta.len()];
-        for s in (0..world.n_states()).filter(|&s| world.is_live(s)) {
-            let row = row_of(theta, s);
-            probs[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&softmax_row(&row));
+    /// pi(a|s) = softmax_a(theta . phi(s, a)) in every live state. theta must have K finite entries.
+    pub fn new(world: &World, features: &Features, theta: &[f64]) -> Result<Self> {
+        features.check_theta(theta)?;
+        let mut probs = vec![0.25; world.n_states() * N_ACTIONS];
+        for &s in world.live_states() {
+            let logits: [f64; N_ACTIONS] = std::array::from_fn(|a| features.dot(theta, s, a));
+            probs[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&softmax_row(&logits));
         }
         Ok(Policy { probs })
     }
 
     /// pi(.|s) as an array.
     pub fn row(&self, s: usize) -> [f64; N_ACTIONS] {
-        row_of(&self.probs, s)
+        let mut r = [0.0; N_ACTIONS];
+        r.copy_from_slice(&self.probs[s * N_ACTIONS..(s + 1) * N_ACTIONS]);
+        r
     }
 
     /// pi(a|s).
@@ -56,29 +59,6 @@ impl Policy {
     pub fn probs(&self) -> &[f64] {
         &self.probs
     }
-}
-
-/// Row `s` of a flat `[s * 4 + a]` vector.
-pub(crate) fn row_of(v: &[f64], s: usize) -> [f64; N_ACTIONS] {
-    let mut r = [0.0; N_ACTIONS];
-    r.copy_from_slice(&v[s * N_ACTIONS..(s + 1) * N_ACTIONS]);
-    r
-}
-
-/// theta must match the world's shape and be finite everywhere.
-pub fn check_theta(world: &World, theta: &[f64]) -> Result<()> {
-    let expected = world.n_states() * N_ACTIONS;
-    if theta.len() != expected {
-        return Err(Error::Shape {
-            what: "theta",
-            expected,
-            got: theta.len(),
-        });
-    }
-    if theta.iter().any(|t| !t.is_finite()) {
-        return Err(Error::NonFinite("theta"));
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -1,10 +1,13 @@
-//! The presets of SPEC 6: each a story with a fixed seed, so it replays identically.
+//! The presets: each a story with a world, a feature set and settings with a fixed seed, so
+//! it replays identically.
 
+use crate::critic::CriticBasis;
 use crate::error::{Error, Result};
 use crate::estimators::Critic;
-use crate::settings::{Settings, DEFAULT_HORIZON};
+use crate::features::FeatureSet;
+use crate::settings::{Schedule, Settings, DEFAULT_HORIZON};
 
-/// A named starting point for a run on the classic world from theta = 0.
+/// A named starting point for a run from theta = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Preset {
     /// The key used by the command line and the URL, e.g. `true-gradient`.
@@ -13,68 +16,139 @@ pub struct Preset {
     pub title: &'static str,
     /// What to watch for, one sentence.
     pub story: &'static str,
+    /// The built-in world it runs on.
+    pub world: &'static str,
+    /// The policy's features.
+    pub features: FeatureSet,
     /// The settings the preset starts with (including its fixed seed).
     pub settings: Settings,
 }
 
 /// Preset keys in menu order.
-pub const PRESET_NAMES: [&str; 4] = [
+pub const PRESET_NAMES: [&str; 9] = [
     "true-gradient",
     "compatible-critic",
     "incompatible-critic",
     "reinforce",
+    "few-features",
+    "natural-gradient",
+    "stochastic-optimum",
+    "shrinking-steps",
+    "unweighted-critic",
 ];
 
-const fn settings(
-    critic: Critic,
-    baseline: bool,
-    alpha: f64,
-    episodes: usize,
-    seed: u64,
-) -> Settings {
+const fn settings(critic: Critic, alpha: f64, episodes: usize, seed: u64) -> Settings {
     Settings {
         critic,
-        baseline,
+        critic_features: CriticBasis::Axes,
+        baseline: true,
         alpha,
+        schedule: Schedule::Constant,
+        tau: 100.0,
         episodes,
         horizon: DEFAULT_HORIZON,
         seed,
     }
 }
 
+const fn shrinking(mut s: Settings, tau: f64) -> Settings {
+    s.schedule = Schedule::Shrinking;
+    s.tau = tau;
+    s
+}
+
+const fn classic(
+    name: &'static str,
+    title: &'static str,
+    story: &'static str,
+    features: FeatureSet,
+    settings: Settings,
+) -> Preset {
+    Preset {
+        name,
+        title,
+        story,
+        world: "classic",
+        features,
+        settings,
+    }
+}
+
 /// All presets, in menu order.
-pub const PRESETS: [Preset; 4] = [
+pub const PRESETS: [Preset; 9] = [
+    classic(
+        "true-gradient",
+        "Follow the true gradient",
+        "The exact gradient of Theorem 1: the arrows sharpen, the return climbs to optimal, alignment holds at 1.00.",
+        FeatureSet::Tabular,
+        settings(Critic::True, ALPHA, 1, 1),
+    ),
+    classic(
+        "compatible-critic",
+        "Swap in a compatible critic",
+        "A critic fit on the policy's own score features: by Theorem 2 it moves exactly like the true gradient. With a table of parameters the critic is exact too; try fewer features.",
+        FeatureSet::Tabular,
+        settings(Critic::Compatible, ALPHA, 1, 1),
+    ),
+    classic(
+        "incompatible-critic",
+        "An incompatible critic biases it",
+        "A critic that lumps up with down and left with right: the alignment drops below 1 and the return stalls at the best policy that keeps up = down and left = right.",
+        FeatureSet::Tabular,
+        settings(Critic::Incompatible, ALPHA, 1, 1),
+    ),
+    classic(
+        "reinforce",
+        "Sampled returns (REINFORCE)",
+        "Sampled episodes instead of a critic: unbiased but noisy; turn the value baseline off and the noise grows.",
+        FeatureSet::Tabular,
+        settings(Critic::Sampled, 5.0, 4, 7),
+    ),
+    classic(
+        "few-features",
+        "Few features, exact gradient",
+        "Forty parameters (one per row and column and move): the compatible critic is far from A, as the critic error shows, yet its step is the exact gradient: Theorem 2 where it is not an identity.",
+        FeatureSet::RowCol,
+        settings(Critic::Compatible, FEW_ALPHA, 1, 1),
+    ),
+    classic(
+        "natural-gradient",
+        "Natural gradient",
+        "The compatible critic's own weights w = F^+ g* as the step: the natural gradient, which rescales every direction by how much it changes the policy.",
+        FeatureSet::RowCol,
+        settings(Critic::Natural, NATURAL_ALPHA, 1, 1),
+    ),
     Preset {
-        name: "true-gradient",
-        title: "Follow the true gradient",
-        story: "The exact gradient of Theorem 1: the arrows sharpen, the return climbs to optimal, alignment holds at 1.00.",
-        settings: settings(Critic::True, true, ALPHA, 1, 1),
+        name: "stochastic-optimum",
+        title: "The best policy is stochastic",
+        story: "A corridor whose second cell reverses the moves, and features that cannot tell the cells apart: any deterministic policy never finishes, and the gradient finds the best mix of right and left.",
+        world: "corridor",
+        features: FeatureSet::Aliased,
+        settings: settings(Critic::True, CORRIDOR_ALPHA, 1, 1),
     },
-    Preset {
-        name: "compatible-critic",
-        title: "Swap in a compatible critic",
-        story: "A critic fit on the policy's own score features: by Theorem 2 it moves exactly like the true gradient.",
-        settings: settings(Critic::Compatible, true, ALPHA, 1, 1),
-    },
-    Preset {
-        name: "incompatible-critic",
-        title: "An incompatible critic biases it",
-        story: "A critic that lumps up with down and left with right: the alignment drops below 1 and the return stalls far below optimal.",
-        settings: settings(Critic::Incompatible, true, ALPHA, 1, 1),
-    },
-    Preset {
-        name: "reinforce",
-        title: "Sampled returns (REINFORCE)",
-        story: "Sampled episodes instead of a critic: unbiased but noisy; turn the value baseline off and the noise grows.",
-        settings: settings(Critic::Sampled, true, REINFORCE_ALPHA, REINFORCE_EPISODES, 7),
-    },
+    classic(
+        "shrinking-steps",
+        "Step sizes that shrink (Theorem 3)",
+        "Step sizes alpha / (1 + k / tau): they go to zero but add up to infinity, the condition under which Theorem 3 promises convergence to a local optimum.",
+        FeatureSet::RowCol,
+        shrinking(settings(Critic::Compatible, SHRINK_ALPHA, 1, 1), SHRINK_TAU),
+    ),
+    classic(
+        "unweighted-critic",
+        "Compatible features, wrong weights",
+        "The compatible features fit with every move weighted equally instead of by d(s) pi(a|s): the step is no longer the gradient, so the on-policy weighting is part of Theorem 2.",
+        FeatureSet::RowCol,
+        settings(Critic::Unweighted, FEW_ALPHA, 1, 1),
+    ),
 ];
 
-/// The presets' shared step size (tuned: `true-gradient` reaches 0.99 J* in the SPEC's window).
+/// The classic presets' step size (`true-gradient` reaches 0.99 J* in the SPEC's window).
 const ALPHA: f64 = 20.0;
-/// REINFORCE's step size and episodes per step (tuned to pass 0.5 J* within 1000 steps).
-const REINFORCE_ALPHA: f64 = 5.0;
-const REINFORCE_EPISODES: usize = 4;
+const FEW_ALPHA: f64 = 20.0;
+const NATURAL_ALPHA: f64 = 1.0;
+const CORRIDOR_ALPHA: f64 = 0.1;
+const SHRINK_ALPHA: f64 = 40.0;
+const SHRINK_TAU: f64 = 100.0;
 
 /// Look a preset up by its key.
 pub fn preset(name: &str) -> Result<&'static Preset> {

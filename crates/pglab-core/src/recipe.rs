@@ -1,46 +1,96 @@
-//! What fixes a run's state: its starting settings, every control change with the step it
-//! came at, and the step count. Replaying a recipe rebuilds the state bit for bit, which is
-//! what permalinks (and, later, a timeline to scrub) stand on.
+//! The run description: world, features, starting settings, every timed edit (knob changes
+//! and resets) and the number of steps. Replaying it rebuilds the run bit for bit; it is what
+//! permalinks, `pglab run --recipe/--link` and (later) a timeline stand on.
+//!
+//! Two codecs, both here so the page and the command line share them:
+//! - JSON: `{"preset", "world", "features", "start": {knob: value}, "changes": [{"step", knob: value}
+//!   or {"step", "reset": true}], "steps"}`; `world` is a built-in name or a world object.
+//! - the link query: `preset=..&world=..&features=..&critic=..&alpha=..&steps=N&changes=12:baseline=off;20:reset`.
+//!   Settings equal to the preset's (or, without one, the defaults) are left out.
 
 use crate::error::{Error, Result};
-use crate::estimators::Critic;
-use crate::settings::Settings;
+use crate::features::FeatureSet;
+use crate::json::{self, Value as Json};
+use crate::preset::{preset, Preset};
+use crate::settings::{value_text, Change, Knob, Settings, Value, LIVE_KNOBS};
+use crate::world::WorldSpec;
 
-/// One control change.
+/// Longest replay accepted.
+pub const MAX_REPLAY_STEPS: u64 = 1_000_000;
+/// Most timed edits a run description may hold.
+pub const MAX_CHANGES: usize = 100_000;
+/// Longest link query read.
+pub const MAX_QUERY_BYTES: usize = 1 << 20;
+
+/// A timed edit of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Change {
-    /// The estimator.
-    Critic(Critic),
-    /// The value baseline on or off.
-    Baseline(bool),
-    /// The step size alpha.
-    Alpha(f64),
-    /// K, episodes per sampled estimate.
-    Episodes(usize),
-    /// H, the episode cut.
-    Horizon(usize),
-    /// A new seed for the episode stream ("New sample").
-    Seed(u64),
+pub enum Edit {
+    /// A knob set to a value.
+    Set(Change),
+    /// theta back to 0, the step count to 0, the generator to the start of its seed.
+    Reset,
 }
 
-/// A replayable description of a run on the classic world.
+/// A replayable description of a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recipe {
-    /// The preset the run was loaded from, if any (it names the story; settings come from `start`).
+    /// The preset the run was loaded from, if any (it names the story, and supplies the
+    /// values a description leaves out).
     pub preset: Option<&'static str>,
-    /// The settings at step 0 (at the start or the last reset).
+    /// The world.
+    pub world: WorldSpec,
+    /// The policy's features.
+    pub features: FeatureSet,
+    /// The settings at the start.
     pub start: Settings,
-    /// Changes in the order made, each with the step count at which it was made.
-    pub changes: Vec<(u64, Change)>,
-    /// Steps taken.
+    /// Edits in the order made, each with the number of steps taken before it (counted from
+    /// the start of the run, across resets).
+    pub changes: Vec<(u64, Edit)>,
+    /// Steps taken in all.
     pub steps: u64,
 }
 
-/// Longest replay accepted: a permalink must never freeze the page.
-pub const MAX_REPLAY_STEPS: u64 = 1_000_000;
+/// What reading a link gave: the run (when the query names one) and a notice per part ignored.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkRead {
+    /// The run description, `None` when the query holds no key of ours.
+    pub recipe: Option<Recipe>,
+    /// One sentence per ignored part: what it was and why.
+    pub notices: Vec<String>,
+}
+
+fn bad(what: &str, why: String) -> Error {
+    Error::Parse {
+        what: what.to_string(),
+        why,
+    }
+}
 
 impl Recipe {
-    /// Check the order of the changes and the bounds of the step count.
+    /// A run of `preset` (or of the defaults on the classic world) with no steps.
+    pub fn fresh(preset: Option<&'static Preset>) -> Self {
+        match preset {
+            Some(p) => Recipe {
+                preset: Some(p.name),
+                // Every preset names a built-in world (a test checks it).
+                world: WorldSpec::builtin(p.world).unwrap_or_else(|_| WorldSpec::classic()),
+                features: p.features,
+                start: p.settings,
+                changes: Vec::new(),
+                steps: 0,
+            },
+            None => Recipe {
+                preset: None,
+                world: WorldSpec::classic(),
+                features: FeatureSet::Tabular,
+                start: Settings::default(),
+                changes: Vec::new(),
+                steps: 0,
+            },
+        }
+    }
+
+    /// Check the settings, the order of the edits and the bounds of the step count.
     pub fn validate(&self) -> Result<()> {
         self.start.validate()?;
         if self.steps > MAX_REPLAY_STEPS {
@@ -50,8 +100,15 @@ impl Recipe {
                 got: self.steps.to_string(),
             });
         }
+        if self.changes.len() > MAX_CHANGES {
+            return Err(Error::InvalidSetting {
+                name: "changes",
+                expected: "at most 100000 edits",
+                got: self.changes.len().to_string(),
+            });
+        }
         let mut last = 0;
-        for &(step, _) in &self.changes {
+        for &(step, edit) in &self.changes {
             if step < last || step > self.steps {
                 return Err(Error::InvalidSetting {
                     name: "changes",
@@ -59,8 +116,516 @@ impl Recipe {
                     got: step.to_string(),
                 });
             }
+            if let Edit::Set(c) = edit {
+                Change::new(c.knob(), c.value())?;
+            }
             last = step;
         }
         Ok(())
+    }
+
+    /// What a missing field falls back to: the preset's values, or the defaults.
+    fn base(&self) -> Recipe {
+        Recipe::fresh(self.preset.and_then(|name| preset(name).ok()))
+    }
+
+    // ---- JSON ----
+
+    /// The description as a JSON value (every start setting written, so it stands alone).
+    pub fn to_value(&self) -> Json {
+        let world = match self.world.builtin_name() {
+            Some(name) => Json::String(name.into()),
+            None => self.world.to_value(),
+        };
+        let start = LIVE_KNOBS
+            .iter()
+            .map(|&k| (k.spec().name.to_string(), json_of(self.start.get(k))))
+            .collect();
+        let changes = self
+            .changes
+            .iter()
+            .map(|&(step, edit)| {
+                let what = match edit {
+                    Edit::Set(c) => (c.knob().spec().name.to_string(), json_of(c.value())),
+                    Edit::Reset => ("reset".to_string(), Json::Bool(true)),
+                };
+                Json::Object(vec![("step".into(), Json::Number(step as f64)), what])
+            })
+            .collect();
+        Json::Object(vec![
+            (
+                "preset".into(),
+                self.preset.map_or(Json::Null, |p| Json::String(p.into())),
+            ),
+            ("world".into(), world),
+            ("features".into(), Json::String(self.features.name().into())),
+            ("start".into(), Json::Object(start)),
+            ("changes".into(), Json::Array(changes)),
+            ("steps".into(), Json::Number(self.steps as f64)),
+        ])
+    }
+
+    /// The description as compact JSON text.
+    pub fn to_json(&self) -> String {
+        json::write(&self.to_value())
+    }
+
+    /// Read a description from JSON text. Strict: any unknown key or bad value is an error
+    /// that names it. Start settings left out take the preset's values (or the defaults).
+    pub fn from_json(text: &str) -> Result<Self> {
+        const WHAT: &str = "the run description";
+        let v = json::parse(text, WHAT)?;
+        let Json::Object(members) = &v else {
+            return Err(bad(WHAT, format!("expected a JSON object, got {}", v.kind())));
+        };
+        const KEYS: [&str; 6] = ["preset", "world", "features", "start", "changes", "steps"];
+        if let Some((k, _)) = members.iter().find(|(k, _)| !KEYS.contains(&k.as_str())) {
+            return Err(bad(
+                WHAT,
+                format!(
+                    "unknown key \"{}\" (the keys are {})",
+                    json::clip(k),
+                    KEYS.join(", ")
+                ),
+            ));
+        }
+        let preset = match v.get("preset") {
+            None | Some(Json::Null) => None,
+            Some(Json::String(name)) => Some(preset(name)?),
+            Some(other) => {
+                return Err(bad(
+                    WHAT,
+                    format!("preset must be a preset name or null, got {}", other.kind()),
+                ))
+            }
+        };
+        let mut r = Recipe::fresh(preset);
+        match v.get("world") {
+            None => {}
+            Some(Json::String(name)) => r.world = WorldSpec::builtin(name)?,
+            Some(w @ Json::Object(_)) => r.world = WorldSpec::from_value(w)?,
+            Some(other) => {
+                return Err(bad(
+                    WHAT,
+                    format!(
+                        "world must be a built-in name or a world object, got {}",
+                        other.kind()
+                    ),
+                ))
+            }
+        }
+        match v.get("features") {
+            None => {}
+            Some(Json::String(name)) => r.features = FeatureSet::from_name(name)?,
+            Some(other) => {
+                return Err(bad(
+                    WHAT,
+                    format!("features must be a name, got {}", other.kind()),
+                ))
+            }
+        }
+        match v.get("start") {
+            None => {}
+            Some(Json::Object(fields)) => {
+                for (k, x) in fields {
+                    let knob = Knob::from_name(k).ok_or_else(|| {
+                        bad(
+                            WHAT,
+                            format!("start: unknown setting \"{}\" (the settings are {})", json::clip(k), knob_names()),
+                        )
+                    })?;
+                    r.start.apply(change_of(knob, x, &format!("start.{k}"))?);
+                }
+            }
+            Some(other) => {
+                return Err(bad(
+                    WHAT,
+                    format!("start must be an object, got {}", other.kind()),
+                ))
+            }
+        }
+        r.steps = match v.get("steps") {
+            None => 0,
+            Some(Json::Number(x)) if x.fract() == 0.0 && (0.0..=MAX_REPLAY_STEPS as f64).contains(x) => *x as u64,
+            Some(other) => {
+                return Err(bad(
+                    WHAT,
+                    format!(
+                        "steps must be a whole number from 0 to {MAX_REPLAY_STEPS}, got {}",
+                        json_text(other)
+                    ),
+                ))
+            }
+        };
+        match v.get("changes") {
+            None | Some(Json::Null) => {}
+            Some(Json::Array(items)) => {
+                if items.len() > MAX_CHANGES {
+                    return Err(bad(WHAT, format!("changes holds {} edits; at most {MAX_CHANGES} are read", items.len())));
+                }
+                for (i, item) in items.iter().enumerate() {
+                    r.changes.push(edit_of(item, i, r.steps)?);
+                }
+            }
+            Some(other) => {
+                return Err(bad(
+                    WHAT,
+                    format!("changes must be a list, got {}", other.kind()),
+                ))
+            }
+        }
+        r.validate()?;
+        Ok(r)
+    }
+
+    // ---- link query ----
+
+    /// The link query of this run. Settings equal to what a reader would assume (the
+    /// preset's, or the defaults) are left out; the step count is always written.
+    pub fn to_query(&self) -> String {
+        let base = self.base();
+        let mut parts: Vec<String> = Vec::new();
+        if let Some(p) = self.preset {
+            parts.push(format!("preset={p}"));
+        }
+        if self.world != base.world {
+            let w = match self.world.builtin_name() {
+                Some(name) => name.to_string(),
+                None => self.world.to_json(),
+            };
+            parts.push(format!("world={}", encode(&w)));
+        }
+        if self.features != base.features {
+            parts.push(format!("features={}", self.features.name()));
+        }
+        for k in LIVE_KNOBS {
+            let v = self.start.get(k);
+            if v != base.start.get(k) {
+                parts.push(format!("{}={}", k.spec().key, encode(&value_text(v))));
+            }
+        }
+        parts.push(format!("steps={}", self.steps));
+        if !self.changes.is_empty() {
+            let items: Vec<String> = self
+                .changes
+                .iter()
+                .map(|&(step, edit)| match edit {
+                    Edit::Set(c) => format!("{step}:{}={}", c.knob().spec().key, encode(&c.text())),
+                    Edit::Reset => format!("{step}:reset"),
+                })
+                .collect();
+            parts.push(format!("changes={}", items.join(";")));
+        }
+        parts.join("&")
+    }
+
+    /// Read a link query (with or without the leading `?`). Lenient, as a page must be: an
+    /// unknown key, a bad value or a bad change is left out and described in a notice, and
+    /// the field keeps the preset's value. `known` are keys the host page reads itself;
+    /// `max_steps` caps the replay (a notice says so).
+    pub fn from_query(query: &str, known: &[&str], max_steps: u64) -> LinkRead {
+        let mut notices = Vec::new();
+        let query = query.strip_prefix('?').unwrap_or(query);
+        if query.len() > MAX_QUERY_BYTES {
+            notices.push(format!(
+                "the link is {} bytes long; links longer than {MAX_QUERY_BYTES} are not read",
+                query.len()
+            ));
+            return LinkRead {
+                recipe: None,
+                notices,
+            };
+        }
+        // Decode every pair first; the last of a repeated key wins (with a notice).
+        let mut pairs: Vec<(String, String)> = Vec::new();
+        for part in query.split('&').filter(|p| !p.is_empty()) {
+            let (k, v) = part.split_once('=').unwrap_or((part, ""));
+            let (Some(k), Some(v)) = (decode(k), decode(v)) else {
+                notices.push(format!(
+                    "ignored {}: it is not valid percent-encoding",
+                    json::clip(part)
+                ));
+                continue;
+            };
+            if let Some(i) = pairs.iter().position(|(pk, _)| *pk == k) {
+                notices.push(format!("{} was given twice; the last is used", json::clip(&k)));
+                pairs.remove(i);
+            }
+            pairs.push((k, v));
+        }
+        let ours = |k: &str| {
+            matches!(k, "preset" | "world" | "features" | "steps" | "changes")
+                || Knob::from_key(k).is_some()
+        };
+        for (k, v) in &pairs {
+            if !ours(k) && !known.contains(&k.as_str()) {
+                notices.push(format!(
+                    "ignored {}={}: not a setting this page knows",
+                    json::clip(k),
+                    json::clip(v)
+                ));
+            }
+        }
+        if !pairs.iter().any(|(k, _)| ours(k)) {
+            return LinkRead {
+                recipe: None,
+                notices,
+            };
+        }
+        let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+
+        let preset = match get("preset") {
+            None => None,
+            Some(name) => match preset(name) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    notices.push(format!("ignored preset={}: {e}", json::clip(name)));
+                    None
+                }
+            },
+        };
+        let mut r = Recipe::fresh(preset);
+        if let Some(w) = get("world") {
+            let spec = if w.starts_with('{') {
+                WorldSpec::from_json(w)
+            } else {
+                WorldSpec::builtin(w)
+            };
+            match spec.and_then(|s| crate::world::World::new(s.clone()).map(|_| s)) {
+                Ok(s) => r.world = s,
+                Err(e) => notices.push(format!("ignored world: {e}")),
+            }
+        }
+        if let Some(f) = get("features") {
+            match FeatureSet::from_name(f) {
+                Ok(f) => r.features = f,
+                Err(e) => notices.push(format!("ignored features={}: {e}", json::clip(f))),
+            }
+        }
+        for k in LIVE_KNOBS {
+            if let Some(text) = get(k.spec().key) {
+                match Change::parse(k, text) {
+                    Ok(c) => {
+                        r.start.apply(c);
+                    }
+                    Err(e) => notices.push(format!(
+                        "ignored {}={}: {e}",
+                        k.spec().key,
+                        json::clip(text)
+                    )),
+                }
+            }
+        }
+        if let Some(text) = get("steps") {
+            match crate::settings::parse_whole(text) {
+                Some(n) if n as u64 <= MAX_REPLAY_STEPS => r.steps = n as u64,
+                _ => notices.push(format!(
+                    "ignored steps={}: steps must be a whole number from 0 to {MAX_REPLAY_STEPS}",
+                    json::clip(text)
+                )),
+            }
+        }
+        if r.steps > max_steps {
+            notices.push(format!(
+                "steps={} is more than this page replays at once; it stopped at {max_steps}",
+                r.steps
+            ));
+            r.steps = max_steps;
+        }
+        if let Some(list) = get("changes") {
+            let mut last = 0;
+            for item in list.split(';').map(str::trim).filter(|t| !t.is_empty()) {
+                if r.changes.len() == MAX_CHANGES {
+                    notices.push(format!("only the first {MAX_CHANGES} changes were used"));
+                    break;
+                }
+                match link_edit(item) {
+                    Ok((at, _)) if at < last => notices.push(format!(
+                        "ignored the change {}: changes must come in step order",
+                        json::clip(item)
+                    )),
+                    Ok((at, _)) if at > r.steps => notices.push(format!(
+                        "ignored the change {}: it comes after the last step ({})",
+                        json::clip(item),
+                        r.steps
+                    )),
+                    Ok((at, edit)) => {
+                        last = at;
+                        r.changes.push((at, edit));
+                    }
+                    Err(why) => notices.push(format!(
+                        "ignored the change {}: {why}",
+                        json::clip(item)
+                    )),
+                }
+            }
+        }
+        LinkRead {
+            recipe: Some(r),
+            notices,
+        }
+    }
+}
+
+fn knob_names() -> String {
+    LIVE_KNOBS
+        .iter()
+        .map(|k| k.spec().name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `STEP:KEY=VALUE` or `STEP:reset`.
+fn link_edit(item: &str) -> std::result::Result<(u64, Edit), String> {
+    const SHAPE: &str = "expected STEP:KEY=VALUE or STEP:reset, e.g. 30:critic=compatible";
+    let (at, what) = item.split_once(':').ok_or(SHAPE)?;
+    let at = crate::settings::parse_whole(at).ok_or(SHAPE)? as u64;
+    if what == "reset" {
+        return Ok((at, Edit::Reset));
+    }
+    let (key, value) = what.split_once('=').ok_or(SHAPE)?;
+    let knob = Knob::from_key(key).ok_or_else(|| {
+        format!(
+            "{} cannot change mid-run (one of {}, or reset)",
+            json::clip(key),
+            LIVE_KNOBS
+                .iter()
+                .map(|k| k.spec().key)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    Change::parse(knob, value)
+        .map(|c| (at, Edit::Set(c)))
+        .map_err(|e| e.to_string())
+}
+
+fn json_of(v: Value) -> Json {
+    match v {
+        Value::Name(n) => Json::String(n.into()),
+        Value::Switch(b) => Json::Bool(b),
+        Value::Number(x) => Json::Number(x),
+    }
+}
+
+fn json_text(v: &Json) -> String {
+    match v {
+        Json::Number(x) => x.to_string(),
+        Json::String(s) => format!("\"{}\"", json::clip(s)),
+        other => other.kind().to_string(),
+    }
+}
+
+/// A knob's value from JSON: a name as a string, a switch as a boolean, a number as a number.
+fn change_of(knob: Knob, v: &Json, what: &str) -> Result<Change> {
+    let spec = knob.spec();
+    let value = match v {
+        Json::String(s) => spec.parse(s).map_err(|e| bad("the run description", format!("{what}: {e}")))?,
+        Json::Bool(b) => Value::Switch(*b),
+        Json::Number(x) => Value::Number(*x),
+        other => {
+            return Err(bad(
+                "the run description",
+                format!("{what} must be {}, got {}", spec.expected(), other.kind()),
+            ))
+        }
+    };
+    Change::new(knob, value).map_err(|e| bad("the run description", format!("{what}: {e}")))
+}
+
+/// One element of `changes`: `{"step": N, KNOB: VALUE}` or `{"step": N, "reset": true}`.
+fn edit_of(item: &Json, i: usize, steps: u64) -> Result<(u64, Edit)> {
+    let what = format!("changes[{i}]");
+    let shape = || {
+        bad(
+            "the run description",
+            format!("{what} must be {{\"step\": N, SETTING: VALUE}} or {{\"step\": N, \"reset\": true}}"),
+        )
+    };
+    let Json::Object(members) = item else {
+        return Err(shape());
+    };
+    if members.len() != 2 {
+        return Err(shape());
+    }
+    let step = match item.get("step") {
+        Some(Json::Number(x)) if x.fract() == 0.0 && *x >= 0.0 && *x <= steps as f64 => *x as u64,
+        Some(_) => {
+            return Err(bad(
+                "the run description",
+                format!("{what}.step must be a whole number from 0 to the step count ({steps})"),
+            ))
+        }
+        None => return Err(shape()),
+    };
+    let (key, v) = members
+        .iter()
+        .find(|(k, _)| k != "step")
+        .ok_or_else(shape)?;
+    if key == "reset" {
+        return match v {
+            Json::Bool(true) => Ok((step, Edit::Reset)),
+            _ => Err(shape()),
+        };
+    }
+    let knob = Knob::from_name(key).ok_or_else(|| {
+        bad(
+            "the run description",
+            format!("{what}: unknown setting \"{}\" (the settings are {}, or reset)", json::clip(key), knob_names()),
+        )
+    })?;
+    Ok((step, Edit::Set(change_of(knob, v, &format!("{what}.{key}"))?)))
+}
+
+/// Percent-encode what a query value must not hold raw; `:`, `;`, `,` and `=` stay readable
+/// (the reader splits on `&` first, then on the first `=`).
+fn encode(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for b in text.bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'~' | b':' | b';' | b',' | b'=' => {
+                out.push(b as char)
+            }
+            _ => out.push_str(&format!("%{b:02X}")),
+        }
+    }
+    out
+}
+
+/// Decode `+` as a space and `%XX` as a byte; `None` on a malformed escape or bad UTF-8.
+fn decode(text: &str) -> Option<String> {
+    let b = text.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'+' => out.push(b' '),
+            b'%' => {
+                let hex = b.get(i + 1..i + 3)?;
+                let hex = std::str::from_utf8(hex).ok()?;
+                if !hex.bytes().all(|c| c.is_ascii_hexdigit()) {
+                    return None;
+                }
+                out.push(u8::from_str_radix(hex, 16).ok()?);
+                i += 2;
+            }
+            c => out.push(c),
+        }
+        i += 1;
+    }
+    String::from_utf8(out).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percent_decoding_is_strict() {
+        assert_eq!(decode("a%20b+c").as_deref(), Some("a b c"));
+        for bad in ["%", "%E", "%zz", "%E0%A4%A", "%FF"] {
+            assert_eq!(decode(bad), None, "{bad}");
+        }
+        assert_eq!(decode(&encode("{\"a\": [1, 2]} \u{e9}")).as_deref(), Some("{\"a\": [1, 2]} \u{e9}"));
     }
 }

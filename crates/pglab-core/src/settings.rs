@@ -1,8 +1,13 @@
-//! The knobs a person can turn while a run goes on, each validated with a message that says
-//! what it accepts.
+//! The knobs a person can turn while a run goes on, declared once.
+//!
+//! [`KNOBS`] names every knob with its link key, label, help and accepted values; the page
+//! builds its controls from it, the command line and the link codec check values with it, and
+//! an error message quotes it. A [`Change`] is one knob set to one value.
 
+use crate::critic::CriticBasis;
 use crate::error::{Error, Result};
 use crate::estimators::{Critic, SampleOptions};
+use crate::json;
 
 /// Largest step size accepted (larger steps only overflow theta).
 pub const MAX_ALPHA: f64 = 1e6;
@@ -12,16 +17,43 @@ pub const MAX_EPISODES: usize = 10_000;
 pub const MAX_HORIZON: usize = 10_000;
 /// The default episode cut H: gamma^200 = 7e-10 for gamma = 0.9, far below sampling noise.
 pub const DEFAULT_HORIZON: usize = 200;
+/// Largest seed: every whole number below 2^53 is exact in a JavaScript number.
+pub const MAX_SEED: u64 = (1 << 53) - 1;
+
+/// How the step size evolves (Theorem 3 asks for alpha_k -> 0 with sum alpha_k = infinity).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Schedule {
+    /// alpha_k = alpha.
+    Constant,
+    /// alpha_k = alpha / (1 + k / tau).
+    Shrinking,
+}
+
+impl Schedule {
+    /// The short name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Schedule::Constant => "constant",
+            Schedule::Shrinking => "shrinking",
+        }
+    }
+}
 
 /// The current settings of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
     /// Which estimator makes the step.
     pub critic: Critic,
+    /// The basis of the incompatible critic.
+    pub critic_features: CriticBasis,
     /// Subtract V(s) in REINFORCE.
     pub baseline: bool,
-    /// Step size alpha.
+    /// Step size alpha (alpha_0 under the shrinking schedule).
     pub alpha: f64,
+    /// Constant or shrinking step sizes.
+    pub schedule: Schedule,
+    /// tau of the shrinking schedule.
+    pub tau: f64,
     /// K, episodes per sampled estimate.
     pub episodes: usize,
     /// H, the episode cut.
@@ -30,12 +62,29 @@ pub struct Settings {
     pub seed: u64,
 }
 
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            critic: Critic::True,
+            critic_features: CriticBasis::Axes,
+            baseline: true,
+            alpha: 20.0,
+            schedule: Schedule::Constant,
+            tau: 100.0,
+            episodes: 1,
+            horizon: DEFAULT_HORIZON,
+            seed: 1,
+        }
+    }
+}
+
 impl Settings {
-    /// Check every field.
+    /// Check every field against [`KNOBS`].
     pub fn validate(&self) -> Result<()> {
-        check_alpha(self.alpha)?;
-        check_episodes(self.episodes)?;
-        check_horizon(self.horizon)
+        for knob in LIVE_KNOBS {
+            Change::new(knob, self.get(knob))?;
+        }
+        Ok(())
     }
 
     /// The sampled estimator's options.
@@ -46,43 +95,549 @@ impl Settings {
             baseline: self.baseline,
         }
     }
-}
 
-/// alpha must be finite and in (0, 1e6].
-pub fn check_alpha(alpha: f64) -> Result<()> {
-    if alpha.is_finite() && alpha > 0.0 && alpha <= MAX_ALPHA {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            name: "alpha",
-            expected: "a number greater than 0 and at most 1000000",
-            got: alpha.to_string(),
-        })
+    /// alpha_k for step k (counted from theta = 0).
+    pub fn step_size(&self, k: u64) -> f64 {
+        match self.schedule {
+            Schedule::Constant => self.alpha,
+            Schedule::Shrinking => self.alpha / (1.0 + k as f64 / self.tau),
+        }
+    }
+
+    /// The value of one knob.
+    pub fn get(&self, knob: Knob) -> Value {
+        match knob {
+            Knob::Critic => Value::Name(self.critic.name()),
+            Knob::CriticFeatures => Value::Name(self.critic_features.name()),
+            Knob::Baseline => Value::Switch(self.baseline),
+            Knob::Alpha => Value::Number(self.alpha),
+            Knob::Schedule => Value::Name(self.schedule.name()),
+            Knob::Tau => Value::Number(self.tau),
+            Knob::Episodes => Value::Number(self.episodes as f64),
+            Knob::Horizon => Value::Number(self.horizon as f64),
+            Knob::Seed => Value::Number(self.seed as f64),
+        }
+    }
+
+    /// Apply a (validated) change; returns whether anything changed.
+    pub fn apply(&mut self, change: Change) -> bool {
+        let before = *self;
+        match change {
+            Change::Critic(c) => self.critic = c,
+            Change::CriticFeatures(b) => self.critic_features = b,
+            Change::Baseline(b) => self.baseline = b,
+            Change::Alpha(a) => self.alpha = a,
+            Change::Schedule(s) => self.schedule = s,
+            Change::Tau(t) => self.tau = t,
+            Change::Episodes(k) => self.episodes = k,
+            Change::Horizon(h) => self.horizon = h,
+            Change::Seed(s) => self.seed = s,
+        }
+        *self != before
     }
 }
 
-/// K must be in 1..=10000.
-pub fn check_episodes(k: usize) -> Result<()> {
-    if (1..=MAX_EPISODES).contains(&k) {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            name: "episodes",
-            expected: "a whole number from 1 to 10000",
-            got: k.to_string(),
-        })
+/// A knob that can be turned while a run goes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Knob {
+    /// The estimator.
+    Critic,
+    /// The incompatible critic's features.
+    CriticFeatures,
+    /// The value baseline of sampled returns.
+    Baseline,
+    /// The step size alpha.
+    Alpha,
+    /// Constant or shrinking steps.
+    Schedule,
+    /// tau of the shrinking schedule.
+    Tau,
+    /// K, episodes per sampled estimate.
+    Episodes,
+    /// H, the episode cut.
+    Horizon,
+    /// The seed of the episode stream.
+    Seed,
+}
+
+/// Every live knob, in the order links write them.
+pub const LIVE_KNOBS: [Knob; 9] = [
+    Knob::Critic,
+    Knob::CriticFeatures,
+    Knob::Baseline,
+    Knob::Alpha,
+    Knob::Schedule,
+    Knob::Tau,
+    Knob::Episodes,
+    Knob::Horizon,
+    Knob::Seed,
+];
+
+/// A knob's value, as the table and the codecs see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// One of the knob's choices.
+    Name(&'static str),
+    /// On or off.
+    Switch(bool),
+    /// A number (whole for whole-number knobs).
+    Number(f64),
+}
+
+/// What a knob accepts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Accepts {
+    /// One of these (value, label) pairs.
+    Choice(&'static [(&'static str, &'static str)]),
+    /// On or off.
+    Switch,
+    /// A number in `[min, max]` (`min` excluded when `open_min`), whole when `whole`.
+    Number {
+        /// Least value.
+        min: f64,
+        /// Greatest value.
+        max: f64,
+        /// `min` itself is refused.
+        open_min: bool,
+        /// Only whole numbers.
+        whole: bool,
+        /// The slider's range and step on the page.
+        slider: Option<(f64, f64, f64)>,
+    },
+}
+
+/// One row of the table: everything about a setting that more than one place needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnobSpec {
+    /// The setting's name in run descriptions (`critic_features`).
+    pub name: &'static str,
+    /// Its key in links (`cf`).
+    pub key: &'static str,
+    /// Its label on the page ("Critic features").
+    pub label: &'static str,
+    /// One sentence of help.
+    pub help: &'static str,
+    /// What it accepts.
+    pub accepts: Accepts,
+    /// Its value when nothing (no preset) says otherwise.
+    pub default: Value,
+    /// Can it change while the run goes on? (World and features fix K; the rest do not.)
+    pub live: bool,
+}
+
+/// The estimators, for menus.
+pub const CRITIC_CHOICES: &[(&str, &str)] = &[
+    ("true", "True gradient (exact Q)"),
+    ("compatible", "Compatible critic"),
+    ("incompatible", "Incompatible critic"),
+    ("unweighted", "Compatible features, unweighted fit"),
+    ("natural", "Natural gradient"),
+    ("sampled", "Sampled returns (REINFORCE)"),
+];
+/// The policy feature sets, for menus.
+pub const FEATURE_CHOICES: &[(&str, &str)] = &[
+    ("tabular", "Tabular"),
+    ("rowcol", "Rows and columns"),
+    ("coords", "Coordinates"),
+    ("aliased", "Aliased: every state looks the same"),
+];
+/// The incompatible critic's bases, for menus.
+pub const CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
+    ("axes", "Axes (up = down, left = right)"),
+    ("tabular", "Tabular, uncentred"),
+    ("rowcol", "Rows and columns, uncentred"),
+    ("coords", "Coordinates, uncentred"),
+    ("aliased", "Aliased, uncentred"),
+];
+/// The built-in worlds, for menus.
+pub const WORLD_CHOICES: &[(&str, &str)] = &[("classic", "Classic 5 x 5"), ("corridor", "Short corridor")];
+/// The step-size schedules, for menus.
+pub const SCHEDULE_CHOICES: &[(&str, &str)] = &[
+    ("constant", "Constant"),
+    ("shrinking", "Shrinking: \u{3b1} / (1 + k / \u{3c4})"),
+];
+
+/// The whole table: the run-level settings (world, features) first, then the live knobs in
+/// [`LIVE_KNOBS`] order.
+pub const KNOBS: [KnobSpec; 11] = [
+    KnobSpec {
+        name: "world",
+        key: "world",
+        label: "World",
+        help: "The gridworld; a run description may also carry a world of its own.",
+        accepts: Accepts::Choice(WORLD_CHOICES),
+        default: Value::Name("classic"),
+        live: false,
+    },
+    KnobSpec {
+        name: "features",
+        key: "features",
+        label: "Policy features",
+        help: "phi(s, a): what the policy can tell apart. Changing it starts a new run.",
+        accepts: Accepts::Choice(FEATURE_CHOICES),
+        default: Value::Name("tabular"),
+        live: false,
+    },
+    KnobSpec {
+        name: "critic",
+        key: "critic",
+        label: "Critic",
+        help: "What estimates the gradient for each step.",
+        accepts: Accepts::Choice(CRITIC_CHOICES),
+        default: Value::Name("true"),
+        live: true,
+    },
+    KnobSpec {
+        name: "critic_features",
+        key: "cf",
+        label: "Critic features",
+        help: "What the incompatible critic is fit on.",
+        accepts: Accepts::Choice(CRITIC_FEATURE_CHOICES),
+        default: Value::Name("axes"),
+        live: true,
+    },
+    KnobSpec {
+        name: "baseline",
+        key: "baseline",
+        label: "Value baseline",
+        help: "Sampled returns: subtract V(s) from each return.",
+        accepts: Accepts::Switch,
+        default: Value::Switch(true),
+        live: true,
+    },
+    KnobSpec {
+        name: "alpha",
+        key: "alpha",
+        label: "Step size",
+        help: "alpha: how far each step moves theta.",
+        accepts: Accepts::Number {
+            min: 0.0,
+            max: MAX_ALPHA,
+            open_min: true,
+            whole: false,
+            slider: Some((0.5, 100.0, 0.5)),
+        },
+        default: Value::Number(20.0),
+        live: true,
+    },
+    KnobSpec {
+        name: "schedule",
+        key: "schedule",
+        label: "Step sizes",
+        help: "Constant, or shrinking as Theorem 3 asks (alpha_k -> 0, sum alpha_k = infinity).",
+        accepts: Accepts::Choice(SCHEDULE_CHOICES),
+        default: Value::Name("constant"),
+        live: true,
+    },
+    KnobSpec {
+        name: "tau",
+        key: "tau",
+        label: "Shrink after",
+        help: "tau: the step size has halved after tau steps.",
+        accepts: Accepts::Number {
+            min: 0.0,
+            max: 1e9,
+            open_min: true,
+            whole: false,
+            slider: Some((10.0, 1000.0, 10.0)),
+        },
+        default: Value::Number(100.0),
+        live: true,
+    },
+    KnobSpec {
+        name: "episodes",
+        key: "k",
+        label: "Episodes",
+        help: "Sampled returns: K episodes per step.",
+        accepts: Accepts::Number {
+            min: 1.0,
+            max: MAX_EPISODES as f64,
+            open_min: false,
+            whole: true,
+            slider: Some((1.0, 64.0, 1.0)),
+        },
+        default: Value::Number(1.0),
+        live: true,
+    },
+    KnobSpec {
+        name: "horizon",
+        key: "h",
+        label: "Episode cut",
+        help: "Sampled returns: an episode stops after H steps.",
+        accepts: Accepts::Number {
+            min: 1.0,
+            max: MAX_HORIZON as f64,
+            open_min: false,
+            whole: true,
+            slider: None,
+        },
+        default: Value::Number(DEFAULT_HORIZON as f64),
+        live: true,
+    },
+    KnobSpec {
+        name: "seed",
+        key: "seed",
+        label: "Episode seed",
+        help: "The seed of the sampled episodes.",
+        accepts: Accepts::Number {
+            min: 0.0,
+            max: MAX_SEED as f64,
+            open_min: false,
+            whole: true,
+            slider: None,
+        },
+        default: Value::Number(1.0),
+        live: true,
+    },
+];
+
+impl Knob {
+    /// Its row of [`KNOBS`].
+    pub fn spec(self) -> &'static KnobSpec {
+        let i = LIVE_KNOBS.iter().position(|&k| k == self).unwrap_or(0);
+        &KNOBS[2 + i]
+    }
+
+    /// The knob with this run-description name.
+    pub fn from_name(name: &str) -> Option<Knob> {
+        LIVE_KNOBS.into_iter().find(|k| k.spec().name == name)
+    }
+
+    /// The knob with this link key.
+    pub fn from_key(key: &str) -> Option<Knob> {
+        LIVE_KNOBS.into_iter().find(|k| k.spec().key == key)
     }
 }
 
-/// H must be in 1..=10000.
-pub fn check_horizon(h: usize) -> Result<()> {
-    if (1..=MAX_HORIZON).contains(&h) {
-        Ok(())
-    } else {
-        Err(Error::InvalidSetting {
-            name: "horizon",
-            expected: "a whole number from 1 to 10000",
-            got: h.to_string(),
+impl KnobSpec {
+    /// What it accepts, in words, for error messages.
+    pub fn expected(&self) -> String {
+        match self.accepts {
+            Accepts::Choice(list) => {
+                let names: Vec<&str> = list.iter().map(|&(v, _)| v).collect();
+                format!("one of {}", names.join(", "))
+            }
+            Accepts::Switch => "on or off".into(),
+            Accepts::Number {
+                min,
+                max,
+                open_min,
+                whole,
+                ..
+            } => {
+                let kind = if whole { "a whole number" } else { "a number" };
+                if open_min {
+                    format!("{kind} greater than {min} and at most {max}")
+                } else {
+                    format!("{kind} from {min} to {max}")
+                }
+            }
+        }
+    }
+
+    /// The error for a refused value.
+    pub fn refuse(&self, got: impl std::fmt::Display) -> Error {
+        Error::Knob {
+            name: self.name,
+            expected: self.expected(),
+            got: json::clip(&got.to_string()),
+        }
+    }
+
+    /// Check a value against the table (names must be one of the choices, numbers in range).
+    pub fn check(&self, v: Value) -> Result<Value> {
+        match (self.accepts, v) {
+            (Accepts::Choice(list), Value::Name(n)) => list
+                .iter()
+                .find(|&&(c, _)| c == n)
+                .map(|&(c, _)| Value::Name(c))
+                .ok_or_else(|| self.refuse(format!("'{n}'"))),
+            (Accepts::Switch, Value::Switch(b)) => Ok(Value::Switch(b)),
+            (
+                Accepts::Number {
+                    min,
+                    max,
+                    open_min,
+                    whole,
+                    ..
+                },
+                Value::Number(x),
+            ) => {
+                let above = if open_min { x > min } else { x >= min };
+                if x.is_finite() && above && x <= max && (!whole || x.fract() == 0.0) {
+                    Ok(Value::Number(x))
+                } else {
+                    Err(self.refuse(x))
+                }
+            }
+            (_, other) => Err(self.refuse(format!("{other:?}"))),
+        }
+    }
+
+    /// Read a value from its text form (a choice name, `on`/`off`, or a plain decimal
+    /// number: no hex, no `Infinity`, no whole number too large to be exact).
+    pub fn parse(&self, text: &str) -> Result<Value> {
+        let v = match self.accepts {
+            Accepts::Choice(list) => list
+                .iter()
+                .find(|&&(c, _)| c == text)
+                .map(|&(c, _)| Value::Name(c))
+                .ok_or_else(|| self.refuse(format!("'{text}'")))?,
+            Accepts::Switch => match text {
+                "on" | "true" => Value::Switch(true),
+                "off" | "false" => Value::Switch(false),
+                _ => return Err(self.refuse(format!("'{text}'"))),
+            },
+            Accepts::Number { whole, .. } => {
+                let x = if whole {
+                    parse_whole(text)
+                } else {
+                    parse_decimal(text)
+                };
+                Value::Number(x.ok_or_else(|| self.refuse(format!("'{text}'")))?)
+            }
+        };
+        self.check(v)
+    }
+}
+
+/// A whole number written with digits only, below 2^53.
+pub fn parse_whole(text: &str) -> Option<f64> {
+    if text.is_empty() || text.len() > 16 || !text.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let n: u64 = text.parse().ok()?;
+    (n <= MAX_SEED).then_some(n as f64)
+}
+
+/// A decimal number: `-?digits(.digits)?(e[+-]?digits)?`, finite.
+pub fn parse_decimal(text: &str) -> Option<f64> {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    let digits = |i: &mut usize| {
+        let s = *i;
+        while b.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i - s
+    };
+    if digits(&mut i) == 0 || text.len() > 40 {
+        return None;
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        if digits(&mut i) == 0 {
+            return None;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if digits(&mut i) == 0 {
+            return None;
+        }
+    }
+    if i != b.len() {
+        return None;
+    }
+    text.parse::<f64>().ok().filter(|x| x.is_finite())
+}
+
+/// One knob set to one value: what the page's controls send and run descriptions record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Change {
+    /// The estimator.
+    Critic(Critic),
+    /// The incompatible critic's basis.
+    CriticFeatures(CriticBasis),
+    /// The value baseline on or off.
+    Baseline(bool),
+    /// The step size alpha.
+    Alpha(f64),
+    /// The schedule.
+    Schedule(Schedule),
+    /// tau.
+    Tau(f64),
+    /// K, episodes per sampled estimate.
+    Episodes(usize),
+    /// H, the episode cut.
+    Horizon(usize),
+    /// A new seed for the episode stream ("New sample").
+    Seed(u64),
+}
+
+impl Change {
+    /// A checked change of `knob` to `v`.
+    pub fn new(knob: Knob, v: Value) -> Result<Change> {
+        let spec = knob.spec();
+        let v = spec.check(v)?;
+        let name = |v| match v {
+            Value::Name(n) => n,
+            _ => "",
+        };
+        let num = |v| match v {
+            Value::Number(x) => x,
+            _ => f64::NAN,
+        };
+        let bad = || spec.refuse(format!("{v:?}"));
+        Ok(match knob {
+            Knob::Critic => Change::Critic(Critic::from_name(name(v)).map_err(|_| bad())?),
+            Knob::CriticFeatures => {
+                Change::CriticFeatures(CriticBasis::from_name(name(v)).map_err(|_| bad())?)
+            }
+            Knob::Baseline => Change::Baseline(v == Value::Switch(true)),
+            Knob::Alpha => Change::Alpha(num(v)),
+            Knob::Schedule => Change::Schedule(match name(v) {
+                "shrinking" => Schedule::Shrinking,
+                _ => Schedule::Constant,
+            }),
+            Knob::Tau => Change::Tau(num(v)),
+            Knob::Episodes => Change::Episodes(num(v) as usize),
+            Knob::Horizon => Change::Horizon(num(v) as usize),
+            Knob::Seed => Change::Seed(num(v) as u64),
         })
+    }
+
+    /// Read `knob` from its text form.
+    pub fn parse(knob: Knob, text: &str) -> Result<Change> {
+        Change::new(knob, knob.spec().parse(text)?)
+    }
+
+    /// Which knob this sets.
+    pub fn knob(self) -> Knob {
+        match self {
+            Change::Critic(_) => Knob::Critic,
+            Change::CriticFeatures(_) => Knob::CriticFeatures,
+            Change::Baseline(_) => Knob::Baseline,
+            Change::Alpha(_) => Knob::Alpha,
+            Change::Schedule(_) => Knob::Schedule,
+            Change::Tau(_) => Knob::Tau,
+            Change::Episodes(_) => Knob::Episodes,
+            Change::Horizon(_) => Knob::Horizon,
+            Change::Seed(_) => Knob::Seed,
+        }
+    }
+
+    /// The value it sets.
+    pub fn value(self) -> Value {
+        let mut s = Settings::default();
+        s.apply(self);
+        s.get(self.knob())
+    }
+
+    /// The value in its text form (what links write): names, `on`/`off`, shortest numbers.
+    pub fn text(self) -> String {
+        value_text(self.value())
+    }
+}
+
+/// A value's text form.
+pub fn value_text(v: Value) -> String {
+    match v {
+        Value::Name(n) => n.to_string(),
+        Value::Switch(b) => if b { "on" } else { "off" }.to_string(),
+        Value::Number(x) => json::Num(x).to_string(),
     }
 }

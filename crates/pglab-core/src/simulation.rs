@@ -4,23 +4,30 @@
 
 use std::collections::VecDeque;
 
+use crate::critic::{fit_critic, Basis, CriticBasis, CriticFit, Weighting};
 use crate::error::{Error, Result};
-use crate::estimators::{cosine, estimate, norm, Critic, Exact};
+use crate::estimators::{cosine, estimate, norm, Critic, Oracle};
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
+use crate::features::{FeatureSet, Features};
 use crate::history::{History, Point};
 use crate::policy::Policy;
 use crate::preset::{preset, Preset};
-use crate::recipe::{Change, Recipe};
+use crate::recipe::{Edit, Recipe};
 use crate::rng::{generator, Generator};
-use crate::settings::{check_alpha, check_episodes, check_horizon, Settings};
-use crate::world::{World, N_ACTIONS};
+use crate::settings::{value_text, Change, Settings};
+use crate::world::{World, WorldSpec};
 
 /// Points kept on the return curve, however long the run.
 pub const HISTORY_POINTS: usize = 1024;
 /// Events kept in the log (older ones are dropped; the count of all is kept).
 pub const EVENT_LOG_LEN: usize = 200;
-/// "Reaching optimal" means J >= 0.99 J*.
+/// "Reaching optimal" means J >= J* - 0.01 |J*| (0.99 J* when J* > 0).
 pub const OPTIMAL_FRACTION: f64 = 0.99;
+
+/// True when `j` is within 1% of |J*| below J*.
+pub fn near_optimal(j: f64, optimal: f64) -> bool {
+    j >= optimal - (1.0 - OPTIMAL_FRACTION) * optimal.abs()
+}
 
 /// What one step recorded (SPEC 5), for the state theta_k the step started from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +42,10 @@ pub struct StepRecord {
     pub grad_norm: f64,
     /// The estimator used.
     pub critic: Critic,
+    /// The critic's relative error as an advantage function, when the estimator fits one.
+    pub critic_error: Option<f64>,
+    /// alpha_k, the step size used.
+    pub step_size: f64,
 }
 
 /// A step's record together with the vectors it used (for traces).
@@ -48,6 +59,8 @@ pub struct StepReport {
     pub grad: Vec<f64>,
     /// g_hat_k.
     pub estimate: Vec<f64>,
+    /// pi_theta_k, `pi[s * 4 + a]`.
+    pub policy: Vec<f64>,
 }
 
 /// What happened, for the event log.
@@ -60,7 +73,7 @@ pub enum EventKind {
         /// Its seed (or the override).
         seed: u64,
     },
-    /// J reached 0.99 J* for the first time.
+    /// J came within 1% of J* for the first time.
     ReachedOptimal {
         /// J at that step.
         ret: f64,
@@ -69,7 +82,7 @@ pub enum EventKind {
     },
     /// A control changed.
     Changed {
-        /// Which setting.
+        /// Which setting (its label).
         setting: &'static str,
         /// Old value, rendered.
         from: String,
@@ -102,7 +115,7 @@ impl Event {
                 format!("Loaded \u{201c}{title}\u{201d} (seed {seed})")
             }
             EventKind::ReachedOptimal { ret, optimal } => {
-                format!("Reached optimal: J = {ret:.4}, at least 99% of J* = {optimal:.4}")
+                format!("Reached optimal: J = {ret:.4}, within 1% of J* = {optimal:.4}")
             }
             EventKind::Changed { setting, from, to } => format!("{setting}: {from} \u{2192} {to}"),
             EventKind::Reset => "Reset: theta back to 0 (uniform policy)".to_string(),
@@ -115,6 +128,9 @@ impl Event {
 #[derive(Debug, Clone)]
 pub struct Simulation {
     world: World,
+    features: Features,
+    /// The features of the incompatible critic when they are a feature set.
+    critic_phi: Option<Features>,
     optimal: f64,
     preset: Option<&'static Preset>,
     settings: Settings,
@@ -123,26 +139,31 @@ pub struct Simulation {
     eval: Evaluation,
     grad: Vec<f64>,
     rng: Generator,
+    /// Steps since the start or the last reset (k of the step-size schedule).
     step: u64,
+    /// Steps since the start, across resets (the clock of the recipe).
+    clock: u64,
     reached: bool,
     last: Option<StepRecord>,
     history: History,
     events: VecDeque<Event>,
     events_total: u64,
-    /// Settings at step 0, and every change since, for [`Simulation::recipe`].
+    /// Settings at the start, and every edit since, for [`Simulation::recipe`].
     start: Settings,
-    changes: Vec<(u64, Change)>,
+    changes: Vec<(u64, Edit)>,
 }
 
 impl Simulation {
-    /// A run on `world` from theta = 0 with `settings`.
-    pub fn new(world: World, settings: Settings) -> Result<Self> {
+    /// A run on `world` with policy features `features`, from theta = 0 with `settings`.
+    pub fn new(world: World, features: FeatureSet, settings: Settings) -> Result<Self> {
         settings.validate()?;
-        let theta = vec![0.0; world.n_states() * N_ACTIONS];
-        let policy = Policy::from_theta(&world, &theta)?;
+        let features = Features::new(features, &world);
+        let theta = vec![0.0; features.dim()];
+        let policy = Policy::new(&world, &features, &theta)?;
         let eval = evaluate(&world, &policy)?;
-        let grad = policy_gradient(&world, &policy, &eval);
+        let grad = policy_gradient(&world, &features, &policy, &eval);
         let optimal = optimal_return(&world);
+        let critic_phi = critic_phi(settings.critic_features, &world);
         Ok(Simulation {
             optimal,
             preset: None,
@@ -152,8 +173,11 @@ impl Simulation {
             grad,
             rng: generator(settings.seed),
             settings,
+            features,
+            critic_phi,
             world,
             step: 0,
+            clock: 0,
             reached: false,
             last: None,
             history: History::new(HISTORY_POINTS),
@@ -164,44 +188,35 @@ impl Simulation {
         })
     }
 
-    /// A run of the named preset on the classic world; `seed` overrides the preset's.
+    /// A run of the named preset; `seed` overrides the preset's.
     pub fn from_preset(name: &str, seed: Option<u64>) -> Result<Self> {
         let p = preset(name)?;
-        let mut settings = p.settings;
+        let mut recipe = Recipe::fresh(Some(p));
         if let Some(seed) = seed {
-            settings.seed = seed;
+            recipe.start.apply(Change::Seed(seed));
         }
-        let mut sim = Simulation::new(World::classic(), settings)?;
-        sim.preset = Some(p);
-        sim.log(EventKind::Loaded {
-            title: p.title,
-            seed: settings.seed,
-        });
-        Ok(sim)
+        Simulation::from_recipe(&recipe)
     }
 
-    /// Take one ascent step theta <- theta + alpha g_hat with the current settings.
+    /// Take one ascent step theta <- theta + alpha_k g_hat with the current settings.
     ///
     /// On error (a non-finite estimate, theta or solve) nothing changes, not even the generator.
     pub fn step(&mut self) -> Result<StepReport> {
         let s = self.settings;
         let mut rng = self.rng.clone();
-        let exact = Exact {
-            world: &self.world,
-            policy: &self.policy,
-            eval: &self.eval,
-        };
-        let est = estimate(s.critic, exact, s.sample_options(), &mut rng);
+        let oracle = self.oracle();
+        let est = estimate(s.critic, oracle, self.basis(), s.sample_options(), &mut rng);
         if est.g_hat.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite("the gradient estimate"));
         }
+        let alpha = s.step_size(self.step);
         let theta: Vec<f64> = self
             .theta
             .iter()
             .zip(&est.g_hat)
-            .map(|(t, g)| t + s.alpha * g)
+            .map(|(t, g)| t + alpha * g)
             .collect();
-        let policy = Policy::from_theta(&self.world, &theta)?;
+        let policy = Policy::new(&self.world, &self.features, &theta)?;
         let eval = evaluate(&self.world, &policy)?;
         let record = StepRecord {
             step: self.step,
@@ -209,21 +224,24 @@ impl Simulation {
             alignment: cosine(&est.g_hat, &self.grad),
             grad_norm: norm(&self.grad),
             critic: s.critic,
+            critic_error: est.fit.as_ref().and_then(|f| f.error),
+            step_size: alpha,
         };
-        let grad = policy_gradient(&self.world, &policy, &eval);
+        let grad = policy_gradient(&self.world, &self.features, &policy, &eval);
         let old_theta = std::mem::replace(&mut self.theta, theta);
         let old_grad = std::mem::replace(&mut self.grad, grad);
-        self.policy = policy;
+        let old_policy = std::mem::replace(&mut self.policy, policy);
         self.eval = eval;
         self.rng = rng;
         self.step += 1;
+        self.clock += 1;
         self.last = Some(record);
         self.history.push(Point {
             step: record.step,
             ret: record.ret,
             alignment: record.alignment,
         });
-        if !self.reached && self.eval.j >= OPTIMAL_FRACTION * self.optimal {
+        if !self.reached && near_optimal(self.eval.j, self.optimal) {
             self.reached = true;
             self.log(EventKind::ReachedOptimal {
                 ret: self.eval.j,
@@ -235,7 +253,40 @@ impl Simulation {
             theta: old_theta,
             grad: old_grad,
             estimate: est.g_hat,
+            policy: old_policy.probs().to_vec(),
         })
+    }
+
+    /// What the exact estimators see now.
+    fn oracle(&self) -> Oracle<'_> {
+        Oracle {
+            world: &self.world,
+            features: &self.features,
+            policy: &self.policy,
+            eval: &self.eval,
+            grad: &self.grad,
+        }
+    }
+
+    /// The incompatible critic's basis now.
+    fn basis(&self) -> Basis<'_> {
+        match &self.critic_phi {
+            Some(f) => Basis::Phi(f),
+            None => Basis::Axes,
+        }
+    }
+
+    /// The critic the current estimator would fit at the current theta (the one the next
+    /// step uses), or `None` for estimators without one.
+    pub fn critic_fit(&self) -> Option<CriticFit> {
+        let o = self.oracle();
+        let (basis, weighting) = match self.settings.critic {
+            Critic::True | Critic::Sampled => return None,
+            Critic::Compatible | Critic::Natural => (Basis::Score(o.features), Weighting::OnPolicy),
+            Critic::Incompatible => (self.basis(), Weighting::OnPolicy),
+            Critic::Unweighted => (Basis::Score(o.features), Weighting::Uniform),
+        };
+        Some(fit_critic(basis, weighting, o.world, o.policy, o.eval))
     }
 
     /// Take up to `n` steps; stops at the first refused step and returns its error
@@ -248,15 +299,17 @@ impl Simulation {
     }
 
     /// theta back to 0, the step count to 0, the generator back to the start of its seed.
+    /// The run's description keeps everything before it (a link replays through the reset).
     pub fn reset(&mut self) {
-        self.theta.iter_mut().for_each(|t| *t = 0.0);
+        let theta = vec![0.0; self.features.dim()];
         // theta = 0 is finite and the world is valid, so these cannot fail; keep the old
         // state if they somehow do.
-        if let Ok(policy) = Policy::from_theta(&self.world, &self.theta) {
+        if let Ok(policy) = Policy::new(&self.world, &self.features, &theta) {
             if let Ok(eval) = evaluate(&self.world, &policy) {
-                self.grad = policy_gradient(&self.world, &policy, &eval);
+                self.grad = policy_gradient(&self.world, &self.features, &policy, &eval);
                 self.policy = policy;
                 self.eval = eval;
+                self.theta = theta;
             }
         }
         self.rng = generator(self.settings.seed);
@@ -264,105 +317,103 @@ impl Simulation {
         self.reached = false;
         self.last = None;
         self.history.clear();
-        self.start = self.settings;
-        self.changes.clear();
+        self.record(Edit::Reset);
         self.log(EventKind::Reset);
     }
 
     /// Reseed the episode stream (theta and the step count stay).
-    pub fn new_sample(&mut self, seed: u64) {
+    pub fn new_sample(&mut self, seed: u64) -> Result<()> {
+        Change::new(crate::settings::Knob::Seed, crate::settings::Value::Number(seed as f64))?;
         self.settings.seed = seed;
         self.rng = generator(seed);
-        self.record(Change::Seed(seed));
+        self.record(Edit::Set(Change::Seed(seed)));
         self.log(EventKind::NewSample { seed });
-    }
-
-    /// Switch the estimator; takes effect on the next step.
-    pub fn set_critic(&mut self, critic: Critic) {
-        if critic != self.settings.critic {
-            let from = self.settings.critic.name().to_string();
-            self.settings.critic = critic;
-            self.record(Change::Critic(critic));
-            self.changed("critic", from, critic.name().to_string());
-        }
-    }
-
-    /// Turn the value baseline on or off.
-    pub fn set_baseline(&mut self, on: bool) {
-        if on != self.settings.baseline {
-            self.settings.baseline = on;
-            self.record(Change::Baseline(on));
-            self.changed("baseline", on_off(!on).into(), on_off(on).into());
-        }
-    }
-
-    /// Set the step size alpha (finite, in (0, 1e6]).
-    pub fn set_alpha(&mut self, alpha: f64) -> Result<()> {
-        check_alpha(alpha)?;
-        if alpha != self.settings.alpha {
-            let from = self.settings.alpha.to_string();
-            self.settings.alpha = alpha;
-            self.record(Change::Alpha(alpha));
-            self.changed("step size", from, alpha.to_string());
-        }
         Ok(())
     }
 
-    /// Set K, episodes per sampled estimate (1..=10000).
-    pub fn set_episodes(&mut self, k: usize) -> Result<()> {
-        check_episodes(k)?;
-        if k != self.settings.episodes {
-            let from = self.settings.episodes.to_string();
-            self.settings.episodes = k;
-            self.record(Change::Episodes(k));
-            self.changed("episodes", from, k.to_string());
+    /// Turn one knob; takes effect on the next step. The value is checked against the knob
+    /// table; an unchanged value records nothing. A seed always restarts the episode stream.
+    pub fn set(&mut self, change: Change) -> Result<()> {
+        let knob = change.knob();
+        let change = Change::new(knob, change.value())?;
+        if let Change::Seed(seed) = change {
+            return self.new_sample(seed);
         }
+        let from = self.settings.get(knob);
+        if !self.settings.apply(change) {
+            return Ok(());
+        }
+        if let Change::CriticFeatures(b) = change {
+            self.critic_phi = critic_phi(b, &self.world);
+        }
+        self.record(Edit::Set(change));
+        self.changed(knob.spec().label, value_text(from), change.text());
         Ok(())
     }
 
-    /// Set H, the episode cut (1..=10000).
-    pub fn set_horizon(&mut self, h: usize) -> Result<()> {
-        check_horizon(h)?;
-        if h != self.settings.horizon {
-            let from = self.settings.horizon.to_string();
-            self.settings.horizon = h;
-            self.record(Change::Horizon(h));
-            self.changed("horizon", from, h.to_string());
+    /// Record an edit for the recipe. Before the first step an edit is folded into the
+    /// starting settings; two edits of one knob at the same step (a slider drag) become one.
+    fn record(&mut self, edit: Edit) {
+        if self.clock == 0 {
+            if let Edit::Set(c) = edit {
+                self.start.apply(c);
+            }
+            return;
         }
-        Ok(())
-    }
-
-    fn record(&mut self, change: Change) {
-        self.changes.push((self.step, change));
+        let same_step = self
+            .changes
+            .iter()
+            .rev()
+            .take_while(|(at, e)| *at == self.clock && *e != Edit::Reset);
+        let mut replace = None;
+        for (i, (_, e)) in same_step.enumerate() {
+            if let (Edit::Set(old), Edit::Set(new)) = (e, edit) {
+                if old.knob() == new.knob() {
+                    replace = Some(self.changes.len() - 1 - i);
+                    break;
+                }
+            }
+        }
+        // Two resets in a row at one step are one reset.
+        if edit == Edit::Reset && self.changes.last() == Some(&(self.clock, Edit::Reset)) {
+            return;
+        }
+        match replace {
+            Some(i) => self.changes[i].1 = edit,
+            None => self.changes.push((self.clock, edit)),
+        }
     }
 
     /// What fixes this run's state: replay it with [`Simulation::from_recipe`].
     pub fn recipe(&self) -> Recipe {
         Recipe {
             preset: self.preset.map(|p| p.name),
+            world: self.world.spec().clone(),
+            features: self.features.set(),
             start: self.start,
             changes: self.changes.clone(),
-            steps: self.step,
+            steps: self.clock,
         }
     }
 
-    /// Rebuild a run by replaying its recipe on the classic world: the same bits as the
-    /// original, generator included. Fails on an invalid recipe or a refused step.
+    /// Rebuild a run by replaying its recipe: the same bits as the original, generator
+    /// included. Fails on an invalid recipe or a refused step.
     pub fn from_recipe(recipe: &Recipe) -> Result<Self> {
         recipe.validate()?;
-        let mut sim = match recipe.preset {
-            Some(name) => {
-                let mut sim = Simulation::from_preset(name, Some(recipe.start.seed))?;
-                sim.settings = recipe.start;
-                sim.start = recipe.start;
-                sim
-            }
-            None => Simulation::new(World::classic(), recipe.start)?,
-        };
+        let world = World::new(recipe.world.clone())?;
+        let mut sim = Simulation::new(world, recipe.features, recipe.start)?;
+        if let Some(name) = recipe.preset {
+            let p = preset(name)?;
+            sim.preset = Some(p);
+            sim.log(EventKind::Loaded {
+                title: p.title,
+                seed: recipe.start.seed,
+            });
+        }
         let mut pending = recipe.changes.iter().peekable();
         for k in 0..=recipe.steps {
-            while let Some(&(_, change)) = pending.next_if(|(at, _)| *at == k) {
-                sim.apply(change)?;
+            while let Some(&(_, edit)) = pending.next_if(|(at, _)| *at == k) {
+                sim.apply(edit)?;
             }
             if k < recipe.steps {
                 sim.step()?;
@@ -371,17 +422,15 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Apply one change through its setter (so it is logged and recorded again).
-    pub fn apply(&mut self, change: Change) -> Result<()> {
-        match change {
-            Change::Critic(c) => self.set_critic(c),
-            Change::Baseline(b) => self.set_baseline(b),
-            Change::Alpha(a) => self.set_alpha(a)?,
-            Change::Episodes(k) => self.set_episodes(k)?,
-            Change::Horizon(h) => self.set_horizon(h)?,
-            Change::Seed(s) => self.new_sample(s),
+    /// Apply one edit through its setter (so it is logged and recorded again).
+    pub fn apply(&mut self, edit: Edit) -> Result<()> {
+        match edit {
+            Edit::Set(c) => self.set(c),
+            Edit::Reset => {
+                self.reset();
+                Ok(())
+            }
         }
-        Ok(())
     }
 
     fn changed(&mut self, setting: &'static str, from: String, to: String) {
@@ -411,7 +460,11 @@ impl Simulation {
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
-    /// theta, `theta[s * 4 + a]`.
+    /// The policy's features.
+    pub fn features(&self) -> &Features {
+        &self.features
+    }
+    /// theta in R^K (`theta[s * 4 + a]` for tabular features).
     pub fn theta(&self) -> &[f64] {
         &self.theta
     }
@@ -439,7 +492,11 @@ impl Simulation {
     pub fn step_count(&self) -> u64 {
         self.step
     }
-    /// True once J has reached 0.99 J*.
+    /// Steps since the start, across resets.
+    pub fn clock(&self) -> u64 {
+        self.clock
+    }
+    /// True once J has come within 1% of J*.
     pub fn reached_optimal(&self) -> bool {
         self.reached
     }
@@ -461,10 +518,15 @@ impl Simulation {
     }
 }
 
-fn on_off(b: bool) -> &'static str {
-    if b {
-        "on"
-    } else {
-        "off"
+/// The features an incompatible critic on `basis` needs built (none for the axes).
+fn critic_phi(basis: CriticBasis, world: &World) -> Option<Features> {
+    match basis {
+        CriticBasis::Axes => None,
+        CriticBasis::Set(f) => Some(Features::new(f, world)),
     }
+}
+
+/// A world by built-in name, for the command line and tests.
+pub fn builtin_world(name: &str) -> Result<World> {
+    World::new(WorldSpec::builtin(name)?)
 }

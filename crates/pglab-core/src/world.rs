@@ -1,9 +1,12 @@
-//! The gridworld: cells, walls, the goal (+1) and the trap (-1), deterministic moves.
+//! Gridworlds: cells, walls, terminal cells with their rewards, "swapped" cells whose moves
+//! are mirrored, a step reward and a discount.
 //!
-//! States are cells indexed `s = row * cols + col`. Goal, trap and walls are not decision
-//! states: they have no actions, V = 0 and d = 0. Everything else is "live".
+//! States are cells indexed `s = row * cols + col`. Terminals and walls are not decision
+//! states: they have no actions, V = 0 and d = 0. Everything else is "live". The file format
+//! is one JSON object (see [`WorldSpec::from_json`]).
 
 use crate::error::{Error, Result};
+use crate::json::{self, Value};
 
 /// The four moves, always in this order: up, right, down, left.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,8 +27,12 @@ pub const N_ACTIONS: usize = 4;
 /// The actions in their fixed order.
 pub const ACTIONS: [Action; N_ACTIONS] = [Action::Up, Action::Right, Action::Down, Action::Left];
 
-/// Largest side a world may have (editing up to 100 x 100 is on the roadmap).
+/// Largest side a world may have.
 pub const MAX_SIDE: usize = 100;
+/// Largest |reward| a world may pay (larger ones only overflow the solve).
+pub const MAX_REWARD: f64 = 1e6;
+/// Longest terminal name.
+pub const MAX_NAME: usize = 24;
 
 /// A grid cell, row 0 at the top.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -43,29 +50,339 @@ impl Cell {
     }
 }
 
+/// A terminal cell: entering it pays `reward` (on top of the step reward) and ends the episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Terminal {
+    /// Where it is.
+    pub at: Cell,
+    /// Paid on entering.
+    pub reward: f64,
+    /// What people call it ("goal", "trap").
+    pub name: String,
+}
+
 /// What a cell is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CellKind {
     /// A decision state.
     Open,
+    /// A decision state whose moves are mirrored (up <-> down, left <-> right).
+    Swapped,
     /// Impassable; a move into it leaves the agent in place.
     Wall,
-    /// Terminal, +1 on entering.
-    Goal,
-    /// Terminal, -1 on entering.
-    Trap,
+    /// Terminal number `i` of [`World::terminals`].
+    Terminal(usize),
 }
 
-/// A validated gridworld. Construct with [`World::new`] or [`World::classic`].
+/// The description of a world before validation: the fields of the file format.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldSpec {
+    /// Grid rows (1..=100).
+    pub rows: usize,
+    /// Grid columns (1..=100).
+    pub cols: usize,
+    /// Where every episode starts (a live cell).
+    pub start: Cell,
+    /// Discount, in (0, 1].
+    pub gamma: f64,
+    /// Paid on every move.
+    pub step_reward: f64,
+    /// The terminal cells (at least one).
+    pub terminals: Vec<Terminal>,
+    /// Impassable cells.
+    pub walls: Vec<Cell>,
+    /// Live cells whose moves are mirrored.
+    pub swapped: Vec<Cell>,
+}
+
+/// The built-in worlds, by the name the command line, links and the page use.
+pub const BUILTIN_WORLDS: [(&str, &str); 2] =
+    [("classic", "Classic 5 x 5"), ("corridor", "Short corridor")];
+
+impl WorldSpec {
+    /// The classic 5 x 5 world: start bottom-left, goal (+1) top-right, trap (-1) at (1, 3).
+    pub fn classic() -> Self {
+        WorldSpec {
+            rows: 5,
+            cols: 5,
+            start: Cell::new(4, 0),
+            gamma: 0.9,
+            step_reward: 0.0,
+            terminals: vec![
+                terminal(0, 4, 1.0, "goal"),
+                terminal(1, 3, -1.0, "trap"),
+            ],
+            walls: Vec::new(),
+            swapped: Vec::new(),
+        }
+    }
+
+    /// Sutton and Barto's short corridor: 1 x 4, every move costs 1, gamma = 1, and in the
+    /// second cell the moves are reversed. With features that cannot tell the cells apart the
+    /// best policy is stochastic.
+    pub fn corridor() -> Self {
+        WorldSpec {
+            rows: 1,
+            cols: 4,
+            start: Cell::new(0, 0),
+            gamma: 1.0,
+            step_reward: -1.0,
+            terminals: vec![terminal(0, 3, 0.0, "goal")],
+            walls: Vec::new(),
+            swapped: vec![Cell::new(0, 1)],
+        }
+    }
+
+    /// A built-in world by name (`classic`, `corridor`).
+    pub fn builtin(name: &str) -> Result<Self> {
+        match name {
+            "classic" => Ok(WorldSpec::classic()),
+            "corridor" => Ok(WorldSpec::corridor()),
+            _ => Err(Error::InvalidSetting {
+                name: "world",
+                expected: "classic, corridor, or a world file",
+                got: format!("'{}'", json::clip(name)),
+            }),
+        }
+    }
+
+    /// The name of the built-in world this is, if it is one.
+    pub fn builtin_name(&self) -> Option<&'static str> {
+        BUILTIN_WORLDS
+            .iter()
+            .map(|&(n, _)| n)
+            .find(|n| WorldSpec::builtin(n).as_ref() == Ok(self))
+    }
+
+    /// Read the file format: one JSON object with `rows`, `cols`, `start`, `gamma`,
+    /// `step_reward`, `terminals` (`[{at, reward, name}]`), `walls` and `swapped` (lists of
+    /// `[row, col]`). `step_reward`, `walls` and `swapped` may be left out; unknown keys are refused.
+    pub fn from_json(text: &str) -> Result<Self> {
+        WorldSpec::from_value(&json::parse(text, "the world")?)
+    }
+
+    /// [`WorldSpec::from_json`] on a parsed value.
+    pub fn from_value(v: &Value) -> Result<Self> {
+        let Value::Object(members) = v else {
+            return Err(world_err(format!(
+                "a world is a JSON object, got {}",
+                v.kind()
+            )));
+        };
+        const KEYS: [&str; 8] = [
+            "rows",
+            "cols",
+            "start",
+            "gamma",
+            "step_reward",
+            "terminals",
+            "walls",
+            "swapped",
+        ];
+        if let Some((k, _)) = members.iter().find(|(k, _)| !KEYS.contains(&k.as_str())) {
+            return Err(world_err(format!(
+                "unknown key \"{}\" (the keys are {})",
+                json::clip(k),
+                KEYS.join(", ")
+            )));
+        }
+        let need = |k: &str| {
+            v.get(k)
+                .ok_or_else(|| world_err(format!("the key \"{k}\" is missing")))
+        };
+        let side = |k: &str| -> Result<usize> {
+            match need(k)? {
+                Value::Number(x) if x.fract() == 0.0 && (1.0..=MAX_SIDE as f64).contains(x) => {
+                    Ok(*x as usize)
+                }
+                other => Err(world_err(format!(
+                    "{k} must be a whole number from 1 to {MAX_SIDE}, got {}",
+                    show(other)
+                ))),
+            }
+        };
+        let number = |k: &str, default: Option<f64>| -> Result<f64> {
+            match (v.get(k), default) {
+                (None, Some(d)) => Ok(d),
+                (None, None) => Err(world_err(format!("the key \"{k}\" is missing"))),
+                (Some(Value::Number(x)), _) => Ok(*x),
+                (Some(other), _) => Err(world_err(format!(
+                    "{k} must be a number, got {}",
+                    show(other)
+                ))),
+            }
+        };
+        let cells = |k: &str| -> Result<Vec<Cell>> {
+            match v.get(k) {
+                None => Ok(Vec::new()),
+                Some(Value::Array(items)) => items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| cell_of(c, &format!("{k}[{i}]")))
+                    .collect(),
+                Some(other) => Err(world_err(format!(
+                    "{k} must be a list of [row, col], got {}",
+                    show(other)
+                ))),
+            }
+        };
+        let terminals = match need("terminals")? {
+            Value::Array(items) => items
+                .iter()
+                .enumerate()
+                .map(|(i, t)| terminal_of(t, i))
+                .collect::<Result<Vec<_>>>()?,
+            other => {
+                return Err(world_err(format!(
+                    "terminals must be a list of {{at, reward, name}}, got {}",
+                    show(other)
+                )))
+            }
+        };
+        Ok(WorldSpec {
+            rows: side("rows")?,
+            cols: side("cols")?,
+            start: cell_of(need("start")?, "start")?,
+            gamma: number("gamma", None)?,
+            step_reward: number("step_reward", Some(0.0))?,
+            terminals,
+            walls: cells("walls")?,
+            swapped: cells("swapped")?,
+        })
+    }
+
+    /// The file format, as a JSON value (every key written).
+    pub fn to_value(&self) -> Value {
+        let cell = |c: &Cell| {
+            Value::Array(vec![
+                Value::Number(c.row as f64),
+                Value::Number(c.col as f64),
+            ])
+        };
+        let list = |cs: &[Cell]| Value::Array(cs.iter().map(cell).collect());
+        Value::Object(vec![
+            ("rows".into(), Value::Number(self.rows as f64)),
+            ("cols".into(), Value::Number(self.cols as f64)),
+            ("start".into(), cell(&self.start)),
+            ("gamma".into(), Value::Number(self.gamma)),
+            ("step_reward".into(), Value::Number(self.step_reward)),
+            (
+                "terminals".into(),
+                Value::Array(
+                    self.terminals
+                        .iter()
+                        .map(|t| {
+                            Value::Object(vec![
+                                ("at".into(), cell(&t.at)),
+                                ("reward".into(), Value::Number(t.reward)),
+                                ("name".into(), Value::String(t.name.clone())),
+                            ])
+                        })
+                        .collect(),
+                ),
+            ),
+            ("walls".into(), list(&self.walls)),
+            ("swapped".into(), list(&self.swapped)),
+        ])
+    }
+
+    /// The file format as compact JSON text.
+    pub fn to_json(&self) -> String {
+        json::write(&self.to_value())
+    }
+}
+
+fn terminal(row: usize, col: usize, reward: f64, name: &str) -> Terminal {
+    Terminal {
+        at: Cell::new(row, col),
+        reward,
+        name: name.to_string(),
+    }
+}
+
+fn world_err(why: String) -> Error {
+    Error::InvalidWorld(why)
+}
+
+/// A value quoted in a message: short, never the whole input.
+fn show(v: &Value) -> String {
+    match v {
+        Value::Number(x) => x.to_string(),
+        Value::String(s) => format!("\"{}\"", json::clip(s)),
+        other => other.kind().to_string(),
+    }
+}
+
+fn cell_of(v: &Value, what: &str) -> Result<Cell> {
+    let whole = |x: &Value| match x {
+        Value::Number(n) if n.fract() == 0.0 && (0.0..=MAX_SIDE as f64).contains(n) => {
+            Some(*n as usize)
+        }
+        _ => None,
+    };
+    match v {
+        Value::Array(rc) if rc.len() == 2 => match (whole(&rc[0]), whole(&rc[1])) {
+            (Some(row), Some(col)) => Ok(Cell::new(row, col)),
+            _ => Err(world_err(format!(
+                "{what} must be [row, col] with whole numbers from 0 to 99"
+            ))),
+        },
+        other => Err(world_err(format!(
+            "{what} must be [row, col], got {}",
+            show(other)
+        ))),
+    }
+}
+
+fn terminal_of(v: &Value, i: usize) -> Result<Terminal> {
+    let what = format!("terminals[{i}]");
+    let Value::Object(members) = v else {
+        return Err(world_err(format!(
+            "{what} must be {{at, reward, name}}, got {}",
+            show(v)
+        )));
+    };
+    if let Some((k, _)) = members
+        .iter()
+        .find(|(k, _)| !["at", "reward", "name"].contains(&k.as_str()))
+    {
+        return Err(world_err(format!(
+            "{what}: unknown key \"{}\" (the keys are at, reward, name)",
+            json::clip(k)
+        )));
+    }
+    let at = cell_of(
+        v.get("at")
+            .ok_or_else(|| world_err(format!("{what}.at is missing")))?,
+        &format!("{what}.at"),
+    )?;
+    let reward = match v.get("reward") {
+        Some(Value::Number(x)) => *x,
+        Some(other) => {
+            return Err(world_err(format!(
+                "{what}.reward must be a number, got {}",
+                show(other)
+            )))
+        }
+        None => return Err(world_err(format!("{what}.reward is missing"))),
+    };
+    let name = match v.get("name") {
+        Some(Value::String(s)) => s.clone(),
+        None => "terminal".to_string(),
+        Some(other) => {
+            return Err(world_err(format!(
+                "{what}.name must be a string, got {}",
+                show(other)
+            )))
+        }
+    };
+    Ok(Terminal { at, reward, name })
+}
+
+/// A validated gridworld. Construct with [`World::new`], [`World::classic`] or [`World::corridor`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
-    rows: usize,
-    cols: usize,
-    start: Cell,
-    goal: Cell,
-    trap: Cell,
-    walls: Vec<Cell>,
-    gamma: f64,
+    spec: WorldSpec,
     kinds: Vec<CellKind>,
     /// `next[s * 4 + a]`: the state a move leads to (only meaningful for live s).
     next: Vec<usize>,
@@ -73,40 +390,6 @@ pub struct World {
     rewards: Vec<f64>,
     /// The live states in index order.
     live: Vec<usize>,
-}
-
-/// The description of a world before validation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WorldSpec {
-    /// Grid rows (1..=100).
-    pub rows: usize,
-    /// Grid columns (1..=100).
-    pub cols: usize,
-    /// Where every episode starts (an open cell).
-    pub start: Cell,
-    /// +1 terminal.
-    pub goal: Cell,
-    /// -1 terminal.
-    pub trap: Cell,
-    /// Impassable cells.
-    pub walls: Vec<Cell>,
-    /// Discount, strictly between 0 and 1.
-    pub gamma: f64,
-}
-
-impl WorldSpec {
-    /// The classic 5 x 5 world of the paper's demo: start bottom-left, goal top-right, trap at (1, 3).
-    pub fn classic() -> Self {
-        WorldSpec {
-            rows: 5,
-            cols: 5,
-            start: Cell::new(4, 0),
-            goal: Cell::new(0, 4),
-            trap: Cell::new(1, 3),
-            walls: Vec::new(),
-            gamma: 0.9,
-        }
-    }
 }
 
 impl Default for World {
@@ -118,215 +401,267 @@ impl Default for World {
 impl World {
     /// The classic world (see [`WorldSpec::classic`]).
     pub fn classic() -> Self {
-        // The classic spec is valid by construction; fall back to an empty error path never taken.
         match World::new(WorldSpec::classic()) {
             Ok(w) => w,
-            Err(e) => unreachable!("classic world is valid: {e}"),
+            Err(e) => unreachable!("the classic world is valid: {e}"),
+        }
+    }
+
+    /// The short corridor (see [`WorldSpec::corridor`]).
+    pub fn corridor() -> Self {
+        match World::new(WorldSpec::corridor()) {
+            Ok(w) => w,
+            Err(e) => unreachable!("the corridor is valid: {e}"),
         }
     }
 
     /// Validate a description and build the transition table.
     pub fn new(spec: WorldSpec) -> Result<Self> {
-        let WorldSpec {
-            rows,
-            cols,
-            start,
-            goal,
-            trap,
-            walls,
-            gamma,
-        } = spec;
+        let (rows, cols) = (spec.rows, spec.cols);
         if rows == 0 || cols == 0 || rows > MAX_SIDE || cols > MAX_SIDE {
-            return Err(Error::InvalidWorld(format!(
-                "the grid is {rows} x {cols}; each side must be between 1 and {MAX_SIDE}"
+            return Err(world_err(format!(
+                "rows and cols must each be from 1 to {MAX_SIDE}; the grid is {rows} x {cols}"
             )));
         }
-        if rows * cols < 3 {
-            return Err(Error::InvalidWorld(
-                "the grid needs at least 3 cells (start, goal and trap)".into(),
-            ));
-        }
-        if !(gamma.is_finite() && gamma > 0.0 && gamma < 1.0) {
-            return Err(Error::InvalidWorld(format!(
-                "gamma is {gamma}; it must be strictly between 0 and 1"
+        let gamma = spec.gamma;
+        if !(gamma.is_finite() && gamma > 0.0 && gamma <= 1.0) {
+            return Err(world_err(format!(
+                "gamma must be greater than 0 and at most 1, got {gamma}"
             )));
         }
-        let inside = |c: Cell, what: &str| -> Result<()> {
-            if c.row < rows && c.col < cols {
+        let finite_reward = |x: f64, what: &str| -> Result<()> {
+            if x.is_finite() && x.abs() <= MAX_REWARD {
                 Ok(())
             } else {
-                Err(Error::InvalidWorld(format!(
-                    "the {what} ({}, {}) is outside the {rows} x {cols} grid",
+                Err(world_err(format!(
+                    "{what} must be a number from -{MAX_REWARD} to {MAX_REWARD}, got {x}"
+                )))
+            }
+        };
+        finite_reward(spec.step_reward, "step_reward")?;
+        if gamma == 1.0 && spec.step_reward > 0.0 {
+            return Err(world_err(
+                "with gamma = 1 the step_reward must be 0 or negative: a policy that never ends would earn an unbounded return".into(),
+            ));
+        }
+        if spec.terminals.is_empty() {
+            return Err(world_err(
+                "terminals is empty; a world needs at least one terminal cell".into(),
+            ));
+        }
+        let inside = |c: Cell, what: &str| -> Result<usize> {
+            if c.row < rows && c.col < cols {
+                Ok(c.row * cols + c.col)
+            } else {
+                Err(world_err(format!(
+                    "{what} ({}, {}) is outside the {rows} x {cols} grid",
                     c.row, c.col
                 )))
             }
         };
-        inside(start, "start")?;
-        inside(goal, "goal")?;
-        inside(trap, "trap")?;
-        if goal == trap {
-            return Err(Error::InvalidWorld(
-                "the goal and the trap are the same cell; put them apart".into(),
-            ));
-        }
-        if start == goal || start == trap {
-            return Err(Error::InvalidWorld(
-                "the start is on the goal or the trap; it must be an open cell".into(),
-            ));
-        }
+        // Fill the grid, refusing any cell named twice (by whatever role).
         let mut kinds = vec![CellKind::Open; rows * cols];
-        for &w in &walls {
-            inside(w, "wall")?;
-            let k = &mut kinds[w.row * cols + w.col];
-            if *k == CellKind::Wall {
-                return Err(Error::InvalidWorld(format!(
-                    "the wall ({}, {}) is listed twice",
-                    w.row, w.col
+        let mut owner: Vec<Option<String>> = vec![None; rows * cols];
+        let mut claim = |s: usize, kind: CellKind, what: String| -> Result<()> {
+            if let Some(first) = &owner[s] {
+                return Err(world_err(format!(
+                    "{what} is the same cell as {first}; every cell has one role"
                 )));
             }
-            *k = CellKind::Wall;
+            owner[s] = Some(what);
+            kinds[s] = kind;
+            Ok(())
+        };
+        for (i, w) in spec.walls.iter().enumerate() {
+            let what = format!("walls[{i}]");
+            claim(inside(*w, &what)?, CellKind::Wall, what)?;
         }
-        for (c, what) in [(start, "start"), (goal, "goal"), (trap, "trap")] {
-            if kinds[c.row * cols + c.col] == CellKind::Wall {
-                return Err(Error::InvalidWorld(format!(
-                    "the {what} ({}, {}) is on a wall",
-                    c.row, c.col
+        for (i, t) in spec.terminals.iter().enumerate() {
+            let what = format!("terminals[{i}] (\"{}\")", json::clip(&t.name));
+            finite_reward(t.reward, &format!("terminals[{i}].reward"))?;
+            if t.name.chars().count() > MAX_NAME || t.name.chars().any(char::is_control) {
+                return Err(world_err(format!(
+                    "terminals[{i}].name must be at most {MAX_NAME} printable characters"
                 )));
             }
+            claim(
+                inside(t.at, &format!("terminals[{i}]"))?,
+                CellKind::Terminal(i),
+                what,
+            )?;
         }
-        kinds[goal.row * cols + goal.col] = CellKind::Goal;
-        kinds[trap.row * cols + trap.col] = CellKind::Trap;
+        for (i, c) in spec.swapped.iter().enumerate() {
+            let what = format!("swapped[{i}]");
+            claim(inside(*c, &what)?, CellKind::Swapped, what)?;
+        }
+        let start = inside(spec.start, "the start")?;
+        match kinds[start] {
+            CellKind::Open | CellKind::Swapped => {}
+            _ => {
+                return Err(world_err(format!(
+                    "the start ({}, {}) is on {}; it must be a live cell",
+                    spec.start.row,
+                    spec.start.col,
+                    owner[start].as_deref().unwrap_or("another cell")
+                )))
+            }
+        }
 
         let mut next = vec![0; rows * cols * N_ACTIONS];
+        let mut rewards = vec![0.0; rows * cols * N_ACTIONS];
         for s in 0..rows * cols {
             let (r, c) = (s / cols, s % cols);
             for a in ACTIONS {
-                let target = match a {
-                    Action::Up if r > 0 => Some((r - 1, c)),
-                    Action::Right if c + 1 < cols => Some((r, c + 1)),
-                    Action::Down if r + 1 < rows => Some((r + 1, c)),
-                    Action::Left if c > 0 => Some((r, c - 1)),
+                // A swapped cell mirrors the move: up <-> down, right <-> left.
+                let m = if kinds[s] == CellKind::Swapped {
+                    ACTIONS[(a as usize + 2) % N_ACTIONS]
+                } else {
+                    a
+                };
+                let target = match m {
+                    Action::Up if r > 0 => Some(s - cols),
+                    Action::Right if c + 1 < cols => Some(s + 1),
+                    Action::Down if r + 1 < rows => Some(s + cols),
+                    Action::Left if c > 0 => Some(s - 1),
                     _ => None,
                 };
                 let to = match target {
-                    Some((tr, tc)) if kinds[tr * cols + tc] != CellKind::Wall => tr * cols + tc,
+                    Some(t) if kinds[t] != CellKind::Wall => t,
                     _ => s,
                 };
-                next[s * N_ACTIONS + a as usize] = to;
+                let k = s * N_ACTIONS + a as usize;
+                next[k] = to;
+                rewards[k] = spec.step_reward
+                    + match kinds[to] {
+                        CellKind::Terminal(i) => spec.terminals[i].reward,
+                        _ => 0.0,
+                    };
             }
         }
-        let rewards = next
-            .iter()
-            .map(|&to| match kinds[to] {
-                CellKind::Goal => 1.0,
-                CellKind::Trap => -1.0,
-                _ => 0.0,
-            })
+        let live: Vec<usize> = (0..rows * cols)
+            .filter(|&s| matches!(kinds[s], CellKind::Open | CellKind::Swapped))
             .collect();
-        let live = (0..rows * cols)
-            .filter(|&s| kinds[s] == CellKind::Open)
-            .collect();
-        let mut walls = walls;
-        walls.sort_unstable(); // smaller code than the stable sort, and equal cells were refused above
-        Ok(World {
-            rows,
-            cols,
-            start,
-            goal,
-            trap,
-            walls,
-            gamma,
+        let world = World {
+            spec,
             kinds,
             next,
             rewards,
             live,
-        })
+        };
+        if gamma == 1.0 {
+            if let Some(s) = world.stranded_cell() {
+                let c = world.cell(s);
+                return Err(world_err(format!(
+                    "with gamma = 1 every live cell must be able to reach a terminal, and ({}, {}) cannot (J would be undefined); wall it in, add a terminal, or use gamma below 1",
+                    c.row, c.col
+                )));
+            }
+        }
+        Ok(world)
     }
 
+    /// The first live cell (in index order) from which no terminal can be reached.
+    fn stranded_cell(&self) -> Option<usize> {
+        let n = self.n_states();
+        let mut reaches = vec![false; n];
+        // Backwards from the terminals: a live cell reaches one if some move leads to a cell
+        // that does. Repeat until nothing changes (at most n sweeps; each sweep is cheap).
+        for s in 0..n {
+            reaches[s] = matches!(self.kinds[s], CellKind::Terminal(_));
+        }
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for &s in &self.live {
+                if !reaches[s] && (0..N_ACTIONS).any(|a| reaches[self.next(s, a)]) {
+                    reaches[s] = true;
+                    changed = true;
+                }
+            }
+        }
+        self.live.iter().copied().find(|&s| !reaches[s])
+    }
+
+    /// The description this world was built from.
+    pub fn spec(&self) -> &WorldSpec {
+        &self.spec
+    }
     /// Grid rows.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.spec.rows
     }
     /// Grid columns.
     pub fn cols(&self) -> usize {
-        self.cols
+        self.spec.cols
     }
     /// Number of cells, `rows * cols` (every cell has a state index, live or not).
     pub fn n_states(&self) -> usize {
-        self.rows * self.cols
+        self.spec.rows * self.spec.cols
     }
     /// The start cell.
     pub fn start(&self) -> Cell {
-        self.start
+        self.spec.start
     }
-    /// The goal cell.
-    pub fn goal(&self) -> Cell {
-        self.goal
+    /// The terminals, as listed.
+    pub fn terminals(&self) -> &[Terminal] {
+        &self.spec.terminals
     }
-    /// The trap cell.
-    pub fn trap(&self) -> Cell {
-        self.trap
-    }
-    /// The walls, sorted.
+    /// The walls, as listed.
     pub fn walls(&self) -> &[Cell] {
-        &self.walls
+        &self.spec.walls
+    }
+    /// The swapped cells, as listed.
+    pub fn swapped(&self) -> &[Cell] {
+        &self.spec.swapped
     }
     /// The discount gamma.
     pub fn gamma(&self) -> f64 {
-        self.gamma
+        self.spec.gamma
+    }
+    /// The reward of every move.
+    pub fn step_reward(&self) -> f64 {
+        self.spec.step_reward
     }
     /// The state index of a cell: `row * cols + col`.
     pub fn index(&self, c: Cell) -> Result<usize> {
-        if c.row < self.rows && c.col < self.cols {
-            Ok(c.row * self.cols + c.col)
+        if c.row < self.rows() && c.col < self.cols() {
+            Ok(c.row * self.cols() + c.col)
         } else {
             Err(Error::OutOfGrid {
                 row: c.row,
                 col: c.col,
-                rows: self.rows,
-                cols: self.cols,
+                rows: self.rows(),
+                cols: self.cols(),
             })
         }
     }
     /// The cell of a state index.
     pub fn cell(&self, s: usize) -> Cell {
-        Cell::new(s / self.cols, s % self.cols)
+        Cell::new(s / self.cols(), s % self.cols())
     }
     /// The start state's index.
     pub fn start_index(&self) -> usize {
-        self.start.row * self.cols + self.start.col
+        self.spec.start.row * self.cols() + self.spec.start.col
     }
     /// What the cell of state `s` is.
     pub fn kind(&self, s: usize) -> CellKind {
         self.kinds[s]
     }
-    /// True for decision states (not goal, trap or wall).
+    /// True for decision states (open or swapped cells).
     pub fn is_live(&self, s: usize) -> bool {
-        self.kinds[s] == CellKind::Open
+        matches!(self.kinds[s], CellKind::Open | CellKind::Swapped)
     }
     /// Where action `a` leads from live state `s` (into an edge or a wall: stays put).
     pub fn next(&self, s: usize, a: usize) -> usize {
         self.next[s * N_ACTIONS + a]
     }
-    /// r(s, a): +1 for entering the goal, -1 for the trap, 0 otherwise.
+    /// r(s, a): the step reward, plus the terminal's reward when the move enters one.
     pub fn reward(&self, s: usize, a: usize) -> f64 {
         self.rewards[s * N_ACTIONS + a]
     }
     /// The live (decision) states in index order.
     pub fn live_states(&self) -> &[usize] {
         &self.live
-    }
-    /// The description this world was built from.
-    pub fn spec(&self) -> WorldSpec {
-        WorldSpec {
-            rows: self.rows,
-            cols: self.cols,
-            start: self.start,
-            goal: self.goal,
-            trap: self.trap,
-            walls: self.walls.clone(),
-            gamma: self.gamma,
-        }
     }
 }
 
@@ -339,46 +674,28 @@ mod tests {
         let w = World::classic();
         let s = w.start_index();
         assert_eq!(s, 20);
-        assert_eq!(
-            w.next(s, Action::Left as usize),
-            s,
-            "edge leaves the agent in place"
-        );
+        assert_eq!(w.next(s, Action::Left as usize), s, "edge leaves the agent in place");
         assert_eq!(w.next(s, Action::Up as usize), 15);
-        // (0, 3) -> right enters the goal (0, 4).
         assert_eq!(w.reward(3, Action::Right as usize), 1.0);
-        // (1, 2) -> right enters the trap (1, 3).
         assert_eq!(w.reward(7, Action::Right as usize), -1.0);
         assert!(!w.is_live(4) && !w.is_live(8));
     }
 
     #[test]
-    fn rejects_bad_worlds() {
-        let mut s = WorldSpec::classic();
-        s.trap = s.goal;
-        assert!(matches!(World::new(s), Err(Error::InvalidWorld(_))));
-        let mut s = WorldSpec::classic();
-        s.walls = vec![s.start];
-        assert!(World::new(s).is_err());
-        for g in [0.0, 1.0, -0.5, f64::NAN, f64::INFINITY] {
-            let mut s = WorldSpec::classic();
-            s.gamma = g;
-            assert!(World::new(s).is_err(), "gamma {g} must be refused");
-        }
-        let mut s = WorldSpec::classic();
-        s.rows = 0;
-        assert!(World::new(s).is_err());
-        let mut s = WorldSpec::classic();
-        s.goal = Cell::new(9, 9);
-        assert!(World::new(s).is_err());
+    fn corridor_mirrors_the_swapped_cell() {
+        let w = World::corridor();
+        assert_eq!(w.next(1, Action::Right as usize), 0);
+        assert_eq!(w.next(1, Action::Left as usize), 2);
+        assert_eq!(w.next(0, Action::Up as usize), 0);
+        assert_eq!(w.reward(2, Action::Right as usize), -1.0);
+        assert_eq!(w.kind(3), CellKind::Terminal(0));
+        assert_eq!(WorldSpec::corridor().builtin_name(), Some("corridor"));
     }
 
     #[test]
-    fn walls_block_moves() {
-        let mut s = WorldSpec::classic();
-        s.walls = vec![Cell::new(3, 0)];
-        let w = World::new(s).unwrap();
-        assert_eq!(w.next(20, Action::Up as usize), 20);
-        assert_eq!(w.kind(15), CellKind::Wall);
+    fn the_file_format_round_trips() {
+        for spec in [WorldSpec::classic(), WorldSpec::corridor()] {
+            assert_eq!(WorldSpec::from_json(&spec.to_json()).unwrap(), spec);
+        }
     }
 }

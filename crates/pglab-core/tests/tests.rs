@@ -4,6 +4,7 @@
 mod util;
 
 mod tests {
+    mod codec;
     mod estimators;
     mod exact;
     mod properties;

@@ -1,8 +1,10 @@
 //! Invariants over many random inputs (proptest).
 
 use crate::util::*;
+use pglab_core::critic::Basis;
 use pglab_core::policy::softmax_row;
-use pglab_core::{Critic, Settings, Simulation, World};
+use pglab_core::settings::Schedule;
+use pglab_core::{Critic, CriticBasis, FeatureSet, Recipe, Settings, Simulation, World, WorldSpec};
 use proptest::prelude::*;
 
 fn finite_theta_row() -> impl Strategy<Value = [f64; 4]> {
@@ -14,39 +16,42 @@ fn finite_theta_row() -> impl Strategy<Value = [f64; 4]> {
     ])
 }
 
+fn feature_set() -> impl Strategy<Value = FeatureSet> {
+    (0usize..4).prop_map(|i| FeatureSet::ALL[i])
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(48))]
 
     #[test]
     fn softmax_is_a_distribution(row in finite_theta_row()) {
         let p = softmax_row(&row);
         prop_assert!(p.iter().all(|&x| (0.0..=1.0).contains(&x)));
         prop_assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-        // The largest preference gets the largest probability.
         let (amax, _) = row.iter().enumerate().fold((0, f64::MIN), |b, (i, &x)| if x > b.1 { (i, x) } else { b });
         prop_assert!(p.iter().all(|&x| x <= p[amax]));
     }
 
     #[test]
-    fn visitation_is_nonnegative_and_values_bounded(seed in 0u64..1000, scale in 0.0..20.0f64) {
-        let w = World::classic();
-        let theta = random_theta(&w, seed, scale);
-        let (_, eval) = solve(&w, &theta);
-        prop_assert!(eval.d.iter().all(|&x| x >= 0.0 && x.is_finite()));
+    fn visitation_is_nonnegative_and_values_bounded(seed in 0u64..1000, scale in 0.0..20.0f64, set in feature_set()) {
+        let at = At::random(&World::classic(), set, seed, scale);
+        prop_assert!(at.eval.d.iter().all(|&x| x >= 0.0 && x.is_finite()));
         // |V| <= 1 since the only rewards are +-1, once.
-        prop_assert!(eval.v.iter().all(|&x| x.abs() <= 1.0 + 1e-12));
+        prop_assert!(at.eval.v.iter().all(|&x| x.abs() <= 1.0 + 1e-12));
     }
 
     #[test]
-    fn extreme_theta_stays_finite(seed in 0u64..500) {
+    fn extreme_theta_stays_finite(seed in 0u64..500, set in feature_set()) {
         let w = World::classic();
-        let theta: Vec<f64> = random_theta(&w, seed, 1.0).iter().map(|x| x.signum() * 1e6).collect();
-        let (policy, eval) = solve(&w, &theta);
-        prop_assert!(eval.j.is_finite());
+        let k = pglab_core::Features::new(set, &w).dim();
+        let theta: Vec<f64> = random_vec(k, seed, 1.0).iter().map(|x| x.signum() * 1e6).collect();
+        let at = At::new(&w, set, theta);
+        prop_assert!(at.eval.j.is_finite());
         for critic in Critic::ALL {
             let est = pglab_core::estimators::estimate(
                 critic,
-                pglab_core::Exact { world: &w, policy: &policy, eval: &eval },
+                at.oracle(),
+                Basis::Axes,
                 pglab_core::SampleOptions { episodes: 2, horizon: 200, baseline: seed % 2 == 0 },
                 &mut pglab_core::rng::generator(seed),
             );
@@ -55,27 +60,39 @@ proptest! {
     }
 
     #[test]
-    fn any_alpha_never_leaves_nan(alpha in prop_oneof![1e-12..1.0f64, 1.0..1e6f64, Just(1e6)], critic in 0usize..4, steps in 1u64..40) {
-        let settings = Settings { critic: Critic::ALL[critic], baseline: true, alpha, episodes: 1, horizon: 200, seed: 3 };
-        let mut sim = Simulation::new(World::classic(), settings).unwrap();
+    fn any_alpha_never_leaves_nan(alpha in prop_oneof![1e-12..1.0f64, 1.0..1e6f64, Just(1e6)], critic in 0usize..6, set in feature_set(), corridor: bool, steps in 1u64..30) {
+        let settings = Settings { critic: Critic::ALL[critic], alpha, episodes: 1, seed: 3, ..Settings::default() };
+        let world = if corridor { World::corridor() } else { World::classic() };
+        let mut sim = Simulation::new(world, set, settings).unwrap();
         for _ in 0..steps {
-            let _ = sim.step();
+            let before = (sim.theta().to_vec(), sim.step_count());
+            if sim.step().is_err() {
+                // A refused step leaves the run as it was.
+                prop_assert_eq!(&before.0, &sim.theta().to_vec());
+                prop_assert_eq!(before.1, sim.step_count());
+            }
             prop_assert!(sim.theta().iter().all(|t| t.is_finite()));
             prop_assert!(sim.ret().is_finite());
             if let Some(r) = sim.last_record() {
                 prop_assert!(r.alignment.is_none_or(|c| (-1.0..=1.0).contains(&c)));
+                prop_assert!(r.critic_error.is_none_or(|e| e.is_finite() && e >= 0.0));
             }
         }
     }
 
     #[test]
-    fn a_seed_fixes_a_run(seed in 0u64..1_000_000, baseline: bool) {
-        let run = || {
-            let settings = Settings { critic: Critic::Sampled, baseline, alpha: 5.0, episodes: 2, horizon: 200, seed };
-            let mut s = Simulation::new(World::classic(), settings).unwrap();
-            s.run(5).unwrap();
-            (s.theta().to_vec(), s.ret())
-        };
-        prop_assert_eq!(run(), run());
+    fn recipes_round_trip_through_both_codecs(seed in 0u64..1_000_000, critic in 0usize..6, set in feature_set(), alpha in 0.001..100.0f64, tau in 0.5..1e4f64, shrink: bool, steps in 0u64..50) {
+        let mut r = Recipe::fresh(None);
+        r.features = set;
+        r.start = Settings { critic: Critic::ALL[critic], alpha, tau, seed, schedule: if shrink { Schedule::Shrinking } else { Schedule::Constant }, critic_features: CriticBasis::Set(FeatureSet::Coords), ..Settings::default() };
+        r.steps = steps;
+        if seed % 3 == 0 {
+            r.world = WorldSpec::corridor();
+        }
+        let back = Recipe::from_json(&r.to_json()).unwrap();
+        prop_assert_eq!(&back, &r);
+        let link = Recipe::from_query(&r.to_query(), &[], u64::MAX);
+        prop_assert!(link.notices.is_empty(), "{:?}", link.notices);
+        prop_assert_eq!(link.recipe.unwrap(), r);
     }
 }

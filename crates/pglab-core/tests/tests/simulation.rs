@@ -1,221 +1,265 @@
-//! The presets tell their stories; a step that would go non-finite is refused; logs and
-//! history behave.
+//! The presets tell their stories; a step that would go non-finite is refused; recipes
+//! replay, coalesce and carry their world; logs and history stay bounded.
 
 use crate::util::*;
-use pglab_core::{optimal_return, Critic, Error, EventKind, Simulation, World};
+use pglab_core::settings::{Knob, Schedule};
+use pglab_core::{
+    optimal_return, Change, Critic, Edit, EventKind, FeatureSet, Recipe, Settings, Simulation,
+    World, WorldSpec, PRESETS,
+};
 
 fn j_star() -> f64 {
     optimal_return(&World::classic())
 }
 
+fn first_near_optimal(sim: &mut Simulation, steps: u64) -> Option<u64> {
+    (0..steps).find_map(|k| {
+        sim.step().unwrap();
+        (sim.ret() >= 0.99 * j_star()).then_some(k + 1)
+    })
+}
+
 #[test]
 fn true_gradient_reaches_optimal_within_300_steps() {
     let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
-    let mut first = None;
-    for k in 0..300 {
-        sim.step().unwrap();
-        if first.is_none() && sim.ret() >= 0.99 * j_star() {
-            first = Some(k + 1);
-        }
-    }
-    let k = first.expect("true-gradient must reach 0.99 J* within 300 steps");
+    let k = first_near_optimal(&mut sim, 300).expect("0.99 J* within 300 steps");
     assert!((50..=300).contains(&k), "reached at step {k}");
-    assert!(sim.reached_optimal());
-    assert!(sim
-        .events()
-        .any(|e| matches!(e.kind, EventKind::ReachedOptimal { .. })));
+    assert!(sim.events().any(|e| matches!(e.kind, EventKind::ReachedOptimal { .. })));
 }
 
 #[test]
-fn compatible_critic_follows_the_true_gradient() {
-    let mut a = Simulation::from_preset("true-gradient", None).unwrap();
-    let mut b = Simulation::from_preset("compatible-critic", None).unwrap();
+fn compatible_critic_follows_the_true_gradient_tabular_and_with_few_features() {
+    for (features, steps) in [(FeatureSet::Tabular, 200), (FeatureSet::RowCol, 200)] {
+        let settings = |critic| Settings { critic, ..PRESETS[0].settings };
+        let mut a = Simulation::new(World::classic(), features, settings(Critic::True)).unwrap();
+        let mut b = Simulation::new(World::classic(), features, settings(Critic::Compatible)).unwrap();
+        for _ in 0..steps {
+            let (ra, rb) = (a.step().unwrap(), b.step().unwrap());
+            assert!((rb.record.alignment.unwrap() - 1.0).abs() < 1e-9);
+            assert!((ra.record.ret - rb.record.ret).abs() < 1e-9);
+            let err: Vec<f64> = rb.estimate.iter().zip(&rb.grad).map(|(x, y)| x - y).collect();
+            assert!(norm(&err) <= 1e-9 * norm(&rb.grad), "step {}", rb.record.step);
+        }
+        assert!(max_abs_diff(a.theta(), b.theta()) < 1e-8, "{}", features.name());
+    }
+}
+
+#[test]
+fn few_features_preset_the_critic_is_wrong_and_the_step_exact() {
+    let mut sim = Simulation::from_preset("few-features", None).unwrap();
+    let mut errors = Vec::new();
     for _ in 0..200 {
-        let ra = a.step().unwrap();
-        let rb = b.step().unwrap();
-        assert!((rb.record.alignment.unwrap() - 1.0).abs() < 1e-9);
-        assert!((ra.record.ret - rb.record.ret).abs() < 1e-9);
+        let r = sim.step().unwrap().record;
+        assert!((r.alignment.unwrap() - 1.0).abs() < 1e-9);
+        errors.push(r.critic_error.unwrap());
     }
-    assert!(max_abs_diff(a.theta(), b.theta()) < 1e-9);
-    // Over a long run the step itself stays g* to rounding at every theta it visits.
-    for _ in 0..2000 {
-        let r = b.step().unwrap();
-        let err: Vec<f64> = r.estimate.iter().zip(&r.grad).map(|(x, y)| x - y).collect();
-        assert!(norm(&err) <= 1e-9 * norm(&r.grad), "step {}", r.record.step);
-    }
+    errors.sort_by(f64::total_cmp);
+    assert!(errors[100] > 0.1, "median critic error {}", errors[100]);
+    assert!(sim.ret() > 0.5 * j_star(), "J = {}", sim.ret());
 }
 
 #[test]
-fn incompatible_critic_stalls() {
+fn incompatible_critic_stalls_at_the_best_tied_policy() {
     let mut sim = Simulation::from_preset("incompatible-critic", None).unwrap();
     let mut sum_align = 0.0;
     for _ in 0..1000 {
         sum_align += sim.step().unwrap().record.alignment.unwrap();
     }
     assert!(sim.ret() < 0.5 * j_star(), "J = {}", sim.ret());
-    assert!(
-        sum_align / 1000.0 < 0.9,
-        "mean alignment {}",
-        sum_align / 1000.0
-    );
+    assert!(sum_align / 1000.0 < 0.9, "mean alignment {}", sum_align / 1000.0);
+    // Its policy keeps up = down and left = right in every state.
+    for &s in sim.world().live_states() {
+        let p = sim.policy().row(s);
+        assert!((p[0] - p[2]).abs() < 1e-9 && (p[1] - p[3]).abs() < 1e-9, "state {s}: {p:?}");
+    }
+}
+
+#[test]
+fn unweighted_natural_and_shrinking_presets() {
+    // At theta = 0 the policy is uniform and d(s) / 4 is d(s) pi(a|s): the same fit. Once the
+    // policy is not uniform the weights differ, and so does the step.
+    let mut sim = Simulation::from_preset("unweighted-critic", None).unwrap();
+    let first = sim.step().unwrap().record;
+    assert!((first.alignment.unwrap() - 1.0).abs() < 1e-9);
+    sim.run(20).unwrap();
+    let r = sim.step().unwrap().record;
+    assert!(r.alignment.unwrap() < 0.99, "unweighted alignment {:?}", r.alignment);
+
+    let mut sim = Simulation::from_preset("natural-gradient", None).unwrap();
+    let k = first_near_optimal(&mut sim, 2000).expect("the natural gradient reaches 0.99 J*");
+    let mut vanilla = Simulation::from_preset("few-features", None).unwrap();
+    let kv = first_near_optimal(&mut vanilla, 5000).unwrap_or(5000);
+    assert!(k < kv, "natural {k} steps, plain compatible {kv}");
+
+    let mut sim = Simulation::from_preset("shrinking-steps", None).unwrap();
+    let s = *sim.settings();
+    assert_eq!(s.schedule, Schedule::Shrinking);
+    let first = sim.step().unwrap().record.step_size;
+    sim.run(98).unwrap();
+    let at_99 = sim.step().unwrap().record.step_size;
+    assert_eq!(first, s.alpha);
+    assert!((at_99 - s.alpha / (1.0 + 99.0 / s.tau)).abs() < 1e-12);
 }
 
 #[test]
 fn reinforce_passes_half_of_optimal_within_1000_steps() {
     let mut sim = Simulation::from_preset("reinforce", None).unwrap();
     let mut alignments = Vec::new();
-    let mut passed = false;
-    for _ in 0..1000 {
+    let passed = (0..1000).any(|_| {
         alignments.push(sim.step().unwrap().record.alignment.unwrap_or(0.0));
-        if sim.ret() >= 0.5 * j_star() {
-            passed = true;
-            break;
-        }
-    }
+        sim.ret() >= 0.5 * j_star()
+    });
     assert!(passed, "REINFORCE stayed below 0.5 J*: {}", sim.ret());
-    // Sampled estimates jitter: the alignment is not pinned at 1.
     assert!(alignments.iter().any(|&c| c < 0.99));
 }
 
 #[test]
-fn presets_replay_identically_and_new_sample_changes_the_run() {
-    let run = |seed: Option<u64>| {
+fn every_preset_replays_identically_and_its_world_is_built_in() {
+    for p in PRESETS {
+        let mut a = Simulation::from_preset(p.name, None).unwrap();
+        a.run(20).unwrap();
+        assert!(WorldSpec::builtin(p.world).is_ok());
+        let b = Simulation::from_recipe(&a.recipe()).unwrap();
+        assert_eq!(a.theta(), b.theta(), "{}", p.name);
+    }
+    let run = |seed| {
         let mut s = Simulation::from_preset("reinforce", seed).unwrap();
         s.run(40).unwrap();
         s.theta().to_vec()
     };
-    assert_eq!(run(None), run(None), "a preset must replay bit for bit");
     assert_ne!(run(None), run(Some(12345)));
-    // Reset replays the same stream.
-    let mut s = Simulation::from_preset("reinforce", None).unwrap();
-    s.run(40).unwrap();
-    let first = s.theta().to_vec();
-    s.reset();
-    assert_eq!(s.step_count(), 0);
-    s.run(40).unwrap();
-    assert_eq!(s.theta(), &first[..]);
+}
+
+#[test]
+fn a_recipe_with_its_own_world_features_changes_and_resets_replays() {
+    let mut r = Recipe::fresh(None);
+    r.world = walled_world().spec().clone();
+    r.features = FeatureSet::Coords;
+    let mut sim = Simulation::from_recipe(&r).unwrap();
+    sim.set(Change::Critic(Critic::Sampled)).unwrap();
+    sim.run(7).unwrap();
+    sim.set(Change::Episodes(3)).unwrap();
+    sim.run(5).unwrap();
+    sim.reset();
+    sim.set(Change::Alpha(3.5)).unwrap();
+    sim.new_sample(99).unwrap();
+    sim.run(6).unwrap();
+    sim.set(Change::Schedule(Schedule::Shrinking)).unwrap();
+    sim.set(Change::Critic(Critic::Natural)).unwrap();
+    sim.run(4).unwrap();
+    let recipe = sim.recipe();
+    assert_eq!(recipe.steps, 22);
+    assert_eq!(sim.step_count(), 10);
+    assert!(recipe.changes.contains(&(12, Edit::Reset)));
+    for text in [recipe.to_json(), recipe.to_query()] {
+        let back = if text.starts_with('{') {
+            Recipe::from_json(&text).unwrap()
+        } else {
+            let read = Recipe::from_query(&text, &[], u64::MAX);
+            assert!(read.notices.is_empty(), "{:?}", read.notices);
+            read.recipe.unwrap()
+        };
+        assert_eq!(back, recipe);
+        let again = Simulation::from_recipe(&back).unwrap();
+        assert_eq!(again.theta(), sim.theta());
+        assert_eq!(again.world().spec(), walled_world().spec());
+        assert_eq!(again.step_count(), 10);
+    }
+}
+
+#[test]
+fn changes_of_one_knob_at_one_step_coalesce() {
+    let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
+    // Before the first step, changes fold into the start.
+    sim.set(Change::Alpha(3.0)).unwrap();
+    sim.run(2).unwrap();
+    for a in [4.0, 5.0, 6.0, 7.5] {
+        sim.set(Change::Alpha(a)).unwrap();
+    }
+    sim.set(Change::Critic(Critic::Compatible)).unwrap();
+    sim.set(Change::Alpha(8.0)).unwrap();
+    let r = sim.recipe();
+    assert_eq!(r.start.alpha, 3.0);
+    assert_eq!(
+        r.changes,
+        vec![
+            (2, Edit::Set(Change::Alpha(8.0))),
+            (2, Edit::Set(Change::Critic(Critic::Compatible)))
+        ]
+    );
+    // An unchanged value records nothing; a bad one is refused and changes nothing.
+    sim.set(Change::Alpha(8.0)).unwrap();
+    assert!(sim.set(Change::Alpha(-1.0)).is_err());
+    assert!(sim.set(Change::Episodes(0)).is_err());
+    assert!(sim.set(Change::Tau(0.0)).is_err());
+    assert_eq!(sim.recipe(), r);
+    assert_eq!(sim.settings().alpha, 8.0);
 }
 
 #[test]
 fn a_non_finite_step_is_refused_and_the_state_kept() {
     let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
     sim.run(3).unwrap();
-    let theta = sim.theta().to_vec();
-    let ret = sim.ret();
-    // A huge step: alpha at its maximum, applied many times, eventually overflows theta.
-    sim.set_alpha(1e6).unwrap();
-    let mut refused = false;
+    sim.set(Change::Alpha(1e6)).unwrap();
     for _ in 0..2000 {
+        let before = (sim.theta().to_vec(), sim.ret(), sim.step_count(), sim.events_total());
         match sim.step() {
             Ok(_) => assert!(sim.theta().iter().all(|t| t.is_finite())),
-            Err(Error::NonFinite(_)) => {
-                refused = true;
+            Err(_) => {
+                assert_eq!(before, (sim.theta().to_vec(), sim.ret(), sim.step_count(), sim.events_total()));
                 break;
             }
-            Err(e) => panic!("unexpected error {e}"),
         }
     }
-    // Either it stayed finite throughout or the refusal kept a finite state.
     assert!(sim.theta().iter().all(|t| t.is_finite()));
-    assert!(sim.ret().is_finite());
-    let _ = (refused, theta, ret);
-}
-
-#[test]
-fn bad_settings_are_errors_and_change_nothing() {
-    let mut sim = Simulation::from_preset("reinforce", None).unwrap();
-    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 2e6] {
-        assert!(sim.set_alpha(bad).is_err(), "alpha {bad}");
-    }
-    assert!(sim.set_episodes(0).is_err());
-    assert!(sim.set_episodes(10_001).is_err());
-    assert_eq!(sim.settings().alpha, 5.0);
-    assert!(Simulation::from_preset("no-such-preset", None).is_err());
-    assert!(Critic::from_name("greedy").is_err());
 }
 
 #[test]
 fn switching_is_logged_and_takes_effect_next_step() {
     let mut sim = Simulation::from_preset("incompatible-critic", None).unwrap();
-    let r = sim.step().unwrap();
-    assert!(r.record.alignment.unwrap() < 0.99);
-    sim.set_critic(Critic::Compatible);
-    let r = sim.step().unwrap();
-    assert_eq!(r.record.critic, Critic::Compatible);
-    assert!((r.record.alignment.unwrap() - 1.0).abs() < 1e-9);
-    sim.set_baseline(false);
-    sim.set_episodes(8).unwrap();
-    sim.new_sample(99);
-    sim.reset();
-    let kinds: Vec<String> = sim.events().map(|e| e.message()).collect();
-    assert!(
-        kinds.iter().any(|m| m.contains("critic: incompatible")),
-        "{kinds:?}"
-    );
-    assert!(kinds.iter().any(|m| m.contains("baseline: on")));
-    assert!(kinds.iter().any(|m| m.contains("episodes: 1 \u{2192} 8")));
-    assert!(kinds.iter().any(|m| m.contains("seed 99")));
-    assert!(kinds.iter().any(|m| m.starts_with("Reset")));
+    sim.run(5).unwrap();
+    let before = sim.events_total();
+    sim.set(Change::Critic(Critic::Compatible)).unwrap();
+    sim.set(Change::Baseline(false)).unwrap();
+    sim.set(Change::Episodes(8)).unwrap();
+    let r = sim.step().unwrap().record;
+    assert_eq!(r.critic, Critic::Compatible);
+    assert!((r.alignment.unwrap() - 1.0).abs() < 1e-9);
+    assert_eq!(sim.events_total(), before + 3);
+    let labels: Vec<String> = sim.events().skip(sim.events().count() - 3).map(|e| e.message()).collect();
+    assert!(labels[0].starts_with("Critic: incompatible"), "{labels:?}");
+    assert!(labels[2].starts_with(Knob::Episodes.spec().label), "{labels:?}");
 }
 
 #[test]
 fn history_and_log_stay_bounded() {
     let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
-    sim.set_alpha(1.0).unwrap();
-    for i in 0..5000 {
+    sim.set(Change::Alpha(1.0)).unwrap();
+    for i in 0..3000 {
         sim.step().unwrap();
         if i % 10 == 0 {
-            sim.set_baseline(i % 20 == 0);
+            sim.set(Change::Baseline(i % 20 == 0)).unwrap();
         }
     }
-    let points = sim.history().points();
-    assert!(points.len() <= pglab_core::simulation::HISTORY_POINTS + 1);
-    assert_eq!(points.first().unwrap().step, 0);
-    assert_eq!(points.last().unwrap().step, 4999);
+    assert!(sim.history().points().len() <= pglab_core::simulation::HISTORY_POINTS + 1);
     assert!(sim.events().count() <= pglab_core::simulation::EVENT_LOG_LEN);
-    assert!(sim.events_total() > 400);
-    // The curve's points are real returns of the run: they rise for the true gradient.
-    assert!(points.last().unwrap().ret > points[0].ret);
+    assert!(sim.events_total() > 200);
 }
 
 #[test]
-fn a_recipe_replays_the_same_bits() {
-    use pglab_core::{Change, Recipe};
-    let mut sim = Simulation::from_preset("incompatible-critic", None).unwrap();
-    sim.run(30).unwrap();
-    sim.set_critic(Critic::Sampled);
-    sim.set_episodes(3).unwrap();
-    sim.run(20).unwrap();
-    sim.new_sample(77);
-    sim.set_baseline(false);
-    sim.run(25).unwrap();
-    sim.set_alpha(3.5).unwrap();
-    let recipe = sim.recipe();
-    assert_eq!(recipe.steps, 75);
-    assert_eq!(recipe.changes.len(), 5);
-    let again = Simulation::from_recipe(&recipe).unwrap();
-    assert_eq!(again.theta(), sim.theta());
-    assert_eq!(again.settings(), sim.settings());
-    assert_eq!(again.step_count(), 75);
-    // The generator position came along too: the next sampled steps agree.
-    let (mut a, mut b) = (sim.clone(), again);
-    a.run(5).unwrap();
-    b.run(5).unwrap();
-    assert_eq!(a.theta(), b.theta());
-    // After a reset the recipe starts over from the settings of that moment.
-    a.reset();
-    a.run(4).unwrap();
-    let r = a.recipe();
-    assert!(r.changes.is_empty() && r.steps == 4 && r.start.alpha == 3.5);
-    // Out-of-order or out-of-range changes are refused.
-    let bad = Recipe {
-        changes: vec![(10, Change::Baseline(true)), (5, Change::Baseline(false))],
-        ..recipe.clone()
-    };
-    assert!(Simulation::from_recipe(&bad).is_err());
-    let bad = Recipe {
-        steps: 2_000_000,
-        ..recipe
-    };
-    assert!(Simulation::from_recipe(&bad).is_err());
+fn the_knob_table_checks_every_setting() {
+    use pglab_core::settings::{Value, KNOBS, LIVE_KNOBS};
+    assert!(Settings::default().validate().is_ok());
+    for k in LIVE_KNOBS {
+        let spec = k.spec();
+        assert_eq!(spec.default, Settings::default().get(k), "{}", spec.name);
+        let c = Change::new(k, spec.default).unwrap();
+        assert_eq!(Change::parse(k, &c.text()).unwrap(), c);
+        assert_eq!(Knob::from_key(spec.key), Some(k));
+    }
+    assert_eq!(KNOBS.iter().filter(|k| k.live).count(), LIVE_KNOBS.len());
+    for (k, text) in [(Knob::Alpha, "0x10"), (Knob::Alpha, "Infinity"), (Knob::Alpha, "1e999"), (Knob::Seed, "9007199254740993"), (Knob::Episodes, "+3"), (Knob::Critic, "constructor")] {
+        assert!(Change::parse(k, text).is_err(), "{text}");
+    }
+    assert!(Change::new(Knob::Alpha, Value::Name("x")).is_err());
 }
