@@ -20,8 +20,13 @@
 // <script type="module" src="article/article.js"> to the head. Nothing loads from outside the
 // origin: the math is plain MathML, rendered natively by the browser.
 //
+// The page runs under a Content-Security-Policy without 'unsafe-inline', which refuses style
+// attributes: the few inline styles temml writes become classes (STYLE_CLASSES, with their
+// rules in article.css), and no style attribute, <style> element or inline script may remain.
+//
 // Failures are loud: a missing marker, a formula temml cannot parse, an unbalanced $, math in
-// an attribute, or an id that clashes print "render-article: FILE:LINE: ..." and exit 1.
+// an attribute, an id that clashes, an inline style temml writes that has no class yet, or
+// anything inline the policy refuses print "render-article: FILE:LINE: ..." and exit 1.
 
 import { readFileSync, writeFileSync, renameSync, mkdirSync, copyFileSync, existsSync } from 'node:fs';
 import path from 'node:path';
@@ -42,12 +47,63 @@ const MACROS = {
   '\\dd': '\\partial',
 };
 
+/**
+ * The inline styles temml writes, each as the class that replaces it; the rules are in
+ * article.css. Keys are the declarations with white space removed.
+ */
+export const STYLE_CLASSES = {
+  'display:blockmath;': 'tml-style-block', // <math display="block">
+  'math-depth:0;': 'tml-style-depth0', // accents such as \hat, \bar
+  'padding-left:0em;padding-right:0em;': 'tml-style-pad0', // the outer cells of aligned
+};
+
 export class RenderError extends Error {}
 
 function lineOf(text, offset) {
   let line = 1;
   for (let i = 0; i < offset && i < text.length; i++) if (text.charCodeAt(i) === 10) line++;
   return line;
+}
+
+/**
+ * Replace each style attribute in temml's `mathml` by its class in STYLE_CLASSES. An inline
+ * style with no class throws: `what()` names the formula.
+ */
+export function stylesToClasses(mathml, what) {
+  return mathml.replace(/<[a-zA-Z][^>]*>/g, (tag) => {
+    const style = tag.match(/\sstyle="([^"]*)"/);
+    if (!style) return tag;
+    const key = style[1].replace(/\s+/g, '');
+    const cls = STYLE_CLASSES[key];
+    if (!cls) {
+      throw new RenderError(`${what()}: temml writes style="${style[1]}", which the page's Content-Security-Policy refuses (add a class for it to STYLE_CLASSES and article.css)`);
+    }
+    const bare = tag.replace(style[0], '');
+    return /\sclass="/.test(bare) ? bare.replace(/\sclass="([^"]*)"/, (_, c) => ` class="${c} ${cls}"`) : bare.replace(/^<[a-zA-Z]+/, (t) => `${t} class="${cls}"`);
+  });
+}
+
+/**
+ * Throw if `html` holds anything inline that a Content-Security-Policy without
+ * 'unsafe-inline' refuses: a style attribute, a <style> element, an inline script or an
+ * on* event handler attribute. Comments are skipped. `file` is only used in messages.
+ */
+export function assertNothingInline(html, file) {
+  const tags = /<!--[\s\S]*?-->|<([a-zA-Z][a-zA-Z0-9-]*)((?:[\s/][^>]*)?)>/g;
+  for (let m; (m = tags.exec(html)); ) {
+    const [whole, name, attrs = ''] = m;
+    if (!name) continue;
+    const at = () => `${file}:${lineOf(html, m.index)}`;
+    const tag = name.toLowerCase();
+    if (tag === 'style') throw new RenderError(`${at()}: a <style> element, which the page's Content-Security-Policy refuses (use a stylesheet)`);
+    if (tag === 'script' && !/\ssrc=/i.test(attrs) && !/\stype="application\/(ld\+)?json"/i.test(attrs)) {
+      throw new RenderError(`${at()}: an inline <script>, which the page's Content-Security-Policy refuses (use a file)`);
+    }
+    const attr = attrs.replace(/"[^"]*"|'[^']*'/g, '""').match(/\s(style|on[a-z]+)\s*=/i);
+    if (attr) {
+      throw new RenderError(`${at()}: an inline ${attr[1]} attribute, which the page's Content-Security-Policy refuses: ${whole.slice(0, 120)}`);
+    }
+  }
 }
 
 function decodeEntities(tex) {
@@ -124,6 +180,7 @@ export function renderMath(src, file) {
       const msg = String(err && err.message ? err.message : err).split('\n')[0].trim();
       throw new RenderError(`${where(m.index)}: bad TeX ${whole.replace(/\s+/g, ' ')} (${msg})`);
     }
+    mathml = stylesToClasses(mathml, () => `${where(m.index)}: ${whole.replace(/\s+/g, ' ').slice(0, 80)}`);
     count++;
     out += displayMode ? `<span class="math-display">${mathml}</span>` : mathml;
   }
@@ -170,6 +227,7 @@ export function renderRegions(srcDir, { withTour }) {
       const file = path.join(srcDir, f);
       if (!existsSync(file)) throw new RenderError(`${file}: source fragment not found`);
       const { html, count } = renderMath(readFileSync(file, 'utf8'), file);
+      assertNothingInline(html, file);
       formulas += count;
       const prior = new Set(used);
       const anchored = anchorHeadings(html, file, used);
@@ -236,6 +294,7 @@ export function render(dist, { src = DEFAULT_SRC } = {}) {
   const pagePath = path.join(dist, 'index.html');
   if (!existsSync(pagePath)) throw new RenderError(`${pagePath}: not found (run the build first)`);
   let page = readFileSync(pagePath, 'utf8');
+  assertNothingInline(page, pagePath);
   for (const name of ['BEFORE', 'AFTER']) {
     if (!hasRegion(page, name)) fillRegion(page, name, '', pagePath); // throws the precise message
   }
@@ -254,6 +313,8 @@ export function render(dist, { src = DEFAULT_SRC } = {}) {
     page = fillRegion(page, name, regions[name], pagePath);
   }
   page = injectHead(page);
+  // The shell and each fragment were checked; this holds the renderer itself to it.
+  assertNothingInline(page, `${pagePath} (as rendered)`);
 
   const assetDir = path.join(dist, 'article');
   mkdirSync(assetDir, { recursive: true });

@@ -246,6 +246,55 @@ test('a broken formula fails loudly, naming the file and the TeX', () => {
   rmSync(dir, { recursive: true, force: true });
 });
 
+test('no inline style is left: temml\'s become classes that article.css defines', () => {
+  const tags = page.replace(/<!--[\s\S]*?-->/g, '').match(/<[a-zA-Z][^>]*>/g);
+  const styled = tags.filter((t) => /\sstyle\s*=/i.test(t.replace(/"[^"]*"/g, '""')));
+  assert.deepEqual(styled, [], 'the page\'s Content-Security-Policy refuses style attributes');
+  assert.doesNotMatch(page, /<style[\s>]/);
+  const css = readFileSync(path.join(SRC, 'article.css'), 'utf8');
+  for (const cls of ['tml-style-block', 'tml-style-depth0', 'tml-style-pad0']) {
+    assert.ok(page.includes(cls), `${cls} is used`);
+    assert.match(css, new RegExp(`\\.${cls} \\{`), `article.css styles .${cls}`);
+  }
+  // Display math keeps its class next to the new one.
+  assert.match(page, /<math display="block" class="tml-display tml-style-block">/);
+});
+
+test('an inline style the page\'s policy would refuse fails loudly', () => {
+  const src = mkdtempSync(path.join(tmpdir(), 'pglab-article-src-'));
+  cpSync(SRC, src, { recursive: true });
+  const file = path.join(src, 'after.html');
+  const original = readFileSync(path.join(SRC, 'after.html'), 'utf8');
+  const dir = tempDist();
+  // temml writes a style with no class yet (\color becomes style="color:...").
+  writeFileSync(file, `${original}\n<p>Red: $\\color{red}{x}$.</p>\n`);
+  const r = run(dir, '--src', src);
+  assert.notEqual(r.status, 0);
+  assert.match(r.stderr, /after\.html:\d+: \$\\color\{red\}\{x\}\$: temml writes style="color:#ff0000;"/);
+  // A style attribute, a <style> element or an inline script written in a source fragment.
+  for (const [html, what] of [
+    ['<p style="color: red">red</p>', /after\.html:\d+: an inline style attribute/],
+    ['<p>text</p><style>p { color: red; }</style>', /after\.html:\d+: a <style> element/],
+    ['<script>alert(1)</script>', /after\.html:\d+: an inline <script>/],
+    ['<button type="button" onclick="go()">Go</button>', /after\.html:\d+: an inline onclick attribute/],
+  ]) {
+    writeFileSync(file, `${original}\n${html}\n`);
+    const bad = run(dir, '--src', src);
+    assert.notEqual(bad.status, 0, html);
+    assert.match(bad.stderr, what, html);
+  }
+  // Attribute values that merely mention "style=" are fine.
+  writeFileSync(file, `${original}\n<p title="a style=x b onload=y">fine</p>\n`);
+  const ok = run(dir, '--src', src);
+  assert.equal(ok.status, 0, ok.stderr);
+  // An inline style in the page around the article fails too.
+  const shell = tempDist(STAND_IN.replace('<section id="simulation">', '<section id="simulation" style="color: red">'));
+  const r2 = run(shell);
+  assert.notEqual(r2.status, 0);
+  assert.match(r2.stderr, /index\.html:\d+: an inline style attribute/);
+  for (const d of [src, dir, shell]) rmSync(d, { recursive: true, force: true });
+});
+
 test('a missing marker fails loudly, naming the page and the marker', () => {
   const dir = tempDist(STAND_IN.replace('<!-- ARTICLE:AFTER -->', ''));
   const r = run(dir);
