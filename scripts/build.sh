@@ -16,5 +16,7 @@ node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-t
 cp -r web/. dist/
 if [ -f scripts/render-article.mjs ]; then
   node scripts/render-article.mjs dist
+  # The article's source fragments are inputs, not pages: only the rendered page ships.
+  rm -f dist/article/before.html dist/article/tour.html dist/article/after.html
 fi
 printf 'built dist/ (wasm %s bytes)\n' "$(wc -c < dist/pkg/pglab_wasm_bg.wasm)"
