@@ -9,7 +9,7 @@ import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { afterEach, test } from 'node:test';
 
-import { openPage } from './helpers/browser.mjs';
+import { openPage, showDeferred } from './helpers/browser.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
@@ -26,10 +26,14 @@ afterEach(async () => {
 /** Serious and critical violations on the page as it stands, one line each. */
 async function audit(page) {
   // Deferred sections (content-visibility: auto) are audited too.
-  await page.addStyleTag({ content: '* { content-visibility: visible !important; }' });
-  await page.addScriptTag({ content: AXE });
+  await showDeferred(page);
+  // Evaluated, not added as an inline <script>, which the page's Content-Security-Policy refuses.
+  await page.evaluate(`${AXE}\n;undefined`);
   return page.evaluate(async () => {
-    const r = await globalThis.axe.run(document, { resultTypes: ['violations'] });
+    // No 'cssom' preload: axe would parse shadow-root stylesheets through a <style> element,
+    // which the page's Content-Security-Policy refuses, and only the experimental rule
+    // css-orientation-lock (off by default) reads it.
+    const r = await globalThis.axe.run(document, { resultTypes: ['violations'], preload: { assets: ['media'] } });
     return r.violations
       .filter((v) => v.impact === 'serious' || v.impact === 'critical')
       .map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);

@@ -21,11 +21,32 @@ export function launch() {
 }
 
 /**
- * A page that records every console error, page error, failed request and request outside
- * `origin` into `problems`.
+ * Runs in every document of a context (each page and each iframe) before its own scripts:
+ * turns every Content-Security-Policy violation into a console error, which openPage records.
+ * Chromium logs most violations itself, but not in a form one can count on; this names the
+ * directive and the document. The event is composed and bubbles, so a violation inside a
+ * shadow root reaches the document too.
+ */
+function reportPolicyViolations() {
+  const report = console.error.bind(console);
+  document.addEventListener(
+    'securitypolicyviolation',
+    (e) => {
+      const where = `${e.sourceFile || e.documentURI}:${e.lineNumber}:${e.columnNumber}`;
+      const sample = e.sample ? ` "${e.sample}"` : '';
+      report(`CSP violation: ${e.effectiveDirective} refused ${e.blockedURI || 'inline'} at ${where}${sample}`);
+    },
+    true,
+  );
+}
+
+/**
+ * A page that records every console error, page error, Content-Security-Policy violation,
+ * failed request and request outside `origin` into `problems`.
  */
 export async function openPage(browser, origin, contextOptions = {}) {
   const context = await browser.newContext(contextOptions);
+  await context.addInitScript(reportPolicyViolations);
   const page = await context.newPage();
   const problems = [];
   page.on('console', (m) => {
@@ -41,11 +62,33 @@ export async function openPage(browser, origin, contextOptions = {}) {
 }
 
 /**
+ * Draw the sections the page defers (`content-visibility: auto`) until `undo()` is called.
+ * A constructed stylesheet, not a <style> element, which the page's Content-Security-Policy
+ * would refuse.
+ */
+export async function showDeferred(page) {
+  const sheet = await page.evaluateHandle(() => {
+    const s = new CSSStyleSheet();
+    s.replaceSync('* { content-visibility: visible !important; }');
+    document.adoptedStyleSheets = [...document.adoptedStyleSheets, s];
+    return s;
+  });
+  return {
+    undo: async () => {
+      await sheet.evaluate((s) => {
+        document.adoptedStyleSheets = document.adoptedStyleSheets.filter((x) => x !== s);
+      });
+      await sheet.dispose();
+    },
+  };
+}
+
+/**
  * A full-page screenshot with every section drawn: the page defers sections far below the
  * viewport (`content-visibility: auto`), which a full-page capture would otherwise show blank.
  */
 export async function fullPageShot(page, path) {
-  const style = await page.addStyleTag({ content: '* { content-visibility: visible !important; }' });
+  const shown = await showDeferred(page);
   await page.screenshot({ path, fullPage: true });
-  await style.evaluate((el) => el.remove());
+  await shown.undo();
 }
