@@ -95,6 +95,35 @@ describe('the tour', () => {
   });
 });
 
+describe('the address fragment', () => {
+  for (const hash of ['#%', '#%E0%A4%A']) {
+    test(`a malformed fragment (${hash}) still selects a reading level, and the tour works`, async () => {
+      const page = await open(`/${hash}`);
+      assert.equal(await page.evaluate(() => location.hash), hash, 'the fragment reached the page as written');
+      const tabs = page.getByRole('tablist', { name: 'Reading level' });
+      await tabs.waitFor({ state: 'attached' });
+      assert.equal(await tabs.getByRole('tab', { selected: true }).count(), 1, 'one level selected');
+      assert.equal(await page.locator('section.level:not([hidden])').count(), 1, 'one level shown');
+      const load = page.locator('.tour button[data-tour-preset="incompatible-critic"]').first();
+      await load.click();
+      assert.match(await page.locator('.tour-status').textContent(), /^Done: /);
+      assert.equal(await page.locator('#simulation').getByLabel('Preset', { exact: true }).inputValue(), 'incompatible-critic');
+    });
+  }
+
+  test('a fragment naming a heading inside a level selects that level', async () => {
+    const page = await open('/');
+    const panels = page.locator('section.level');
+    const last = await panels.last().getAttribute('id');
+    const heading = await panels.last().locator('h3').getAttribute('id');
+    await page.evaluate((id) => {
+      location.hash = id;
+    }, heading);
+    await waitFor(async () => !(await panels.last().isHidden()), `#${heading} to show its level`);
+    assert.equal(await page.getByRole('tab', { selected: true }).getAttribute('aria-controls'), last);
+  });
+});
+
 describe('the side-by-side view', () => {
   test('is not built until opened (the first grid does not wait for it)', async () => {
     const page = await open();

@@ -18,6 +18,23 @@ function recall() {
   try { return localStorage.getItem(STORE_KEY); } catch { return null; }
 }
 
+/**
+ * The element the address's #fragment names, or null. A fragment that is not valid
+ * percent-encoding (`#%`, `#%E0%A4%A`) names nothing: decodeURIComponent would throw a
+ * URIError, so it is read as written instead.
+ */
+export function hashTarget(hash = location.hash) {
+  const raw = hash.replace(/^#/, '');
+  if (!raw) return null;
+  let id = raw;
+  try {
+    id = decodeURIComponent(raw);
+  } catch {
+    /* malformed percent-encoding: keep the raw text */
+  }
+  return document.getElementById(id);
+}
+
 /** Turn one `.levels` container into a tablist. Returns an object with select(id). */
 export function enhanceLevels(container) {
   if (!container || container.classList.contains('is-enhanced')) return null;
@@ -75,17 +92,14 @@ export function enhanceLevels(container) {
   });
 
   function panelForHash() {
-    const id = decodeURIComponent(location.hash.slice(1));
-    if (!id) return -1;
-    const target = document.getElementById(id);
+    const target = hashTarget();
     return target ? panels.findIndex((p) => p.contains(target)) : -1;
   }
   function followHash() {
     const i = panelForHash();
     if (i < 0) return;
     select(i, { store: false });
-    const target = document.getElementById(decodeURIComponent(location.hash.slice(1)));
-    if (target) target.scrollIntoView();
+    hashTarget()?.scrollIntoView();
   }
 
   const fromHash = panelForHash();
@@ -163,8 +177,9 @@ export function wireTour(root = document) {
 }
 
 function init() {
-  for (const el of document.querySelectorAll('.article [data-levels]')) enhanceLevels(el);
+  // The tour first: whatever happens to the levels, its buttons keep working.
   wireTour(document);
+  for (const el of document.querySelectorAll('.article [data-levels]')) enhanceLevels(el);
 }
 
 if (typeof document !== 'undefined') {
