@@ -81,8 +81,11 @@ try {
   results.pageGzipWithoutArticleAssets = simOnly;
   results.files = perFile;
 
-  // In-page figures on one page.
+  // In-page figures on one page, through the handle main.js exposes when asked before load.
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  await context.addInitScript(() => {
+    window.__PGLAB_TEST__ = true;
+  });
   const page = await context.newPage();
   await page.goto(`${server.origin}/`);
   await page.waitForFunction(() => window.pglab?.widget);

@@ -26,9 +26,12 @@ afterEach(async () => {
   assert.deepEqual(problems, [], 'console errors, failed requests or requests outside the origin');
 });
 
-/** Open `path` in a fresh context and wait for `ready` (a selector). */
-async function open(path = '/', { ready = '.pg-grid .pg-cell', ...options } = {}) {
-  const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options });
+/**
+ * Open `path` in a fresh context and wait for `ready` (a selector); `handle: true` asks the
+ * page for its `window.pglab` handle.
+ */
+async function open(path = '/', { ready = '.pg-grid .pg-cell', handle = false, ...options } = {}) {
+  const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
   sessions.push(s);
   await s.page.goto(`${suite.server.origin}${path}`);
   if (ready) await s.page.locator(ready).first().waitFor();
@@ -133,7 +136,7 @@ describe('the side-by-side view', () => {
   });
 
   test('true gradient against compatible critic, stepped 200 times together: thetas equal to 1e-9', async () => {
-    const page = await open();
+    const page = await open('/', { handle: true });
     await button(page, 'Open the side-by-side view').click();
     const cmp = page.locator('.cmp');
     await cmp.locator('.cmp-panel .pg-grid').nth(1).waitFor();
@@ -206,7 +209,7 @@ async function runState(page) {
 
 describe('permalinks', () => {
   test('open, step, switch mid-run, copy, reopen: the same state, bit for bit', async () => {
-    const page = await open('/', { permissions: ['clipboard-read', 'clipboard-write'] });
+    const page = await open('/', { handle: true, permissions: ['clipboard-read', 'clipboard-write'] });
     const sim = page.locator('#simulation');
     await sim.getByLabel('Preset', { exact: true }).selectOption('reinforce');
     await stepTimes(sim, 'Step', 12);
@@ -235,7 +238,7 @@ describe('permalinks', () => {
     // The address bar follows the state (throttled).
     await waitFor(() => page.evaluate((l) => location.href === l, link), 'the address bar to hold the link');
 
-    const again = await open(url.pathname + url.search);
+    const again = await open(url.pathname + url.search, { handle: true });
     await waitFor(async () => (await readout(again, 'Step count')) === '27', 'the replay');
     const after = await runState(again);
     assert.deepEqual(after, before);
@@ -263,7 +266,7 @@ describe('permalinks', () => {
   });
 
   test('bad or unknown parameters fall back to defaults with a visible notice', async () => {
-    const page = await open('/?preset=no-such&alpha=abc&k=0&seed=-4&baseline=maybe&steps=12&colour=red&changes=3:critic=oracle;oops;5:alpha=10;4:k=2;40:seed=1');
+    const page = await open('/?preset=no-such&alpha=abc&k=0&seed=-4&baseline=maybe&steps=12&colour=red&changes=3:critic=oracle;oops;5:alpha=10;4:k=2;40:seed=1', { handle: true });
     const notice = page.locator('#simulation .pg-notice');
     assert.equal(await notice.isVisible(), true);
     const text = await notice.textContent();
@@ -304,7 +307,7 @@ describe('permalinks', () => {
   });
 
   test('an over-long replay is cut short with a notice; the wasm refuses bad recipes clearly', async () => {
-    const page = await open('/?preset=true-gradient&steps=250000', { ready: '.pg-notice:not([hidden])' });
+    const page = await open('/?preset=true-gradient&steps=250000', { ready: '.pg-notice:not([hidden])', handle: true });
     assert.match(await page.locator('.pg-notice').textContent(), /steps=250000 is more than this page replays at once; it stopped at 100000/);
     assert.equal(await readout(page, 'Step count'), '100\u2009000');
     const errors = await page.evaluate(() => {
@@ -434,6 +437,7 @@ describe('embedding', () => {
     assert.equal(num(await readout(page, 'Return')), Number(fix(ref[5].return, 4)));
     assert.match(await page.locator('.pg-notice').textContent(), /ignored alpha=zero/);
     assert.equal(await page.getByLabel('Critic', { exact: true }).count(), 0, 'minimal controls');
+    assert.equal(await page.evaluate(() => 'pglab' in window), false, 'no debugging handle unless asked for');
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
     assert.ok(overflow <= 0);
   });

@@ -30,8 +30,9 @@ afterEach(async () => {
   assert.deepEqual(problems, [], 'console errors, failed requests or requests outside the origin');
 });
 
-async function open(options = {}) {
-  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options });
+/** Open the page; `handle: true` asks it for its `window.pglab` handle. */
+async function open({ handle = false, ...options } = {}) {
+  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
   const { page } = session;
   await page.goto(`${suite.server.origin}/`);
   await page.locator('.pg-grid .pg-cell').first().waitFor();
@@ -101,6 +102,8 @@ describe('the simulation page', () => {
     assert.match(await logText(page), /Loaded \u201cFollow the true gradient\u201d/);
     const mark = await page.evaluate(() => performance.getEntriesByName('pglab:first-grid').length);
     assert.equal(mark, 1);
+    // The debugging handle is there only when a test asks for it.
+    assert.equal(await page.evaluate(() => 'pglab' in window), false);
   });
 
   for (const name of Object.keys(TITLES)) {
@@ -242,7 +245,7 @@ describe('the simulation page', () => {
   });
 
   test('bad input is refused with a message and the run keeps its last good state', async () => {
-    const page = await open();
+    const page = await open({ handle: true });
     await steps(page, 3);
     const result = await page.evaluate(() => {
       const { model } = window.pglab.widget;

@@ -40,13 +40,20 @@ function reportPolicyViolations() {
   );
 }
 
+/** Set before the page's scripts run: main.js and embed.js then expose `window.pglab`. */
+function askForHandle() {
+  window.__PGLAB_TEST__ = true;
+}
+
 /**
  * A page that records every console error, page error, Content-Security-Policy violation,
- * failed request and request outside `origin` into `problems`.
+ * failed request and request outside `origin` into `problems`. With `handle: true` the page
+ * exposes its debugging handle `window.pglab` (web/js/main.js); without, it has none.
  */
-export async function openPage(browser, origin, contextOptions = {}) {
+export async function openPage(browser, origin, contextOptions = {}, { handle = false } = {}) {
   const context = await browser.newContext(contextOptions);
   await context.addInitScript(reportPolicyViolations);
+  if (handle) await context.addInitScript(askForHandle);
   const page = await context.newPage();
   const problems = [];
   page.on('console', (m) => {

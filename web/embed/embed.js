@@ -13,7 +13,8 @@ mountSimulation(host, {
   linkBase: new URL('../', import.meta.url).href,
 })
   .then((widget) => {
-    window.pglab = Object.freeze({ widget });
+    // The tests' handle, as on the main page: only when window.__PGLAB_TEST__ was set first.
+    if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget });
   })
   .catch((e) => {
     host.classList.add('pg-failed');

@@ -82,8 +82,9 @@ mountSimulation(host, {
   copyLink: true,
 })
   .then((widget) => {
-    // A deliberate handle for debugging, the tests and scripts/bench-page.mjs.
-    window.pglab = Object.freeze({ widget, compare: () => compare });
+    // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
+    // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
+    if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget, compare: () => compare });
     keepAddress(widget);
     // A shared link is about the simulation: show it (unless the link points elsewhere).
     if (widget.fromLink && !location.hash) section.scrollIntoView({ block: 'start' });
