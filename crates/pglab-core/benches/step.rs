@@ -48,10 +48,17 @@ fn benches(c: &mut Criterion) {
     ] {
         for critic in Critic::ALL {
             let sim = mid_run(preset, features, critic);
-            let world = if preset == "true-gradient" { "classic" } else { "corridor" };
-            c.bench_function(&format!("step {world} {} {}", features.name(), critic.name()), |b| {
-                b.iter_batched_ref(|| sim.clone(), |s| s.step().unwrap(), BatchSize::SmallInput)
-            });
+            let world = if preset == "true-gradient" {
+                "classic"
+            } else {
+                "corridor"
+            };
+            c.bench_function(
+                &format!("step {world} {} {}", features.name(), critic.name()),
+                |b| {
+                    b.iter_batched_ref(|| sim.clone(), |s| s.step().unwrap(), BatchSize::SmallInput)
+                },
+            );
         }
     }
 }

@@ -11,11 +11,26 @@ fn main() {
         match sim.step() {
             Ok(r) => {
                 if k % (steps / 20).max(1) == 0 || k + 1 == steps {
-                    println!("k {k} J {:.5} align {:?} cerr {:?} pi0 {:?}", r.record.ret, r.record.alignment.map(|a| (a * 1e4).round() / 1e4), r.record.critic_error.map(|a| (a * 1e3).round() / 1e3), sim.policy().row(sim.world().start_index()).map(|p| (p * 1e4).round() / 1e4));
+                    println!(
+                        "k {k} J {:.5} align {:?} cerr {:?} pi0 {:?}",
+                        r.record.ret,
+                        r.record.alignment.map(|a| (a * 1e4).round() / 1e4),
+                        r.record.critic_error.map(|a| (a * 1e3).round() / 1e3),
+                        sim.policy()
+                            .row(sim.world().start_index())
+                            .map(|p| (p * 1e4).round() / 1e4)
+                    );
                 }
             }
-            Err(e) => { println!("k {k} error {e}; J {}", sim.ret()); break; }
+            Err(e) => {
+                println!("k {k} error {e}; J {}", sim.ret());
+                break;
+            }
         }
     }
-    println!("J* {} reached {}", sim.optimal_return(), sim.reached_optimal());
+    println!(
+        "J* {} reached {}",
+        sim.optimal_return(),
+        sim.reached_optimal()
+    );
 }

@@ -243,12 +243,7 @@ fn centre(world: &World, policy: &Policy, raw: &[f64]) -> Vec<f64> {
 }
 
 /// sqrt(sum d pi (f - A)^2 / sum d pi A^2), `None` when the denominator is 0.
-pub fn relative_error(
-    world: &World,
-    policy: &Policy,
-    eval: &Evaluation,
-    f: &[f64],
-) -> Option<f64> {
+pub fn relative_error(world: &World, policy: &Policy, eval: &Evaluation, f: &[f64]) -> Option<f64> {
     let (mut num, mut den) = (0.0, 0.0);
     for &s in world.live_states() {
         for a in 0..N_ACTIONS {

@@ -150,7 +150,13 @@ pub fn estimate(
         Critic::Incompatible => fitted(incompatible, Weighting::OnPolicy),
         Critic::Unweighted => fitted(score, Weighting::Uniform),
         Critic::Natural => {
-            let fit = fit_critic(score, Weighting::OnPolicy, oracle.world, oracle.policy, oracle.eval);
+            let fit = fit_critic(
+                score,
+                Weighting::OnPolicy,
+                oracle.world,
+                oracle.policy,
+                oracle.eval,
+            );
             Estimate {
                 g_hat: natural_gradient(&fit),
                 fit: Some(fit),

@@ -67,7 +67,13 @@ impl FeatureSet {
     /// The nonzeros of phi(s, a) on a `rows x cols` grid, as (index, value) pairs.
     fn entries(self, rows: usize, cols: usize, s: usize, a: usize, out: &mut Vec<(u32, f64)>) {
         let (r, c) = (s / cols, s % cols);
-        let frac = |i: usize, n: usize| if n > 1 { i as f64 / (n - 1) as f64 } else { 0.0 };
+        let frac = |i: usize, n: usize| {
+            if n > 1 {
+                i as f64 / (n - 1) as f64
+            } else {
+                0.0
+            }
+        };
         match self {
             FeatureSet::Tabular => out.push(((s * N_ACTIONS + a) as u32, 1.0)),
             FeatureSet::RowCol => {

@@ -368,12 +368,27 @@ mod tests {
         let text = r#"{"a":[1,-2.5,1e-300,true,null,"x\"\n\u00e9"],"b":{}}"#;
         let v = parse(text, "t").unwrap();
         assert_eq!(parse(&write(&v), "t").unwrap(), v);
-        for x in [0.1, 1.0 / 3.0, 5e-324, 1.7976931348623157e308, -0.0, 123456789.0] {
+        for x in [
+            0.1,
+            1.0 / 3.0,
+            5e-324,
+            1.7976931348623157e308,
+            -0.0,
+            123456789.0,
+        ] {
             let back = parse(&write(&Value::Number(x)), "t").unwrap();
             assert_eq!(back, Value::Number(x));
         }
         for bad in [
-            "", "[1,]", "{\"a\":1,\"a\":2}", "01", "1.", "nul", "[1] x", "\"\\q\"", "1e999",
+            "",
+            "[1,]",
+            "{\"a\":1,\"a\":2}",
+            "01",
+            "1.",
+            "nul",
+            "[1] x",
+            "\"\\q\"",
+            "1e999",
             "{1:2}",
         ] {
             assert!(parse(bad, "t").is_err(), "{bad:?} must be refused");

@@ -41,8 +41,8 @@ pub mod settings;
 pub mod simulation;
 pub mod world;
 
-pub use error::{Error, Result};
 pub use critic::{CriticBasis, CriticFit};
+pub use error::{Error, Result};
 pub use estimators::{Critic, Estimate, Oracle, SampleOptions, Sampler};
 pub use exact::{evaluate, optimal_return, policy_gradient, Evaluation};
 pub use features::{FeatureSet, Features};

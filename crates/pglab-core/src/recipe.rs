@@ -176,7 +176,10 @@ impl Recipe {
         const WHAT: &str = "the run description";
         let v = json::parse(text, WHAT)?;
         let Json::Object(members) = &v else {
-            return Err(bad(WHAT, format!("expected a JSON object, got {}", v.kind())));
+            return Err(bad(
+                WHAT,
+                format!("expected a JSON object, got {}", v.kind()),
+            ));
         };
         const KEYS: [&str; 6] = ["preset", "world", "features", "start", "changes", "steps"];
         if let Some((k, _)) = members.iter().find(|(k, _)| !KEYS.contains(&k.as_str())) {
@@ -231,7 +234,11 @@ impl Recipe {
                     let knob = Knob::from_name(k).ok_or_else(|| {
                         bad(
                             WHAT,
-                            format!("start: unknown setting \"{}\" (the settings are {})", json::clip(k), knob_names()),
+                            format!(
+                                "start: unknown setting \"{}\" (the settings are {})",
+                                json::clip(k),
+                                knob_names()
+                            ),
                         )
                     })?;
                     r.start.apply(change_of(knob, x, &format!("start.{k}"))?);
@@ -246,7 +253,11 @@ impl Recipe {
         }
         r.steps = match v.get("steps") {
             None => 0,
-            Some(Json::Number(x)) if x.fract() == 0.0 && (0.0..=MAX_REPLAY_STEPS as f64).contains(x) => *x as u64,
+            Some(Json::Number(x))
+                if x.fract() == 0.0 && (0.0..=MAX_REPLAY_STEPS as f64).contains(x) =>
+            {
+                *x as u64
+            }
             Some(other) => {
                 return Err(bad(
                     WHAT,
@@ -261,7 +272,13 @@ impl Recipe {
             None | Some(Json::Null) => {}
             Some(Json::Array(items)) => {
                 if items.len() > MAX_CHANGES {
-                    return Err(bad(WHAT, format!("changes holds {} edits; at most {MAX_CHANGES} are read", items.len())));
+                    return Err(bad(
+                        WHAT,
+                        format!(
+                            "changes holds {} edits; at most {MAX_CHANGES} are read",
+                            items.len()
+                        ),
+                    ));
                 }
                 for (i, item) in items.iter().enumerate() {
                     r.changes.push(edit_of(item, i, r.steps)?);
@@ -348,7 +365,10 @@ impl Recipe {
                 continue;
             };
             if let Some(i) = pairs.iter().position(|(pk, _)| *pk == k) {
-                notices.push(format!("{} was given twice; the last is used", json::clip(&k)));
+                notices.push(format!(
+                    "{} was given twice; the last is used",
+                    json::clip(&k)
+                ));
                 pairs.remove(i);
             }
             pairs.push((k, v));
@@ -372,7 +392,12 @@ impl Recipe {
                 notices,
             };
         }
-        let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+        let get = |key: &str| {
+            pairs
+                .iter()
+                .find(|(k, _)| k == key)
+                .map(|(_, v)| v.as_str())
+        };
 
         let preset = match get("preset") {
             None => None,
@@ -453,10 +478,9 @@ impl Recipe {
                         last = at;
                         r.changes.push((at, edit));
                     }
-                    Err(why) => notices.push(format!(
-                        "ignored the change {}: {why}",
-                        json::clip(item)
-                    )),
+                    Err(why) => {
+                        notices.push(format!("ignored the change {}: {why}", json::clip(item)))
+                    }
                 }
             }
         }
@@ -520,7 +544,9 @@ fn json_text(v: &Json) -> String {
 fn change_of(knob: Knob, v: &Json, what: &str) -> Result<Change> {
     let spec = knob.spec();
     let value = match v {
-        Json::String(s) => spec.parse(s).map_err(|e| bad("the run description", format!("{what}: {e}")))?,
+        Json::String(s) => spec
+            .parse(s)
+            .map_err(|e| bad("the run description", format!("{what}: {e}")))?,
         Json::Bool(b) => Value::Switch(*b),
         Json::Number(x) => Value::Number(*x),
         other => {
@@ -571,10 +597,17 @@ fn edit_of(item: &Json, i: usize, steps: u64) -> Result<(u64, Edit)> {
     let knob = Knob::from_name(key).ok_or_else(|| {
         bad(
             "the run description",
-            format!("{what}: unknown setting \"{}\" (the settings are {}, or reset)", json::clip(key), knob_names()),
+            format!(
+                "{what}: unknown setting \"{}\" (the settings are {}, or reset)",
+                json::clip(key),
+                knob_names()
+            ),
         )
     })?;
-    Ok((step, Edit::Set(change_of(knob, v, &format!("{what}.{key}"))?)))
+    Ok((
+        step,
+        Edit::Set(change_of(knob, v, &format!("{what}.{key}"))?),
+    ))
 }
 
 /// Percent-encode what a query value must not hold raw; `:`, `;`, `,` and `=` stay readable
@@ -583,9 +616,17 @@ fn encode(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for b in text.bytes() {
         match b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'~' | b':' | b';' | b',' | b'=' => {
-                out.push(b as char)
-            }
+            b'A'..=b'Z'
+            | b'a'..=b'z'
+            | b'0'..=b'9'
+            | b'-'
+            | b'_'
+            | b'.'
+            | b'~'
+            | b':'
+            | b';'
+            | b','
+            | b'=' => out.push(b as char),
             _ => out.push_str(&format!("%{b:02X}")),
         }
     }
@@ -626,6 +667,9 @@ mod tests {
         for bad in ["%", "%E", "%zz", "%E0%A4%A", "%FF"] {
             assert_eq!(decode(bad), None, "{bad}");
         }
-        assert_eq!(decode(&encode("{\"a\": [1, 2]} \u{e9}")).as_deref(), Some("{\"a\": [1, 2]} \u{e9}"));
+        assert_eq!(
+            decode(&encode("{\"a\": [1, 2]} \u{e9}")).as_deref(),
+            Some("{\"a\": [1, 2]} \u{e9}")
+        );
     }
 }

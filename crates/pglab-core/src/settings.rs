@@ -201,7 +201,7 @@ pub enum Accepts {
         open_min: bool,
         /// Only whole numbers.
         whole: bool,
-        /// The slider's range and step on the page.
+        /// The page's slider: (min, max, step); a step of 0 means a logarithmic slider.
         slider: Option<(f64, f64, f64)>,
     },
 }
@@ -250,7 +250,8 @@ pub const CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
     ("aliased", "Aliased, uncentred"),
 ];
 /// The built-in worlds, for menus.
-pub const WORLD_CHOICES: &[(&str, &str)] = &[("classic", "Classic 5 x 5"), ("corridor", "Short corridor")];
+pub const WORLD_CHOICES: &[(&str, &str)] =
+    &[("classic", "Classic 5 x 5"), ("corridor", "Short corridor")];
 /// The step-size schedules, for menus.
 pub const SCHEDULE_CHOICES: &[(&str, &str)] = &[
     ("constant", "Constant"),
@@ -315,7 +316,7 @@ pub const KNOBS: [KnobSpec; 11] = [
             max: MAX_ALPHA,
             open_min: true,
             whole: false,
-            slider: Some((0.5, 100.0, 0.5)),
+            slider: Some((0.01, 100.0, 0.0)),
         },
         default: Value::Number(20.0),
         live: true,
@@ -339,7 +340,7 @@ pub const KNOBS: [KnobSpec; 11] = [
             max: 1e9,
             open_min: true,
             whole: false,
-            slider: Some((10.0, 1000.0, 10.0)),
+            slider: Some((1.0, 10000.0, 0.0)),
         },
         default: Value::Number(100.0),
         live: true,

@@ -323,7 +323,10 @@ impl Simulation {
 
     /// Reseed the episode stream (theta and the step count stay).
     pub fn new_sample(&mut self, seed: u64) -> Result<()> {
-        Change::new(crate::settings::Knob::Seed, crate::settings::Value::Number(seed as f64))?;
+        Change::new(
+            crate::settings::Knob::Seed,
+            crate::settings::Value::Number(seed as f64),
+        )?;
         self.settings.seed = seed;
         self.rng = generator(seed);
         self.record(Edit::Set(Change::Seed(seed)));

@@ -108,10 +108,7 @@ impl WorldSpec {
             start: Cell::new(4, 0),
             gamma: 0.9,
             step_reward: 0.0,
-            terminals: vec![
-                terminal(0, 4, 1.0, "goal"),
-                terminal(1, 3, -1.0, "trap"),
-            ],
+            terminals: vec![terminal(0, 4, 1.0, "goal"), terminal(1, 3, -1.0, "trap")],
             walls: Vec::new(),
             swapped: Vec::new(),
         }
@@ -562,13 +559,13 @@ impl World {
 
     /// The first live cell (in index order) from which no terminal can be reached.
     fn stranded_cell(&self) -> Option<usize> {
-        let n = self.n_states();
-        let mut reaches = vec![false; n];
         // Backwards from the terminals: a live cell reaches one if some move leads to a cell
         // that does. Repeat until nothing changes (at most n sweeps; each sweep is cheap).
-        for s in 0..n {
-            reaches[s] = matches!(self.kinds[s], CellKind::Terminal(_));
-        }
+        let mut reaches: Vec<bool> = self
+            .kinds
+            .iter()
+            .map(|k| matches!(k, CellKind::Terminal(_)))
+            .collect();
         let mut changed = true;
         while changed {
             changed = false;
@@ -674,7 +671,11 @@ mod tests {
         let w = World::classic();
         let s = w.start_index();
         assert_eq!(s, 20);
-        assert_eq!(w.next(s, Action::Left as usize), s, "edge leaves the agent in place");
+        assert_eq!(
+            w.next(s, Action::Left as usize),
+            s,
+            "edge leaves the agent in place"
+        );
         assert_eq!(w.next(s, Action::Up as usize), 15);
         assert_eq!(w.reward(3, Action::Right as usize), 1.0);
         assert_eq!(w.reward(7, Action::Right as usize), -1.0);

@@ -135,11 +135,28 @@ pub fn walled_world() -> World {
         gamma: 0.95,
         step_reward: -0.02,
         terminals: vec![
-            Terminal { at: Cell::new(0, 6), reward: 1.0, name: "goal".into() },
-            Terminal { at: Cell::new(2, 3), reward: -1.0, name: "pit".into() },
-            Terminal { at: Cell::new(5, 6), reward: 0.5, name: "exit".into() },
+            Terminal {
+                at: Cell::new(0, 6),
+                reward: 1.0,
+                name: "goal".into(),
+            },
+            Terminal {
+                at: Cell::new(2, 3),
+                reward: -1.0,
+                name: "pit".into(),
+            },
+            Terminal {
+                at: Cell::new(5, 6),
+                reward: 0.5,
+                name: "exit".into(),
+            },
         ],
-        walls: vec![Cell::new(3, 1), Cell::new(3, 2), Cell::new(1, 4), Cell::new(4, 5)],
+        walls: vec![
+            Cell::new(3, 1),
+            Cell::new(3, 2),
+            Cell::new(1, 4),
+            Cell::new(4, 5),
+        ],
         swapped: vec![Cell::new(4, 2)],
     })
     .unwrap()

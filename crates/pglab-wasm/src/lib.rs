@@ -1,18 +1,22 @@
 //! The thin wasm-bindgen layer over `pglab-core`.
 //!
 //! JavaScript holds an opaque [`Simulation`] handle and reads one plain view model from
-//! [`Simulation::snapshot`]; it never sees the core's memory layout. Every export returns
-//! `Result<_, JsError>`: bad input is an exception with a message, and the instance keeps
-//! its last good state. Nothing here indexes with, or unwraps, a value JavaScript sent.
+//! [`Simulation::snapshot`]; it never sees the core's memory layout. Every argument is taken
+//! as a `JsValue` and its type checked here, without coercion (no `valueOf` or getter of the
+//! caller's runs while a handle is borrowed); strings are length-checked before they are
+//! copied. Every export returns `Result<_, JsError>`: bad input is an exception with a
+//! message, and the instance keeps its last good state. Run descriptions cross as the core's
+//! JSON text and links as query strings: one codec, the core's, for the page and the CLI.
 
 use pglab_core as core;
 use wasm_bindgen::prelude::*;
 
-mod recipe;
+mod input;
 mod view;
 
-pub use recipe::{ChangeValue, ChangeView, RecipeView, StartView};
-pub use view::{PresetView, Snapshot};
+pub use view::Snapshot;
+
+use input::{number, text, whole};
 
 /// Install the panic hook once, so an internal bug shows as a readable console error.
 #[wasm_bindgen(start)]
@@ -27,45 +31,48 @@ fn js_err(e: core::Error) -> JsError {
 /// Most steps one `step(n)` call takes: enough for any fast-forward, small enough that a typo
 /// cannot freeze the page.
 pub const MAX_STEPS_PER_CALL: f64 = 1_000_000.0;
+/// Longest run description or link read (the core caps them again).
+const MAX_TEXT: u32 = 4 << 20;
+/// Longest name (preset, knob, value) read.
+const MAX_NAME: u32 = 64;
 
-/// A whole number from JavaScript in `[lo, hi]`, or a message naming `what` and the range.
-fn check_whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, String> {
-    if x.is_finite() && x.fract() == 0.0 && (lo..=hi).contains(&x) {
-        Ok(x as u64)
-    } else {
-        Err(format!(
-            "{what} must be a whole number from {lo} to {hi}, got {x}"
-        ))
-    }
-}
-
-/// [`check_whole`] as a JS exception.
-fn whole(what: &str, x: f64, lo: f64, hi: f64) -> Result<u64, JsError> {
-    check_whole(what, x, lo, hi).map_err(|e| JsError::new(&e))
-}
-
-/// A seed from JavaScript: a whole number in [0, 2^53), or a message.
-fn check_seed(seed: f64) -> Result<u64, String> {
-    const MAX: f64 = 9_007_199_254_740_992.0; // 2^53: every integer below is exact in a JS number
-    if seed.is_finite() && (0.0..MAX).contains(&seed) && seed.fract() == 0.0 {
-        Ok(seed as u64)
-    } else {
-        Err(format!(
-            "seed must be a whole number from 0 to 2^53 - 1, got {seed}"
-        ))
-    }
-}
-
-/// [`check_seed`] as a JS exception.
-fn seed_from_js(seed: f64) -> Result<u64, JsError> {
-    check_seed(seed).map_err(|e| JsError::new(&e))
-}
-
-/// The presets, for building menus: `[{name, title, story, critic, baseline, alpha, episodes, seed}]`.
+/// The presets, for building menus: `[{name, title, story, world, features, critic, ...}]`.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsError> {
-    let list: Vec<PresetView> = core::PRESETS.iter().map(PresetView::from).collect();
-    view::to_js(&list)
+    view::to_js(&view::presets())
+}
+
+/// The knob table, for building controls: `[{name, key, label, help, live, kind, choices,
+/// min, max, openMin, whole, slider, default}]`.
+#[wasm_bindgen]
+pub fn knobs() -> Result<JsValue, JsError> {
+    view::to_js(&view::knobs())
+}
+
+/// Read a link's query string (`?` optional): `{recipe, notices}` where `recipe` is the run
+/// description as JSON text (for [`Simulation::from_recipe`]), or `null` when the query holds
+/// no key of ours, and `notices` says what was ignored and why. `known` lists keys the host
+/// page reads itself; `maxSteps` caps the replay (a notice says so). Never throws on a bad
+/// query, only on arguments of the wrong type.
+#[wasm_bindgen(js_name = readLink)]
+pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<JsValue, JsError> {
+    let query = text("the link", &query, MAX_TEXT)?;
+    let known = input::names("known keys", &known)?;
+    let known: Vec<&str> = known.iter().map(String::as_str).collect();
+    let max_steps = match max_steps.is_undefined() {
+        true => core::recipe::MAX_REPLAY_STEPS,
+        false => whole(
+            "maxSteps",
+            &max_steps,
+            0.0,
+            core::recipe::MAX_REPLAY_STEPS as f64,
+        )?,
+    };
+    let read = core::Recipe::from_query(&query, &known, max_steps);
+    view::to_js(&view::LinkView {
+        recipe: read.recipe.map(|r| r.to_json()),
+        notices: read.notices,
+    })
 }
 
 /// A simulation handle.
@@ -75,46 +82,84 @@ pub struct Simulation {
     selected: Option<usize>,
 }
 
+fn wrap(inner: core::Simulation) -> Simulation {
+    Simulation {
+        inner,
+        selected: None,
+    }
+}
+
 #[wasm_bindgen]
 impl Simulation {
     /// Start the named preset; `seed` (optional) overrides the preset's fixed seed.
     #[wasm_bindgen(constructor)]
-    pub fn new(preset: &str, seed: Option<f64>) -> Result<Simulation, JsError> {
-        let seed = seed.map(seed_from_js).transpose()?;
-        let inner = core::Simulation::from_preset(preset, seed).map_err(js_err)?;
-        Ok(Simulation {
-            inner,
-            selected: None,
-        })
+    pub fn new(preset: JsValue, seed: JsValue) -> Result<Simulation, JsError> {
+        let name = text("preset", &preset, MAX_NAME)?;
+        let seed = match seed.is_undefined() || seed.is_null() {
+            true => None,
+            false => Some(whole("seed", &seed, 0.0, core::settings::MAX_SEED as f64)?),
+        };
+        core::Simulation::from_preset(&name, seed)
+            .map(wrap)
+            .map_err(js_err)
     }
 
-    /// Rebuild a run from a recipe object (see [`Simulation::recipe`]): the same state, bit for
-    /// bit, as the run it was read from. Throws, naming the field, on anything invalid.
+    /// Rebuild a run from its description (JSON text, as [`Simulation::recipe`] gives): the
+    /// same state, bit for bit. Throws, naming the field, on anything invalid.
     #[wasm_bindgen(js_name = fromRecipe)]
     pub fn from_recipe(recipe: JsValue) -> Result<Simulation, JsError> {
-        let recipe = RecipeView::from_js(recipe)?.to_core()?;
-        let inner = core::Simulation::from_recipe(&recipe).map_err(js_err)?;
-        Ok(Simulation {
-            inner,
-            selected: None,
-        })
+        let json = text("the run description", &recipe, MAX_TEXT)?;
+        let recipe = core::Recipe::from_json(&json).map_err(js_err)?;
+        core::Simulation::from_recipe(&recipe)
+            .map(wrap)
+            .map_err(js_err)
     }
 
-    /// What fixes this run's state, as a plain object:
-    /// `{preset, start: {critic, baseline, alpha, episodes, horizon, seed}, changes: [{step, kind, value}], steps}`.
-    pub fn recipe(&self) -> Result<JsValue, JsError> {
-        view::to_js(&RecipeView::from(&self.inner.recipe()))
+    /// A new run from theta = 0 with this run's current settings, and `name` (`world` or
+    /// `features`) set to `value`: what changing the world or the features means, since
+    /// both fix the number of parameters.
+    #[wasm_bindgen(js_name = restartWith)]
+    pub fn restart_with(&self, name: JsValue, value: JsValue) -> Result<Simulation, JsError> {
+        let name = text("the setting", &name, MAX_NAME)?;
+        let value = text(&name, &value, MAX_TEXT)?;
+        let mut r = self.inner.recipe();
+        r.start = *self.inner.settings();
+        r.changes.clear();
+        r.steps = 0;
+        match name.as_str() {
+            "world" => {
+                r.world = if value.starts_with('{') {
+                    core::WorldSpec::from_json(&value)
+                } else {
+                    core::WorldSpec::builtin(&value)
+                }
+                .map_err(js_err)?
+            }
+            "features" => r.features = core::FeatureSet::from_name(&value).map_err(js_err)?,
+            other => {
+                return Err(JsError::new(&format!(
+                    "restartWith takes world or features, got \"{}\"",
+                    core::json::clip(other)
+                )))
+            }
+        }
+        core::Simulation::from_recipe(&r).map(wrap).map_err(js_err)
     }
 
-    /// The episode cut H of the current settings.
-    pub fn horizon(&self) -> f64 {
-        self.inner.settings().horizon as f64
+    /// What fixes this run's state, as the core's JSON text (for a file or `fromRecipe`).
+    pub fn recipe(&self) -> String {
+        self.inner.recipe().to_json()
+    }
+
+    /// The permalink query of this run (without the `?`).
+    pub fn link(&self) -> String {
+        self.inner.recipe().to_query()
     }
 
     /// Take `n` steps (a whole number, 0 to 1000000) and return how many were taken. A
     /// refused step (it would make theta non-finite) throws; the steps before it are kept.
-    pub fn step(&mut self, n: f64) -> Result<f64, JsError> {
-        let n = whole("the number of steps", n, 0.0, MAX_STEPS_PER_CALL)?;
+    pub fn step(&mut self, n: JsValue) -> Result<f64, JsError> {
+        let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
         for taken in 0..n {
             if let Err(e) = self.inner.step() {
                 return Err(JsError::new(&format!(
@@ -125,38 +170,37 @@ impl Simulation {
         Ok(n as f64)
     }
 
-    /// Choose the estimator: "true", "compatible", "incompatible" or "sampled".
-    #[wasm_bindgen(js_name = setCritic)]
-    pub fn set_critic(&mut self, name: &str) -> Result<(), JsError> {
-        let c = core::Critic::from_name(name).map_err(js_err)?;
-        self.inner.set_critic(c);
-        Ok(())
-    }
-
-    /// Turn the value baseline of sampled returns on or off.
-    #[wasm_bindgen(js_name = setBaseline)]
-    pub fn set_baseline(&mut self, on: bool) {
-        self.inner.set_baseline(on);
-    }
-
-    /// Set the step size alpha, in (0, 1e6].
-    #[wasm_bindgen(js_name = setAlpha)]
-    pub fn set_alpha(&mut self, alpha: f64) -> Result<(), JsError> {
-        self.inner.set_alpha(alpha).map_err(js_err)
-    }
-
-    /// Set K, episodes per sampled estimate (1..=10000).
-    #[wasm_bindgen(js_name = setEpisodes)]
-    pub fn set_episodes(&mut self, k: f64) -> Result<(), JsError> {
-        let k = whole("episodes", k, 1.0, core::settings::MAX_EPISODES as f64)?;
-        self.inner.set_episodes(k as usize).map_err(js_err)
-    }
-
-    /// Set H, the cut of each sampled episode (1..=10000).
-    #[wasm_bindgen(js_name = setHorizon)]
-    pub fn set_horizon(&mut self, h: f64) -> Result<(), JsError> {
-        let h = whole("horizon", h, 1.0, core::settings::MAX_HORIZON as f64)?;
-        self.inner.set_horizon(h as usize).map_err(js_err)
+    /// Turn one knob of the table (`knobs()`), by its name: a choice as a string, a switch
+    /// as a boolean, a number as a number. Takes effect on the next step.
+    pub fn set(&mut self, name: JsValue, value: JsValue) -> Result<(), JsError> {
+        let name = text("the setting", &name, MAX_NAME)?;
+        let knob = core::Knob::from_name(&name).ok_or_else(|| {
+            JsError::new(&format!(
+                "unknown setting \"{}\"; the settings are {}",
+                core::json::clip(&name),
+                core::settings::LIVE_KNOBS
+                    .iter()
+                    .map(|k| k.spec().name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })?;
+        let spec = knob.spec();
+        let v = match spec.accepts {
+            core::settings::Accepts::Choice(_) => spec
+                .parse(&text(spec.name, &value, MAX_NAME)?)
+                .map_err(js_err)?,
+            core::settings::Accepts::Switch => core::settings::Value::Switch(
+                value
+                    .as_bool()
+                    .ok_or_else(|| input::wrong(spec.name, "true or false", &value))?,
+            ),
+            core::settings::Accepts::Number { .. } => {
+                core::settings::Value::Number(number(spec.name, &value)?)
+            }
+        };
+        let change = core::Change::new(knob, v).map_err(js_err)?;
+        self.inner.set(change).map_err(js_err)
     }
 
     /// theta back to 0, the step count to 0, the episode stream to the start of its seed.
@@ -171,26 +215,18 @@ impl Simulation {
         getrandom::getrandom(&mut bytes)
             .map_err(|e| JsError::new(&format!("no entropy for a new sample: {e}")))?;
         let seed = u64::from(u32::from_le_bytes(bytes));
-        self.inner.new_sample(seed);
+        self.inner.new_sample(seed).map_err(js_err)?;
         Ok(seed as f64)
-    }
-
-    /// Reseed the episode stream with a given seed (permalinks replay this way).
-    #[wasm_bindgen(js_name = setSeed)]
-    pub fn set_seed(&mut self, seed: f64) -> Result<(), JsError> {
-        let seed = seed_from_js(seed)?;
-        self.inner.new_sample(seed);
-        Ok(())
     }
 
     /// Select the cell shown in the inspector (row 0 at the top).
     #[wasm_bindgen(js_name = selectCell)]
-    pub fn select_cell(&mut self, row: f64, col: f64) -> Result<(), JsError> {
+    pub fn select_cell(&mut self, row: JsValue, col: JsValue) -> Result<(), JsError> {
         let w = self.inner.world();
-        let row = whole("row", row, 0.0, w.rows().saturating_sub(1) as f64)?;
-        let col = whole("column", col, 0.0, w.cols().saturating_sub(1) as f64)?;
+        let row = whole("row", &row, 0.0, w.rows().saturating_sub(1) as f64)?;
+        let col = whole("column", &col, 0.0, w.cols().saturating_sub(1) as f64)?;
         let cell = core::Cell::new(row as usize, col as usize);
-        self.selected = Some(self.inner.world().index(cell).map_err(js_err)?);
+        self.selected = Some(w.index(cell).map_err(js_err)?);
         Ok(())
     }
 
@@ -200,27 +236,26 @@ impl Simulation {
         self.selected = None;
     }
 
-    /// The view model: grid, probabilities, d, V, A, J, J*, alignment, history, event log.
+    /// The view model: world, probabilities, d, V, A, J, J*, alignment, critic error,
+    /// settings, history, event log, and the selected cell's critic values.
     ///
     /// `eventsAfter` (optional) is how many events the caller has already seen (a previous
-    /// snapshot's `eventsTotal`): only newer events are included, so a page drawing every
-    /// frame copies just what changed. Without it, every kept event is included.
-    pub fn snapshot(&self, events_after: Option<f64>) -> Result<JsValue, JsError> {
-        let after = events_after
-            .map(|n| whole("eventsAfter", n, 0.0, 9_007_199_254_740_991.0))
-            .transpose()?
-            .unwrap_or(0);
+    /// snapshot's `eventsTotal`): only newer events are included.
+    pub fn snapshot(&self, events_after: JsValue) -> Result<JsValue, JsError> {
+        let after = match events_after.is_undefined() || events_after.is_null() {
+            true => 0,
+            false => whole("eventsAfter", &events_after, 0.0, 9_007_199_254_740_991.0)?,
+        };
         view::to_js(&Snapshot::new(&self.inner, self.selected, after))
     }
 
-    /// The largest |theta_self - theta_other| over all entries (0 for identical runs); for
-    /// comparing two runs step by step.
+    /// The largest |theta_self - theta_other| over all entries (0 for identical runs).
     #[wasm_bindgen(js_name = maxThetaDiff)]
     pub fn max_theta_diff(&self, other: &Simulation) -> Result<f64, JsError> {
         let (a, b) = (self.inner.theta(), other.inner.theta());
         if a.len() != b.len() {
             return Err(JsError::new(&format!(
-                "the two runs have different worlds ({} and {} parameters)",
+                "the two runs have different numbers of parameters ({} and {})",
                 a.len(),
                 b.len()
             )));
@@ -231,7 +266,7 @@ impl Simulation {
             .fold(0.0, f64::max))
     }
 
-    /// theta as a Float64Array (`theta[s * 4 + a]`), a copy, for comparing runs.
+    /// theta as a Float64Array of K entries, a copy.
     pub fn theta(&self) -> Vec<f64> {
         self.inner.theta().to_vec()
     }
@@ -240,5 +275,10 @@ impl Simulation {
     #[wasm_bindgen(js_name = stepCount)]
     pub fn step_count(&self) -> f64 {
         self.inner.step_count() as f64
+    }
+
+    /// Steps taken since the start, across resets (the length of the run's description).
+    pub fn clock(&self) -> f64 {
+        self.inner.clock() as f64
     }
 }

@@ -16,8 +16,8 @@ fn bad_worlds_are_refused_naming_the_field() {
         // (world text, words the message must contain)
         (format!(r#"{{"rows": 0, "cols": 5, {base}}}"#), "rows"),
         (format!(r#"{{"rows": 101, "cols": 5, {base}}}"#), "rows"),
-        (format!(r#"{{"rows": 5, "cols": 5, "start": [4, 0], "gamma": 0, "terminals": [{{"at": [0, 4], "reward": 1}}]}}"#), "gamma"),
-        (format!(r#"{{"rows": 5, "cols": 5, "start": [4, 0], "gamma": 1.5, "terminals": [{{"at": [0, 4], "reward": 1}}]}}"#), "gamma"),
+        (r#"{"rows": 5, "cols": 5, "start": [4, 0], "gamma": 0, "terminals": [{"at": [0, 4], "reward": 1}]}"#.to_string(), "gamma"),
+        (r#"{"rows": 5, "cols": 5, "start": [4, 0], "gamma": 1.5, "terminals": [{"at": [0, 4], "reward": 1}]}"#.to_string(), "gamma"),
         (r#"{"rows": 5, "cols": 5, "start": [4, 0], "gamma": 0.9, "terminals": []}"#.to_string(), "terminal"),
         (format!(r#"{{"rows": 5, "cols": 5, {base}, "walls": [[4, 0]]}}"#), "start"),
         (format!(r#"{{"rows": 5, "cols": 5, {base}, "walls": [[0, 4]]}}"#), "terminals[0]"),
@@ -31,7 +31,10 @@ fn bad_worlds_are_refused_naming_the_field() {
     ];
     for (text, word) in cases {
         let msg = world_error(&text);
-        assert!(msg.contains(word), "{text}\n  -> {msg}\n  should name {word}");
+        assert!(
+            msg.contains(word),
+            "{text}\n  -> {msg}\n  should name {word}"
+        );
         assert!(msg.len() < 300, "{msg}");
     }
 }
@@ -44,7 +47,10 @@ fn gamma_one_needs_every_cell_to_reach_a_terminal() {
     let msg = world_error(text);
     assert!(msg.contains("(0, 0)"), "{msg}");
     // The same world with gamma < 1 is fine (J is finite).
-    assert!(World::new(WorldSpec::from_json(&text.replace("\"gamma\": 1", "\"gamma\": 0.9")).unwrap()).is_ok());
+    assert!(World::new(
+        WorldSpec::from_json(&text.replace("\"gamma\": 1", "\"gamma\": 0.9")).unwrap()
+    )
+    .is_ok());
 }
 
 #[test]
@@ -55,9 +61,18 @@ fn bad_run_descriptions_are_refused_naming_the_field() {
         (r#"{"start": {"alpha": -1}}"#, "alpha"),
         (r#"{"start": {"episodes": 1.5}}"#, "episodes"),
         (r#"{"start": {"speed": 3}}"#, "speed"),
-        (r#"{"steps": 5, "changes": [{"step": 6, "alpha": 3}]}"#, "changes[0].step"),
-        (r#"{"steps": 5, "changes": [{"step": 1, "colour": 3}]}"#, "colour"),
-        (r#"{"steps": 5, "changes": [{"step": 3, "alpha": 3}, {"step": 1, "alpha": 4}]}"#, "increasing"),
+        (
+            r#"{"steps": 5, "changes": [{"step": 6, "alpha": 3}]}"#,
+            "changes[0].step",
+        ),
+        (
+            r#"{"steps": 5, "changes": [{"step": 1, "colour": 3}]}"#,
+            "colour",
+        ),
+        (
+            r#"{"steps": 5, "changes": [{"step": 3, "alpha": 3}, {"step": 1, "alpha": 4}]}"#,
+            "increasing",
+        ),
         (r#"{"world": {"rows": 5}}"#, "missing"),
         (r#"{"steps": 1e9}"#, "steps"),
     ];
@@ -81,7 +96,16 @@ fn links_are_read_leniently_with_a_notice_per_ignored_part() {
     );
     let r = read.recipe.expect("the link names a run");
     let notices = read.notices.join("\n");
-    for word in ["alpha=abc", "k=0x10", "colour", "world", "constructor", "ignored the change x", "9:alpha=3", "percent"] {
+    for word in [
+        "alpha=abc",
+        "k=0x10",
+        "colour",
+        "world",
+        "constructor",
+        "ignored the change x",
+        "9:alpha=3",
+        "percent",
+    ] {
         assert!(notices.contains(word), "no notice names {word}:\n{notices}");
     }
     // The bad values kept the preset's.

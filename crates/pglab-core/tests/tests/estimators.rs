@@ -99,5 +99,8 @@ fn baseline_lowers_variance_at_a_good_policy() {
     let (_, var_on) = moments(&at, true, 4000, 7);
     let (_, var_off) = moments(&at, false, 4000, 7);
     let (on, off): (f64, f64) = (var_on.iter().sum(), var_off.iter().sum());
-    assert!(on < 0.5 * off, "total variance with baseline {on}, without {off}");
+    assert!(
+        on < 0.5 * off,
+        "total variance with baseline {on}, without {off}"
+    );
 }

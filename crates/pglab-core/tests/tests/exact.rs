@@ -7,7 +7,11 @@ use pglab_core::{optimal_return, CellKind, FeatureSet, World};
 fn classic_reference_values() {
     let w = World::classic();
     let at = At::new(&w, FeatureSet::Tabular, vec![0.0; 100]);
-    assert!((at.eval.j - (-0.0511839)).abs() < 5e-8, "J(uniform) = {}", at.eval.j);
+    assert!(
+        (at.eval.j - (-0.0511839)).abs() < 5e-8,
+        "J(uniform) = {}",
+        at.eval.j
+    );
     let opt = optimal_return(&w);
     // The shortest path to the goal takes 8 moves: reward on the 8th, discounted by gamma^7.
     assert!((opt - 0.9f64.powi(7)).abs() < 1e-12, "J* = {opt}");
@@ -27,8 +31,14 @@ fn exact_solve_matches_iterative_evaluation() {
                 let at = At::random(&world, set, seed, 1.5);
                 let (v, d) = iterative(&world, &at.policy);
                 let scale = 1.0 + at.eval.v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-                assert!(max_abs_diff(&at.eval.v, &v) < 1e-10 * scale, "V differs (seed {seed})");
-                assert!(max_abs_diff(&at.eval.d, &d) < 1e-9 * scale, "d differs (seed {seed})");
+                assert!(
+                    max_abs_diff(&at.eval.v, &v) < 1e-10 * scale,
+                    "V differs (seed {seed})"
+                );
+                assert!(
+                    max_abs_diff(&at.eval.d, &d) < 1e-9 * scale,
+                    "d differs (seed {seed})"
+                );
             }
         }
     }
@@ -41,7 +51,12 @@ fn corridor_uniform_policy_by_hand() {
     let a = vec![0.25, -0.25, 0.0, -0.25, 0.5, -0.25, 0.0, -0.25, 0.5];
     let v = dense_solve(a, vec![-1.0; 3]);
     let at = At::new(&World::corridor(), FeatureSet::Aliased, vec![0.0; 4]);
-    assert!((at.eval.j - v[0]).abs() < 1e-12, "{} vs {}", at.eval.j, v[0]);
+    assert!(
+        (at.eval.j - v[0]).abs() < 1e-12,
+        "{} vs {}",
+        at.eval.j,
+        v[0]
+    );
     assert!((optimal_return(&World::corridor()) + 3.0).abs() < 1e-12);
 }
 
@@ -60,7 +75,9 @@ fn visitation_mass_and_terminal_cells() {
     }
     assert!(at.eval.d[w.start_index()] >= 1.0);
     for &s in w.live_states() {
-        let mean_adv: f64 = (0..4).map(|a| at.policy.prob(s, a) * at.eval.adv[s * 4 + a]).sum();
+        let mean_adv: f64 = (0..4)
+            .map(|a| at.policy.prob(s, a) * at.eval.adv[s * 4 + a])
+            .sum();
         assert!(mean_adv.abs() < 1e-12);
     }
 }
@@ -93,5 +110,9 @@ fn walled_world_optimum_by_breadth_first_search() {
         let l = dist[w.index(t.at).unwrap()] as i32;
         best = best.max(-c * (1.0 - g.powi(l)) / (1.0 - g) + g.powi(l - 1) * t.reward);
     }
-    assert!((optimal_return(&w) - best).abs() < 1e-10, "{} vs {best}", optimal_return(&w));
+    assert!(
+        (optimal_return(&w) - best).abs() < 1e-10,
+        "{} vs {best}",
+        optimal_return(&w)
+    );
 }

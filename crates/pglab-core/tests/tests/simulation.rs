@@ -24,23 +24,42 @@ fn true_gradient_reaches_optimal_within_300_steps() {
     let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
     let k = first_near_optimal(&mut sim, 300).expect("0.99 J* within 300 steps");
     assert!((50..=300).contains(&k), "reached at step {k}");
-    assert!(sim.events().any(|e| matches!(e.kind, EventKind::ReachedOptimal { .. })));
+    assert!(sim
+        .events()
+        .any(|e| matches!(e.kind, EventKind::ReachedOptimal { .. })));
 }
 
 #[test]
 fn compatible_critic_follows_the_true_gradient_tabular_and_with_few_features() {
     for (features, steps) in [(FeatureSet::Tabular, 200), (FeatureSet::RowCol, 200)] {
-        let settings = |critic| Settings { critic, ..PRESETS[0].settings };
+        let settings = |critic| Settings {
+            critic,
+            ..PRESETS[0].settings
+        };
         let mut a = Simulation::new(World::classic(), features, settings(Critic::True)).unwrap();
-        let mut b = Simulation::new(World::classic(), features, settings(Critic::Compatible)).unwrap();
+        let mut b =
+            Simulation::new(World::classic(), features, settings(Critic::Compatible)).unwrap();
         for _ in 0..steps {
             let (ra, rb) = (a.step().unwrap(), b.step().unwrap());
             assert!((rb.record.alignment.unwrap() - 1.0).abs() < 1e-9);
             assert!((ra.record.ret - rb.record.ret).abs() < 1e-9);
-            let err: Vec<f64> = rb.estimate.iter().zip(&rb.grad).map(|(x, y)| x - y).collect();
-            assert!(norm(&err) <= 1e-9 * norm(&rb.grad), "step {}", rb.record.step);
+            let err: Vec<f64> = rb
+                .estimate
+                .iter()
+                .zip(&rb.grad)
+                .map(|(x, y)| x - y)
+                .collect();
+            assert!(
+                norm(&err) <= 1e-9 * norm(&rb.grad),
+                "step {}",
+                rb.record.step
+            );
         }
-        assert!(max_abs_diff(a.theta(), b.theta()) < 1e-8, "{}", features.name());
+        assert!(
+            max_abs_diff(a.theta(), b.theta()) < 1e-8,
+            "{}",
+            features.name()
+        );
     }
 }
 
@@ -66,11 +85,18 @@ fn incompatible_critic_stalls_at_the_best_tied_policy() {
         sum_align += sim.step().unwrap().record.alignment.unwrap();
     }
     assert!(sim.ret() < 0.5 * j_star(), "J = {}", sim.ret());
-    assert!(sum_align / 1000.0 < 0.9, "mean alignment {}", sum_align / 1000.0);
+    assert!(
+        sum_align / 1000.0 < 0.9,
+        "mean alignment {}",
+        sum_align / 1000.0
+    );
     // Its policy keeps up = down and left = right in every state.
     for &s in sim.world().live_states() {
         let p = sim.policy().row(s);
-        assert!((p[0] - p[2]).abs() < 1e-9 && (p[1] - p[3]).abs() < 1e-9, "state {s}: {p:?}");
+        assert!(
+            (p[0] - p[2]).abs() < 1e-9 && (p[1] - p[3]).abs() < 1e-9,
+            "state {s}: {p:?}"
+        );
     }
 }
 
@@ -83,7 +109,11 @@ fn unweighted_natural_and_shrinking_presets() {
     assert!((first.alignment.unwrap() - 1.0).abs() < 1e-9);
     sim.run(20).unwrap();
     let r = sim.step().unwrap().record;
-    assert!(r.alignment.unwrap() < 0.99, "unweighted alignment {:?}", r.alignment);
+    assert!(
+        r.alignment.unwrap() < 0.99,
+        "unweighted alignment {:?}",
+        r.alignment
+    );
 
     let mut sim = Simulation::from_preset("natural-gradient", None).unwrap();
     let k = first_near_optimal(&mut sim, 2000).expect("the natural gradient reaches 0.99 J*");
@@ -202,11 +232,24 @@ fn a_non_finite_step_is_refused_and_the_state_kept() {
     sim.run(3).unwrap();
     sim.set(Change::Alpha(1e6)).unwrap();
     for _ in 0..2000 {
-        let before = (sim.theta().to_vec(), sim.ret(), sim.step_count(), sim.events_total());
+        let before = (
+            sim.theta().to_vec(),
+            sim.ret(),
+            sim.step_count(),
+            sim.events_total(),
+        );
         match sim.step() {
             Ok(_) => assert!(sim.theta().iter().all(|t| t.is_finite())),
             Err(_) => {
-                assert_eq!(before, (sim.theta().to_vec(), sim.ret(), sim.step_count(), sim.events_total()));
+                assert_eq!(
+                    before,
+                    (
+                        sim.theta().to_vec(),
+                        sim.ret(),
+                        sim.step_count(),
+                        sim.events_total()
+                    )
+                );
                 break;
             }
         }
@@ -226,9 +269,16 @@ fn switching_is_logged_and_takes_effect_next_step() {
     assert_eq!(r.critic, Critic::Compatible);
     assert!((r.alignment.unwrap() - 1.0).abs() < 1e-9);
     assert_eq!(sim.events_total(), before + 3);
-    let labels: Vec<String> = sim.events().skip(sim.events().count() - 3).map(|e| e.message()).collect();
+    let labels: Vec<String> = sim
+        .events()
+        .skip(sim.events().count() - 3)
+        .map(|e| e.message())
+        .collect();
     assert!(labels[0].starts_with("Critic: incompatible"), "{labels:?}");
-    assert!(labels[2].starts_with(Knob::Episodes.spec().label), "{labels:?}");
+    assert!(
+        labels[2].starts_with(Knob::Episodes.spec().label),
+        "{labels:?}"
+    );
 }
 
 #[test]
@@ -258,7 +308,14 @@ fn the_knob_table_checks_every_setting() {
         assert_eq!(Knob::from_key(spec.key), Some(k));
     }
     assert_eq!(KNOBS.iter().filter(|k| k.live).count(), LIVE_KNOBS.len());
-    for (k, text) in [(Knob::Alpha, "0x10"), (Knob::Alpha, "Infinity"), (Knob::Alpha, "1e999"), (Knob::Seed, "9007199254740993"), (Knob::Episodes, "+3"), (Knob::Critic, "constructor")] {
+    for (k, text) in [
+        (Knob::Alpha, "0x10"),
+        (Knob::Alpha, "Infinity"),
+        (Knob::Alpha, "1e999"),
+        (Knob::Seed, "9007199254740993"),
+        (Knob::Episodes, "+3"),
+        (Knob::Critic, "constructor"),
+    ] {
         assert!(Change::parse(k, text).is_err(), "{text}");
     }
     assert!(Change::new(Knob::Alpha, Value::Name("x")).is_err());

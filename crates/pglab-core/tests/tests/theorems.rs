@@ -43,10 +43,15 @@ fn theorem_1_matches_central_finite_differences_for_every_feature_set() {
                     let (mut tp, mut tm) = (at.theta.clone(), at.theta.clone());
                     tp[i] += h;
                     tm[i] -= h;
-                    let fd = (j_of(&w, &at.features, &tp) - j_of(&w, &at.features, &tm)) / (2.0 * h);
+                    let fd =
+                        (j_of(&w, &at.features, &tp) - j_of(&w, &at.features, &tm)) / (2.0 * h);
                     worst = worst.max((fd - at.grad[i]).abs());
                 }
-                assert!(worst < 1e-7, "{name}/{}, seed {seed}: max |g* - fd| = {worst}", set.name());
+                assert!(
+                    worst < 1e-7,
+                    "{name}/{}, seed {seed}: max |g* - fd| = {worst}",
+                    set.name()
+                );
             }
         }
     }
@@ -62,8 +67,16 @@ fn theorem_2_the_step_is_exact_while_the_critic_is_wrong() {
                 let rel = rel_diff(&e.g_hat, &at.grad);
                 let fit = e.fit.expect("the compatible critic reports its fit");
                 let err = fit.error.expect("A is not zero");
-                assert!(rel < 1e-9, "{name}/{}, seed {seed}: step off by {rel}", set.name());
-                assert!(err > 0.1, "{name}/{}, seed {seed}: critic error only {err}", set.name());
+                assert!(
+                    rel < 1e-9,
+                    "{name}/{}, seed {seed}: step off by {rel}",
+                    set.name()
+                );
+                assert!(
+                    err > 0.1,
+                    "{name}/{}, seed {seed}: critic error only {err}",
+                    set.name()
+                );
                 // Its residual Q - f_w is orthogonal, under d pi, to every score feature.
                 let mut inner = vec![0.0; at.features.dim()];
                 let mut scale = 0.0;
@@ -72,11 +85,15 @@ fn theorem_2_the_step_is_exact_while_the_critic_is_wrong() {
                     for a in 0..N_ACTIONS {
                         let k = s * N_ACTIONS + a;
                         let c = at.eval.d[s] * pi[a];
-                        at.features.add_score(&mut inner, &pi, s, a, c * (at.eval.q[k] - fit.f[k]));
+                        at.features
+                            .add_score(&mut inner, &pi, s, a, c * (at.eval.q[k] - fit.f[k]));
                         scale += c * at.eval.q[k].abs();
                     }
                 }
-                assert!(inner.iter().all(|x| x.abs() < 1e-11 * (1.0 + scale)), "{inner:?}");
+                assert!(
+                    inner.iter().all(|x| x.abs() < 1e-11 * (1.0 + scale)),
+                    "{inner:?}"
+                );
             }
         }
     }
@@ -91,12 +108,26 @@ fn the_fit_reads_q() {
     // Corrupt Q in one action: the compatible fit must move (it is a fit, not a copy of g*).
     let w = World::classic();
     let mut at = At::random(&w, FeatureSet::RowCol, 21, 1.0);
-    let base = fit_critic(Basis::Score(&at.features), Weighting::OnPolicy, &w, &at.policy, &at.eval);
+    let base = fit_critic(
+        Basis::Score(&at.features),
+        Weighting::OnPolicy,
+        &w,
+        &at.policy,
+        &at.eval,
+    );
     at.eval.q[20 * 4] += 1.0;
-    let moved = fit_critic(Basis::Score(&at.features), Weighting::OnPolicy, &w, &at.policy, &at.eval);
+    let moved = fit_critic(
+        Basis::Score(&at.features),
+        Weighting::OnPolicy,
+        &w,
+        &at.policy,
+        &at.eval,
+    );
     assert!(max_abs_diff(&base.f, &moved.f) > 1e-3);
     for &s in w.live_states() {
-        let m: f64 = (0..4).map(|a| at.policy.prob(s, a) * base.f[s * 4 + a]).sum();
+        let m: f64 = (0..4)
+            .map(|a| at.policy.prob(s, a) * base.f[s * 4 + a])
+            .sum();
         assert!(m.abs() < 1e-12, "f_w is centred");
     }
 }
@@ -108,9 +139,17 @@ fn incompatible_and_unweighted_critics_are_biased() {
         for set in [FeatureSet::Tabular, FeatureSet::RowCol] {
             let at = At::random(&w, set, seed, 1.0);
             let axes = est(&at, Critic::Incompatible, Basis::Axes);
-            assert!(rel_diff(&axes.g_hat, &at.grad) > 1e-3, "axes on {}", set.name());
+            assert!(
+                rel_diff(&axes.g_hat, &at.grad) > 1e-3,
+                "axes on {}",
+                set.name()
+            );
             let unweighted = est(&at, Critic::Unweighted, Basis::Axes);
-            assert!(rel_diff(&unweighted.g_hat, &at.grad) > 1e-3, "unweighted on {}", set.name());
+            assert!(
+                rel_diff(&unweighted.g_hat, &at.grad) > 1e-3,
+                "unweighted on {}",
+                set.name()
+            );
         }
         // Axes on tabular: the closed form, the pi-weighted mean of Q within each axis.
         let at = At::random(&w, FeatureSet::Tabular, seed, 1.0);
@@ -122,7 +161,10 @@ fn incompatible_and_unweighted_critics_are_biased() {
             let horiz = (p[1] * q(1) + p[3] * q(3)) / (p[1] + p[3]);
             let mean = p[0] * vert + p[2] * vert + p[1] * horiz + p[3] * horiz;
             for (a, want) in [(0, vert), (2, vert), (1, horiz), (3, horiz)] {
-                assert!((fit.f[s * 4 + a] - (want - mean)).abs() < 1e-12, "state {s}, action {a}");
+                assert!(
+                    (fit.f[s * 4 + a] - (want - mean)).abs() < 1e-12,
+                    "state {s}, action {a}"
+                );
             }
         }
         // A policy feature set used as the critic's (uncentred): rowcol phi is not the score.
@@ -156,13 +198,22 @@ fn fisher(at: &At) -> Vec<f64> {
 #[test]
 fn natural_gradient_solves_fisher_with_minimum_norm() {
     for (name, w) in worlds() {
-        for set in [FeatureSet::RowCol, FeatureSet::Coords, FeatureSet::Aliased, FeatureSet::Tabular] {
+        for set in [
+            FeatureSet::RowCol,
+            FeatureSet::Coords,
+            FeatureSet::Aliased,
+            FeatureSet::Tabular,
+        ] {
             let at = At::random(&w, set, 7, 1.0);
             let wv = est(&at, Critic::Natural, Basis::Axes).g_hat;
             let k = wv.len();
             let f = fisher(&at);
             let fw: Vec<f64> = (0..k).map(|i| dot(&f[i * k..(i + 1) * k], &wv)).collect();
-            assert!(rel_diff(&fw, &at.grad) < 1e-9, "{name}/{}: F w != g*", set.name());
+            assert!(
+                rel_diff(&fw, &at.grad) < 1e-9,
+                "{name}/{}: F w != g*",
+                set.name()
+            );
             // Minimum norm: w has no part along F's null space (from Jacobi, not the core).
             let (values, vectors) = jacobi_eigen(f, k);
             let top = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
@@ -171,10 +222,18 @@ fn natural_gradient_solves_fisher_with_minimum_norm() {
                 if l.abs() < 1e-13 * top {
                     nulls += 1;
                     let along = dot(&vectors[i * k..(i + 1) * k], &wv);
-                    assert!(along.abs() < 1e-8 * norm(&wv), "{name}/{}: w along a null direction: {along}", set.name());
+                    assert!(
+                        along.abs() < 1e-8 * norm(&wv),
+                        "{name}/{}: w along a null direction: {along}",
+                        set.name()
+                    );
                 }
             }
-            assert!(nulls > 0, "{name}/{}: the score features always have a null direction", set.name());
+            assert!(
+                nulls > 0,
+                "{name}/{}: the score features always have a null direction",
+                set.name()
+            );
         }
     }
 }
@@ -202,13 +261,23 @@ fn corridor_ascent_finds_the_best_stochastic_policy() {
     }
     let p_star = (lo + hi) / 2.0;
     let j_star = corridor_return(p_star);
-    assert!((p_star - (2.0 - 2f64.sqrt())).abs() < 1e-6, "closed form p* = 2 - sqrt 2, got {p_star}");
+    assert!(
+        (p_star - (2.0 - 2f64.sqrt())).abs() < 1e-6,
+        "closed form p* = 2 - sqrt 2, got {p_star}"
+    );
     let mut sim = Simulation::from_preset("stochastic-optimum", None).unwrap();
     sim.run(2000).unwrap();
     let pi = sim.policy().row(0);
     let share = pi[1] / (pi[1] + pi[3]);
-    assert!((share - p_star).abs() < 0.02, "right share {share}, optimum {p_star}");
-    assert!((sim.ret() - j_star).abs() < 0.01, "J = {}, class optimum {j_star}", sim.ret());
+    assert!(
+        (share - p_star).abs() < 0.02,
+        "right share {share}, optimum {p_star}"
+    );
+    assert!(
+        (sim.ret() - j_star).abs() < 0.01,
+        "J = {}, class optimum {j_star}",
+        sim.ret()
+    );
     // No deterministic policy of the class finishes, and the world's own optimum is -3.
     assert!((sim.optimal_return() - -3.0).abs() < 1e-12);
 }
