@@ -1,21 +1,38 @@
-//! The argument grammar of SPEC 8, with clap; errors are folded to one line.
+//! The argument grammar of SPEC 8 and 8b, with clap.
+//!
+//! Every value is taken as text and checked by the core's knob table (or by `input.rs`), not
+//! by clap, so one table says what a setting accepts and every message quotes at most a clip
+//! of what was typed. Value flags take values that start with '-' (`--alpha -1e-5` is a
+//! refused alpha, not an unknown flag). clap's own errors are folded to one clipped line.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
+use pglab_core::{Knob, PRESET_NAMES};
 
-/// Reproduce the pglab policy-gradient laboratory headlessly, as JSON.
+/// Reproduce the pglab policy-gradient laboratory headlessly, as JSON lines.
 #[derive(Debug, Parser)]
 #[command(
     name = "pglab",
     version,
-    about = "Exact policy-gradient runs on the classic 5 x 5 gridworld, printed as JSON.",
-    long_about = "pglab solves a tabular softmax policy exactly at every step (value, action-values, \
-discounted visitation) and steps it with one estimator of the policy gradient: the true \
-gradient (Theorem 1), a compatible critic (Theorem 2), an incompatible critic, or sampled \
-returns (REINFORCE). Output is JSON: one object or array per line.",
-    after_help = "Examples:\n  pglab world\n  pglab run --preset true-gradient --steps 300\n  pglab run --preset reinforce --baseline off --seed 3 --trace\n  pglab estimate --critic sampled --episodes 10 --samples 100 --theta-seed 1"
+    about = "Exact policy-gradient runs on gridworlds, printed as JSON lines.",
+    long_about = "pglab solves a linear softmax policy exactly at every step (values, \
+action-values, discounted visitation) and steps it with one estimator of the policy gradient: \
+the true gradient (Theorem 1), a compatible critic (Theorem 2), an incompatible or unweighted \
+critic, the natural gradient, or sampled returns (REINFORCE). Worlds are built in (classic, \
+corridor) or read from a JSON file; policies are tabular or over features (rowcol, coords, \
+aliased). A run description (--recipe) or a page's permalink (--link) replays a run bit for \
+bit. Output is JSON, one object or array per line. Bad input exits 2 with one line on stderr \
+and nothing on stdout; a refused step exits 1 after the lines before it; a closed output pipe \
+(| head) ends quietly with status 0.",
+    after_help = "Examples:
+  pglab world --world corridor
+  pglab run --preset true-gradient --steps 300
+  pglab run --preset reinforce --baseline off --seed 3 --trace
+  pglab run --world corridor --features aliased --alpha 0.5 --steps 200
+  pglab run --link 'preset=reinforce&steps=27&changes=12:baseline=off' --steps 10
+  pglab estimate --critic sampled --episodes 10 --samples 100 --theta-seed 1"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -24,93 +41,174 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Print the world as one JSON object (rows, cols, start, goal, trap, gamma, walls, optimal_return).
-    #[command(after_help = "Example:\n  pglab world")]
-    World,
-    /// Run a preset for N steps; one JSON object per step (step, return, alignment, grad_norm, critic).
+    /// Print a world as one JSON object: the world file format plus optimal_return (J*).
     #[command(
-        after_help = "Flags override the preset. Presets: true-gradient, compatible-critic, incompatible-critic, reinforce.\n\nExamples:\n  pglab run --preset true-gradient --steps 300\n  pglab run --preset incompatible-critic --critic compatible --steps 50 --trace"
+        after_help = "The keys: rows, cols, start, gamma, step_reward, terminals \
+[{at, reward, name}], walls, swapped, optimal_return. Without optimal_return the line is a \
+world file that --world reads.
+
+Examples:
+  pglab world
+  pglab world --world corridor
+  pglab world --world my-world.json"
+    )]
+    World(WorldArgs),
+    /// Run for N steps, or replay a recipe or a link; one JSON object per step.
+    #[command(
+        after_help = "Each line: step, return (J at the start of the step), alignment \
+(cos(g_hat, g*), null when undefined), grad_norm (|g*|), critic, critic_error (null without a \
+fit), step_size (alpha_k). --trace adds theta, grad (g*), estimate (g_hat) and policy (pi) of \
+the state the step started from: theta, grad and estimate as rows*cols arrays of 4 (actions \
+up, right, down, left) for tabular features and as flat arrays of K otherwise; policy always as \
+rows*cols arrays of 4, zero on terminals and walls.
+
+Flags override the preset (default true-gradient). --recipe and --link print one line per \
+step of the run they describe (timed edits applied at their steps), then --steps N more; no \
+other flag but --trace may come with them. A step that would make theta non-finite stops the \
+run: the lines before it stay printed, one line on stderr, exit 1.
+
+Examples:
+  pglab run --preset true-gradient --steps 300
+  pglab run --preset incompatible-critic --critic-features tabular --steps 50 --trace
+  pglab run --preset few-features --features coords --schedule shrinking --tau 50 --steps 100
+  pglab run --world my-world.json --critic sampled --episodes 4 --horizon 50 --steps 100
+  pglab run --recipe run.json --steps 1 --trace
+  pglab run --link 'https://host/?preset=reinforce&steps=27&changes=12:baseline=off'"
     )]
     Run(RunArgs),
     /// Print M independent estimates g_hat at one theta, one JSON array per line.
     #[command(
-        after_help = "Examples:\n  pglab estimate --critic sampled --baseline off --episodes 1 --samples 1000 --theta-seed 4\n  pglab estimate --critic compatible --samples 1 --theta theta.json"
+        after_help = "Estimates are in the trace layout of the chosen features (rows*cols \
+arrays of 4 for tabular, flat arrays of K otherwise). --theta FILE reads theta in that same \
+layout, bare or as the \"theta\" member of an object (the first line --theta-seed prints, or a \
+line of `pglab run --trace`). --theta-seed T draws theta ~ N(0, 1) and prints it first as \
+{\"theta\": ...}.
+
+Examples:
+  pglab estimate --critic sampled --baseline off --episodes 1 --samples 1000 --theta-seed 4
+  pglab estimate --critic compatible --features rowcol --samples 1 --theta theta.json
+  pglab estimate --critic incompatible --critic-features coords --world corridor --samples 1 --theta-seed 2"
     )]
     Estimate(EstimateArgs),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum CriticArg {
-    True,
-    Compatible,
-    Incompatible,
-    Sampled,
+/// Help for a knob flag, from the knob table.
+fn knob_help(knob: Knob) -> String {
+    let spec = knob.spec();
+    format!("{} Accepts {}.", spec.help, spec.expected())
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum OnOff {
-    On,
-    Off,
+fn world_help() -> String {
+    "The world: classic (default), corridor, or a world file (JSON, at most 4 MB); \
+write ./classic for a file named classic."
+        .to_string()
 }
 
-impl OnOff {
-    pub fn is_on(self) -> bool {
-        self == OnOff::On
-    }
+fn features_help() -> String {
+    let accepts = pglab_core::KNOBS
+        .iter()
+        .find(|k| k.name == "features")
+        .map_or_else(String::new, |spec| format!(" Accepts {}.", spec.expected()));
+    format!("The policy's features phi(s, a) (default: the preset's, else tabular).{accepts}")
+}
+
+fn preset_help() -> String {
+    format!(
+        "The preset to start from (default true-gradient): {}.",
+        PRESET_NAMES.join(", ")
+    )
 }
 
 #[derive(Debug, Args)]
+pub struct WorldArgs {
+    #[arg(long, value_name = "W", help = world_help(), allow_hyphen_values = true)]
+    pub world: Option<PathBuf>,
+}
+
+/// Flags that describe a run; none of them may come with --recipe or --link.
+const RUN_SETTINGS: [&str; 12] = [
+    "preset",
+    "world",
+    "features",
+    "critic",
+    "critic_features",
+    "baseline",
+    "alpha",
+    "schedule",
+    "tau",
+    "episodes",
+    "horizon",
+    "seed",
+];
+
+#[derive(Debug, Args)]
 pub struct RunArgs {
-    /// The preset to start from.
-    #[arg(long, value_name = "NAME", value_parser = clap::builder::PossibleValuesParser::new(pglab_core::PRESET_NAMES))]
-    pub preset: String,
-    /// Number of steps to take (records for k = 0..N-1).
-    #[arg(long, value_name = "N", default_value_t = 100)]
-    pub steps: u64,
-    /// Seed of the episode generator (overrides the preset's).
-    #[arg(long, value_name = "S")]
-    pub seed: Option<u64>,
-    /// Step size alpha, a number in (0, 1e6].
-    #[arg(long, value_name = "A", allow_negative_numbers = true)]
-    pub alpha: Option<f64>,
-    /// The estimator.
-    #[arg(long, value_name = "C")]
-    pub critic: Option<CriticArg>,
-    /// Subtract the exact value V(s) from sampled returns.
-    #[arg(long, value_name = "on|off")]
-    pub baseline: Option<OnOff>,
-    /// K, episodes per sampled estimate (1..=10000).
-    #[arg(long, value_name = "K")]
-    pub episodes: Option<usize>,
-    /// Also print theta, grad (g*) and estimate (g_hat) per step.
+    #[arg(long, value_name = "NAME", help = preset_help(), allow_hyphen_values = true)]
+    pub preset: Option<String>,
+    /// Steps to take (records k = 0..N-1; default 100). With --recipe or --link: steps after the replay.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub steps: Option<String>,
+    #[arg(long, value_name = "W", help = world_help(), allow_hyphen_values = true)]
+    pub world: Option<PathBuf>,
+    #[arg(long, value_name = "F", help = features_help(), allow_hyphen_values = true)]
+    pub features: Option<String>,
+    #[arg(long, value_name = "C", help = knob_help(Knob::Critic), allow_hyphen_values = true)]
+    pub critic: Option<String>,
+    #[arg(long, value_name = "B", help = knob_help(Knob::CriticFeatures), allow_hyphen_values = true)]
+    pub critic_features: Option<String>,
+    #[arg(long, value_name = "on|off", help = knob_help(Knob::Baseline), allow_hyphen_values = true)]
+    pub baseline: Option<String>,
+    #[arg(long, value_name = "A", help = knob_help(Knob::Alpha), allow_hyphen_values = true)]
+    pub alpha: Option<String>,
+    #[arg(long, value_name = "constant|shrinking", help = knob_help(Knob::Schedule), allow_hyphen_values = true)]
+    pub schedule: Option<String>,
+    #[arg(long, value_name = "T", help = knob_help(Knob::Tau), allow_hyphen_values = true)]
+    pub tau: Option<String>,
+    #[arg(long, value_name = "K", help = knob_help(Knob::Episodes), allow_hyphen_values = true)]
+    pub episodes: Option<String>,
+    #[arg(long, value_name = "H", help = knob_help(Knob::Horizon), allow_hyphen_values = true)]
+    pub horizon: Option<String>,
+    #[arg(long, value_name = "S", help = knob_help(Knob::Seed), allow_hyphen_values = true)]
+    pub seed: Option<String>,
+    /// Also print theta, grad (g*), estimate (g_hat) and policy (pi) per step.
     #[arg(long)]
     pub trace: bool,
+    /// Replay a run description (the core's JSON, at most 4 MB).
+    #[arg(long, value_name = "FILE", conflicts_with_all = RUN_SETTINGS, allow_hyphen_values = true)]
+    pub recipe: Option<PathBuf>,
+    /// Replay a permalink: its query string, with or without '?' and the address before it.
+    #[arg(long, value_name = "QUERY", conflicts_with_all = RUN_SETTINGS, conflicts_with = "recipe", allow_hyphen_values = true)]
+    pub link: Option<String>,
 }
 
 #[derive(Debug, Args)]
 #[command(group = clap::ArgGroup::new("at").required(true).args(["theta", "theta_seed"]))]
 pub struct EstimateArgs {
-    /// The estimator.
-    #[arg(long, value_name = "C")]
-    pub critic: CriticArg,
-    /// Subtract the exact value V(s) from sampled returns.
-    #[arg(long, value_name = "on|off", default_value = "on")]
-    pub baseline: OnOff,
-    /// K, episodes per sampled estimate (1..=10000).
-    #[arg(long, value_name = "K", default_value_t = 1)]
-    pub episodes: usize,
-    /// M, how many independent estimates to print.
-    #[arg(long, value_name = "M")]
-    pub samples: u64,
-    /// Seed of the episode generator.
-    #[arg(long, value_name = "S", default_value_t = 1)]
-    pub seed: u64,
-    /// A JSON file holding theta as rows*cols arrays of 4 numbers.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "C", help = knob_help(Knob::Critic), required = true, allow_hyphen_values = true)]
+    pub critic: String,
+    #[arg(long, value_name = "on|off", help = knob_help(Knob::Baseline), allow_hyphen_values = true)]
+    pub baseline: Option<String>,
+    #[arg(long, value_name = "K", help = knob_help(Knob::Episodes), allow_hyphen_values = true)]
+    pub episodes: Option<String>,
+    #[arg(long, value_name = "H", help = knob_help(Knob::Horizon), allow_hyphen_values = true)]
+    pub horizon: Option<String>,
+    #[arg(long, value_name = "W", help = world_help(), allow_hyphen_values = true)]
+    pub world: Option<PathBuf>,
+    #[arg(long, value_name = "F", help = features_help(), allow_hyphen_values = true)]
+    pub features: Option<String>,
+    #[arg(long, value_name = "B", help = knob_help(Knob::CriticFeatures), allow_hyphen_values = true)]
+    pub critic_features: Option<String>,
+    /// M, how many independent estimates to print (one generator, continued).
+    #[arg(long, value_name = "M", required = true, allow_hyphen_values = true)]
+    pub samples: String,
+    #[arg(long, value_name = "S", help = knob_help(Knob::Seed), allow_hyphen_values = true)]
+    pub seed: Option<String>,
+    /// theta as JSON in the trace layout (at most 4 MB).
+    #[arg(long, value_name = "FILE", allow_hyphen_values = true)]
     pub theta: Option<PathBuf>,
     /// Draw theta ~ N(0, 1) from this seed (printed first as {"theta": ...}).
-    #[arg(long, value_name = "T")]
-    pub theta_seed: Option<u64>,
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub theta_seed: Option<String>,
 }
 
 pub enum ParseOutcome {
@@ -120,12 +218,13 @@ pub enum ParseOutcome {
     Error(String),
 }
 
-/// Parse `std::env::args`, folding clap's multi-line errors into one line.
+/// Parse `std::env::args_os`, folding clap's multi-line errors into one line.
 pub fn parse() -> Result<Cli, ParseOutcome> {
     Cli::try_parse().map_err(|e| {
         use clap::error::ErrorKind;
         match e.kind() {
             ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                // A closed pipe (`pglab --help | head -1`) is not an error.
                 let _ = e.print();
                 ParseOutcome::Exit(ExitCode::SUCCESS)
             }
@@ -139,9 +238,13 @@ pub fn parse() -> Result<Cli, ParseOutcome> {
     })
 }
 
-/// clap's message without the "error:" prefix, tips and usage, on one line.
-fn one_line(rendered: &str) -> String {
-    rendered
+/// Longest message clap may produce for us, after its quoted parts are clipped.
+const MAX_LINE: usize = 300;
+
+/// clap's message without the "error:" prefix, tips and usage, on one line, each quoted
+/// part clipped (clap quotes what was typed in full).
+pub fn one_line(rendered: &str) -> String {
+    let line = rendered
         .lines()
         .map(str::trim)
         .filter(|l| {
@@ -152,5 +255,53 @@ fn one_line(rendered: &str) -> String {
         })
         .map(|l| l.strip_prefix("error: ").unwrap_or(l))
         .collect::<Vec<_>>()
-        .join(" ")
+        .join(" ");
+    let line = clip_quoted(&line);
+    if line.chars().count() > MAX_LINE {
+        let mut t: String = line.chars().take(MAX_LINE).collect();
+        t.push('\u{2026}');
+        t
+    } else {
+        line
+    }
+}
+
+/// Clip every '...' part of a message to the core's quoting length.
+fn clip_quoted(s: &str) -> String {
+    let mut out = String::with_capacity(s.len().min(4 * MAX_LINE));
+    let mut rest = s;
+    while let Some(open) = rest.find('\'') {
+        out.push_str(&rest[..=open]);
+        rest = &rest[open + 1..];
+        match rest.find('\'') {
+            Some(close) => {
+                out.push_str(&pglab_core::json::clip(&rest[..close]));
+                out.push('\'');
+                rest = &rest[close + 1..];
+            }
+            None => {
+                out.push_str(&pglab_core::json::clip(rest));
+                return out;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoted_parts_are_clipped() {
+        let long = "x".repeat(1000);
+        let line = one_line(&format!(
+            "error: invalid value '{long}' for '--steps <N>'\n\nUsage: pglab\n"
+        ));
+        assert!(line.len() < 120, "{line}");
+        assert!(line.starts_with("invalid value 'xxx"));
+        assert!(line.ends_with("for '--steps <N>'"));
+        assert_eq!(clip_quoted("a 'b' c 'd"), "a 'b' c 'd");
+    }
 }

@@ -1,118 +1,251 @@
-//! The three commands. Each validates everything before it prints anything, so a bad value
-//! leaves stdout empty.
+//! The three commands. Each checks everything it was given before it prints anything, so a
+//! bad value leaves stdout empty.
 
 use std::io::Write;
 
-use pglab_core::estimators::{estimate, Exact};
+use pglab_core::critic::Basis;
+use pglab_core::estimators::estimate;
+use pglab_core::recipe::MAX_REPLAY_STEPS;
 use pglab_core::rng::{generator, normal_theta};
-use pglab_core::{evaluate, Critic, Policy, SampleOptions, Simulation, World, N_ACTIONS};
+use pglab_core::settings::LIVE_KNOBS;
+use pglab_core::{
+    evaluate, optimal_return, policy_gradient, preset, CriticBasis, Features, Knob, Oracle, Policy,
+    Recipe, Settings, Simulation, World, WorldSpec,
+};
 
-use crate::args::{Cli, Command, CriticArg, EstimateArgs, RunArgs};
-use crate::json::{parse_theta, rows_of_four, StepJson, WorldJson};
+use crate::args::{Cli, Command, EstimateArgs, RunArgs, WorldArgs};
+use crate::input::{self, usage, Failure};
+use crate::json;
 
 type Out<'a> = &'a mut dyn Write;
 
-pub fn run(cli: Cli, out: Out<'_>) -> Result<(), String> {
+/// Steps `run` takes when neither --steps nor a recipe says.
+const DEFAULT_STEPS: u64 = 100;
+
+pub fn run(cli: Cli, out: Out<'_>) -> Result<(), Failure> {
     match cli.command {
-        Command::World => line(out, &WorldJson::new(&World::classic())),
-        Command::Run(args) => run_preset(args, out),
+        Command::World(args) => world(args, out),
+        Command::Run(args) => run_steps(args, out),
         Command::Estimate(args) => estimate_at(args, out),
     }
 }
 
-fn critic(c: CriticArg) -> Critic {
-    match c {
-        CriticArg::True => Critic::True,
-        CriticArg::Compatible => Critic::Compatible,
-        CriticArg::Incompatible => Critic::Incompatible,
-        CriticArg::Sampled => Critic::Sampled,
+fn line(out: Out<'_>, text: &str) -> Result<(), Failure> {
+    out.write_all(text.as_bytes())?;
+    out.write_all(b"\n")?;
+    Ok(())
+}
+
+fn world(args: WorldArgs, out: Out<'_>) -> Result<(), Failure> {
+    let spec = input::world("--world", args.world.as_deref())?.unwrap_or_else(WorldSpec::classic);
+    let world = World::new(spec).map_err(|e| usage("--world", e))?;
+    line(out, &json::world_line(world.spec(), optimal_return(&world)))
+}
+
+/// The flag of a knob.
+fn flag_of(knob: Knob) -> &'static str {
+    match knob {
+        Knob::Critic => "--critic",
+        Knob::CriticFeatures => "--critic-features",
+        Knob::Baseline => "--baseline",
+        Knob::Alpha => "--alpha",
+        Knob::Schedule => "--schedule",
+        Knob::Tau => "--tau",
+        Knob::Episodes => "--episodes",
+        Knob::Horizon => "--horizon",
+        Knob::Seed => "--seed",
     }
 }
 
-/// A core error about a setting, named by its flag.
-fn flag_error(flag: &str, e: pglab_core::Error) -> String {
-    format!("invalid value for '{flag}': {e}")
+/// The knob flags of `run` with what was given, in the knob table's order.
+fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 9] {
+    [
+        (Knob::Critic, args.critic.as_deref()),
+        (Knob::CriticFeatures, args.critic_features.as_deref()),
+        (Knob::Baseline, args.baseline.as_deref()),
+        (Knob::Alpha, args.alpha.as_deref()),
+        (Knob::Schedule, args.schedule.as_deref()),
+        (Knob::Tau, args.tau.as_deref()),
+        (Knob::Episodes, args.episodes.as_deref()),
+        (Knob::Horizon, args.horizon.as_deref()),
+        (Knob::Seed, args.seed.as_deref()),
+    ]
 }
 
-fn run_preset(args: RunArgs, out: Out<'_>) -> Result<(), String> {
-    let mut sim = Simulation::from_preset(&args.preset, args.seed).map_err(|e| e.to_string())?;
-    if let Some(a) = args.alpha {
-        sim.set_alpha(a).map_err(|e| flag_error("--alpha", e))?;
+/// The run the flags describe: a recipe (replayed, printed) and the steps after it.
+fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
+    let extra = args
+        .steps
+        .as_deref()
+        .map(|t| input::whole("--steps", t, 0))
+        .transpose()?;
+    if let Some(path) = &args.recipe {
+        let text = input::read_file(path, "--recipe")?;
+        let recipe = Recipe::from_json(&text)
+            .map_err(|e| usage("--recipe", format!("{}: {e}", input::shown(path))))?;
+        return Ok((recipe, extra.unwrap_or(0)));
     }
-    if let Some(k) = args.episodes {
-        sim.set_episodes(k)
-            .map_err(|e| flag_error("--episodes", e))?;
+    if let Some(link) = &args.link {
+        return Ok((read_link(link)?, extra.unwrap_or(0)));
     }
-    if let Some(c) = args.critic {
-        sim.set_critic(critic(c));
+    let name = args.preset.as_deref().unwrap_or("true-gradient");
+    let p = preset(name).map_err(|e| usage("--preset", e))?;
+    let mut recipe = Recipe::fresh(Some(p));
+    if let Some(spec) = input::world("--world", args.world.as_deref())? {
+        recipe.world = spec;
     }
-    if let Some(b) = args.baseline {
-        sim.set_baseline(b.is_on());
+    if let Some(f) = input::features("--features", args.features.as_deref())? {
+        recipe.features = f;
     }
-    for _ in 0..args.steps {
-        let report = sim.step().map_err(|e| e.to_string())?;
-        let r = report.record;
-        let trace = args.trace;
+    for (knob, text) in knob_flags(args) {
+        if let Some(change) = input::knob(flag_of(knob), knob, text)? {
+            recipe.start.apply(change);
+        }
+    }
+    Ok((recipe, extra.unwrap_or(DEFAULT_STEPS)))
+}
+
+/// A permalink's query (the address before '?' and a '#' fragment are dropped); each part
+/// the core ignored becomes a warning on stderr.
+fn read_link(link: &str) -> Result<Recipe, Failure> {
+    let query = link.split_once('?').map_or(link, |(_, q)| q);
+    let query = query.split_once('#').map_or(query, |(q, _)| q);
+    let read = Recipe::from_query(query, &[], MAX_REPLAY_STEPS);
+    let Some(recipe) = read.recipe else {
+        let keys: Vec<&str> = ["preset", "world", "features", "steps", "changes"]
+            .into_iter()
+            .chain(LIVE_KNOBS.iter().map(|k| k.spec().key))
+            .collect();
+        return Err(usage(
+            "--link",
+            format!(
+                "'{}' names no run (it holds none of the keys {})",
+                pglab_core::json::clip(link),
+                keys.join(", ")
+            ),
+        ));
+    };
+    let mut err = std::io::stderr().lock();
+    for notice in &read.notices {
+        let _ = writeln!(err, "pglab: warning: {notice}");
+    }
+    Ok(recipe)
+}
+
+/// Replay `recipe` step by step from its start, its timed edits applied at their steps, one
+/// line per step; then `extra` more steps.
+fn run_steps(args: RunArgs, out: Out<'_>) -> Result<(), Failure> {
+    let (recipe, extra) = run_recipe(&args)?;
+    let flag = if args.recipe.is_some() {
+        "--recipe"
+    } else if args.link.is_some() {
+        "--link"
+    } else {
+        "--preset"
+    };
+    recipe.validate().map_err(|e| usage(flag, e))?;
+    let mut start = recipe.clone();
+    start.steps = 0;
+    start.changes.clear();
+    let mut sim = Simulation::from_recipe(&start).map_err(|e| usage(flag, e))?;
+    let set = recipe.features;
+    let step = |sim: &mut Simulation, out: Out<'_>| -> Result<(), Failure> {
+        let clock = sim.clock();
+        let report = sim
+            .step()
+            .map_err(|e| Failure::Stopped(format!("step {clock} was refused: {e}")))?;
+        line(out, &json::step_line(&report, sim.world(), set, args.trace))
+    };
+    let mut pending = recipe.changes.iter().peekable();
+    for k in 0..=recipe.steps {
+        while let Some(&(_, edit)) = pending.next_if(|(at, _)| *at == k) {
+            sim.apply(edit)
+                .map_err(|e| Failure::Stopped(format!("the edit at step {k} was refused: {e}")))?;
+        }
+        if k < recipe.steps {
+            step(&mut sim, out)?;
+        }
+    }
+    for _ in 0..extra {
+        step(&mut sim, out)?;
+    }
+    Ok(())
+}
+
+fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
+    let spec = input::world("--world", args.world.as_deref())?.unwrap_or_else(WorldSpec::classic);
+    let world = World::new(spec).map_err(|e| usage("--world", e))?;
+    let set = input::features("--features", args.features.as_deref())?
+        .unwrap_or(pglab_core::FeatureSet::Tabular);
+    let mut settings = Settings::default();
+    let flags = [
+        (Knob::Critic, Some(args.critic.as_str())),
+        (Knob::CriticFeatures, args.critic_features.as_deref()),
+        (Knob::Baseline, args.baseline.as_deref()),
+        (Knob::Episodes, args.episodes.as_deref()),
+        (Knob::Horizon, args.horizon.as_deref()),
+        (Knob::Seed, args.seed.as_deref()),
+    ];
+    for (knob, text) in flags {
+        if let Some(change) = input::knob(flag_of(knob), knob, text)? {
+            settings.apply(change);
+        }
+    }
+    let samples = input::whole("--samples", &args.samples, 1)?;
+    let features = Features::new(set, &world);
+    let (theta, flag) = match (&args.theta, &args.theta_seed) {
+        (Some(path), _) => {
+            let text = input::read_file(path, "--theta")?;
+            let theta = json::parse_theta(&text, set, &world)
+                .map_err(|e| usage("--theta", format!("{}: {e}", input::shown(path))))?;
+            (theta, "--theta")
+        }
+        (None, Some(t)) => {
+            let seed = input::whole("--theta-seed", t, 0)?;
+            (normal_theta(features.dim(), seed), "--theta-seed")
+        }
+        (None, None) => {
+            return Err(Failure::Usage(
+                "one of '--theta FILE' or '--theta-seed T' is required".into(),
+            ))
+        }
+    };
+    let policy = Policy::new(&world, &features, &theta).map_err(|e| usage(flag, e))?;
+    let eval = evaluate(&world, &policy).map_err(|e| usage(flag, e))?;
+    let grad = policy_gradient(&world, &features, &policy, &eval);
+    let oracle = Oracle {
+        world: &world,
+        features: &features,
+        policy: &policy,
+        eval: &eval,
+        grad: &grad,
+    };
+    let critic_phi = match settings.critic_features {
+        CriticBasis::Axes => None,
+        CriticBasis::Set(f) => Some(Features::new(f, &world)),
+    };
+    let basis = critic_phi.as_ref().map_or(Basis::Axes, Basis::Phi);
+    if args.theta.is_none() {
+        line(out, &json::theta_line(&theta, set))?;
+    }
+    let mut rng = generator(settings.seed);
+    for i in 0..samples {
+        let est = estimate(
+            settings.critic,
+            oracle,
+            basis,
+            settings.sample_options(),
+            &mut rng,
+        );
+        if est.g_hat.iter().any(|x| !x.is_finite()) {
+            return Err(Failure::Stopped(format!(
+                "estimate {i} is not finite (NaN or infinity) at this theta"
+            )));
+        }
         line(
             out,
-            &StepJson {
-                step: r.step,
-                ret: r.ret,
-                alignment: r.alignment,
-                grad_norm: r.grad_norm,
-                critic: r.critic.name(),
-                theta: trace.then(|| rows_of_four(&report.theta)),
-                grad: trace.then(|| rows_of_four(&report.grad)),
-                estimate: trace.then(|| rows_of_four(&report.estimate)),
-            },
+            &pglab_core::json::write(&json::layout(&est.g_hat, set)),
         )?;
     }
     Ok(())
-}
-
-fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), String> {
-    let world = World::classic();
-    let n = world.n_states();
-    pglab_core::settings::check_episodes(args.episodes).map_err(|e| flag_error("--episodes", e))?;
-    let (theta, print_theta) = match (&args.theta, args.theta_seed) {
-        (Some(path), _) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                format!(
-                    "invalid value for '--theta': cannot read {}: {e}",
-                    path.display()
-                )
-            })?;
-            let theta = parse_theta(&text, n)
-                .map_err(|e| format!("invalid value for '--theta': {}: {e}", path.display()))?;
-            (theta, false)
-        }
-        (None, Some(t)) => (normal_theta(n * N_ACTIONS, t), true),
-        (None, None) => return Err("one of '--theta FILE' or '--theta-seed T' is required".into()),
-    };
-    let policy = Policy::from_theta(&world, &theta).map_err(|e| e.to_string())?;
-    let eval = evaluate(&world, &policy).map_err(|e| e.to_string())?;
-    let exact = Exact {
-        world: &world,
-        policy: &policy,
-        eval: &eval,
-    };
-    let opts = SampleOptions {
-        episodes: args.episodes,
-        horizon: pglab_core::settings::DEFAULT_HORIZON,
-        baseline: args.baseline.is_on(),
-    };
-    if print_theta {
-        line(out, &serde_json::json!({ "theta": rows_of_four(&theta) }))?;
-    }
-    let mut rng = generator(args.seed);
-    for _ in 0..args.samples {
-        let est = estimate(critic(args.critic), exact, opts, &mut rng);
-        line(out, &rows_of_four(&est.g_hat))?;
-    }
-    Ok(())
-}
-
-fn line(out: Out<'_>, value: &impl serde::Serialize) -> Result<(), String> {
-    serde_json::to_writer(&mut *out, value).map_err(|e| e.to_string())?;
-    out.write_all(b"\n").map_err(|e| e.to_string())
 }

@@ -1,28 +1,49 @@
-//! `pglab`: the headless command line. `main` parses and calls `run`; any error becomes one
-//! line on stderr and exit code 2, with nothing on stdout.
+//! `pglab`: the headless command line. `main` parses and calls `run`; errors become one line
+//! on stderr and an exit code:
+//!
+//! - 0: done, or stdout was closed early (`pglab run --steps 100000 | head -1` ends quietly,
+//!   as it would had every line been read);
+//! - 1: a step was refused (a non-finite theta or solve); the lines before it are printed;
+//! - 2: bad input (a flag, a value, a file); nothing is printed on stdout.
 
-use std::io::Write;
+use std::io::{ErrorKind, Write};
 use std::process::ExitCode;
 
 mod args;
 mod commands;
+mod input;
 mod json;
+
+use input::Failure;
 
 fn main() -> ExitCode {
     let cli = match args::parse() {
         Ok(cli) => cli,
         Err(args::ParseOutcome::Exit(code)) => return code,
-        Err(args::ParseOutcome::Error(msg)) => return fail(&msg),
+        Err(args::ParseOutcome::Error(msg)) => return fail(&msg, 2),
     };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    match commands::run(cli, &mut out).and_then(|()| out.flush().map_err(|e| e.to_string())) {
+    let done = commands::run(cli, &mut out).and_then(|()| out.flush().map_err(Failure::Output));
+    match done {
         Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => fail(&msg),
+        Err(Failure::Output(e)) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(Failure::Output(e)) => fail(&format!("cannot write the output: {e}"), 1),
+        Err(Failure::Stopped(msg)) => {
+            // The lines before the refused step go out first.
+            if let Err(e) = out.flush() {
+                if e.kind() == ErrorKind::BrokenPipe {
+                    return ExitCode::SUCCESS;
+                }
+            }
+            fail(&msg, 1)
+        }
+        Err(Failure::Usage(msg)) => fail(&msg, 2),
     }
 }
 
-fn fail(msg: &str) -> ExitCode {
-    eprintln!("pglab: {msg}");
-    ExitCode::from(2)
+/// One line on stderr (a closed stderr is ignored, never a panic).
+fn fail(msg: &str, code: u8) -> ExitCode {
+    let _ = writeln!(std::io::stderr(), "pglab: {msg}");
+    ExitCode::from(code)
 }

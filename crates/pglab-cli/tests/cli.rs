@@ -1,274 +1,1143 @@
-//! The command line's formats and errors (SPEC 8), checked against independent values.
+//! The command line's formats, replays and errors (SPEC 8, 8b), checked against closed forms,
+//! the in-process core and each other.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use std::process::{Command, Output};
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
+use pglab_core::json::Value as Json;
+use pglab_core::settings::Schedule;
+use pglab_core::{
+    Cell, Change, Critic, FeatureSet, Settings, Simulation, Terminal, World, WorldSpec,
+};
 use serde_json::Value;
 
+const BIN: &str = env!("CARGO_BIN_EXE_pglab");
+
 fn pglab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pglab"))
-        .args(args)
-        .output()
-        .unwrap()
+    Command::new(BIN).args(args).output().unwrap()
 }
 
-fn lines(out: &Output) -> Vec<Value> {
+/// `pglab ARGS`, killed (and the test failed) if it has not ended within 20 s: for inputs
+/// that would block or read forever if they were opened.
+fn pglab_within_deadline(args: &[&str]) -> Output {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(20) {
+            child.kill().unwrap();
+            panic!("pglab {args:?} did not end within 20 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn stdout_text(out: &Output) -> String {
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8(out.stdout.clone())
-        .unwrap()
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn lines(out: &Output) -> Vec<Value> {
+    stdout_text(out)
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect()
 }
 
-/// A usage error: exit 2, nothing on stdout, one line on stderr that mentions `needle`.
-fn assert_usage_error(args: &[&str], needle: &str) {
-    let out = pglab(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    assert!(out.stdout.is_empty(), "{args:?} wrote to stdout");
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: '{err}' lacks '{needle}'");
+/// The same lines read by the core's parser (correctly rounded: for comparing bits).
+fn exact_lines(out: &Output) -> Vec<Json> {
+    stdout_text(out)
+        .lines()
+        .map(|l| pglab_core::json::parse(l, "a line").unwrap())
+        .collect()
 }
 
-fn shape_25x4(v: &Value) -> Vec<f64> {
+/// Every number of a (nested) JSON array, in order.
+fn flat(v: &Json) -> Vec<f64> {
+    match v {
+        Json::Number(x) => vec![*x],
+        Json::Array(items) => items.iter().flat_map(flat).collect(),
+        other => panic!("not a number or an array: {other:?}"),
+    }
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// A `rows*cols` x 4 array, flattened, checking the shape.
+fn grid(v: &Value, cells: usize) -> Vec<f64> {
     let rows = v.as_array().unwrap();
-    assert_eq!(rows.len(), 25);
+    assert_eq!(rows.len(), cells);
     rows.iter()
         .flat_map(|r| {
             let r = r.as_array().unwrap();
             assert_eq!(r.len(), 4);
-            r.iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>()
+            r.iter().map(f).collect::<Vec<_>>()
         })
         .collect()
 }
 
-#[test]
-fn world_prints_the_classic_world() {
-    let v = &lines(&pglab(&["world"]))[0];
-    assert_eq!(v["rows"], 5);
-    assert_eq!(v["cols"], 5);
-    assert_eq!(v["start"], serde_json::json!([4, 0]));
-    assert_eq!(v["goal"], serde_json::json!([0, 4]));
-    assert_eq!(v["trap"], serde_json::json!([1, 3]));
-    assert_eq!(v["gamma"], 0.9);
-    assert_eq!(v["walls"], serde_json::json!([]));
-    let opt = v["optimal_return"].as_f64().unwrap();
-    assert!((opt - 0.9f64.powi(7)).abs() < 1e-12);
+/// A flat array of `k` numbers.
+fn vector(v: &Value, k: usize) -> Vec<f64> {
+    let items = v.as_array().unwrap();
+    assert_eq!(items.len(), k, "{v}");
+    items.iter().map(f).collect()
 }
 
+/// A usage error: exit 2, nothing on stdout, one short line on stderr that mentions `needle`.
+fn assert_usage_error(args: &[&str], needle: &str) {
+    let out = pglab_within_deadline(args);
+    let shown: Vec<String> = args.iter().map(|a| clipped(a)).collect();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "{shown:?}: {err}");
+    assert!(out.stdout.is_empty(), "{shown:?} wrote to stdout");
+    assert_eq!(err.trim_end().lines().count(), 1, "{shown:?}: {err}");
+    assert!(err.starts_with("pglab: "), "{shown:?}: {err}");
+    assert!(
+        err.chars().count() < 300,
+        "{shown:?}: the error is {} characters",
+        err.chars().count()
+    );
+    assert!(err.contains(needle), "{shown:?}: '{err}' lacks '{needle}'");
+}
+
+fn clipped(s: &str) -> String {
+    s.chars().take(80).collect()
+}
+
+/// A scratch folder for one test, removed afterwards.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("pglab-cli-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn file(&self, name: &str, text: &str) -> String {
+        let path = self.0.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn preset_alpha(name: &str) -> f64 {
+    pglab_core::preset(name).unwrap().settings.alpha
+}
+
+const CLASSIC_OPTIMUM: f64 = 0.478_296_9; // 0.9^7: seven moves, the goal's +1 on the last
+const UNIFORM_CLASSIC: f64 = -0.051_183_9; // J of the uniform policy (SPEC 1)
+
+// ---- world ----
+
 #[test]
-fn run_prints_one_record_per_step() {
-    let rows = lines(&pglab(&[
-        "run",
-        "--preset",
-        "true-gradient",
-        "--steps",
-        "7",
-    ]));
-    assert_eq!(rows.len(), 7);
+fn world_prints_the_file_format_and_the_optimal_return() {
+    let scratch = Scratch::new("world");
+    // 1 x 5, gamma 0.5, +8 at the far end: four moves right, paid on the fourth: 0.5^3 * 8 = 1.
+    let line = scratch.file(
+        "line.json",
+        r#"{"rows": 1, "cols": 5, "start": [0, 0], "gamma": 0.5,
+            "terminals": [{"at": [0, 4], "reward": 8, "name": "far end"}]}"#,
+    );
+    // 3 x 3 with a wall across (1, 0) and (1, 1): right, right, up, up to the goal: 0.9^3.
+    let walled = scratch.file(
+        "walled.json",
+        r#"{"rows": 3, "cols": 3, "start": [2, 0], "gamma": 0.9, "step_reward": 0,
+            "terminals": [{"at": [0, 2], "reward": 1, "name": "goal"}],
+            "walls": [[1, 0], [1, 1]], "swapped": []}"#,
+    );
+    // (arguments, J*, rows, cols)
+    let cases: &[(&[&str], f64, u64, u64)] = &[
+        (&["world"], CLASSIC_OPTIMUM, 5, 5),
+        (&["world", "--world", "classic"], CLASSIC_OPTIMUM, 5, 5),
+        // Right; left in the swapped cell moves right; right: three moves at -1.
+        (&["world", "--world", "corridor"], -3.0, 1, 4),
+        (&["world", "--world", &line], 1.0, 1, 5),
+        (&["world", "--world", &walled], 0.729, 3, 3),
+    ];
+    for (args, optimum, rows, cols) in cases {
+        let out = pglab(args);
+        let v = &lines(&out)[0];
+        assert!(
+            (f(&v["optimal_return"]) - optimum).abs() < 1e-9,
+            "{args:?}: {v}"
+        );
+        assert_eq!(
+            (v["rows"].as_u64(), v["cols"].as_u64()),
+            (Some(*rows), Some(*cols))
+        );
+        // Without optimal_return the line is a world file: every key written, and it reads back.
+        let mut file = v.as_object().unwrap().clone();
+        file.remove("optimal_return");
+        let keys: Vec<&str> = file.keys().map(String::as_str).collect();
+        let mut expected = [
+            "cols",
+            "gamma",
+            "rows",
+            "start",
+            "step_reward",
+            "swapped",
+            "terminals",
+            "walls",
+        ];
+        expected.sort_unstable();
+        let mut keys_sorted = keys.clone();
+        keys_sorted.sort_unstable();
+        assert_eq!(keys_sorted, expected, "{args:?}");
+        let text = serde_json::to_string(&file).unwrap();
+        WorldSpec::from_json(&text).unwrap();
+    }
+    let corridor = &lines(&pglab(&["world", "--world", "corridor"]))[0];
+    assert_eq!(corridor["swapped"], serde_json::json!([[0, 1]]));
+    assert_eq!(corridor["gamma"], 1.0);
+    assert_eq!(corridor["step_reward"], -1.0);
+    assert_eq!(
+        corridor["terminals"],
+        serde_json::json!([{"at": [0, 3], "reward": 0, "name": "goal"}])
+    );
+    let classic = &lines(&pglab(&["world"]))[0];
+    assert_eq!(classic["start"], serde_json::json!([4, 0]));
+    assert_eq!(
+        classic["terminals"],
+        serde_json::json!([
+            {"at": [0, 4], "reward": 1, "name": "goal"},
+            {"at": [1, 3], "reward": -1, "name": "trap"}
+        ])
+    );
+}
+
+// ---- run ----
+
+#[test]
+fn run_prints_one_record_per_step_with_every_field() {
+    // No preset: the true gradient on the classic world, 100 steps by default.
+    let rows = lines(&pglab(&["run"]));
+    assert_eq!(rows.len(), 100);
     for (k, r) in rows.iter().enumerate() {
+        let keys: Vec<&str> = r.as_object().unwrap().keys().map(String::as_str).collect();
+        let mut keys = keys.clone();
+        keys.sort_unstable();
+        assert_eq!(
+            keys,
+            [
+                "alignment",
+                "critic",
+                "critic_error",
+                "grad_norm",
+                "return",
+                "step",
+                "step_size"
+            ]
+        );
         assert_eq!(r["step"], k);
         assert_eq!(r["critic"], "true");
-        assert!((r["alignment"].as_f64().unwrap() - 1.0).abs() < 1e-12);
-        assert!(r["grad_norm"].as_f64().unwrap() > 0.0);
-        assert!(r.get("theta").is_none());
+        assert!(r["critic_error"].is_null());
+        assert_eq!(r["step_size"], 20.0);
+        assert!((f(&r["alignment"]) - 1.0).abs() < 1e-12);
+        assert!(f(&r["grad_norm"]) > 0.0);
     }
-    // Step 0 is the uniform policy: J = -0.0511839...
-    assert!((rows[0]["return"].as_f64().unwrap() + 0.0511839).abs() < 5e-8);
-    assert!(rows[6]["return"].as_f64().unwrap() > rows[0]["return"].as_f64().unwrap());
+    assert!((f(&rows[0]["return"]) - UNIFORM_CLASSIC).abs() < 5e-8);
+    assert!(f(&rows[99]["return"]) > f(&rows[0]["return"]));
+    assert_eq!(
+        pglab(&["run", "--preset", "true-gradient", "--steps", "4"]).stdout,
+        pglab(&["run", "--steps", "4"]).stdout,
+        "the default preset is true-gradient"
+    );
+    assert!(pglab(&["run", "--steps", "0"]).stdout.is_empty());
 }
 
-#[test]
-fn trace_carries_theta_grad_and_estimate() {
-    let rows = lines(&pglab(&[
-        "run",
-        "--preset",
-        "reinforce",
-        "--steps",
-        "3",
-        "--trace",
-        "--alpha",
-        "2",
-    ]));
-    assert_eq!(rows.len(), 3);
-    let t0 = shape_25x4(&rows[0]["theta"]);
-    assert!(t0.iter().all(|&x| x == 0.0), "theta_0 = 0");
-    let g0 = shape_25x4(&rows[0]["grad"]);
-    let e0 = shape_25x4(&rows[0]["estimate"]);
-    let t1 = shape_25x4(&rows[1]["theta"]);
-    // theta_1 = theta_0 + alpha * estimate_0, with the overridden alpha.
-    for i in 0..100 {
-        assert!((t1[i] - (t0[i] + 2.0 * e0[i])).abs() < 1e-12);
-    }
-    // The reported alignment is the cosine of estimate and grad.
-    let dot: f64 = g0.iter().zip(&e0).map(|(a, b)| a * b).sum();
-    let n = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let cos = dot / (n(&g0) * n(&e0));
-    assert!((rows[0]["alignment"].as_f64().unwrap() - cos).abs() < 1e-12);
-    assert!((rows[0]["grad_norm"].as_f64().unwrap() - n(&g0)).abs() < 1e-12);
-}
+type Check = fn(&[Value]);
 
 #[test]
-fn flags_override_the_preset_and_seeds_fix_runs() {
-    let a = pglab(&[
-        "run",
-        "--preset",
-        "incompatible-critic",
-        "--critic",
-        "compatible",
-        "--steps",
-        "3",
-    ]);
-    for r in lines(&a) {
-        assert_eq!(r["critic"], "compatible");
-        assert!((r["alignment"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+fn every_run_flag_does_what_it_says() {
+    // (flags after `run --steps 6`, what the lines must show)
+    let cases: &[(&[&str], Check)] = &[
+        (&["--critic", "compatible"], |rows| {
+            for r in rows {
+                assert_eq!(r["critic"], "compatible");
+                // Tabular compatible features span every advantage: the critic is A itself.
+                assert!(f(&r["critic_error"]) < 1e-6, "{r}");
+                assert!((f(&r["alignment"]) - 1.0).abs() < 1e-9);
+            }
+        }),
+        (&["--critic", "incompatible"], |rows| {
+            assert!(rows.iter().all(|r| f(&r["critic_error"]) > 1e-3));
+            assert!(rows.iter().any(|r| f(&r["alignment"]) < 0.999));
+        }),
+        // Uncentred tabular features also span Q: the incompatible critic becomes exact.
+        (
+            &["--critic", "incompatible", "--critic-features", "tabular"],
+            |rows| {
+                for r in rows {
+                    assert!(f(&r["critic_error"]) < 1e-6, "{r}");
+                    assert!((f(&r["alignment"]) - 1.0).abs() < 1e-9);
+                }
+            },
+        ),
+        // The unweighted fit equals the compatible one at the uniform policy, not after.
+        (
+            &["--critic", "unweighted", "--features", "rowcol"],
+            |rows| {
+                assert!((f(&rows[0]["alignment"]) - 1.0).abs() < 1e-9);
+                assert!(f(&rows[5]["alignment"]) < 1.0 - 1e-9, "{}", rows[5]);
+            },
+        ),
+        (
+            &[
+                "--critic",
+                "natural",
+                "--features",
+                "rowcol",
+                "--alpha",
+                "1",
+            ],
+            |rows| {
+                for r in rows {
+                    assert_eq!(r["critic"], "natural");
+                    assert!(f(&r["critic_error"]) > 0.0);
+                    assert!(f(&r["alignment"]) > 0.0, "the natural gradient ascends");
+                }
+            },
+        ),
+        (&["--alpha", "2.5"], |rows| {
+            assert!(rows.iter().all(|r| r["step_size"] == 2.5));
+        }),
+        (
+            &["--schedule", "shrinking", "--tau", "4", "--alpha", "8"],
+            |rows| {
+                for (k, r) in rows.iter().enumerate() {
+                    assert_eq!(f(&r["step_size"]), 8.0 / (1.0 + k as f64 / 4.0));
+                }
+            },
+        ),
+        // One-step episodes from (4, 0) never reach a terminal: every return is 0, and with
+        // the baseline off the estimate is zero, so the alignment is undefined and theta stays.
+        (
+            &["--critic", "sampled", "--horizon", "1", "--baseline", "off"],
+            |rows| {
+                for r in rows {
+                    assert!(r["alignment"].is_null(), "{r}");
+                    assert!((f(&r["return"]) - UNIFORM_CLASSIC).abs() < 5e-8);
+                }
+            },
+        ),
+        (
+            &["--critic", "sampled", "--horizon", "1", "--baseline", "on"],
+            |rows| {
+                assert!(rows.iter().all(|r| r["alignment"].is_f64()));
+            },
+        ),
+        // J of the uniform policy on the corridor, solved by hand: V1 = -20, V0 = V1 - 4.
+        (&["--world", "corridor"], |rows| {
+            assert!((f(&rows[0]["return"]) + 24.0).abs() < 1e-9, "{}", rows[0]);
+        }),
+        (
+            &[
+                "--world",
+                "corridor",
+                "--features",
+                "aliased",
+                "--alpha",
+                "0.05",
+            ],
+            |rows| {
+                assert!((f(&rows[0]["return"]) + 24.0).abs() < 1e-9);
+                assert!(f(&rows[5]["return"]) > -24.0);
+            },
+        ),
+        // The preset's world and features: the corridor, aliased.
+        (&["--preset", "stochastic-optimum"], |rows| {
+            assert!((f(&rows[0]["return"]) + 24.0).abs() < 1e-9);
+            assert_eq!(f(&rows[0]["step_size"]), preset_alpha("stochastic-optimum"));
+        }),
+        (&["--preset", "reinforce"], |rows| {
+            let alpha = preset_alpha("reinforce");
+            assert!(rows
+                .iter()
+                .all(|r| r["critic"] == "sampled" && f(&r["step_size"]) == alpha));
+        }),
+    ];
+    for (extra, check) in cases {
+        let mut args = vec!["run", "--steps", "6"];
+        args.extend_from_slice(extra);
+        let rows = lines(&pglab(&args));
+        assert_eq!(rows.len(), 6, "{args:?}");
+        check(&rows);
     }
-    let run = |seed: &str| {
+    let sampled = |seed: &str, k: &str| {
         pglab(&[
             "run",
-            "--preset",
-            "reinforce",
+            "--critic",
+            "sampled",
             "--steps",
             "20",
             "--seed",
             seed,
+            "--episodes",
+            k,
         ])
         .stdout
     };
-    assert_eq!(run("5"), run("5"));
-    assert_ne!(run("5"), run("6"));
+    assert_eq!(sampled("5", "1"), sampled("5", "1"), "a seed fixes the run");
+    assert_ne!(sampled("5", "1"), sampled("6", "1"));
+    assert_ne!(sampled("5", "1"), sampled("5", "3"));
 }
 
 #[test]
-fn estimate_with_theta_seed_prints_theta_then_samples() {
-    let rows = lines(&pglab(&[
-        "estimate",
+fn trace_layouts_follow_the_features() {
+    // (features, K; None for tabular's 25 x 4)
+    let cases: &[(&str, Option<usize>)] = &[
+        ("tabular", None),
+        ("rowcol", Some(40)),
+        ("coords", Some(12)),
+        ("aliased", Some(4)),
+    ];
+    for &(features, k) in cases {
+        let rows = lines(&pglab(&[
+            "run",
+            "--features",
+            features,
+            "--alpha",
+            "3",
+            "--steps",
+            "3",
+            "--trace",
+        ]));
+        assert_eq!(rows.len(), 3);
+        let read = |v: &Value| match k {
+            Some(k) => vector(v, k),
+            None => grid(v, 25),
+        };
+        for r in &rows {
+            for key in ["theta", "grad", "estimate"] {
+                read(&r[key]);
+            }
+            let pi = grid(&r["policy"], 25);
+            for s in 0..25 {
+                let row = &pi[s * 4..s * 4 + 4];
+                if s == 4 || s == 8 {
+                    assert!(
+                        row.iter().all(|&p| p == 0.0),
+                        "{features}: terminal {s}: {row:?}"
+                    );
+                } else {
+                    let sum: f64 = row.iter().sum();
+                    assert!(
+                        (sum - 1.0).abs() < 1e-12,
+                        "{features}: cell {s} sums to {sum}"
+                    );
+                    assert!(row.iter().all(|&p| p > 0.0));
+                }
+            }
+        }
+        let (t0, e0, t1) = (
+            read(&rows[0]["theta"]),
+            read(&rows[0]["estimate"]),
+            read(&rows[1]["theta"]),
+        );
+        assert!(t0.iter().all(|&x| x == 0.0), "theta_0 = 0");
+        // theta_1 = theta_0 + alpha estimate_0; the true critic's estimate is g*.
+        for i in 0..t0.len() {
+            assert!((t1[i] - (t0[i] + 3.0 * e0[i])).abs() < 1e-12);
+        }
+        let g0 = read(&rows[0]["grad"]);
+        assert_eq!(bits(&g0), bits(&e0), "{features}");
+        let norm = g0.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((f(&rows[0]["grad_norm"]) - norm).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn sampled_trace_matches_estimates_at_the_same_theta() {
+    let scratch = Scratch::new("k");
+    let zero = scratch.file(
+        "zero.json",
+        &serde_json::to_string(&vec![[0.0; 4]; 25]).unwrap(),
+    );
+    let run = lines(&pglab(&[
+        "run",
         "--critic",
         "sampled",
         "--episodes",
         "2",
-        "--samples",
-        "4",
-        "--theta-seed",
-        "3",
-    ]));
-    assert_eq!(rows.len(), 5);
-    let theta = shape_25x4(&rows[0]["theta"]);
-    // N(0, 1) draws: a sample of 100 has mean near 0 and variance near 1.
-    let mean = theta.iter().sum::<f64>() / 100.0;
-    let var = theta.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 99.0;
-    assert!(
-        mean.abs() < 0.4 && (0.6..1.5).contains(&var),
-        "mean {mean}, var {var}"
-    );
-    let samples: Vec<Vec<f64>> = rows[1..].iter().map(shape_25x4).collect();
-    assert_ne!(samples[0], samples[1], "independent samples differ");
-}
-
-#[test]
-fn estimate_reads_a_theta_file_and_compatible_equals_true() {
-    let dir = std::env::temp_dir().join(format!("pglab-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("theta.json");
-    let theta: Vec<Vec<f64>> = (0..25)
-        .map(|s| (0..4).map(|a| ((s * 4 + a) as f64 * 0.37).sin()).collect())
-        .collect();
-    std::fs::write(&path, serde_json::to_string(&theta).unwrap()).unwrap();
-    let p = path.to_str().unwrap();
-    let t = lines(&pglab(&[
-        "estimate",
-        "--critic",
-        "true",
-        "--samples",
+        "--seed",
+        "9",
+        "--steps",
         "1",
-        "--theta",
-        p,
+        "--trace",
     ]));
-    let c = lines(&pglab(&[
+    let est = lines(&pglab(&[
         "estimate",
         "--critic",
-        "compatible",
+        "sampled",
+        "--episodes",
+        "1",
+        "--seed",
+        "9",
         "--samples",
         "2",
         "--theta",
-        p,
+        &zero,
     ]));
-    assert_eq!(t.len(), 1);
-    assert_eq!(c.len(), 2);
-    let (gt, gc) = (shape_25x4(&t[0]), shape_25x4(&c[0]));
-    let scale = gt.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    // K = 2 episodes average the first two single-episode estimates of the same stream.
+    let (e1, e2) = (grid(&est[0], 25), grid(&est[1], 25));
+    let both = grid(&run[0]["estimate"], 25);
+    assert_ne!(e1, e2);
     for i in 0..100 {
-        assert!((gt[i] - gc[i]).abs() <= 1e-9 * scale);
+        assert!((both[i] - (e1[i] + e2[i]) / 2.0).abs() < 1e-12, "{i}");
     }
-    // A file of the wrong shape, or not JSON at all, is a usage error naming the flag.
-    for bad in ["[[1,2,3,4]]", "not json"] {
-        std::fs::write(&path, bad).unwrap();
-        let args = [
-            "estimate",
-            "--critic",
-            "true",
-            "--samples",
-            "1",
+}
+
+// ---- replays ----
+
+/// A run on a world of its own with rowcol features, switched mid-run, reset, reseeded.
+fn custom_run() -> Simulation {
+    let spec = WorldSpec {
+        rows: 4,
+        cols: 5,
+        start: Cell::new(3, 0),
+        gamma: 0.95,
+        step_reward: -0.01,
+        terminals: vec![
+            Terminal {
+                at: Cell::new(0, 4),
+                reward: 1.0,
+                name: "goal".into(),
+            },
+            Terminal {
+                at: Cell::new(2, 2),
+                reward: -1.0,
+                name: "pit".into(),
+            },
+        ],
+        walls: vec![Cell::new(1, 1), Cell::new(1, 2)],
+        swapped: vec![Cell::new(2, 4)],
+    };
+    let settings = Settings {
+        critic: Critic::Sampled,
+        episodes: 2,
+        seed: 11,
+        alpha: 5.0,
+        ..Settings::default()
+    };
+    let mut sim = Simulation::new(World::new(spec).unwrap(), FeatureSet::RowCol, settings).unwrap();
+    sim.run(7).unwrap();
+    sim.set(Change::Critic(Critic::Compatible)).unwrap();
+    sim.set(Change::Alpha(3.25)).unwrap();
+    sim.run(5).unwrap();
+    sim.reset();
+    sim.run(4).unwrap();
+    sim.new_sample(99).unwrap();
+    sim.set(Change::Critic(Critic::Sampled)).unwrap();
+    sim.set(Change::Baseline(false)).unwrap();
+    sim.run(6).unwrap();
+    sim.set(Change::Schedule(Schedule::Shrinking)).unwrap();
+    sim.set(Change::Tau(7.5)).unwrap();
+    sim.run(3).unwrap();
+    sim
+}
+
+#[test]
+fn a_recipe_replays_to_the_same_bits_and_a_link_prints_the_same_lines() {
+    let scratch = Scratch::new("recipe");
+    let mut sim = custom_run();
+    let recipe = sim.recipe();
+    assert_eq!(recipe.steps, 25);
+    assert!(recipe.changes.len() >= 7, "{:?}", recipe.changes);
+    let path = scratch.file("run.json", &recipe.to_json());
+    let out = pglab(&["run", "--recipe", &path, "--steps", "1", "--trace"]);
+    assert!(out.stderr.is_empty());
+    let rows = exact_lines(&out);
+    assert_eq!(rows.len(), 26, "the recipe's 25 steps, then one more");
+    // The extra step starts from the replayed state: theta and J to the bit.
+    let last = &rows[25];
+    assert_eq!(bits(&flat(last.get("theta").unwrap())), bits(sim.theta()));
+    assert_eq!(
+        flat(last.get("return").unwrap())[0].to_bits(),
+        sim.ret().to_bits()
+    );
+    // ... and takes the step the in-process run takes next.
+    let report = sim.step().unwrap();
+    assert_eq!(
+        bits(&flat(last.get("estimate").unwrap())),
+        bits(&report.estimate)
+    );
+    assert_eq!(bits(&flat(last.get("grad").unwrap())), bits(&report.grad));
+    assert_eq!(
+        flat(last.get("step_size").unwrap())[0],
+        report.record.step_size
+    );
+    assert_eq!(
+        flat(last.get("step").unwrap())[0],
+        13.0,
+        "13 steps since the reset"
+    );
+    // The reset came after 12 steps: the 13th line is step 0 again, from theta = 0.
+    let line12 = &rows[12];
+    assert_eq!(flat(line12.get("step").unwrap()), [0.0]);
+    assert!(flat(line12.get("theta").unwrap()).iter().all(|&x| x == 0.0));
+    assert_eq!(
+        line12.get("critic"),
+        Some(&Json::String("compatible".into()))
+    );
+    // The policy is zero on the walls (6, 7) and the terminals (4, 12), a distribution elsewhere.
+    let pi = flat(last.get("policy").unwrap());
+    assert_eq!(pi.len(), 80);
+    for s in 0..20 {
+        let sum: f64 = pi[s * 4..s * 4 + 4].iter().sum();
+        let expected = if [4, 6, 7, 12].contains(&s) { 0.0 } else { 1.0 };
+        assert!((sum - expected).abs() < 1e-12, "cell {s}: {sum}");
+    }
+
+    // The same run as a permalink, in each form a person may paste it.
+    let query = recipe.to_query();
+    let forms = [
+        query.clone(),
+        format!("?{query}"),
+        format!("https://example.org/pglab/?{query}#how-it-works"),
+    ];
+    for link in &forms {
+        let by_link = pglab(&["run", "--link", link, "--steps", "1", "--trace"]);
+        assert!(
+            by_link.stderr.is_empty(),
+            "{}",
+            String::from_utf8_lossy(&by_link.stderr)
+        );
+        assert_eq!(by_link.stdout, out.stdout, "--link {link}");
+    }
+    // Without --steps, the recipe's own steps only; without --trace, the short lines.
+    let plain = lines(&pglab(&["run", "--recipe", &path]));
+    assert_eq!(plain.len(), 25);
+    assert!(plain.iter().all(|r| r.get("theta").is_none()));
+}
+
+#[test]
+fn a_link_with_bad_parts_warns_and_goes_on() {
+    let out = pglab(&[
+        "run",
+        "--link",
+        "preset=reinforce&steps=3&bogus=1&world=%7B%22rows%22%3A0%7D&alpha=-2",
+    ]);
+    let rows = lines(&out);
+    assert_eq!(rows.len(), 3);
+    // The broken world and the bad alpha fall back to the preset's.
+    assert!((f(&rows[0]["return"]) - UNIFORM_CLASSIC).abs() < 5e-8);
+    let alpha = preset_alpha("reinforce");
+    assert!(rows
+        .iter()
+        .all(|r| f(&r["step_size"]) == alpha && r["critic"] == "sampled"));
+    let err = String::from_utf8(out.stderr).unwrap();
+    let warnings: Vec<&str> = err.lines().collect();
+    assert_eq!(warnings.len(), 3, "{err}");
+    for (w, needle) in warnings.iter().zip(["bogus", "world", "alpha"]) {
+        assert!(w.starts_with("pglab: warning: "), "{w}");
+        assert!(w.contains(needle), "'{w}' lacks '{needle}'");
+        assert!(w.len() < 300, "{w}");
+    }
+    // Bit for bit the preset run of the same length.
+    assert_eq!(
+        out.stdout,
+        pglab(&["run", "--preset", "reinforce", "--steps", "3"]).stdout
+    );
+}
+
+// ---- estimate ----
+
+#[test]
+fn estimate_reads_back_what_it_prints_and_theorem_2_holds_with_features() {
+    let scratch = Scratch::new("estimate");
+    let first = pglab(&[
+        "estimate",
+        "--critic",
+        "compatible",
+        "--features",
+        "rowcol",
+        "--samples",
+        "2",
+        "--theta-seed",
+        "3",
+    ]);
+    let rows = lines(&first);
+    assert_eq!(rows.len(), 3);
+    let theta = vector(&rows[0]["theta"], 40);
+    let mean = theta.iter().sum::<f64>() / 40.0;
+    let var = theta.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 39.0;
+    assert!(
+        mean.abs() < 0.5 && (0.5..1.6).contains(&var),
+        "N(0, 1)? mean {mean}, var {var}"
+    );
+    assert_eq!(
+        rows[1], rows[2],
+        "a deterministic critic gives the same estimate twice"
+    );
+    // The {"theta": ...} line is a theta file, and gives the same estimates.
+    let text = stdout_text(&first);
+    let theta_file = scratch.file("theta.json", text.lines().next().unwrap());
+    let again = pglab(&[
+        "estimate",
+        "--critic",
+        "compatible",
+        "--features",
+        "rowcol",
+        "--samples",
+        "2",
+        "--theta",
+        &theta_file,
+    ]);
+    assert_eq!(
+        stdout_text(&again),
+        text.lines()
+            .skip(1)
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+    );
+    // Theorem 2 with 40 features: the compatible estimate is g*; the other critics are not.
+    let at = |critic: &str| {
+        vector(
+            &lines(&pglab(&[
+                "estimate",
+                "--critic",
+                critic,
+                "--features",
+                "rowcol",
+                "--samples",
+                "1",
+                "--theta",
+                &theta_file,
+            ]))[0],
+            40,
+        )
+    };
+    let truth = at("true");
+    let scale = truth.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    assert!(scale > 1e-6);
+    let gap = |g: &[f64]| {
+        g.iter()
+            .zip(&truth)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
+    };
+    assert!(gap(&at("compatible")) <= 1e-9 * scale);
+    for critic in ["incompatible", "unweighted", "natural"] {
+        assert!(gap(&at(critic)) > 1e-6 * scale, "{critic} equals g*");
+    }
+
+    // A line of `run --trace` is a theta file too; the true estimate there is its grad.
+    let run = pglab(&["run", "--features", "coords", "--steps", "4", "--trace"]);
+    let last = stdout_text(&run).lines().last().unwrap().to_string();
+    let line_file = scratch.file("line.json", &last);
+    let est = pglab(&[
+        "estimate",
+        "--critic",
+        "true",
+        "--features",
+        "coords",
+        "--samples",
+        "1",
+        "--theta",
+        &line_file,
+    ]);
+    let grad = pglab_core::json::parse(&last, "line").unwrap();
+    assert_eq!(
+        bits(&flat(&exact_lines(&est)[0])),
+        bits(&flat(grad.get("grad").unwrap()))
+    );
+
+    // The corridor, aliased: K = 4.
+    let rows = lines(&pglab(&[
+        "estimate",
+        "--critic",
+        "sampled",
+        "--world",
+        "corridor",
+        "--features",
+        "aliased",
+        "--samples",
+        "3",
+        "--theta-seed",
+        "1",
+        "--horizon",
+        "50",
+    ]));
+    assert_eq!(rows.len(), 4);
+    for r in &rows[1..] {
+        vector(r, 4);
+    }
+}
+
+// ---- bad input ----
+
+#[test]
+fn bad_input_is_one_short_line_exit_2_and_no_stdout() {
+    let scratch = Scratch::new("bad");
+    let world = |name: &str, text: &str| scratch.file(name, text);
+    let goal = r#""terminals": [{"at": [0, 2], "reward": 1, "name": "goal"}]"#;
+    let overlap = world(
+        "overlap.json",
+        &format!(
+            r#"{{"rows": 3, "cols": 3, "start": [2, 0], "gamma": 0.9, {goal}, "walls": [[0, 2]]}}"#
+        ),
+    );
+    let no_terminal = world(
+        "none.json",
+        r#"{"rows": 3, "cols": 3, "start": [2, 0], "gamma": 0.9, "terminals": []}"#,
+    );
+    let start_on_wall = world(
+        "start.json",
+        &format!(
+            r#"{{"rows": 3, "cols": 3, "start": [2, 0], "gamma": 0.9, {goal}, "walls": [[2, 0]]}}"#
+        ),
+    );
+    let sized = |rows: u32| {
+        world(
+            &format!("rows{rows}.json"),
+            &format!(r#"{{"rows": {rows}, "cols": 3, "start": [0, 0], "gamma": 0.9, {goal}}}"#),
+        )
+    };
+    let (rows0, rows101) = (sized(0), sized(101));
+    let gamma = |g: &str| {
+        world(
+            &format!("gamma{g}.json"),
+            &format!(r#"{{"rows": 3, "cols": 3, "start": [2, 0], "gamma": {g}, {goal}}}"#),
+        )
+    };
+    let (gamma0, gamma15) = (gamma("0"), gamma("1.5"));
+    // With gamma = 1 the walled-in corner (2, 0) cannot reach the goal.
+    let stranded = world(
+        "stranded.json",
+        &format!(
+            r#"{{"rows": 3, "cols": 3, "start": [0, 0], "gamma": 1, {goal}, "walls": [[1, 0], [2, 1]]}}"#
+        ),
+    );
+    let unknown_key = world(
+        "key.json",
+        &format!(r#"{{"rows": 3, "cols": 3, "start": [2, 0], "gamma": 0.9, {goal}, "wals": []}}"#),
+    );
+    let not_json = world("text.json", "rows = 3");
+    let huge = world("huge.json", &" ".repeat(5 << 20));
+    let bad_recipe = world("recipe.json", r#"{"steps": 3, "frobs": 1}"#);
+    let wide = serde_json::to_string(&vec![[0.0; 4]; 25]).unwrap();
+    let tabular_theta = world("tabular.json", &wide);
+    let flat100 = world(
+        "flat100.json",
+        &serde_json::to_string(&vec![0.0; 100]).unwrap(),
+    );
+    let flat40 = world(
+        "flat40.json",
+        &serde_json::to_string(&vec![0.0; 40]).unwrap(),
+    );
+    let short_rows = world(
+        "short.json",
+        &serde_json::to_string(&vec![[0.0; 3]; 25]).unwrap(),
+    );
+    let dir = scratch.path().to_str().unwrap().to_string();
+    let fifo = scratch.path().join("fifo");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let fifo = fifo.to_str().unwrap().to_string();
+    let long = "x".repeat(100 * 1024);
+    let long_flag = format!("--{long}");
+
+    let est = ["estimate", "--critic", "true", "--samples", "1"];
+    let with = |head: &[&str], tail: &[&str]| -> Vec<String> {
+        head.iter().chain(tail).map(|s| s.to_string()).collect()
+    };
+    // (arguments, what the message must mention)
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        // World files.
+        (with(&["world", "--world"], &[&overlap]), "same cell"),
+        (with(&["world", "--world"], &[&no_terminal]), "terminals"),
+        (with(&["world", "--world"], &[&start_on_wall]), "start"),
+        (with(&["world", "--world"], &[&rows0]), "rows"),
+        (with(&["world", "--world"], &[&rows101]), "rows"),
+        (with(&["world", "--world"], &[&gamma0]), "gamma"),
+        (with(&["world", "--world"], &[&gamma15]), "gamma"),
+        (with(&["world", "--world"], &[&stranded]), "(2, 0)"),
+        (with(&["world", "--world"], &[&unknown_key]), "wals"),
+        (with(&["world", "--world"], &[&not_json]), "--world"),
+        (with(&["world", "--world"], &[&huge]), "4 MB"),
+        (
+            with(&["world", "--world"], &["/dev/zero"]),
+            "not a regular file",
+        ),
+        (with(&["world", "--world"], &[&dir]), "a directory"),
+        (
+            with(&["world", "--world"], &["/no/such/world.json"]),
+            "--world",
+        ),
+        (with(&["run", "--world"], &[&overlap]), "--world"),
+        (
+            with(&est, &["--theta-seed", "1", "--world", &gamma15]),
+            "--world",
+        ),
+        // Run flags: every value is checked by the knob table and named by its flag.
+        (with(&["run", "--features"], &["bogus"]), "--features"),
+        (
+            with(&["run", "--features"], &["bogus"]),
+            "tabular, rowcol, coords, aliased",
+        ),
+        (
+            with(&["run", "--critic-features"], &["bogus"]),
+            "--critic-features",
+        ),
+        (with(&["run", "--critic"], &["greedy"]), "--critic"),
+        (with(&["run", "--baseline"], &["maybe"]), "on or off"),
+        (
+            with(&["run", "--schedule"], &["sometimes"]),
+            "constant, shrinking",
+        ),
+        (with(&["run", "--tau"], &["0"]), "--tau"),
+        (with(&["run", "--episodes"], &["0"]), "--episodes"),
+        (with(&["run", "--episodes"], &["10001"]), "--episodes"),
+        (with(&["run", "--horizon"], &["0"]), "--horizon"),
+        (with(&["run", "--seed"], &["-1"]), "--seed"),
+        (with(&["run", "--seed"], &["1.5"]), "--seed"),
+        (with(&["run", "--steps"], &["x"]), "--steps"),
+        (with(&["run", "--steps"], &["-1"]), "--steps"),
+        (
+            with(&["run", "--alpha"], &["-1e-5"]),
+            "alpha must be a number greater than 0",
+        ),
+        (with(&["run", "--alpha"], &["nan"]), "--alpha"),
+        (with(&["run", "--alpha"], &["inf"]), "--alpha"),
+        (with(&["run", "--alpha"], &["2e6"]), "at most 1000000"),
+        (with(&["run", "--preset"], &["nope"]), "--preset"),
+        (with(&["run"], &["--bogus"]), "--bogus"),
+        // Replays: nothing but --steps and --trace may come with them.
+        (
+            with(&["run", "--recipe", &bad_recipe], &["--alpha", "3"]),
+            "cannot be used",
+        ),
+        (
+            with(
+                &["run", "--recipe", &bad_recipe],
+                &["--preset", "reinforce"],
+            ),
+            "cannot be used",
+        ),
+        (
+            with(&["run", "--link", "steps=1"], &["--world", "corridor"]),
+            "cannot be used",
+        ),
+        (
+            with(&["run", "--link", "steps=1"], &["--recipe", &bad_recipe]),
+            "cannot be used",
+        ),
+        (with(&["run", "--recipe"], &[&bad_recipe]), "frobs"),
+        (with(&["run", "--recipe"], &[&not_json]), "--recipe"),
+        (
+            with(&["run", "--recipe"], &["/dev/zero"]),
+            "not a regular file",
+        ),
+        (with(&["run", "--recipe"], &[&dir]), "a directory"),
+        (with(&["run", "--link"], &["foo=1&bar=2"]), "--link"),
+        // Estimates.
+        (with(&est, &[]), "--theta"),
+        (
+            with(&est, &["--theta-seed", "1", "--theta", "f"]),
             "--theta",
-            p,
-        ];
-        assert_usage_error(&args, "--theta");
+        ),
+        (with(&est, &["--theta", "/no/such/file"]), "--theta"),
+        (
+            with(&est, &["--theta", "/dev/zero"]),
+            "a device, not a regular file",
+        ),
+        (
+            with(&est, &["--theta", &dir]),
+            "a directory, not a regular file",
+        ),
+        (with(&est, &["--theta", &fifo]), "FIFO"),
+        (with(&est, &["--theta", &not_json]), "--theta"),
+        (
+            with(&est, &["--theta", &flat100]),
+            "an array of 25 arrays of 4 numbers",
+        ),
+        (with(&est, &["--theta", &short_rows]), "entry 0"),
+        (
+            with(&est, &["--features", "rowcol", "--theta", &tabular_theta]),
+            "flat array of 40 numbers",
+        ),
+        (
+            with(&est, &["--features", "rowcol", "--theta", &flat100]),
+            "got an array of 100 numbers",
+        ),
+        (
+            with(&est, &["--features", "coords", "--theta", &flat40]),
+            "flat array of 12",
+        ),
+        (
+            with(
+                &["estimate", "--critic", "true", "--samples", "0"],
+                &["--theta-seed", "1"],
+            ),
+            "--samples",
+        ),
+        (
+            with(
+                &["estimate", "--critic", "bogus", "--samples", "1"],
+                &["--theta-seed", "1"],
+            ),
+            "--critic",
+        ),
+        // 100 KB values: the message quotes a clip of them.
+        (with(&["run", "--alpha"], &[&long]), "--alpha"),
+        (with(&["run", "--critic"], &[&long]), "--critic"),
+        (with(&["run", "--steps"], &[&long]), "--steps"),
+        (with(&["run", "--preset"], &[&long]), "--preset"),
+        (with(&["run", "--world"], &[&long]), "--world"),
+        (with(&["run", "--recipe"], &[&long]), "--recipe"),
+        (with(&["run", "--link"], &[&long]), "--link"),
+        (with(&["run"], &[&long_flag]), "unexpected argument"),
+        (with(&est, &["--theta", &long]), "--theta"),
+        (vec![long.clone()], "unrecognized subcommand"),
+        (vec!["frobnicate".into()], "frobnicate"),
+    ];
+    for (args, needle) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        assert_usage_error(&args, needle);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
-fn bad_input_is_one_line_exit_2_and_no_stdout() {
-    // (arguments after `run --preset true-gradient`, the flag the message must name)
-    let run_cases: &[(&[&str], &str)] = &[
-        (&["--steps", "x"], "--steps"),
-        (&["--alpha", "-1"], "--alpha"),
-        (&["--alpha", "nan"], "--alpha"),
-        (&["--critic", "greedy"], "--critic"),
-        (&["--baseline", "maybe"], "--baseline"),
-        (&["--episodes", "0"], "--episodes"),
-        (&["--bogus"], "--bogus"),
-    ];
-    for (extra, flag) in run_cases {
-        let mut args = vec!["run", "--preset", "true-gradient"];
-        args.extend_from_slice(extra);
-        assert_usage_error(&args, flag);
-    }
-    // (arguments after `estimate --critic true --samples 1`, the flag the message must name)
-    let estimate_cases: &[(&[&str], &str)] = &[
-        (&[], "--theta"),
-        (&["--theta-seed", "1", "--theta", "f"], "--theta"),
-        (&["--theta", "/no/such/file"], "--theta"),
-    ];
-    for (extra, flag) in estimate_cases {
-        let mut args = vec!["estimate", "--critic", "true", "--samples", "1"];
-        args.extend_from_slice(extra);
-        assert_usage_error(&args, flag);
-    }
-    assert_usage_error(&["run", "--preset", "nope"], "--preset");
-    assert_usage_error(&["run"], "--preset");
-    assert_usage_error(&["frobnicate"], "frobnicate");
+fn a_refused_step_keeps_the_lines_before_it_and_exits_1() {
+    // Three small steps on the corridor, then a huge one: the policy it would make almost
+    // never finishes (gamma = 1), so the solve is singular and the step is refused.
+    let out = pglab(&[
+        "run",
+        "--link",
+        "world=corridor&features=aliased&alpha=0.01&steps=3&changes=3:alpha=1000000",
+        "--steps",
+        "5",
+    ]);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with("pglab: step 3 was refused"), "{err}");
+    let printed: Vec<Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(printed.len(), 3);
+    assert!((f(&printed[0]["return"]) + 24.0).abs() < 1e-9);
 }
 
 #[test]
-fn help_explains_each_command_with_an_example() {
+fn a_closed_pipe_ends_quietly_with_status_0() {
+    let mut child = Command::new(BIN)
+        .args(["run", "--steps", "100000", "--trace"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("{\"step\":0,"), "{first}");
+    // The reader is dropped here: the pipe closes with 100,000 lines still to write.
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn help_explains_each_command_and_flag_with_examples() {
     let out = pglab(&["--help"]);
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout_text(&out);
     for cmd in ["world", "run", "estimate"] {
         assert!(
-            text.contains(&format!("pglab {cmd}")),
+            text.contains(&format!("pglab {cmd} ")),
             "no example for {cmd}"
         );
     }
-    for cmd in ["run", "estimate"] {
-        let out = pglab(&[cmd, "--help"]);
-        assert!(out.status.success());
-        assert!(String::from_utf8(out.stdout).unwrap().contains("Example"));
+    // (command, flags its help must list)
+    let cases: &[(&str, &[&str])] = &[
+        ("world", &["--world"]),
+        (
+            "run",
+            &[
+                "--preset",
+                "--steps",
+                "--seed",
+                "--alpha",
+                "--critic",
+                "--baseline",
+                "--episodes",
+                "--horizon",
+                "--world",
+                "--features",
+                "--critic-features",
+                "--schedule",
+                "--tau",
+                "--trace",
+                "--recipe",
+                "--link",
+                "unweighted",
+                "natural",
+                "shrinking",
+                "aliased",
+            ],
+        ),
+        (
+            "estimate",
+            &[
+                "--critic",
+                "--baseline",
+                "--episodes",
+                "--horizon",
+                "--world",
+                "--features",
+                "--critic-features",
+                "--samples",
+                "--seed",
+                "--theta",
+                "--theta-seed",
+            ],
+        ),
+    ];
+    for (cmd, flags) in cases {
+        let text = stdout_text(&pglab(&[cmd, "--help"]));
+        assert!(text.contains("Examples:"), "{cmd}");
+        assert!(text.contains(&format!("pglab {cmd}")), "{cmd}");
+        for flag in *flags {
+            assert!(text.contains(flag), "{cmd} --help lacks {flag}");
+        }
     }
+    // A bare `pglab` is a usage error that shows the help on stderr.
+    let bare = pglab(&[]);
+    assert_eq!(bare.status.code(), Some(2));
+    assert!(bare.stdout.is_empty());
 }
