@@ -3,52 +3,56 @@
 //   <script type="module" src="https://YOUR-HOST/embed/pglab-sim.js"></script>
 //   <pglab-sim preset="incompatible-critic" controls="minimal"></pglab-sim>
 //
-// Attributes (all optional; a bad value shows a message inside the element, never an
-// exception): preset (true-gradient | compatible-critic | incompatible-critic | reinforce),
-// controls (minimal | full), seed, critic (true | compatible | incompatible | sampled),
-// baseline (on | off), alpha, episodes, steps (take this many steps at once on load), and
-// link (a permalink query such as "preset=reinforce&steps=40", which wins over the others).
+// Attributes (all optional): preset, controls (minimal | full), steps (take this many steps
+// on load, at most 100000), any setting of the core's knob table by its name (world,
+// features, critic, critic_features, baseline (on | off), alpha, schedule, tau, episodes,
+// horizon, seed), and link (a permalink query such as "preset=reinforce&steps=40", which wins
+// over the others). The attributes become one permalink query, read by the core's own link
+// codec: a value is accepted exactly when the same value in a link would be, and a bad one
+// shows a notice inside the element, never an exception.
 //
 // Every element owns its own wasm Simulation handle; the page loads the wasm module once. The
 // element draws into a shadow root with its own copy of the stylesheet, so the host page's
 // CSS neither breaks it nor is touched by it. Removing the element stops its animation loop
 // and frees its handle. `element.widget` is the SimulationWidget (dispatch, play, pause, ...).
 
-import { mountSimulation } from '../js/widget.js';
+import { loadCore } from '../js/model.js';
+import { SimulationWidget } from '../js/widget.js';
 
 const SHEET = new URL('../styles/pglab.css', import.meta.url).href;
-const ATTRS = ['preset', 'controls', 'seed', 'critic', 'baseline', 'alpha', 'episodes', 'steps', 'link'];
+/** Attributes the element reads besides the knobs of the core's table. */
+const OWN = ['preset', 'controls', 'steps', 'link'];
 
-/** The widget options an element's attributes ask for. */
-export function optionsFrom(el) {
+/** The permalink query an element's attributes describe (its `link` when it has one). */
+export function queryFrom(el, core) {
   const get = (name) => (el.hasAttribute(name) ? el.getAttribute(name).trim() : undefined);
-  const number = (name) => {
-    const t = get(name);
-    return t === undefined || t === '' ? undefined : Number(t);
+  const link = get('link');
+  if (link !== undefined) return link;
+  const parts = [];
+  const put = (key, value) => {
+    if (value !== undefined) parts.push(`${encodeURIComponent(key)}=${encodeURIComponent(value)}`);
   };
-  const baseline = get('baseline');
-  return {
-    preset: get('preset') || 'true-gradient',
-    controls: get('controls') === 'full' ? 'full' : 'minimal',
-    seed: number('seed'),
-    critic: get('critic'),
-    baseline: baseline === undefined ? undefined : baseline === 'on' ? true : baseline === 'off' ? false : baseline,
-    alpha: number('alpha'),
-    episodes: number('episodes'),
-    steps: number('steps'),
-    query: get('link'),
-  };
+  put('preset', get('preset'));
+  for (const knob of core.knobs) put(knob.key, get(knob.name));
+  put('steps', get('steps'));
+  return parts.join('&');
+}
+
+/** Does a change of this attribute change the run? */
+function readsAttribute(core, name) {
+  return OWN.includes(name) || Boolean(core?.knob(name));
 }
 
 export class PglabSimElement extends HTMLElement {
-  static get observedAttributes() {
-    return ATTRS;
-  }
-
   constructor() {
     super();
     this.widget = null;
+    this.core = null;
     this.mounting = 0; // bumps on every (re)mount and disconnect; a late mount checks it
+    // Every attribute is watched, so the knob table (not a list here) says which matter.
+    this.watcher = new MutationObserver((records) => {
+      if (this.isConnected && records.some((r) => readsAttribute(this.core, r.attributeName))) this.mount();
+    });
   }
 
   connectedCallback() {
@@ -61,42 +65,33 @@ export class PglabSimElement extends HTMLElement {
       this.box.className = 'pglab-embed';
       root.append(sheet, this.box);
     }
+    this.watcher.observe(this, { attributes: true });
     this.mount();
   }
 
   disconnectedCallback() {
+    this.watcher.disconnect();
     this.mounting += 1;
     this.widget?.destroy();
     this.widget = null;
-  }
-
-  attributeChangedCallback(_name, before, after) {
-    if (before !== after && this.isConnected && this.shadowRoot) this.mount();
   }
 
   mount() {
     const ticket = ++this.mounting;
     this.widget?.destroy();
     this.widget = null;
-    const opts = optionsFrom(this);
-    // Values the widget would silently skip are reported instead.
-    const problems = [];
-    if (opts.seed !== undefined && !(Number.isInteger(opts.seed) && opts.seed >= 0)) {
-      problems.push(`seed="${this.getAttribute('seed')}" is not a whole number`);
-      opts.seed = undefined;
-    }
-    if (typeof opts.baseline === 'string') {
-      problems.push(`baseline="${opts.baseline}" should be on or off`);
-      opts.baseline = undefined;
-    }
-    this.ready = mountSimulation(this.box, opts).then(
-      (widget) => {
-        if (ticket !== this.mounting) {
-          widget.destroy();
-          return null;
-        }
+    this.ready = loadCore().then(
+      (core) => {
+        this.core = core;
+        if (ticket !== this.mounting) return null;
+        const widget = new SimulationWidget(this.box, core, {
+          controls: this.getAttribute('controls')?.trim() === 'full' ? 'full' : 'minimal',
+          query: queryFrom(this, core),
+          noticeLead: this.hasAttribute('link')
+            ? 'Some of this element\u2019s link was not used, so those settings keep their defaults'
+            : 'Some of this element\u2019s attributes were not used, so those settings keep their defaults',
+        });
         this.widget = widget;
-        if (problems.length) widget.showNotices(problems);
         this.dispatchEvent(new CustomEvent('pglab-ready', { detail: { widget } }));
         return widget;
       },

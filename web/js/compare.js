@@ -1,11 +1,12 @@
 // The side-by-side view: two to four simulations, each a minimal widget with its own preset
 // and transport, plus shared "Step together" / "Play together" controls and a live readout
 // of the largest difference between the panels' thetas (Theorem 2 made visible: the true
-// gradient and a compatible critic stay at rounding level for thousands of steps).
+// gradient and a compatible critic stay at rounding level for thousands of steps). Thetas
+// compare only when the panels are at one step and have the same number of parameters.
 
 import { createAnimator } from './animation.js';
 import { h, setAttr, setText } from './dom.js';
-import { loadCore } from './wasm.js';
+import { loadCore } from './model.js';
 import { SimulationWidget } from './widget.js';
 
 export const MIN_PANELS = 2;
@@ -64,8 +65,8 @@ export class CompareView {
   }
 
   nextPreset() {
-    const names = this.core.presets().map((p) => p.name);
-    return names.find((n) => !this.panels.some((p) => p.widget.state.preset === n)) ?? names[0];
+    const names = this.core.presets.map((p) => p.name);
+    return names.find((n) => !this.panels.some((p) => p.widget.preset === n)) ?? names[0];
   }
 
   add(preset) {
@@ -138,19 +139,21 @@ export class CompareView {
 
   /**
    * The readout: max |theta_i - theta_j| over all pairs, when every panel is at the same step
-   * count (all presets, and every reset, start from theta = 0); otherwise "not comparable".
+   * count (all presets, and every reset, start from theta = 0) and has the same number of
+   * parameters K (a theta of 100 entries is no measure of one of 40); otherwise "not comparable".
    */
   comparison() {
     const steps = this.panels.map((p) => p.widget.stepCount);
-    if (new Set(steps).size > 1) return { comparable: false, steps };
+    if (new Set(steps).size > 1) return { comparable: false, why: `the panels are at steps ${steps.join(', ')}` };
+    const thetas = this.panels.map((p) => p.widget.model.theta());
+    const sizes = thetas.map((t) => t.length);
+    if (new Set(sizes).size > 1) return { comparable: false, why: `the panels have ${sizes.join(', ')} parameters` };
     let best = 0;
     let pair = null;
     for (let i = 0; i < this.panels.length; i++) {
       for (let j = i + 1; j < this.panels.length; j++) {
-        const a = this.panels[i].widget.model.sim;
-        const b = this.panels[j].widget.model.sim;
-        if (!a || !b) continue;
-        const d = a.maxThetaDiff(b);
+        const d = this.panels[i].widget.model.maxThetaDiff(this.panels[j].widget.model);
+        if (d === null) continue;
         if (pair === null || d > best) {
           best = d;
           pair = [i + 1, j + 1];
@@ -159,14 +162,14 @@ export class CompareView {
     }
     // The scale of theta, so a difference can be read against it.
     let scale = 0;
-    for (const p of this.panels) for (const x of p.widget.model.sim?.theta() ?? []) scale = Math.max(scale, Math.abs(x));
+    for (const t of thetas) for (const x of t) scale = Math.max(scale, Math.abs(x));
     return { comparable: true, steps, value: best, pair, scale };
   }
 
   update() {
     const n = this.panels.length;
     this.panels.forEach((p, i) => {
-      const t = p.widget.model.preset(p.widget.state.preset)?.title ?? p.widget.state.preset;
+      const t = this.core.preset(p.widget.preset)?.title ?? 'a run of its own';
       setText(p.title, `Panel ${i + 1}`);
       setAttr(p.el, 'aria-label', `Panel ${i + 1}: ${t}`);
       setText(p.remove, 'Remove');
@@ -186,7 +189,7 @@ export class CompareView {
       setText(this.diff, 'not comparable');
       setAttr(this.diff, 'data-value', '');
       setAttr(this.diffBox, 'data-state', 'apart');
-      setText(this.diffSub, `the panels are at steps ${c.steps.join(', ')}`);
+      setText(this.diffSub, c.why);
     }
   }
 

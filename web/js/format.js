@@ -1,10 +1,11 @@
 // Number formatting for readouts. Never prints NaN: a non-finite value shows as a dash.
 
 const MINUS = '\u2212';
+const DASH = '\u2014';
 
 /** `x` with `digits` decimals and a typographic minus; a dash when not finite. */
 export function fixed(x, digits) {
-  if (typeof x !== 'number' || !Number.isFinite(x)) return '\u2014';
+  if (typeof x !== 'number' || !Number.isFinite(x)) return DASH;
   const t = x.toFixed(digits);
   // -0.00 reads as 0.00.
   if (/^-0\.?0*$/.test(t)) return t.slice(1);
@@ -14,18 +15,38 @@ export function fixed(x, digits) {
 /** A signed number: +0.012 / −0.034. */
 export function signed(x, digits) {
   const t = fixed(x, digits);
-  if (t === '\u2014' || t.startsWith(MINUS) || /^0\.?0*$/.test(t)) return t;
+  if (t === DASH || t.startsWith(MINUS) || /^0\.?0*$/.test(t)) return t;
   return `+${t}`;
 }
 
 /** A whole number with thin grouping: 12 345. */
 export function count(n) {
-  if (typeof n !== 'number' || !Number.isFinite(n)) return '\u2014';
+  if (typeof n !== 'number' || !Number.isFinite(n)) return DASH;
   return Math.round(n).toLocaleString('en-US').replace(/,/g, '\u2009');
 }
 
-/** A step size for display: 20, 2.5, 0.5. */
-export function alphaText(a) {
-  if (!Number.isFinite(a)) return '\u2014';
-  return String(Math.round(a * 1000) / 1000);
+/** A setting's value for display, to 4 significant digits: 20, 2.5, 0.01, 10 000. */
+export function valueText(x) {
+  if (typeof x !== 'number' || !Number.isFinite(x)) return DASH;
+  const r = Number(x.toPrecision(4));
+  const t = r.toLocaleString('en-US', { maximumFractionDigits: 8 }).replace(/,/g, '\u2009');
+  return t.startsWith('-') ? MINUS + t.slice(1) : t;
+}
+
+/** A reward with its sign: +1, −1, 0, +2.5. */
+export function rewardText(r) {
+  const t = valueText(r);
+  return typeof r === 'number' && r > 0 ? `+${t}` : t;
+}
+
+/** A fraction as a percentage: 78%, 3.4%, 0.0%; a dash when absent. */
+export function percent(x) {
+  if (typeof x !== 'number' || !Number.isFinite(x)) return DASH;
+  const p = 100 * x;
+  return p >= 9.95 ? `${Math.round(p)}%` : `${p.toFixed(1)}%`;
+}
+
+/** A terminal cell's name with its reward, as the grid writes it: "goal +1", "goal 0". */
+export function terminalText(cell) {
+  return `${cell.name ?? 'end'} ${rewardText(cell.reward ?? 0)}`;
 }

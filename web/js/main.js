@@ -68,8 +68,10 @@ function runTour(widget, detail) {
     return true;
   }
   if (detail.preset) widget.dispatch({ type: 'preset', value: detail.preset });
-  if (detail.critic) widget.dispatch({ type: 'critic', value: detail.critic });
-  if (typeof detail.baseline === 'boolean') widget.dispatch({ type: 'baseline', value: detail.baseline });
+  // Any knob of the core's table the step names (critic, baseline, features, ...).
+  for (const knob of widget.core.knobs) {
+    if (detail[knob.name] !== undefined) widget.dispatch({ type: 'set', name: knob.name, value: detail[knob.name] });
+  }
   if (detail.play === true) widget.play();
   if (detail.play === false) widget.pause();
   scrollTo(section);

@@ -1,12 +1,13 @@
 // The simulation widget: mount it into any container, as many times as you like on one page.
-// One state object; a control changes the state, the model, then one render(view). The DOM
-// and SVG are built once; render only updates attributes and text.
+// The core owns every setting of the run; the widget keeps only the page's own state
+// (playing, speed, the inspected cell). A control sends an action, the model changes, then
+// one render(view) from the core's snapshot. The DOM and SVG are built once (the grid again
+// when the world changes); render only updates attributes and text.
 
 import { createAnimator } from './animation.js';
 import { h } from './dom.js';
-import { SimModel } from './model.js';
-import { createState, queryToRecipe, recipeToQuery, SPEEDS } from './state.js';
-import { loadCore } from './wasm.js';
+import { loadCore } from './model.js';
+import { createState, PAGE_REPLAY_CAP, setSpeed, SPEEDS } from './state.js';
 import { createControls } from './views/controls.js';
 import { createCurve } from './views/curve.js';
 import { createGrid } from './views/grid.js';
@@ -27,27 +28,30 @@ export async function mountSimulation(container, options = {}) {
 
 export class SimulationWidget {
   /**
-   * options: `preset`, `seed`, `critic`, `baseline`, `alpha`, `episodes`, `steps`, `speed`
-   * (initial state; invalid values are ignored), `controls` ("full" or "minimal"),
-   * `presetMenu` (show the Preset menu even when minimal), `query` (a permalink query string
-   * to rebuild: it wins over the other settings; what it gets wrong is shown as a notice),
-   * `knownKeys` (query keys the host page reads itself), `copyLink` (a "Copy link" button;
-   * `linkBase` is the address the link starts with, by default this page's).
+   * `core` is model.js's Core. options: `preset` (the run to start, when no query names one),
+   * `query` (a permalink query to rebuild with the core's codec: what it gets wrong is shown
+   * as a notice), `knownKeys` (query keys the host page reads itself), `noticeLead` (the
+   * sentence before those notices), `speed`, `controls` ("full" or "minimal"), `presetMenu`
+   * (show the Preset menu even when minimal), `copyLink` (a "Copy link" button; `linkBase` is
+   * the address the link starts with, by default this page's).
    */
   constructor(container, core, options = {}) {
     this.container = container;
-    this.model = new SimModel(core);
+    this.core = core;
+    this.model = core.model();
     this.state = createState(options);
     this.renderTimes = [];
     this.listeners = new Set();
     this.stepCarry = 0;
     this.destroyed = false;
+    this.lastView = null;
+    this.noticeLead = options.noticeLead ?? 'Some of this link was not used, so those settings keep their defaults';
 
     const minimal = options.controls === 'minimal';
     const send = (action) => this.dispatch(action);
     this.linkBase = options.linkBase ?? null;
     this.controls = createControls({
-      presets: this.model.presets,
+      core,
       send,
       minimal,
       presetMenu: options.presetMenu ?? !minimal,
@@ -55,7 +59,7 @@ export class SimulationWidget {
     });
     this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
     this.curve = createCurve();
-    this.readouts = createReadouts();
+    this.readouts = createReadouts({ core });
     this.inspector = createInspector();
     this.log = createLog();
     this.story = h('p', { class: 'pg-story' });
@@ -77,7 +81,7 @@ export class SimulationWidget {
       h(
         'div',
         { class: 'pg-main' },
-        h('div', { class: 'pg-stage' }, this.grid.el, legend()),
+        h('div', { class: 'pg-stage' }, this.grid.el, this.grid.legend),
         h(
           'div',
           { class: 'pg-side' },
@@ -90,18 +94,19 @@ export class SimulationWidget {
           ),
           this.controls.settings,
         ),
+        minimal ? null : this.inspector.el,
       ),
-      minimal ? null : h('div', { class: 'pg-lower' }, this.inspector.el, this.log.el),
+      minimal ? null : h('div', { class: 'pg-lower' }, this.log.el),
       this.status,
     );
     container.replaceChildren(this.root);
 
     this.animator = createAnimator((dt) => this.tick(dt));
-    const link = options.query ? queryToRecipe(options.query, { presets: this.model.presets, fallback: this.state.preset, known: options.knownKeys ?? [] }) : null;
+    const link = options.query ? core.readLink(options.query, options.knownKeys ?? [], PAGE_REPLAY_CAP) : null;
     /** True when the run was rebuilt from a permalink query. */
     this.fromLink = Boolean(link?.recipe);
-    if (link?.recipe) this.loadRecipe(link.recipe, options);
-    else this.loadPreset(this.state.preset, options);
+    if (link?.recipe) this.loadRecipe(link.recipe, options.preset);
+    else this.loadPreset(options.preset ?? core.presets[0].name);
     if (link?.notices.length) this.showNotices(link.notices);
     this.render();
     if (!performance.getEntriesByName('pglab:first-grid').length) {
@@ -111,82 +116,61 @@ export class SimulationWidget {
     }
   }
 
-  /** Subscribe to state changes (`fn(state)`), e.g. to write a permalink. Returns unsubscribe. */
+  /** Subscribe to changes (`fn(state)`), e.g. to write a permalink. Returns unsubscribe. */
   onChange(fn) {
     this.listeners.add(fn);
     return () => this.listeners.delete(fn);
   }
 
-  /** Load a preset and apply any explicit overrides from `init`. */
-  loadPreset(name, init = {}) {
-    const err = this.model.load(name, init.seed);
+  /** Load a preset afresh; if it fails and nothing runs yet, the first preset instead. */
+  loadPreset(name) {
+    const err = this.model.load(name);
     if (err) {
       this.fail(err);
-      if (this.model.sim) return;
-      // The requested preset failed and nothing is loaded yet: fall back to the first one.
-      this.model.load(this.model.presets[0].name);
+      if (!this.model.sim) this.model.load(this.core.presets[0].name);
     }
-    const p = this.model.preset(this.model.sim.snapshot(0).preset) ?? this.model.presets[0];
-    Object.assign(this.state, {
-      preset: p.name,
-      critic: p.critic,
-      baseline: p.baseline,
-      alpha: p.alpha,
-      episodes: p.episodes,
-      seed: init.seed ?? p.seed,
-    });
-    this.setStory(p);
-    // Explicit overrides (a permalink or an embedding page): applied through the same path
-    // as the controls, so they are validated and logged.
-    if (init.critic !== undefined) this.apply({ type: 'critic', value: init.critic });
-    if (init.baseline !== undefined) this.apply({ type: 'baseline', value: init.baseline });
-    if (init.alpha !== undefined) this.apply({ type: 'alpha', value: init.alpha });
-    if (init.episodes !== undefined) this.apply({ type: 'episodes', value: init.episodes });
-    if (init.steps) this.apply({ type: 'steps', value: init.steps });
-    this.model.select(this.state.selected);
+    this.afterLoad();
   }
 
-  /** Rebuild a run from a recipe (a permalink); on error, the preset's fresh run instead. */
-  loadRecipe(recipe, fallback = {}) {
-    const err = this.model.loadRecipe(recipe);
+  /** Rebuild a run from its description (JSON text); on error, `fallback` (a preset) afresh. */
+  loadRecipe(json, fallback) {
+    const err = this.model.loadRecipe(json);
     if (err) {
-      this.loadPreset(recipe.preset ?? this.state.preset, fallback);
+      this.loadPreset(fallback ?? this.core.presets[0].name);
       this.fail(`this link could not be replayed, so the preset starts afresh: ${err}`);
       return;
     }
+    this.afterLoad();
+  }
+
+  /** A new handle: select the same cell if this world has it, else its start. */
+  afterLoad() {
     const v = this.model.sim.snapshot(0);
-    const p = this.model.preset(v.preset) ?? this.model.presets[0];
-    Object.assign(this.state, {
-      preset: p.name,
-      critic: v.critic,
-      baseline: v.baseline,
-      alpha: v.alpha,
-      episodes: v.episodes,
-      seed: v.seed,
-    });
-    this.setStory(p);
+    const cell = this.state.selected;
+    const fits = cell && cell[0] < v.rows && cell[1] < v.cols;
+    this.state.selected = fits ? cell : [v.start[0], v.start[1]];
     this.model.select(this.state.selected);
   }
 
   /** Show polite notices (e.g. what a link got wrong); an empty list hides them. */
   showNotices(list) {
-    const text = list.length ? `Some of this link was not used, so those settings keep their defaults: ${list.join('; ')}.` : '';
+    const text = list.length ? `${this.noticeLead}: ${list.join('; ')}.` : '';
     this.noticeText.textContent = text;
     this.notice.hidden = list.length === 0;
     this.notices = list.slice();
   }
 
-  /** The permalink query of the current run ("" when nothing is loaded). */
+  /** The permalink query of the current run ("" when nothing is loaded): the core's. */
   query() {
-    const r = this.model.recipe();
-    return r ? recipeToQuery(r) : '';
+    return this.model.link();
   }
 
   /** The full permalink of the current run. */
   permalink() {
     const base = new URL(this.linkBase ?? location.href, location.href);
-    base.search = this.query();
-    return base.href;
+    base.search = '';
+    base.hash = '';
+    return `${base.href}?${this.query()}`;
   }
 
   /** Put the permalink on the clipboard (or, failing that, show where to find it). */
@@ -203,8 +187,20 @@ export class SimulationWidget {
     for (const fn of this.listeners) fn(this.state, { copied: link });
   }
 
-  setStory(p) {
-    this.story.textContent = p.story;
+  /** The preset the run was loaded from (null for a run of its own). */
+  get preset() {
+    return this.lastView?.preset ?? null;
+  }
+
+  /** The story above the grid: the preset's, and where the run departs from its world and features. */
+  storyText(view) {
+    const p = view.preset ? this.core.preset(view.preset) : null;
+    const label = (name, value) => this.core.choiceLabel(name, value);
+    const changed = [];
+    if (p && (view.world ?? '') !== p.world) changed.push(`${this.core.knob('world')?.label ?? 'World'}: ${view.world ? label('world', view.world) : 'a world of its own'}`);
+    if (p && view.features !== p.features) changed.push(`${this.core.knob('features')?.label ?? 'Features'}: ${label('features', view.features)}`);
+    if (!p) return `A run of its own. ${this.core.knob('world')?.label ?? 'World'}: ${view.world ? label('world', view.world) : 'a world of its own'}; ${this.core.knob('features')?.label ?? 'Features'}: ${label('features', view.features)} (${view.parameters} parameters).`;
+    return changed.length ? `${p.story} This run departs from the preset: ${changed.join('; ')}.` : p.story;
   }
 
   /** One control change: state, model, then one render. */
@@ -246,24 +242,15 @@ export class SimulationWidget {
       case 'newSample':
         err = this.model.newSample();
         break;
-      case 'critic':
-        err = this.model.setCritic(v);
-        if (!err) st.critic = v;
+      case 'set': {
+        // A knob of the core's table; world and features start a new run (a new handle).
+        const generation = this.model.generation;
+        err = this.model.set(action.name, v);
+        if (!err && this.model.generation !== generation) this.afterLoad();
         break;
-      case 'baseline':
-        err = this.model.setBaseline(v);
-        if (!err) st.baseline = Boolean(v);
-        break;
-      case 'alpha':
-        err = this.model.setAlpha(v);
-        if (!err) st.alpha = v;
-        break;
-      case 'episodes':
-        err = this.model.setEpisodes(v);
-        if (!err) st.episodes = v;
-        break;
+      }
       case 'speed':
-        if (Number.isInteger(v) && v >= 1 && v <= SPEEDS.length) st.speed = v;
+        setSpeed(st, v);
         break;
       case 'copyLink':
         this.copyLink();
@@ -345,15 +332,15 @@ export class SimulationWidget {
     if (!this.model.sim) return;
     const t0 = performance.now();
     const view = this.model.view();
-    this.state.steps = view.step;
-    this.state.seed = view.seed;
-    this.controls.update(this.state);
+    this.controls.update(view, this.state);
     this.grid.update(view);
     this.readouts.update(view);
     this.curve.update(view);
     this.inspector.update(view);
     this.log.update(view);
+    if (view.eventsRestart || this.lastView?.preset !== view.preset) this.story.textContent = this.storyText(view);
     this.root.dataset.step = String(view.step);
+    this.root.dataset.world = view.world ?? 'custom';
     const dt = performance.now() - t0;
     this.renderTimes.push(dt);
     if (this.renderTimes.length > STATS_KEEP) this.renderTimes.shift();
@@ -382,17 +369,4 @@ export class SimulationWidget {
     this.root.remove();
     this.listeners.clear();
   }
-}
-
-function legend() {
-  const sw = (cls) => h('span', { class: `pg-sw ${cls}`, 'aria-hidden': 'true' });
-  return h(
-    'ul',
-    { class: 'pg-legend', 'aria-label': 'Legend' },
-    h('li', null, sw('pg-sw-arrow'), 'arrow length = probability of that move'),
-    h('li', null, sw('pg-sw-fav'), 'the favoured move'),
-    h('li', null, sw('pg-sw-shade'), 'greener = visited more (d)'),
-    h('li', null, h('span', { class: 'pg-sw-sym pg-sym-goal', 'aria-hidden': 'true' }, '\u2605'), 'goal, +1'),
-    h('li', null, h('span', { class: 'pg-sw-sym pg-sym-trap', 'aria-hidden': 'true' }, '\u2715'), 'trap, \u22121'),
-  );
 }

@@ -1,137 +1,250 @@
-// The controls. Each reports an intent through `send(action)`; `update(state, view)` keeps
-// them in step with the state object. Accessible names are fixed (tests and people find the
-// controls by them): Preset, Play/Pause, Step, Reset, New sample, Critic, Value baseline,
-// Episodes, Step size, Speed.
+// The controls, built from the core's knob table (STYLE 14): each knob's label, choices,
+// range, slider and help come from `core.knobs`, so a knob is added in one place. Each
+// control reports an intent through `send(action)`; `update(view, state)` keeps them in step
+// with the core's snapshot (the settings) and the page state (playing, speed). Accessible
+// names are the table's labels plus Preset, Play/Pause, Step, Reset, New sample and Speed.
 
 import { h, setAttr, setText, uniqueId } from '../dom.js';
-import { alphaText } from '../format.js';
-import { ALPHA_MAX, ALPHA_MIN, ALPHA_STEP, CRITICS, EPISODES_MAX, SPEEDS } from '../state.js';
+import { valueText } from '../format.js';
+import { SPEEDS } from '../state.js';
 
-function field(labelText, control, extra) {
-  const id = uniqueId('pg-f');
-  control.id = id;
-  return h('div', { class: 'pg-field' }, h('label', { for: id }, labelText), control, extra);
-}
+/**
+ * Where the settings go: knob names in panel order, an inner list being one box of knobs
+ * that matter together. Knobs of the table not named here follow at the end; `speed` is the
+ * page's own control.
+ */
+const ORDER = ['world', 'features', 'critic', 'critic_features', ['baseline', 'episodes', 'horizon'], 'alpha', 'schedule', 'tau', 'speed'];
+/** Shown in the toolbar as text (New sample changes it), not as a control. */
+const IN_TOOLBAR = 'seed';
+
+/**
+ * When a knob matters: while another knob has this value. Otherwise its control is greyed
+ * (still usable, for the next switch) with a note naming the condition in the table's words.
+ */
+const MATTERS = {
+  critic_features: ['critic', 'incompatible'],
+  baseline: ['critic', 'sampled'],
+  episodes: ['critic', 'sampled'],
+  horizon: ['critic', 'sampled'],
+  tau: ['schedule', 'shrinking'],
+};
+
+/** Positions per decade of a logarithmic slider. */
+const LOG_STEPS = 50;
 
 export function speedText(index) {
   const v = SPEEDS[index - 1];
   return v === Infinity ? 'full speed' : `${v} step${v === 1 ? '' : 's'}/s`;
 }
 
-export function createControls({ presets, send, minimal = false, presetMenu = !minimal, copyLink = false }) {
+/** A logarithmic slider's scale: positions 0..n to values lo..hi, to 3 significant digits. */
+function logScale(lo, hi) {
+  const a = Math.log10(lo);
+  const b = Math.log10(hi);
+  const n = Math.round(LOG_STEPS * (b - a));
+  return {
+    n,
+    value: (pos) => Number((10 ** (a + ((b - a) * pos) / n)).toPrecision(3)),
+    pos: (v) => Math.max(0, Math.min(n, Math.round(((Math.log10(v) - a) / (b - a)) * n))),
+  };
+}
+
+/** One knob's control: `{ el, wrap, set(value), note }`, sending `{type: 'set', name, value}`. */
+function knobControl(knob, send, { placeholder } = {}) {
+  const id = uniqueId('pg-f');
+  const helpId = uniqueId('pg-help');
+  const emit = (value) => send({ type: 'set', name: knob.name, value });
+  const helpText = h('span', null, knob.help);
+  const help = h('p', { class: 'pg-help', id: helpId }, helpText);
+  let control;
+  let set;
+  let body;
+  if (knob.kind === 'choice') {
+    control = h(
+      'select',
+      { class: 'pg-select', id, 'aria-describedby': helpId, onchange: () => emit(control.value) },
+      placeholder ? h('option', { value: '', disabled: true, hidden: true }, placeholder) : null,
+      knob.choices.map((c) => h('option', { value: c.value }, c.label)),
+    );
+    set = (v) => {
+      const want = typeof v === 'string' && knob.choices.some((c) => c.value === v) ? v : '';
+      if (control.value !== want) control.value = want;
+    };
+    body = [h('label', { for: id }, knob.label), control];
+  } else if (knob.kind === 'switch') {
+    control = h('input', { type: 'checkbox', id, 'aria-describedby': helpId, onchange: () => emit(control.checked) });
+    set = (v) => {
+      if (control.checked !== Boolean(v)) control.checked = Boolean(v);
+    };
+    body = [h('label', { class: 'pg-check', for: id }, control, h('span', null, knob.label))];
+  } else if (knob.slider) {
+    const [lo, hi, step] = knob.slider;
+    const log = step === 0 ? logScale(lo, hi) : null;
+    const out = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
+    control = h('input', {
+      type: 'range',
+      id,
+      'aria-describedby': helpId,
+      min: log ? 0 : lo,
+      max: log ? log.n : hi,
+      step: log ? 1 : step,
+      oninput: () => emit(log ? log.value(Number(control.value)) : Number(control.value)),
+    });
+    set = (v) => {
+      if (typeof v !== 'number') return;
+      const shown = log ? log.value(Number(control.value)) : Number(control.value);
+      if (shown !== v) control.value = String(log ? log.pos(v) : v);
+      setText(out, valueText(v));
+      setAttr(control, 'aria-valuetext', valueText(v));
+      control.dataset.value = String(v);
+    };
+    body = [h('label', { for: id }, knob.label), h('div', { class: 'pg-range' }, control, out)];
+  } else {
+    control = h('input', {
+      type: 'number',
+      class: 'pg-number',
+      id,
+      'aria-describedby': helpId,
+      min: knob.min ?? undefined,
+      max: knob.max ?? undefined,
+      step: knob.whole ? 1 : 'any',
+      inputmode: knob.whole ? 'numeric' : 'decimal',
+      onchange: () => emit(control.value.trim() === '' ? Number.NaN : Number(control.value)),
+    });
+    set = (v) => {
+      if (typeof v === 'number' && control.getRootNode().activeElement !== control && Number(control.value) !== v) control.value = String(v);
+    };
+    body = [h('label', { for: id }, knob.label), control];
+  }
+  const wrap = h('div', { class: 'pg-field', 'data-knob': knob.name }, body, help);
+  return { knob, el: control, wrap, set, help, helpText };
+}
+
+export function createControls({ core, send, minimal = false, presetMenu = !minimal, copyLink = false }) {
+  const presetId = uniqueId('pg-f');
   const preset = h(
     'select',
-    { class: 'pg-select', onchange: () => send({ type: 'preset', value: preset.value }) },
-    presets.map((p) => h('option', { value: p.name }, p.title)),
+    { class: 'pg-select', id: presetId, onchange: () => send({ type: 'preset', value: preset.value }) },
+    h('option', { value: '', disabled: true, hidden: true }, 'A run of its own'),
+    core.presets.map((p) => h('option', { value: p.name }, p.title)),
   );
   const play = h('button', { type: 'button', class: 'pg-btn pg-primary', onclick: () => send({ type: 'toggle' }) }, 'Play');
   const step = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'step' }) }, 'Step');
   const reset = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'reset' }) }, 'Reset');
   const sample = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'newSample' }) }, 'New sample');
-
-  const critic = h(
-    'select',
-    { class: 'pg-select', onchange: () => send({ type: 'critic', value: critic.value }) },
-    CRITICS.map((c) => h('option', { value: c.value }, c.label)),
-  );
-  const samplingNote = uniqueId('pg-note');
-  const baseline = h('input', {
-    type: 'checkbox',
-    'aria-describedby': samplingNote,
-    onchange: () => send({ type: 'baseline', value: baseline.checked }),
-  });
-  const episodes = h('input', {
-    type: 'number',
-    class: 'pg-number',
-    min: 1,
-    max: EPISODES_MAX,
-    step: 1,
-    inputmode: 'numeric',
-    'aria-describedby': samplingNote,
-    onchange: () => {
-      const k = Number(episodes.value);
-      send({ type: 'episodes', value: k });
-    },
-  });
-  const alpha = h('input', {
-    type: 'range',
-    min: ALPHA_MIN,
-    max: ALPHA_MAX,
-    step: ALPHA_STEP,
-    oninput: () => send({ type: 'alpha', value: Number(alpha.value) }),
-  });
-  const alphaOut = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
-  const speed = h('input', {
-    type: 'range',
-    min: 1,
-    max: SPEEDS.length,
-    step: 1,
-    oninput: () => send({ type: 'speed', value: Number(speed.value) }),
-  });
-  const speedOut = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
   const seed = h('span', { class: 'pg-seed' });
   const copied = h('span', { class: 'pg-copied', role: 'status', 'aria-live': 'polite' });
-  const copy = copyLink
-    ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link')
-    : null;
+  const copy = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link') : null;
+  const seedKnob = core.knob(IN_TOOLBAR);
 
-  const baselineId = uniqueId('pg-f');
-  baseline.id = baselineId;
-  const transport = h('div', { class: 'pg-transport' }, play, step, reset, minimal ? null : sample);
   const bar = h(
     'div',
     { class: 'pg-toolbar' },
-    presetMenu ? h('div', { class: 'pg-field pg-preset' }, (() => {
-      const id = uniqueId('pg-f');
-      preset.id = id;
-      return [h('label', { for: id }, 'Preset'), preset];
-    })()) : null,
-    transport,
-    minimal ? null : h('span', { class: 'pg-seed-note', title: 'The seed of the sampled episodes' }, 'episode seed ', seed),
+    presetMenu ? h('div', { class: 'pg-field pg-preset' }, h('label', { for: presetId }, 'Preset'), preset) : null,
+    h('div', { class: 'pg-transport' }, play, step, reset, minimal ? null : sample),
+    minimal || !seedKnob ? null : h('span', { class: 'pg-seed-note', title: seedKnob.help }, `${seedKnob.label.toLowerCase()} `, seed),
     copy ? h('span', { class: 'pg-share' }, copy, copied) : null,
   );
 
-  const settings = minimal
-    ? null
-    : h(
-        'div',
-        { class: 'pg-settings' },
-        field('Critic', critic),
-        h(
-          'div',
-          { class: 'pg-field pg-sampling' },
+  const knobs = []; // every knob control, with its `box` (the element greyed when it does not matter)
+  let speed = null;
+  let speedOut = null;
+  let params = null;
+  let settings = null;
+  if (!minimal) {
+    const placed = new Set(ORDER.flat());
+    const order = [...ORDER];
+    for (const k of core.knobs) if (!placed.has(k.name) && k.name !== IN_TOOLBAR) order.splice(order.indexOf('speed'), 0, k.name);
+    const boxes = [];
+    for (const entry of order) {
+      if (entry === 'speed') {
+        const id = uniqueId('pg-f');
+        speed = h('input', { type: 'range', id, min: 1, max: SPEEDS.length, step: 1, oninput: () => send({ type: 'speed', value: Number(speed.value) }) });
+        speedOut = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
+        boxes.push(
           h(
             'div',
-            { class: 'pg-inline' },
-            h('label', { class: 'pg-check', for: baselineId }, baseline, h('span', null, 'Value baseline')),
-            h('span', { class: 'pg-episodes' }, (() => {
-              const id = uniqueId('pg-f');
-              episodes.id = id;
-              return [h('label', { for: id }, 'Episodes'), episodes];
-            })()),
+            { class: 'pg-field', 'data-knob': 'speed' },
+            h('label', { for: id }, 'Speed'),
+            h('div', { class: 'pg-range' }, speed, speedOut),
+            h('p', { class: 'pg-help' }, 'Steps per second while playing: pacing only, never the mathematics.'),
           ),
-          h('p', { class: 'pg-help', id: samplingNote }, 'Used by sampled returns: subtract V(s), and episodes per step.'),
-        ),
-        field('Step size', alpha, alphaOut),
-        field('Speed', speed, speedOut),
-      );
+        );
+        continue;
+      }
+      const names = (Array.isArray(entry) ? entry : [entry]).filter((n) => core.knob(n));
+      if (!names.length) continue;
+      const group = names.map((n) => knobControl(core.knob(n), send, { placeholder: n === 'world' ? 'A world of its own' : undefined }));
+      if (group.length === 1) {
+        const c = group[0];
+        c.box = c.wrap;
+        if (!c.knob.live) {
+          // Run-level: the number of parameters it gives, and that a change starts afresh.
+          if (c.knob.name === 'features') {
+            params = h('output', { class: 'pg-params', 'aria-label': 'Parameters' });
+            c.help.prepend(params, ' ');
+          }
+          c.wrap.classList.add('pg-run-level');
+        }
+        knobs.push(c);
+        boxes.push(c.wrap);
+        continue;
+      }
+      // A box of knobs that matter together: inline, one note for all (their own help is
+      // their accessible description and tooltip).
+      const note = h('p', { class: 'pg-help pg-group-note', id: uniqueId('pg-note') });
+      const box = h('div', { class: 'pg-field pg-group', 'data-group': names.join(' ') }, h('div', { class: 'pg-inline' }, group.map((c) => c.wrap)), note);
+      for (const c of group) {
+        c.help.hidden = true;
+        c.el.setAttribute('aria-describedby', `${c.help.id} ${note.id}`);
+        c.wrap.title = c.knob.help;
+        c.box = box;
+        c.groupNote = note;
+        knobs.push(c);
+      }
+      note.textContent = group.map((c) => c.knob.help).join(' ');
+      boxes.push(box);
+    }
+    settings = h('div', { class: 'pg-settings' }, boxes);
+  }
 
-  function update(state) {
-    if (preset.value !== state.preset) preset.value = state.preset;
+  /** The note for a knob that does not matter now, in the table's own words. */
+  function idleNote(name) {
+    const [other, value] = MATTERS[name];
+    const k = core.knob(other);
+    return `Used only when ${k?.label ?? other} is \u201c${core.choiceLabel(other, value)}\u201d.`;
+  }
+
+  function update(view, state) {
+    const want = view.preset ?? '';
+    if (preset.value !== want) preset.value = want;
     setText(play, state.playing ? 'Pause' : 'Play');
     setAttr(play, 'data-playing', state.playing);
-    if (critic.value !== state.critic) critic.value = state.critic;
-    baseline.checked = state.baseline;
-    if (episodes.getRootNode().activeElement !== episodes) episodes.value = String(state.episodes);
-    if (Number(alpha.value) !== state.alpha) alpha.value = String(state.alpha);
-    setText(alphaOut, `\u03b1 = ${alphaText(state.alpha)}`);
-    setAttr(alpha, 'aria-valuetext', alphaText(state.alpha));
-    if (Number(speed.value) !== state.speed) speed.value = String(state.speed);
-    setText(speedOut, speedText(state.speed));
-    setAttr(speed, 'aria-valuetext', speedText(state.speed));
-    setText(seed, String(state.seed));
-    const sampled = state.critic === 'sampled';
-    settings?.classList.toggle('pg-not-sampled', !sampled);
+    setText(seed, String(view.settings[IN_TOOLBAR] ?? ''));
+    const idleBoxes = new Map();
+    for (const c of knobs) {
+      // Live knobs are in the snapshot's settings; run-level ones (world, features) are
+      // fields of the snapshot under their own names.
+      c.set(c.knob.live ? view.settings[c.knob.name] : view[c.knob.name]);
+      const m = MATTERS[c.knob.name];
+      const idle = Boolean(m) && view.settings[m[0]] !== m[1];
+      if (!idleBoxes.has(c.box) || idle) idleBoxes.set(c.box, idle ? idleNote(c.knob.name) : null);
+      if (c.box === c.wrap) setText(c.helpText, idle ? idleNote(c.knob.name) : c.knob.help);
+    }
+    for (const [box, note] of idleBoxes) {
+      box.classList.toggle('pg-idle', note !== null);
+      const groupNote = box.querySelector(':scope > .pg-group-note');
+      if (groupNote) {
+        const text = note ?? knobs.filter((c) => c.box === box).map((c) => c.knob.help).join(' ');
+        setText(groupNote, text);
+      }
+    }
+    if (params) setText(params, `\u03b8 has ${view.parameters} parameters.`);
+    if (speed) {
+      if (Number(speed.value) !== state.speed) speed.value = String(state.speed);
+      setText(speedOut, speedText(state.speed));
+      setAttr(speed, 'aria-valuetext', speedText(state.speed));
+    }
   }
 
   /** After "Copy link": the link on the button (data-link) and a short word beside it. */

@@ -89,13 +89,18 @@ export function createCurve() {
     pts = pts.filter((p) => Number.isFinite(p[1]));
 
     const xMax = niceCeil(Math.max(50, view.step));
-    let yLo = -0.1;
-    let yHi = Math.max(0.5, view.optimal * 1.08);
+    // J*, the current J and everything drawn, with 0 when it is near; a little headroom.
+    let lo = Math.min(view.optimal, view.ret);
+    let hi = Math.max(view.optimal, view.ret);
     for (const p of pts) {
-      if (p[1] < yLo) yLo = p[1];
-      if (p[1] > yHi) yHi = p[1];
+      if (p[1] < lo) lo = p[1];
+      if (p[1] > hi) hi = p[1];
     }
-    yLo = Math.floor(yLo * 10) / 10;
+    if (lo > 0 || (hi >= 0 && lo > -0.1 * (hi - lo))) lo = Math.min(lo, -0.1 * Math.max(hi, 0.5));
+    const span = Math.max(hi - lo, 1e-9);
+    const unit = 10 ** Math.floor(Math.log10(span)) / 10;
+    const yLo = Math.floor((lo - 0.02 * span) / unit) * unit;
+    const yHi = Math.max(hi + 0.08 * span, view.optimal > 0 ? 0.5 : -Infinity);
     const iw = width - M.left - M.right;
     const ih = height - M.top - M.bottom;
     const x = (k) => M.left + (k / xMax) * iw;
@@ -118,7 +123,8 @@ export function createCurve() {
       let d = '';
       for (let i = 0; i < pts.length; i++) d += `${i ? 'L' : 'M'}${x(pts[i][0]).toFixed(1)} ${y(pts[i][1]).toFixed(1)}`;
       line.setAttribute('d', d);
-      const base = y(Math.max(yLo, Math.min(0, yHi))).toFixed(1);
+      // The area fills down to 0 when 0 is on the plot, otherwise to the bottom.
+      const base = y(yLo <= 0 && 0 <= yHi ? 0 : yLo).toFixed(1);
       area.setAttribute('d', `${d}L${x(pts[pts.length - 1][0]).toFixed(1)} ${base}L${x(pts[0][0]).toFixed(1)} ${base}Z`);
       const lastP = pts[pts.length - 1];
       setAttr(head, 'cx', x(lastP[0]).toFixed(1));
@@ -136,10 +142,13 @@ export function createCurve() {
 
   function drawAxes(x, y, xMax, yLo, yHi, optimal) {
     gridY.replaceChildren();
-    for (const v of ticks(yLo, yHi, 4)) {
+    const ys = ticks(yLo, yHi, 4);
+    const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
+    const digits = Math.max(0, Math.min(3, -Math.floor(Math.log10(gap) + 1e-9)));
+    for (const v of ys) {
       gridY.append(
         s('line', { x1: M.left, x2: width - M.right, y1: y(v), y2: y(v), class: v === 0 ? 'pg-zero' : null }),
-        s('text', { x: M.left - 7, y: y(v) + 4, 'text-anchor': 'end' }, fixed(v, 1)),
+        s('text', { x: M.left - 7, y: y(v) + 4, 'text-anchor': 'end' }, fixed(v, digits)),
       );
     }
     gridX.replaceChildren();

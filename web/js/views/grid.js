@@ -1,8 +1,11 @@
 // The gridworld: four arrows per live cell (length by probability, the favoured one in
-// clay), green shading by discounted visitation, goal and trap marked with symbols.
-// Built once for a world's shape; `update(view)` only touches attributes that changed.
+// clay), green shading by discounted visitation, terminals marked with their name and reward
+// (a star for a reward, a cross for a penalty, a ring for neither), walls, and cells whose
+// moves are reversed. Built once per world layout, sized rows x cols, with a legend of what
+// this world has; `update(view)` only touches attributes that changed.
 
-import { s, setAttr, uniqueId } from '../dom.js';
+import { h, s, setAttr, uniqueId } from '../dom.js';
+import { rewardText, terminalText } from '../format.js';
 
 const CELL = 100;
 const ANGLE = [-90, 0, 90, 180];
@@ -19,15 +22,27 @@ function arrowPath(p) {
   return `M${R0} ${-w}H${b.toFixed(2)}V${-hw}L${len.toFixed(2)} 0L${b.toFixed(2)} ${hw}V${w}H${R0}Z`;
 }
 
+/** A terminal's look by the sign of its reward: goal (star), trap (cross), end (ring). */
+function terminalKind(reward) {
+  return reward > 0 ? 'goal' : reward < 0 ? 'trap' : 'end';
+}
+
+/** The layout that decides the drawing (anything that changes only with the world). */
+function layoutKey(view) {
+  return `${view.rows}x${view.cols}@${view.start}|${view.cells.map((c) => (c.kind === 'terminal' ? `t${c.name}:${c.reward}` : c.kind[0])).join(',')}`;
+}
+
 export function createGrid({ onSelect }) {
   const hatch = uniqueId('pg-hatch');
+  const swapPattern = uniqueId('pg-swap');
   const svg = s('svg', {
     class: 'pg-grid',
     role: 'group',
     'aria-label': 'Gridworld',
     focusable: 'false',
   });
-  let cells = []; // per state: { g, bg, arrows, sel, kind, row, col, lastP }
+  const legend = h('ul', { class: 'pg-legend', 'aria-label': 'Legend' });
+  let cells = []; // per state: { g, shade, arrows, sel, kind, row, col, lastP }
   let shape = '';
   let focusIndex = 0;
   let cols = 0;
@@ -35,7 +50,12 @@ export function createGrid({ onSelect }) {
   function build(view) {
     cols = view.cols;
     svg.replaceChildren();
-    svg.setAttribute('viewBox', `-4 -4 ${view.cols * CELL + 8} ${view.rows * CELL + 8}`);
+    const w = view.cols * CELL + 8;
+    const ht = view.rows * CELL + 8;
+    svg.setAttribute('viewBox', `-4 -4 ${w} ${ht}`);
+    // The grid keeps the world's proportions (a 1 x 4 corridor is a strip).
+    svg.style.aspectRatio = `${w} / ${ht}`;
+    svg.classList.toggle('pg-grid-strip', view.cols >= 3 * view.rows);
     svg.append(
       s(
         'defs',
@@ -45,11 +65,18 @@ export function createGrid({ onSelect }) {
           { id: hatch, width: 10, height: 10, patternUnits: 'userSpaceOnUse', patternTransform: 'rotate(45)' },
           s('rect', { width: 4, height: 10, class: 'pg-hatch' }),
         ),
+        s(
+          'pattern',
+          { id: swapPattern, width: 14, height: 14, patternUnits: 'userSpaceOnUse', patternTransform: 'rotate(-45)' },
+          s('rect', { width: 2, height: 14, class: 'pg-swap-hatch' }),
+        ),
       ),
     );
+    if (focusIndex >= view.cells.length) focusIndex = 0;
     cells = view.cells.map((c, i) => {
+      const look = c.kind === 'terminal' ? terminalKind(c.reward) : c.kind;
       const g = s('g', {
-        class: `pg-cell pg-${c.kind}`,
+        class: `pg-cell pg-${look}${c.kind === 'terminal' ? ' pg-terminal-cell' : ''}`,
         transform: `translate(${c.col * CELL} ${c.row * CELL})`,
         role: 'button',
         tabindex: -1,
@@ -61,20 +88,33 @@ export function createGrid({ onSelect }) {
       const shade = s('rect', { class: 'pg-shade', x: 1.5, y: 1.5, width: CELL - 3, height: CELL - 3, rx: 7, 'fill-opacity': 0 });
       g.append(bg, shade);
       const arrows = [];
-      if (c.kind === 'goal') {
+      if (look === 'goal') {
         g.append(
           s('path', { class: 'pg-goal-star', d: starPath(50, 43, 21, 9), 'aria-hidden': 'true' }),
-          s('text', { class: 'pg-mark-text', x: 50, y: 84 }, 'goal +1'),
+          s('text', { class: 'pg-mark-text', x: 50, y: 84 }, terminalText(c)),
         );
-      } else if (c.kind === 'trap') {
+      } else if (look === 'trap') {
         g.append(
           s('rect', { class: 'pg-trap-hatch', x: 1.5, y: 1.5, width: CELL - 3, height: CELL - 3, rx: 7, fill: `url(#${hatch})` }),
           s('path', { class: 'pg-trap-x', d: 'M36 27L64 55M64 27L36 55' }),
-          s('text', { class: 'pg-mark-text', x: 50, y: 84 }, 'trap \u22121'),
+          s('text', { class: 'pg-mark-text', x: 50, y: 84 }, terminalText(c)),
+        );
+      } else if (look === 'end') {
+        g.append(
+          s('circle', { class: 'pg-end-ring', cx: 50, cy: 42, r: 16, 'aria-hidden': 'true' }),
+          s('circle', { class: 'pg-end-dot', cx: 50, cy: 42, r: 5, 'aria-hidden': 'true' }),
+          s('text', { class: 'pg-mark-text', x: 50, y: 84 }, terminalText(c)),
         );
       } else if (c.kind === 'wall') {
         g.append(s('rect', { class: 'pg-wall', x: 6, y: 6, width: CELL - 12, height: CELL - 12, rx: 4 }));
       } else {
+        if (c.kind === 'swapped') {
+          g.append(
+            s('rect', { class: 'pg-swap-bg', x: 1.5, y: 1.5, width: CELL - 3, height: CELL - 3, rx: 7, fill: `url(#${swapPattern})` }),
+            s('rect', { class: 'pg-swap-edge', x: 5, y: 5, width: CELL - 10, height: CELL - 10, rx: 5 }),
+            s('text', { class: 'pg-swap-text', x: 91, y: 21, 'text-anchor': 'end' }, '\u21c4'),
+          );
+        }
         const hub = s('g', { transform: 'translate(50 50)' });
         for (let a = 0; a < 4; a++) {
           const path = s('path', { class: 'pg-arrow', transform: `rotate(${ANGLE[a]})`, d: arrowPath(0.25) });
@@ -95,7 +135,31 @@ export function createGrid({ onSelect }) {
       svg.append(g);
       return { g, shade, arrows, sel, kind: c.kind, row: c.row, col: c.col, lastP: [-1, -1, -1, -1], lastFav: -1, lastShade: '' };
     });
-    shape = `${view.rows}x${view.cols}`;
+    buildLegend(view);
+  }
+
+  /** The legend lists what this world has: arrows and shading, then its terminals, swapped cells, walls. */
+  function buildLegend(view) {
+    const sw = (cls) => h('span', { class: `pg-sw ${cls}`, 'aria-hidden': 'true' });
+    const sym = (cls, text) => h('span', { class: `pg-sw-sym ${cls}`, 'aria-hidden': 'true' }, text);
+    const items = [
+      h('li', null, sw('pg-sw-arrow'), 'arrow length = probability of that move'),
+      h('li', null, sw('pg-sw-fav'), 'the favoured move'),
+      h('li', null, sw('pg-sw-shade'), 'greener = visited more (d)'),
+    ];
+    const seen = new Set();
+    for (const c of view.cells) {
+      if (c.kind !== 'terminal') continue;
+      const text = terminalText(c);
+      if (seen.has(text)) continue;
+      seen.add(text);
+      const look = terminalKind(c.reward);
+      items.push(h('li', null, sym(`pg-sym-${look}`, look === 'goal' ? '\u2605' : look === 'trap' ? '\u2715' : '\u25ce'), `${text}, ends the episode`));
+    }
+    if (view.cells.some((c) => c.kind === 'swapped')) items.push(h('li', null, sym('pg-sym-swap', '\u21c4'), 'moves reversed (up \u2194 down, left \u2194 right)'));
+    if (view.cells.some((c) => c.kind === 'wall')) items.push(h('li', null, sw('pg-sw-wall'), 'wall'));
+    if (view.stepReward) items.push(h('li', null, `every move pays ${rewardText(view.stepReward)}`));
+    legend.replaceChildren(...items);
   }
 
   function choose(i, viaKeys) {
@@ -133,17 +197,25 @@ export function createGrid({ onSelect }) {
   });
 
   function update(view) {
-    if (shape !== `${view.rows}x${view.cols}`) build(view);
+    // The layout changes only with a new run (a new handle); check it then.
+    if (view.eventsRestart || !cells.length) {
+      const key = layoutKey(view);
+      if (key !== shape) {
+        build(view);
+        shape = key;
+      }
+    }
     let dMax = 0;
-    for (const c of view.cells) if (c.kind === 'open' && c.d > dMax) dMax = c.d;
+    for (const c of view.cells) if (c.probs.length === 4 && c.d > dMax) dMax = c.d;
     const selected = view.selected ?? -1;
     view.cells.forEach((c, i) => {
       const cell = cells[i];
       // Greener = visited more: opacity by the square root of d / max d, so the path reads.
-      const t = dMax > 0 && c.kind === 'open' ? Math.sqrt(Math.max(0, c.d) / dMax) : 0;
+      const live = c.probs.length === 4;
+      const t = dMax > 0 && live ? Math.sqrt(Math.max(0, c.d) / dMax) : 0;
       const op = Number.isFinite(t) ? (0.04 + 0.62 * t).toFixed(3) : '0';
       if (op !== cell.lastShade) {
-        cell.shade.setAttribute('fill-opacity', c.kind === 'open' ? op : '0');
+        cell.shade.setAttribute('fill-opacity', live ? op : '0');
         cell.lastShade = op;
       }
       if (cell.arrows.length === 4 && c.probs.length === 4) {
@@ -178,17 +250,18 @@ export function createGrid({ onSelect }) {
     }
   }
 
-  return { el: svg, update };
+  return { el: svg, legend, update };
 }
 
 function cellLabel(c, view) {
   const where = `Cell (${c.row}, ${c.col})`;
-  // The goal and trap names contain their visible text ("goal +1"), as assistive tech expects.
-  if (c.kind === 'goal') return `${where}, goal +1`;
-  if (c.kind === 'trap') return `${where}, trap \u22121`;
+  // A terminal's name contains its visible text ("goal +1"), as assistive tech expects.
+  if (c.kind === 'terminal') return `${where}, ${terminalText(c)}`;
   if (c.kind === 'wall') return `${where}, wall`;
-  if (c.row === view.start[0] && c.col === view.start[1]) return `${where}, start`;
-  return where;
+  const parts = [where];
+  if (c.row === view.start[0] && c.col === view.start[1]) parts.push('start');
+  if (c.kind === 'swapped') parts.push('moves reversed here');
+  return parts.join(', ');
 }
 
 function starPath(cx, cy, R, r) {

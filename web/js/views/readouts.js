@@ -1,7 +1,8 @@
-// The alignment light and the numeric readouts (return, step count).
+// The alignment light and the numeric readouts: the critic's error beside the alignment (a
+// critic far from A can still take the exact step: Theorem 2), the return, the step count.
 
 import { h, s, setAttr, setText, uniqueId } from '../dom.js';
-import { count, fixed } from '../format.js';
+import { count, fixed, percent, valueText } from '../format.js';
 
 /** The lamp's colour for a cosine: red at or below 0, amber near 0.5, green at 1. */
 export function lampColour(cos) {
@@ -11,7 +12,7 @@ export function lampColour(cos) {
   return `hsl(${hue.toFixed(0)} 72% 48%)`;
 }
 
-export function createReadouts() {
+export function createReadouts({ core }) {
   const glowId = uniqueId('pg-glow');
   const explainId = uniqueId('pg-explain');
   const lampSvg = s(
@@ -49,13 +50,23 @@ export function createReadouts() {
     ),
   );
 
+  const errExplainId = uniqueId('pg-explain');
+  const criticError = h('output', { class: 'pg-big', 'aria-label': 'Critic error', 'aria-live': 'off', 'aria-describedby': errExplainId }, '\u2014');
+  const errCard = h(
+    'div',
+    { class: 'pg-card pg-error-card' },
+    h('div', { class: 'pg-k' }, 'Critic error'),
+    criticError,
+    h('p', { class: 'pg-explain', id: errExplainId }, 'How far the critic\u2019s f_w was from the true advantage A in the last step, weighted by d(s) \u03c0(a|s); 0% is exact.'),
+  );
+
   const ret = h('output', { class: 'pg-big', 'aria-label': 'Return', 'aria-live': 'off' }, '\u2014');
   const retSub = h('div', { class: 'pg-sub' });
   const steps = h('output', { class: 'pg-big', 'aria-label': 'Step count', 'aria-live': 'off' }, '0');
   const stepsSub = h('div', { class: 'pg-sub' });
   const retCard = h('div', { class: 'pg-card' }, h('div', { class: 'pg-k' }, 'Return J(\u03b8)'), ret, retSub);
   const stepCard = h('div', { class: 'pg-card' }, h('div', { class: 'pg-k' }, 'Steps'), steps, stepsSub);
-  const el = h('div', { class: 'pg-readouts' }, lamp, retCard, stepCard);
+  const el = h('div', { class: 'pg-readouts' }, lamp, errCard, retCard, stepCard);
 
   let lastColour = '';
   function update(view) {
@@ -67,21 +78,17 @@ export function createReadouts() {
       lastColour = colour;
     }
     lamp.classList.toggle('pg-lamp-on', a !== null && Number.isFinite(a));
+    setText(criticError, percent(view.criticError));
+    errCard.classList.toggle('pg-none', view.criticError === null || view.criticError === undefined);
+    setAttr(criticError, 'data-value', view.criticError ?? '');
     setText(ret, fixed(view.ret, 4));
-    const pct = view.optimal > 0 ? (100 * view.ret) / view.optimal : NaN;
-    setText(retSub, Number.isFinite(pct) ? `${fixed(pct, 1)}% of optimal` : '');
+    // A share of J* reads only when J* > 0; otherwise (a world of costs) J* plainly.
+    setText(retSub, view.optimal > 0 ? `${fixed((100 * view.ret) / view.optimal, 1)}% of optimal` : `optimal J* = ${fixed(view.optimal, 3)}`);
     retCard.classList.toggle('pg-reached', Boolean(view.reachedOptimal));
     setText(steps, count(view.step));
-    setText(stepsSub, `with ${criticShort(view.lastCritic)}`);
+    setText(stepsSub, `${core.choiceLabel('critic', view.lastCritic)}, \u03b1 ${valueText(view.stepSize)}`);
     setAttr(lamp, 'data-critic', view.lastCritic);
   }
 
   return { el, update };
-}
-
-function criticShort(c) {
-  return (
-    { true: 'the true gradient', compatible: 'a compatible critic', incompatible: 'an incompatible critic', sampled: 'sampled returns' }[c] ??
-    c
-  );
 }
