@@ -2,27 +2,41 @@
 //   node --test tests/article.test.mjs
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, readFileSync, cpSync, existsSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { buildCli } from './helpers/reference.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const RENDER = path.join(ROOT, 'scripts', 'render-article.mjs');
 const SRC = path.join(ROOT, 'web', 'article');
 
-// The real preset keys, read from the core when it is there (so a renamed preset fails here).
+// The real preset keys and titles, read from the core (so a renamed preset fails here).
+const PRESET_RS = readFileSync(path.join(ROOT, 'crates', 'pglab-core', 'src', 'preset.rs'), 'utf8');
 function presetKeys() {
-  const file = path.join(ROOT, 'crates', 'pglab-core', 'src', 'preset.rs');
-  if (existsSync(file)) {
-    const m = readFileSync(file, 'utf8').match(/PRESET_NAMES:\s*\[&str;\s*\d+\]\s*=\s*\[([\s\S]*?)\]/);
-    if (m) return [...m[1].matchAll(/"([^"]+)"/g)].map((x) => x[1]);
-  }
-  return ['true-gradient', 'compatible-critic', 'incompatible-critic', 'reinforce'];
+  const m = PRESET_RS.match(/PRESET_NAMES:\s*\[&str;\s*\d+\]\s*=\s*\[([\s\S]*?)\]/);
+  assert.ok(m, 'PRESET_NAMES found in crates/pglab-core/src/preset.rs');
+  return [...m[1].matchAll(/"([^"]+)"/g)].map((x) => x[1]);
+}
+function presetTitles() {
+  const titles = new Map();
+  for (const m of PRESET_RS.matchAll(/classic\(\s*"([^"]+)",\s*"([^"]+)"/g)) titles.set(m[1], m[2]);
+  for (const m of PRESET_RS.matchAll(/name:\s*"([^"]+)",\s*title:\s*"([^"]+)"/g)) titles.set(m[1], m[2]);
+  return titles;
 }
 const PRESETS = presetKeys();
-const CRITICS = ['true', 'compatible', 'incompatible', 'sampled'];
+const TITLES = presetTitles();
+// The estimator names the core accepts, and the lists article.js validates tour buttons with.
+const CORE_CRITICS = [...readFileSync(path.join(ROOT, 'crates', 'pglab-core', 'src', 'estimators.rs'), 'utf8').matchAll(/Critic::\w+ => "(\w+)"/g)].map((m) => m[1]);
+const ARTICLE_JS = readFileSync(path.join(SRC, 'article.js'), 'utf8');
+function jsList(name) {
+  const m = ARTICLE_JS.match(new RegExp(`const ${name} = \\[([\\s\\S]*?)\\];`));
+  assert.ok(m, `article.js declares ${name}`);
+  return [...m[1].matchAll(/'([^']+)'/g)].map((x) => x[1]);
+}
+const CRITICS = jsList('CRITICS');
 
 const STAND_IN = `<!doctype html>
 <html lang="en">
@@ -197,11 +211,264 @@ test('every tour button names a known action with a real preset or critic', () =
     }
     if ('data-tour-play' in at) assert.ok(['true', 'false'].includes(at['data-tour-play']));
   }
-  // the tour's story: incompatible stalls, switch to compatible, step exact pair together, REINFORCE baseline off then on
-  assert.ok(seen.presets.has('incompatible-critic') && seen.presets.has('reinforce'));
+  // the tour's story: incompatible stalls, switch to compatible, step the exact pair together
+  // (the tabular identity), few features (Theorem 2 with a wrong critic), wrong weights and the
+  // natural gradient beside it, the corridor's stochastic optimum, REINFORCE baseline off then on
+  for (const k of ['true-gradient', 'incompatible-critic', 'few-features', 'stochastic-optimum', 'reinforce']) {
+    assert.ok(seen.presets.has(k), `the tour loads ${k}`);
+  }
   assert.ok(seen.critics.has('compatible'));
-  assert.ok(seen.compare.includes('true-gradient,compatible-critic'));
+  for (const pair of ['true-gradient,compatible-critic', 'few-features,unweighted-critic', 'few-features,natural-gradient']) {
+    assert.ok(seen.compare.includes(pair), `the tour compares ${pair}`);
+  }
   assert.deepEqual([...seen.baseline].sort(), ['off', 'on']);
+  // a label that quotes a preset's title quotes the title of a preset the button loads
+  for (const [, a, label] of tour) {
+    const at = attrs(a);
+    const loads = [at['data-tour-preset'], ...(at['data-tour-compare'] ?? '').split(',')].filter(Boolean);
+    for (const [, quoted] of label.matchAll(/\u201c([^\u201d]+)\u201d/g)) {
+      assert.ok(loads.some((k) => TITLES.get(k) === quoted), `"${quoted}" is the title of ${loads.join(' or ')} (${loads.map((k) => TITLES.get(k)).join(', ')})`);
+    }
+  }
+});
+
+test('article.js knows exactly the core\'s presets, and only critics the core has', () => {
+  assert.ok(PRESETS.length >= 9, `${PRESETS.length} presets in PRESET_NAMES`);
+  assert.deepEqual(jsList('PRESETS'), PRESETS, 'article.js PRESETS = PRESET_NAMES, in order');
+  assert.ok(CORE_CRITICS.length >= 6, `critics read from estimators.rs: ${CORE_CRITICS}`);
+  for (const c of CRITICS) assert.ok(CORE_CRITICS.includes(c), `critic ${c} exists in the core`);
+  for (const k of PRESETS) assert.ok(TITLES.has(k), `title of ${k} read from preset.rs`);
+});
+
+test('every preset is named in the article by its title, and every named title is a preset', () => {
+  const text = textOutsideMath(article()).replace(/&nbsp;/g, ' ').replace(/\s+/g, ' ');
+  for (const [k, title] of TITLES) assert.ok(text.includes(title), `the article names ${k} as "${title}"`);
+  // Preset names in running text are set in <em>; any <em> that looks like a preset title must be one.
+  const titles = [...TITLES.values()];
+  const ems = [...article().matchAll(/<em>([^<]+)<\/em>/g)].map((m) => m[1].replace(/&nbsp;/g, ' '));
+  const lookalike = /^(Few features|Natural gradient|The best policy|Step sizes|Compatible features|Follow the|Swap in|An incompatible|Sampled returns)/;
+  for (const em of ems.filter((e) => lookalike.test(e))) assert.ok(titles.includes(em), `<em>${em}</em> is a preset title`);
+});
+
+test('the levels and "How it works" carry the function-approximation story', () => {
+  const levels = Object.fromEntries([...page.matchAll(/<section class="level" id="([^"]+)"[^>]*>([\s\S]*?)<\/section>/g)].map((m) => [m[1], m[2]]));
+  const plain = (html) => textOutsideMath(html).replace(/&nbsp;/g, ' ').replace(/\s+/g, ' ');
+  // lower levels: real numbers
+  assert.match(plain(levels['level-child']), /6 times out of 10/);
+  assert.match(plain(levels['level-high-school']), /78%/);
+  assert.match(plain(levels['level-high-school']), /58\.6%/);
+  // the corridor's closed form is derived where the algebra fits
+  assert.match(levels['level-college'], /<h4 id="college-corridor"/);
+  assert.match(levels['level-college'], /<h4 id="college-features"/);
+  // the tabular case as the special case, the tied class, the weighting, Theorem 3's schedule
+  for (const id of ['phd-tabular', 'phd-tied-class', 'phd-weighting']) assert.match(levels['level-phd'], new RegExp(`<h4 id="${id}"`));
+  assert.match(plain(levels['level-phd']), /Step sizes that shrink/);
+  assert.match(plain(levels['level-peer']), /Natural gradient/);
+  const after = region(page, 'AFTER');
+  assert.match(after, /<h3 id="the-natural-gradient"/);
+  const how = plain(after.slice(after.indexOf('id="how-it-works"')));
+  assert.match(how, /The tabular case is the special case/);
+  assert.match(how, /best tied policy/);
+});
+
+// ---------------------------------------------------------------- the figures the article cites
+// Each claim pairs a phrase that must be in the article with what the core (the native `pglab`
+// binary) computes: change either and this fails. J* = 0.9^7 on the classic world.
+const J_STAR = 0.9 ** 7;
+/** `pglab run ARGS` as parsed JSON lines (the binary helpers/reference.mjs builds). */
+function cli(...args) {
+  const out = execFileSync(path.join(ROOT, 'target', 'debug', 'pglab'), ['run', ...args], { encoding: 'utf8', maxBuffer: 1 << 28 });
+  return out.trim().split('\n').map((l) => JSON.parse(l));
+}
+const firstAt = (lines, frac) => lines.find((r) => r.return >= frac * J_STAR)?.step ?? null;
+const near = (x, want, tol, what) => assert.ok(Math.abs(x - want) <= tol, `${what}: ${x}, expected ${want} +- ${tol}`);
+
+/**
+ * The best return of the policies with pi(up) = pi(down) and pi(left) = pi(right) in every cell
+ * of the classic world, computed apart from the core: an MDP over two lumped moves (each a fair
+ * coin between its pair), solved by value iteration.
+ */
+function bestTiedReturn() {
+  const [R, C, g] = [5, 5, 0.9];
+  const moves = [[-1, 0], [0, 1], [1, 0], [0, -1]];
+  const end = (r, c) => (r === 0 && c === 4 ? 1 : r === 1 && c === 3 ? -1 : null);
+  let V = Array.from({ length: R }, () => Array(C).fill(0));
+  for (let it = 0; it < 10000; it++) {
+    const q = (r, c, [dr, dc]) => {
+      let [nr, nc] = [r + dr, c + dc];
+      if (nr < 0 || nr >= R || nc < 0 || nc >= C) [nr, nc] = [r, c];
+      return end(nr, nc) ?? g * V[nr][nc];
+    };
+    const W = V.map((row, r) => row.map((_, c) => {
+      if (end(r, c) !== null) return 0;
+      const [u, ri, d, l] = moves.map((m) => q(r, c, m));
+      return Math.max((u + d) / 2, (l + ri) / 2);
+    }));
+    const diff = Math.max(...W.flat().map((x, i) => Math.abs(x - V.flat()[i])));
+    V = W;
+    if (diff < 1e-15) break;
+  }
+  return V[4][0];
+}
+
+test('the figures the article cites are what the core computes', () => {
+  buildCli();
+  // The sources' text, TeX kept, tags and comments dropped, white space collapsed.
+  // Formulas are set aside while tags go, since TeX may hold a "<" ($j<k$).
+  const math = [];
+  const text = ['before.html', 'tour.html', 'after.html']
+    .map((f) => readFileSync(path.join(SRC, f), 'utf8'))
+    .join(' ')
+    .replace(/<!--[\s\S]*?-->/g, ' ')
+    .replace(/\$\$[\s\S]*?\$\$|\$[^$]*\$/g, (m) => `\u0000${math.push(m) - 1}\u0000`)
+    .replace(/<[^>]*>/g, '')
+    .replace(/\u0000(\d+)\u0000/g, (_, i) => math[i])
+    .replace(/&nbsp;/g, ' ')
+    .replace(/\s+/g, ' ');
+  const cites = (phrase) => assert.ok(text.includes(phrase), `the article says "${phrase}"`);
+
+  // The exact gradient: 0.35 by step 20, 99% of J* at step 143 (tabular, alpha 20).
+  const tg = cli('--preset', 'true-gradient', '--steps', '200');
+  cites('passes 0.35 by step 20');
+  cites('at step 143');
+  assert.ok(tg[20].return > 0.35 && tg[19].return < 0.35, `J(theta_20) = ${tg[20].return}`);
+  assert.equal(firstAt(tg, 0.99), 143);
+
+  // The tabular compatible critic is exact: relative error below 1e-11 for 2,000 steps.
+  const cc = cli('--preset', 'compatible-critic', '--steps', '2000');
+  cites('below $10^{-11}$ for 2,000 steps');
+  cites('stays below $10^{-11}$ for 2,000 steps');
+  assert.ok(Math.max(...cc.map((r) => r.critic_error)) < 1e-11);
+  assert.ok(cc[0].critic_error < 1e-14);
+  assert.equal(firstAt(cc, 0.99), 143);
+
+  // The incompatible critic: alignment from 0.47, plateau at the best tied policy, 0.0680.
+  const tied = bestTiedReturn();
+  near(tied, 0.068, 5e-5, 'best tied return (value iteration)');
+  cites('returns 0.0680');
+  cites('0.06775 at step 2,000 and 0.06798 at step 20,000');
+  const inc = cli('--preset', 'incompatible-critic', '--steps', '20000');
+  near(inc[0].alignment, 0.47, 0.005, 'incompatible alignment at step 0');
+  near(inc[2000].return, 0.06775, 5e-6, 'J(theta_2000)');
+  near(inc[20000 - 1].return, 0.06798, 1e-5, 'J near step 20,000');
+  assert.ok(inc.every((r) => r.return < tied + 1e-12), 'never above the best tied policy');
+  assert.ok(tied - inc.at(-1).return < 5e-5, 'climbs to the best tied policy');
+  // ... because its step is the projection of g* onto the tied directions: up and down get
+  // the same step, and their sum is g*'s sum (likewise left and right); |g_hat| at step 400.
+  cites('to rounding, $10^{-16}$ or less');
+  cites('$\\|\\hat g\\|$ falls to $4\\times10^{-4}$ by step 400, while $\\|g^*\\|\\approx 0.046$ stays');
+  const incTrace = cli('--preset', 'incompatible-critic', '--steps', '401', '--trace');
+  for (const r of incTrace) {
+    for (let s = 0; s < 25; s++) {
+      const [g, e] = [r.grad[s], r.estimate[s]];
+      assert.equal(e[0], e[2], `step ${r.step} cell ${s}: up and down tied`);
+      assert.equal(e[1], e[3], `step ${r.step} cell ${s}: left and right tied`);
+      assert.ok(Math.abs(e[0] + e[2] - g[0] - g[2]) <= 1e-16 && Math.abs(e[1] + e[3] - g[1] - g[3]) <= 1e-16, `step ${r.step} cell ${s}: pair sums`);
+    }
+  }
+  near(Math.hypot(...incTrace[400].estimate.flat()), 4e-4, 0.5e-4, '|g_hat| at step 400');
+  near(Math.hypot(...incTrace[400].grad.flat()), 0.046, 0.0005, '|g*| at step 400');
+
+  // Repair in flight: 0.44 within 20 to 27 steps of the switch, 99% within 110 to 165.
+  cites('passes 0.44 some 20 to 27 steps after the switch, and reaches 99% of the optimum 110 to 165 steps after it');
+  for (const at of [20, 50, 100, 400]) {
+    const run = cli('--link', `preset=incompatible-critic&steps=${at + 200}&changes=${at}:critic=compatible`);
+    const a = run.find((r) => r.step >= at && r.return >= 0.44).step - at;
+    const b = run.find((r) => r.step >= at && r.return >= 0.99 * J_STAR).step - at;
+    assert.ok(a >= 20 && a <= 27 && b >= 110 && b <= 165, `switch at ${at}: 0.44 after ${a}, 99% after ${b}`);
+  }
+
+  // Few features: critic error 0.76 at theta = 0, 0.78 to 0.79 from step 50; step exact to
+  // 1e-11; near 0 for ~30 steps, 0.45 by step 40, 99% at step 66.
+  cites('the Critic error reads about 78%: its values miss 78% of the advantage');
+  cites('is 0.76 at $\\theta = 0$ and between 0.78 and 0.79 from step 50 to step 2,000');
+  cites('99% of the optimum arrives at step 66');
+  const ff = cli('--preset', 'few-features', '--steps', '500', '--trace');
+  near(ff[0].critic_error, 0.76, 0.005, 'few-features critic error at theta = 0');
+  let worst = 0;
+  for (const r of ff) {
+    const [g, e] = [r.grad.flat(), r.estimate.flat()];
+    const num = Math.hypot(...g.map((x, i) => x - e[i]));
+    worst = Math.max(worst, num / Math.hypot(...g));
+    assert.ok(1 - r.alignment < 1e-14, `step ${r.step}: alignment ${r.alignment}`);
+  }
+  assert.ok(worst < 1e-11, `few-features step vs g*: ${worst} relative`);
+  const ff2 = cli('--preset', 'few-features', '--steps', '2000');
+  for (const r of ff2.slice(50)) assert.ok(r.critic_error > 0.775 && r.critic_error < 0.79, `step ${r.step}: critic error ${r.critic_error}`);
+  assert.ok(ff2.slice(1, 30).every((r) => Math.abs(r.return) < 0.01), 'near 0 for ~30 steps');
+  assert.ok(ff2[40].return > 0.45);
+  assert.equal(firstAt(ff2, 0.99), 66);
+  assert.equal(firstAt(ff2, 0.999), 355);
+  assert.equal(firstAt(ff2, 0.9999), null);
+
+  // Wrong weights: exact at step 0, five downhill steps before 80, 0.24 at step 80, then a
+  // step at -0.87 and within 1e-4 of 0 for good, critic error up to about 3.
+  cites('five of its first 80 steps point downhill');
+  cites('reaches 0.24 at step 80');
+  cites('a step with alignment $-0.86$ throws it back to 0');
+  const uw = cli('--preset', 'unweighted-critic', '--steps', '2000');
+  near(uw[0].alignment, 1, 1e-12, 'unweighted alignment at the uniform policy');
+  assert.equal(uw.slice(0, 80).filter((r) => r.alignment < 0).length, 5);
+  near(uw[80].return, 0.24, 0.005, 'unweighted J(theta_80)');
+  near(uw[80].alignment, -0.86, 0.005, 'unweighted alignment of step 80');
+  assert.ok(uw.slice(81).every((r) => Math.abs(r.return) < 1e-4));
+  near(uw.at(-1).critic_error, 3, 0.1, 'unweighted critic error at step 2,000');
+
+  // The natural gradient: alignment 0.76 at the start, 0.09 to 0.53 over steps 10 to 50;
+  // 0.99, 0.999, 0.9999 of J* at steps 63, 106, 152.
+  cites('reaches 0.99, 0.999 and 0.9999 of $J^*$ at steps 63, 106 and 152');
+  const ng = cli('--preset', 'natural-gradient', '--steps', '600');
+  near(ng[0].alignment, 0.76, 0.005, 'natural alignment at step 0');
+  const mid = ng.slice(10, 51).map((r) => r.alignment);
+  assert.ok(Math.min(...mid) >= 0.085 && Math.max(...mid) <= 0.535, `natural alignment over steps 10-50: ${Math.min(...mid)}..${Math.max(...mid)}`);
+  assert.ok(ng.slice(0, 500).every((r) => r.alignment > 0), 'natural steps are uphill');
+  assert.deepEqual([0.99, 0.999, 0.9999].map((f) => firstAt(ng, f)), [63, 106, 152]);
+  assert.ok(J_STAR - ng[550].return < 1e-12, 'J* to twelve digits by step 550');
+
+  // The corridor: -24 at the start, -12.45 after 10 steps, -11.662 after 2,000, right share
+  // 0.5858 = 2 - sqrt 2 to four digits; the class optimum -(6 + 4 sqrt 2).
+  const pStar = 2 - Math.SQRT2;
+  const jStar = -(6 + 4 * Math.SQRT2);
+  const J = (p) => (-2 * (2 - p)) / (p * (1 - p));
+  near(J(pStar), jStar, 1e-12, 'J(p*) in closed form');
+  near(-2 * Math.SQRT2 / (3 * Math.SQRT2 - 4), jStar, 1e-12, 'the two closed forms');
+  assert.ok(J(pStar - 1e-4) < J(pStar) && J(pStar + 1e-4) < J(pStar), 'p* is the maximum');
+  cites('the return is $-12.45$ after 10 steps and $-11.662$ after 2,000');
+  cites('right has 58.56% and left 41.40%');
+  const so = cli('--preset', 'stochastic-optimum', '--steps', '2001', '--trace');
+  near(so[0].return, -24, 1e-9, 'uniform policy in the corridor');
+  near(so[10].return, -12.45, 0.005, 'corridor J(theta_10)');
+  near(so[2000].return, -11.662, 0.0005, 'corridor J(theta_2000)');
+  const [, right, , left] = so[2000].policy[0];
+  near(right, 0.5856, 5e-5, 'right');
+  near(left, 0.414, 5e-5, 'left');
+  near(right / (right + left), pStar, 5e-5, 'right share vs 2 - sqrt 2');
+  assert.ok(so.every((r) => r.return <= jStar + 1e-9), 'never above the class optimum');
+  // ... and with the compatible critic: error 0.96 to 1.00, the same steps.
+  const soc = cli('--preset', 'stochastic-optimum', '--critic', 'compatible', '--steps', '2001');
+  for (const r of soc) assert.ok(r.critic_error >= 0.96 && r.critic_error <= 1.0 + 1e-12, `corridor compatible error ${r.critic_error}`);
+  near(soc[2000].return, so[2000].return, 1e-9, 'compatible = exact in the corridor');
+
+  // Theorem 3's schedule: J ~ 4e-6 after the first step, 0.01 at step 427, 99% at 524;
+  // a constant alpha = 40 at 184; J = 0.4779 at step 3,000.
+  cites('does not pass 0.01 until step 427');
+  cites('99% of $J^*$ at step 524, where a constant $\\alpha = 40$ from the same start gets there at step 184');
+  const sh = cli('--preset', 'shrinking-steps', '--steps', '3000');
+  near(sh[1].return, 4e-6, 1e-6, 'shrinking J(theta_1)');
+  assert.equal(sh.find((r) => r.return > 0.01).step, 427);
+  assert.equal(firstAt(sh, 0.99), 524);
+  near(sh[0].step_size, 40, 0, 'alpha_0');
+  near(sh[100].step_size, 20, 1e-12, 'alpha_100');
+  near(sh.at(-1).return, 0.4779, 0.0001, 'shrinking J at step 3,000');
+  assert.ok(sh.every((r) => 1 - r.alignment < 1e-12));
+  assert.equal(firstAt(cli('--preset', 'few-features', '--alpha', '40', '--steps', '300'), 0.99), 184);
+
+  // REINFORCE: 59 downhill steps in the first 300 with the baseline off, 2 with it on.
+  cites('59 steps have negative alignment');
+  cites('only 2 are downhill');
+  const downhill = (b) => cli('--preset', 'reinforce', '--baseline', b, '--steps', '300').filter((r) => r.alignment < 0).length;
+  assert.equal(downhill('off'), 59);
+  assert.equal(downhill('on'), 2);
 });
 
 test('assets are copied and linked, and a second run changes nothing', () => {

@@ -8,7 +8,12 @@
 //     has acted.
 
 const STORE_KEY = 'pglab.article.level';
-const PRESETS = ['true-gradient', 'compatible-critic', 'incompatible-critic', 'reinforce'];
+// The core's PRESET_NAMES (crates/pglab-core/src/preset.rs) and the critics a tour step may
+// set; tests/article.test.mjs checks both against their sources.
+const PRESETS = [
+  'true-gradient', 'compatible-critic', 'incompatible-critic', 'reinforce',
+  'few-features', 'natural-gradient', 'stochastic-optimum', 'shrinking-steps', 'unweighted-critic',
+];
 const CRITICS = ['true', 'compatible', 'incompatible', 'sampled'];
 
 function remember(id) {
