@@ -1,6 +1,7 @@
 // Accessibility audit with axe-core (injected from node_modules, so nothing leaves the origin):
-// the main page in light and dark schemes, with the side-by-side view open, the embedding
-// example and the iframe page must have no serious or critical violation.
+// the main page in light and dark schemes, with the side-by-side view open, the corridor and
+// the few-features run with a cell inspected, the embedding example and the iframe page must
+// have no serious or critical violation.
 //
 //   node --test tests/accessibility.test.mjs      (after scripts/build.sh)
 
@@ -53,6 +54,18 @@ for (const colorScheme of ['light', 'dark']) {
     await page.locator('#simulation').getByRole('button', { name: 'Step', exact: true }).click();
     await page.getByRole('button', { name: 'Open the side-by-side view' }).click();
     await page.locator('.cmp .cmp-panel .pg-grid').nth(1).waitFor();
+    assert.deepEqual(await audit(page), []);
+  });
+}
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`the corridor and the few-features run, inspected (${colorScheme})`, async () => {
+    const page = await open('/?preset=stochastic-optimum&steps=40', '.pg-grid .pg-cell', { colorScheme });
+    await page.getByRole('button', { name: 'Cell (0, 1), moves reversed here' }).click();
+    assert.deepEqual(await audit(page), []);
+    await page.locator('#simulation').getByLabel('Preset', { exact: true }).selectOption('few-features');
+    await page.locator('#simulation').getByRole('button', { name: 'Step', exact: true }).click();
+    await page.getByRole('button', { name: 'Cell (2, 2)' }).click();
     assert.deepEqual(await audit(page), []);
   });
 }

@@ -1,25 +1,36 @@
 // Native and browser runs are bit-identical: the wasm core in Chromium and the native `pglab`
-// binary, given the same preset and seed, reach exactly the same theta and return (every
-// bit: JSON numbers from serde_json round-trip exactly into JS numbers).
+// binary, given the same preset and seed (or the same link), reach exactly the same theta and
+// return (every bit: the binary writes shortest round-trip numbers, which parse back exactly).
 //
 //   node --test tests/determinism.test.mjs      (after scripts/build.sh)
 
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
 import { test } from 'node:test';
 
 import { openPage } from './helpers/browser.mjs';
-import { ROOT } from './helpers/reference.mjs';
+import { bitDiff, cli, cliLink } from './helpers/reference.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
 const STEPS = 60;
 
+/** The presets of SPEC 6 and issue 7 (the native binary's list is checked against it). */
+const PRESETS = [
+  'true-gradient',
+  'compatible-critic',
+  'incompatible-critic',
+  'reinforce',
+  'few-features',
+  'natural-gradient',
+  'stochastic-optimum',
+  'shrinking-steps',
+  'unweighted-critic',
+];
+
 /** theta_N and J(theta_N) from the native binary: `--trace` prints theta_k at step k. */
 function native(preset, seed) {
-  const args = ['run', '--preset', preset, '--steps', String(STEPS + 1), '--trace'];
+  const args = ['--preset', preset, '--steps', String(STEPS + 1), '--trace'];
   if (seed !== undefined) args.push('--seed', String(seed));
-  const lines = execFileSync(`${ROOT}target/debug/pglab`, args, { encoding: 'utf8' }).trim().split('\n');
-  const last = JSON.parse(lines[STEPS]);
+  const last = cli(...args)[STEPS];
   return { theta: last.theta.flat(), ret: last.return };
 }
 
@@ -34,7 +45,7 @@ async function page() {
   return session.page;
 }
 
-/** The same run inside the page's wasm module. */
+/** The same run inside the page's wasm module (the raw binding, as the page loads it). */
 async function inBrowser(preset, seed) {
   return (await page()).evaluate(
     async ({ preset, seed, steps }) => {
@@ -42,7 +53,7 @@ async function inBrowser(preset, seed) {
       await mod.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
       const sim = new mod.Simulation(preset, seed);
       sim.step(steps);
-      const out = { theta: Array.from(sim.theta()), ret: sim.snapshot().ret };
+      const out = { theta: Array.from(sim.theta()), ret: sim.snapshot().ret, world: sim.snapshot().world, presets: mod.presets().map((p) => p.name) };
       sim.free();
       return out;
     },
@@ -50,21 +61,53 @@ async function inBrowser(preset, seed) {
   );
 }
 
-for (const [preset, seed] of [
-  ['true-gradient', undefined],
-  ['compatible-critic', undefined],
-  ['incompatible-critic', undefined],
-  ['reinforce', undefined],
-  ['reinforce', 987654321],
-]) {
+test('the page and the native binary know the same presets', async () => {
+  const b = await inBrowser('true-gradient');
+  assert.deepEqual(b.presets, PRESETS);
+  // The native binary refuses an unknown preset and names the ones it knows.
+  assert.throws(() => cli('--preset', 'no-such', '--steps', '1'), (e) => PRESETS.every((p) => String(e.stderr).includes(p)));
+});
+
+for (const [preset, seed] of [...PRESETS.map((p) => [p, undefined]), ['reinforce', 987654321]]) {
   test(`${preset}${seed === undefined ? '' : ` seed ${seed}`}: wasm and native agree to the bit after ${STEPS} steps`, async () => {
     const n = native(preset, seed);
     const b = await inBrowser(preset, seed);
-    assert.equal(b.theta.length, 100);
-    const differing = b.theta.map((x, i) => (Object.is(x, n.theta[i]) ? -1 : i)).filter((i) => i >= 0);
-    assert.deepEqual(differing, [], `theta differs at ${differing.length} entries`);
+    assert.equal(b.theta.length, n.theta.length);
+    assert.deepEqual(bitDiff(b.theta, n.theta), [], 'theta differs');
     assert.ok(Object.is(b.ret, n.ret), `return ${b.ret} vs native ${n.ret}`);
     // A real run, not a trivial one: theta has moved.
+    assert.ok(n.theta.some((x) => Math.abs(x) > 1e-3));
+    if (preset === 'stochastic-optimum') assert.equal(b.world, 'corridor');
+  });
+}
+
+// Links that switch through every estimator (sampled with K = 3 and an episode cut, with and
+// without the baseline), an incompatible critic on another basis, both schedules and a reset.
+const LINKS = {
+  'the classic world, coordinate features':
+    'features=coords&alpha=5&k=3&h=40&steps=70&changes=10:critic=unweighted;15:critic=compatible;20:critic=incompatible;25:cf=rowcol;28:critic=natural;35:schedule=shrinking;35:tau=5;45:reset;50:critic=sampled;60:baseline=off',
+  'the corridor, coordinate features':
+    'world=corridor&features=coords&alpha=0.1&k=3&h=40&steps=60&changes=10:critic=compatible;20:critic=incompatible;24:cf=aliased;27:critic=natural;32:schedule=shrinking;32:tau=5;40:reset;45:critic=sampled;52:baseline=off',
+};
+
+for (const [what, query] of Object.entries(LINKS)) {
+  test(`${what}, through every estimator, both schedules and a reset: wasm and native agree to the bit`, async () => {
+    const b = await (await page()).evaluate(async (q) => {
+      const mod = await import('/pkg/pglab_wasm.js');
+      await mod.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
+      const { recipe, notices } = mod.readLink(q, [], 100000);
+      const sim = mod.Simulation.fromRecipe(recipe);
+      const out = { theta: Array.from(sim.theta()), ret: sim.snapshot().ret, notices, clock: sim.clock() };
+      sim.free();
+      return out;
+    }, query);
+    assert.deepEqual(b.notices, []);
+    const n = cliLink(query);
+    assert.equal(b.clock, n.lines.length - 1, 'one native line per replayed step, then one');
+    assert.deepEqual(n.lines.map((l) => l.critic).filter((c, i, all) => c !== all[i - 1]).sort(), ['compatible', 'incompatible', 'natural', 'sampled', 'true', ...(query.includes('unweighted') ? ['unweighted'] : [])].sort());
+    assert.equal(b.theta.length, 12);
+    assert.deepEqual(bitDiff(b.theta, n.theta), []);
+    assert.ok(Object.is(b.ret, n.ret));
     assert.ok(n.theta.some((x) => Math.abs(x) > 1e-3));
   });
 }

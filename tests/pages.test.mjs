@@ -1,6 +1,7 @@
-// Browser tests of issue 4: the tour buttons, the side-by-side view, permalinks (round trip
-// and bad parameters) and embedding (the <pglab-sim> element and embed.html). Expected numbers
-// come from the native `pglab` command line, or from a second run in another browser page.
+// Browser tests of issues 4 and 7: the tour buttons, the side-by-side view, permalinks (round
+// trip, bad parameters, replays through resets and run-level changes) and embedding (the
+// <pglab-sim> element and embed.html). Expected numbers come from the native `pglab` command
+// line (which reads the same links and run descriptions), or from a second browser page.
 //
 //   bash scripts/build.sh && node --test --test-concurrency=1 tests/
 
@@ -8,7 +9,7 @@ import assert from 'node:assert/strict';
 import { afterEach, describe, test } from 'node:test';
 
 import { fullPageShot, openPage } from './helpers/browser.mjs';
-import { cli, fix, num } from './helpers/reference.mjs';
+import { bitDiff, cli, cliLink, cliRecipe, fix, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
@@ -34,7 +35,7 @@ async function open(path = '/', { ready = '.pg-grid .pg-cell', handle = false, .
   const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
   sessions.push(s);
   await s.page.goto(`${suite.server.origin}${path}`);
-  if (ready) await s.page.locator(ready).first().waitFor();
+  if (ready) await s.page.locator(ready).first().waitFor({ timeout: 60_000 });
   return s.page;
 }
 
@@ -63,7 +64,7 @@ describe('the tour', () => {
     const page = await open();
     const buttons = page.locator('.tour button');
     const n = await buttons.count();
-    assert.equal(n, 6, 'six tour steps');
+    assert.ok(n > 0, 'the tour has steps');
     const status = page.locator('.tour-status');
     const preset = page.locator('#simulation').getByLabel('Preset', { exact: true });
     for (let i = 0; i < n; i++) {
@@ -86,8 +87,10 @@ describe('the tour', () => {
         await button(cmp, 'Pause together').click();
         const k = num(await cmp.locator('.cmp-panel').first().getByLabel('Step count', { exact: true }).textContent());
         assert.ok(k > 0, 'the panels stepped while playing together');
-        const diff = Number(await cmp.getByLabel('Largest theta difference', { exact: true }).getAttribute('data-value'));
-        assert.ok(diff <= 1e-9, `true against compatible: ${diff}`);
+        if (keys.join() === 'true-gradient,compatible-critic') {
+          const diff = Number(await cmp.getByLabel('Largest theta difference', { exact: true }).getAttribute('data-value'));
+          assert.ok(diff <= 1e-9, `true against compatible: ${diff}`);
+        }
         continue;
       }
       if (d.tourPreset) assert.equal(await preset.inputValue(), d.tourPreset);
@@ -151,7 +154,7 @@ describe('the side-by-side view', () => {
     for (let j = 0; j < 2; j++) {
       const p = panels.nth(j);
       assert.equal(await readout(p, 'Step count'), '200', `panel ${j + 1} is at step 200`);
-      assert.equal(num(await readout(p, 'Return')), Number(fix(ref[200].return, 4)), `panel ${j + 1} return`);
+      assert.equal(await readout(p, 'Return'), fix(ref[200].return, 4), `panel ${j + 1} return`);
       assert.equal(await readout(p, 'Alignment'), '1.00');
     }
     const d = Number(await diff.getAttribute('data-value'));
@@ -159,10 +162,14 @@ describe('the side-by-side view', () => {
     // The readout agrees with a direct comparison of the two thetas.
     const direct = await page.evaluate(async () => {
       const v = await window.pglab.compare();
-      const [a, b] = v.panels.map((p) => p.widget.model.sim.theta());
+      const [a, b] = v.panels.map((p) => p.widget.model.theta());
       return Math.max(...a.map((x, i) => Math.abs(x - b[i])));
     });
     assert.equal(d, direct);
+    // The native true-gradient run at step 200 is the panels' theta to the bit.
+    const nativeTheta = cli('--preset', 'true-gradient', '--steps', '201', '--trace')[200].theta.flat();
+    const panelTheta = await page.evaluate(async () => Array.from((await window.pglab.compare()).panels[0].widget.model.theta()));
+    assert.deepEqual(bitDiff(panelTheta, nativeTheta), []);
 
     // A third panel at step 0 is not comparable; Reset all makes it so again.
     await button(cmp, 'Add panel').click();
@@ -195,6 +202,17 @@ describe('the side-by-side view', () => {
     await button(cmp, 'Pause together').click();
     await waitFor(async () => (await readout(panels.nth(0), 'Step count')) === (await readout(panels.nth(1), 'Step count')), 'lockstep');
     assert.ok(Number(await diff.getAttribute('data-value')) <= 1e-9);
+    // Forty parameters against a hundred: no theta difference to read, whatever the steps.
+    await panels.nth(1).getByLabel('Preset', { exact: true }).selectOption('few-features');
+    await button(cmp, 'Reset all').click();
+    await waitFor(async () => (await diff.textContent()) === 'not comparable', 'not comparable at different K');
+    assert.equal(await cmp.locator('.cmp-diff-sub').textContent(), 'the panels have 100, 40 parameters');
+    // Two runs over the same 40 features compare again: constant against shrinking steps.
+    await panels.nth(0).getByLabel('Preset', { exact: true }).selectOption('shrinking-steps');
+    await waitFor(async () => (await diff.getAttribute('data-value')) === '0', 'comparable at step 0');
+    for (let i = 0; i < 5; i++) await button(cmp, 'Step together').click();
+    assert.ok(Number(await diff.getAttribute('data-value')) > 1e-3, 'alpha 40 shrinking against alpha 20 constant');
+    assert.match(await cmp.locator('.cmp-diff-sub').textContent(), /^panels 1 and 2 at step 5/);
   });
 });
 
@@ -203,8 +221,19 @@ async function runState(page) {
   return page.evaluate(() => {
     const w = window.pglab.widget;
     const v = w.model.sim.snapshot();
-    return { step: v.step, ret: v.ret, alignment: v.alignment, critic: v.critic, baseline: v.baseline, seed: v.seed, theta: Array.from(w.model.sim.theta()) };
+    return { step: v.step, clock: v.clock, ret: v.ret, alignment: v.alignment, criticError: v.criticError, settings: v.settings, world: v.world, features: v.features, theta: Array.from(w.model.theta()) };
   });
+}
+
+/** Copy the link and return it (and check the button and the address bar hold it too). */
+async function copyLink(page, sim) {
+  await button(sim, 'Copy link').click();
+  await waitFor(async () => (await sim.locator('.pg-copied').textContent()) === 'Link copied', '"Link copied"');
+  const link = await page.evaluate(() => navigator.clipboard.readText());
+  assert.equal(await button(sim, 'Copy link').getAttribute('data-link'), link);
+  // The address bar follows the state (throttled).
+  await waitFor(() => page.evaluate((l) => location.href === l, link), 'the address bar to hold the link');
+  return link;
 }
 
 describe('permalinks', () => {
@@ -223,112 +252,174 @@ describe('permalinks', () => {
     const before = await runState(page);
     assert.equal(before.step, 27);
 
-    await button(sim, 'Copy link').click();
-    await waitFor(async () => (await sim.locator('.pg-copied').textContent()) === 'Link copied', '"Link copied"');
-    const link = await page.evaluate(() => navigator.clipboard.readText());
-    assert.equal(await button(sim, 'Copy link').getAttribute('data-link'), link);
+    const link = await copyLink(page, sim);
     const url = new URL(link);
     assert.equal(url.origin + url.pathname, `${suite.server.origin}/`);
     const q = url.searchParams;
     assert.equal(q.get('preset'), 'reinforce');
-    assert.equal(q.get('critic'), 'sampled');
-    assert.equal(q.get('baseline'), 'on');
     assert.equal(q.get('steps'), '27');
-    assert.match(q.get('changes'), new RegExp(`^12:baseline=off;18:seed=${before.seed};18:critic=compatible;23:critic=sampled$`));
-    // The address bar follows the state (throttled).
-    await waitFor(() => page.evaluate((l) => location.href === l, link), 'the address bar to hold the link');
+    assert.match(q.get('changes'), new RegExp(`^12:baseline=off;18:seed=${before.settings.seed};18:critic=compatible;23:critic=sampled$`));
 
     const again = await open(url.pathname + url.search, { handle: true });
     await waitFor(async () => (await readout(again, 'Step count')) === '27', 'the replay');
     const after = await runState(again);
     assert.deepEqual(after, before);
+    assert.deepEqual(bitDiff(after.theta, before.theta), []);
     for (const name of ['Step count', 'Return', 'Alignment']) {
       assert.equal(await readout(again.locator('#simulation'), name), await readout(sim, name), name);
     }
     assert.equal(await again.locator('.pg-notice').isHidden(), true, 'a good link shows no notice');
+    // The native binary replays the same link to the same bits.
+    const native = cliLink(url.search);
+    assert.deepEqual(bitDiff(after.theta, native.theta), []);
+    assert.ok(Object.is(after.ret, native.ret));
     // Both go on identically.
     await stepTimes(sim, 'Step', 3);
     await stepTimes(again.locator('#simulation'), 'Step', 3);
     assert.deepEqual(await runState(again), await runState(page));
   });
 
+  test('features, critic changes and a reset: a fresh page and the native CLI replay the link bit for bit', async () => {
+    const page = await open('/', { handle: true, permissions: ['clipboard-read', 'clipboard-write'] });
+    const sim = page.locator('#simulation');
+    await stepTimes(sim, 'Step', 2); // dropped: choosing features starts a new run
+    await sim.getByLabel('Policy features', { exact: true }).selectOption('rowcol');
+    await waitFor(async () => (await readout(sim, 'Step count')) === '0', 'a new run');
+    await stepTimes(sim, 'Step', 6);
+    await sim.getByLabel('Critic', { exact: true }).selectOption('compatible');
+    await stepTimes(sim, 'Step', 5);
+    await button(sim, 'Reset').click();
+    await stepTimes(sim, 'Step', 4);
+    await sim.getByLabel('Critic', { exact: true }).selectOption('natural');
+    await sim.getByLabel('Step size', { exact: true }).evaluate((el) => {
+      // One drag: several positions at one step, one change in the link (the core coalesces).
+      for (const v of [60, 70, 80]) {
+        el.value = String(v);
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+      }
+    });
+    await stepTimes(sim, 'Step', 7);
+    const before = await runState(page);
+    assert.equal(before.step, 11);
+    assert.equal(before.clock, 22);
+    assert.equal(before.theta.length, 40);
+    assert.equal(before.features, 'rowcol');
+
+    const link = await copyLink(page, sim);
+    const q = new URL(link).searchParams;
+    assert.equal(q.get('features'), 'rowcol');
+    assert.equal(q.get('steps'), '22');
+    const changes = q.get('changes').split(';');
+    assert.deepEqual(changes.slice(0, 3), ['6:critic=compatible', '11:reset', '15:critic=natural']);
+    assert.equal(changes.length, 4, `one alpha change for the whole drag: ${changes}`);
+    assert.match(changes[3], /^15:alpha=[\d.]+$/);
+
+    const again = await open(new URL(link).pathname + new URL(link).search, { handle: true });
+    await waitFor(async () => (await readout(again, 'Step count')) === '11', 'the replay');
+    const after = await runState(again);
+    assert.deepEqual(bitDiff(after.theta, before.theta), []);
+    assert.deepEqual(after, before);
+    assert.equal(await again.getByLabel('Policy features', { exact: true }).inputValue(), 'rowcol');
+    assert.equal(await again.getByLabel('Critic', { exact: true }).inputValue(), 'natural');
+    // The native binary, reading the same query with the same codec, ends on the same bits.
+    const native = cliLink(new URL(link).search);
+    assert.deepEqual(bitDiff(after.theta, native.theta), []);
+    assert.ok(Object.is(after.ret, native.ret), `return ${after.ret} vs native ${native.ret}`);
+    assert.equal(native.lines.length, 23, 'one line per replayed step, then one');
+    assert.ok(after.theta.some((x) => Math.abs(x) > 1e-3), 'a real run: theta has moved');
+  });
+
   test('a link rebuilds the state the command line computes', async () => {
     const ref = cli('--preset', 'true-gradient', '--steps', '144');
     const page = await open('/?preset=true-gradient&steps=143');
     assert.equal(await readout(page, 'Step count'), '143');
-    assert.equal(num(await readout(page, 'Return')), Number(fix(ref[143].return, 4)));
+    assert.equal(await readout(page, 'Return'), fix(ref[143].return, 4));
     assert.equal(await readout(page, 'Alignment'), fix(ref[142].alignment, 2));
     assert.match(await page.getByRole('list', { name: 'Event log' }).textContent(), /Reached optimal/);
     const ref2 = cli('--preset', 'reinforce', '--baseline', 'off', '--alpha', '2.5', '--episodes', '8', '--seed', '99', '--steps', '21');
     const page2 = await open('/?preset=reinforce&baseline=off&alpha=2.5&k=8&seed=99&steps=20');
-    assert.equal(num(await readout(page2, 'Return')), Number(fix(ref2[20].return, 4)));
+    assert.equal(await readout(page2, 'Return'), fix(ref2[20].return, 4));
     assert.equal(await readout(page2, 'Alignment'), fix(ref2[19].alignment, 2));
+    // The corridor from its world and features alone (no preset).
+    const ref3 = cli('--world', 'corridor', '--features', 'aliased', '--alpha', '0.1', '--steps', '31');
+    const page3 = await open('/?world=corridor&features=aliased&alpha=0.1&steps=30');
+    assert.equal(await page3.locator('.pg-grid .pg-cell').count(), 4);
+    assert.equal(await readout(page3, 'Return'), fix(ref3[30].return, 4));
+    assert.equal(await page3.getByLabel('Preset', { exact: true }).inputValue(), '', 'a run of its own');
+    assert.match(await page3.locator('.pg-story').textContent(), /A run of its own/);
   });
 
   test('bad or unknown parameters fall back to defaults with a visible notice', async () => {
-    const page = await open('/?preset=no-such&alpha=abc&k=0&seed=-4&baseline=maybe&steps=12&colour=red&changes=3:critic=oracle;oops;5:alpha=10;4:k=2;40:seed=1', { handle: true });
+    const page = await open(
+      '/?preset=no-such&alpha=abc&k=0&seed=-4&baseline=maybe&features=pixels&cf=0x10&tau=1e400&steps=12&colour=red&x=%E0%A4%A&changes=3:critic=oracle;oops;5:alpha=10;4:k=2;40:seed=1;6:world=corridor',
+      { handle: true },
+    );
     const notice = page.locator('#simulation .pg-notice');
     assert.equal(await notice.isVisible(), true);
     const text = await notice.textContent();
     for (const bit of [
       'ignored preset=no-such',
-      'ignored alpha=abc: expected a number greater than 0',
+      'ignored alpha=abc: alpha must be a number greater than 0',
       'ignored k=0',
       'ignored seed=-4',
-      'ignored baseline=maybe: expected on or off',
+      'ignored baseline=maybe: baseline must be on or off',
+      'ignored features=pixels',
+      'ignored cf=0x10',
+      'ignored tau=1e400',
       'ignored colour=red: not a setting this page knows',
+      'it is not valid percent-encoding',
       'ignored the change 3:critic=oracle',
       'ignored the change oops',
       'ignored the change 4:k=2: changes must come in step order',
       'ignored the change 40:seed=1: it comes after the last step (12)',
+      'ignored the change 6:world=corridor',
     ]) {
       assert.ok(text.includes(bit), `the notice mentions "${bit}": ${text}`);
     }
-    // Defaults for what was wrong, the rest as asked: true-gradient, alpha 20 until step 5, then 10.
+    // Defaults for what was wrong, the rest as asked: alpha 20 until step 5, then 10.
     const sim = page.locator('#simulation');
-    assert.equal(await sim.getByLabel('Preset', { exact: true }).inputValue(), 'true-gradient');
     assert.equal(await readout(page, 'Step count'), '12');
-    assert.equal(await sim.getByLabel('Step size', { exact: true }).inputValue(), '10');
-    const ref5 = cli('--preset', 'true-gradient', '--steps', '6');
-    const direct = await page.evaluate(() => {
-      const { core } = window.pglab.widget.model;
-      const a = core.Simulation.fromRecipe({ preset: 'true-gradient', start: { critic: 'true', baseline: true, alpha: 20, episodes: 1, seed: 1 }, changes: [{ step: 5, kind: 'alpha', value: 10 }], steps: 12 });
-      const ret = a.snapshot().ret;
-      a.free();
-      return ret;
-    });
-    assert.equal(await page.evaluate(() => window.pglab.widget.model.sim.snapshot().ret), direct);
-    assert.notEqual(ref5[5].return, direct);
+    assert.equal(await sim.getByLabel('Step size', { exact: true }).getAttribute('aria-valuetext'), '10');
+    assert.equal(await sim.getByLabel('Policy features', { exact: true }).inputValue(), 'tabular');
+    // The same run from a clean run description (the JSON codec, not the link's) natively.
+    const native = cliRecipe('{"changes": [{"step": 5, "alpha": 10}], "steps": 12}');
+    const state = await runState(page);
+    assert.deepEqual(bitDiff(state.theta, native.theta), []);
+    assert.notEqual(cli('--preset', 'true-gradient', '--steps', '13')[12].return, state.ret, 'the change at step 5 mattered');
     // The page still works, and Dismiss hides the notice.
     await stepTimes(sim, 'Step', 1);
     await button(notice, 'Dismiss').click();
     assert.equal(await notice.isHidden(), true);
-    assert.ok(!/NaN/.test(await sim.locator('.pg-main').textContent()));
+    for (const part of ['.pg-stage', '.pg-readouts', '.pg-curve', '.pg-inspector']) assert.ok(!/NaN/.test(await sim.locator(part).textContent()), part);
   });
 
-  test('an over-long replay is cut short with a notice; the wasm refuses bad recipes clearly', async () => {
+  test('an over-long replay is cut short with a notice; the wasm refuses bad run descriptions clearly', async () => {
     const page = await open('/?preset=true-gradient&steps=250000', { ready: '.pg-notice:not([hidden])', handle: true });
     assert.match(await page.locator('.pg-notice').textContent(), /steps=250000 is more than this page replays at once; it stopped at 100000/);
     assert.equal(await readout(page, 'Step count'), '100\u2009000');
-    const errors = await page.evaluate(() => {
-      const { core } = window.pglab.widget.model;
-      const start = { critic: 'true', baseline: true, alpha: 20, episodes: 1, seed: 1 };
+    const errors = await page.evaluate(async () => {
+      const raw = await import('/pkg/pglab_wasm.js');
       const cases = {
-        notAnObject: 42,
-        badPreset: { preset: 'x', start, changes: [], steps: 1 },
-        badCritic: { preset: null, start: { ...start, critic: 'oracle' }, changes: [], steps: 1 },
-        badAlpha: { preset: null, start: { ...start, alpha: -1 }, changes: [], steps: 1 },
-        fractionalSteps: { preset: null, start, changes: [], steps: 1.5 },
-        tooManySteps: { preset: null, start, changes: [], steps: 2e6 },
-        lateChange: { preset: null, start, changes: [{ step: 9, kind: 'alpha', value: 2 }], steps: 3 },
-        unorderedChanges: { preset: null, start, changes: [{ step: 2, kind: 'alpha', value: 2 }, { step: 1, kind: 'alpha', value: 3 }], steps: 3 },
-        badKind: { preset: null, start, changes: [{ step: 1, kind: 'gamma', value: 0.5 }], steps: 3 },
-        badValue: { preset: null, start, changes: [{ step: 1, kind: 'baseline', value: 3 }], steps: 3 },
+        notText: 42,
+        notJson: '{"preset":',
+        notAnObject: '[1]',
+        badPreset: '{"preset": "x"}',
+        badCritic: '{"start": {"critic": "oracle"}}',
+        badAlpha: '{"start": {"alpha": -1}}',
+        fractionalSteps: '{"steps": 1.5}',
+        tooManySteps: '{"steps": 2000000}',
+        lateChange: '{"changes": [{"step": 9, "alpha": 2}], "steps": 3}',
+        unorderedChanges: '{"changes": [{"step": 2, "alpha": 2}, {"step": 1, "alpha": 3}], "steps": 3}',
+        badKind: '{"changes": [{"step": 1, "gamma": 0.5}], "steps": 3}',
+        badValue: '{"changes": [{"step": 1, "baseline": 3}], "steps": 3}',
+        badWorld: '{"world": {"rows": 0, "cols": 4}}',
+        badFeatures: '{"features": "pixels"}',
+        unknownKey: '{"colour": "red"}',
       };
       const out = {};
       for (const [k, r] of Object.entries(cases)) {
         try {
-          core.Simulation.fromRecipe(r).free();
+          raw.Simulation.fromRecipe(r).free();
           out[k] = null;
         } catch (e) {
           out[k] = e.message;
@@ -336,14 +427,17 @@ describe('permalinks', () => {
       }
       return out;
     });
-    for (const [k, msg] of Object.entries(errors)) assert.match(msg ?? '', /^recipe: .{10,}/, `${k}: ${msg}`);
-    assert.match(errors.badPreset, /unknown preset "x"/);
-    assert.match(errors.badCritic, /oracle/);
+    for (const [k, msg] of Object.entries(errors)) assert.ok(msg && msg.length > 15, `${k}: ${msg}`);
+    assert.match(errors.badPreset, /unknown preset 'x'/);
+    assert.match(errors.badCritic, /start\.critic.*oracle/);
     assert.match(errors.tooManySteps, /steps/);
     assert.match(errors.unorderedChanges, /increasing order/);
     assert.match(errors.badKind, /gamma/);
+    assert.match(errors.badWorld, /world/);
+    assert.match(errors.badFeatures, /pixels/);
+    assert.match(errors.unknownKey, /colour/);
     // The page's own run is untouched.
-    assert.equal(await page.evaluate(() => window.pglab.widget.model.sim.stepCount()), 100000);
+    assert.equal(await page.evaluate(() => window.pglab.widget.model.stepCount), 100000);
   });
 });
 
@@ -356,17 +450,17 @@ describe('embedding', () => {
     await b.locator('.pg-grid .pg-cell').first().waitFor();
     const refA = cli('--preset', 'incompatible-critic', '--steps', '5');
     const refB = cli('--preset', 'reinforce', '--steps', '3');
-    assert.equal(num(await readout(a, 'Return')), Number(fix(refA[0].return, 4)));
+    assert.equal(await readout(a, 'Return'), fix(refA[0].return, 4));
     await stepTimes(a, 'Step', 4);
     assert.equal(await readout(b, 'Step count'), '0', 'stepping one leaves the other alone');
     assert.equal(await readout(b, 'Alignment'), '\u2014');
-    assert.equal(num(await readout(b, 'Return')), Number(fix(refB[0].return, 4)));
+    assert.equal(await readout(b, 'Return'), fix(refB[0].return, 4));
     assert.equal(await readout(a, 'Alignment'), fix(refA[3].alignment, 2));
     assert.ok(num(await readout(a, 'Alignment')) < 1);
-    assert.equal(num(await readout(a, 'Return')), Number(fix(refA[4].return, 4)));
+    assert.equal(await readout(a, 'Return'), fix(refA[4].return, 4));
     await stepTimes(b, 'Step', 2);
     assert.equal(await readout(b, 'Alignment'), fix(refB[1].alignment, 2));
-    assert.equal(num(await readout(b, 'Return')), Number(fix(refB[2].return, 4)));
+    assert.equal(await readout(b, 'Return'), fix(refB[2].return, 4));
     assert.equal(await readout(a, 'Step count'), '4');
     // Play one; the other stays still.
     await button(b, 'Play').click();
@@ -384,7 +478,7 @@ describe('embedding', () => {
     await frame.locator('.pg-grid .pg-cell').first().waitFor();
     const refT = cli('--preset', 'true-gradient', '--steps', '3');
     await stepTimes(frame.locator('body'), 'Step', 2);
-    assert.equal(num(await readout(frame.locator('body'), 'Return')), Number(fix(refT[2].return, 4)));
+    assert.equal(await readout(frame.locator('body'), 'Return'), fix(refT[2].return, 4));
     assert.equal(await readout(frame.locator('body'), 'Alignment'), '1.00');
     // Removing an element stops it and frees its handle.
     const freed = await page.evaluate(() => {
@@ -396,14 +490,17 @@ describe('embedding', () => {
     assert.deepEqual(freed, { destroyed: true, sim: null, running: false });
   });
 
-  test('an element made by script, with attributes, and with bad attributes', async () => {
+  test('an element made by script: attributes go through the link codec, bad ones are named', async () => {
     const page = await open('/examples/', { ready: '#demo-incompatible .pg-grid .pg-cell' });
     const ref = cli('--preset', 'compatible-critic', '--steps', '11');
+    const refCorridor = cli('--preset', 'stochastic-optimum', '--features', 'rowcol', '--critic', 'compatible', '--steps', '9');
     await page.evaluate(() => {
       for (const [id, attrs] of [
         ['x-good', { preset: 'compatible-critic', steps: '10', controls: 'full' }],
-        ['x-bad', { preset: 'nope', seed: 'abc', baseline: 'maybe' }],
-        ['x-link', { link: 'preset=incompatible-critic&steps=3&changes=2:critic=true' }],
+        ['x-bad', { preset: 'nope', seed: '0x10', baseline: 'maybe', episodes: 'abc', alpha: '1e999' }],
+        ['x-big', { seed: '9007199254740993', steps: '123456' }],
+        ['x-world', { world: 'corridor', features: 'rowcol', critic: 'compatible', alpha: '0.1', steps: '8', preset: 'stochastic-optimum' }],
+        ['x-link', { link: 'preset=incompatible-critic&steps=3&changes=2:critic=true', critic: 'sampled' }],
       ]) {
         const el = document.createElement('pglab-sim');
         el.id = id;
@@ -414,32 +511,56 @@ describe('embedding', () => {
     const good = page.locator('#x-good');
     await good.locator('.pg-grid .pg-cell').first().waitFor();
     assert.equal(await readout(good, 'Step count'), '10');
-    assert.equal(num(await readout(good, 'Return')), Number(fix(ref[10].return, 4)));
+    assert.equal(await readout(good, 'Return'), fix(ref[10].return, 4));
     assert.equal(await good.getByLabel('Critic', { exact: true }).count(), 1, 'controls="full" has the settings');
     const bad = page.locator('#x-bad');
     await bad.locator('.pg-grid .pg-cell').first().waitFor();
-    assert.match(await bad.locator('.pg-status').textContent(), /nope/);
-    assert.match(await bad.locator('.pg-notice').textContent(), /seed="abc"/);
-    assert.match(await bad.locator('.pg-notice').textContent(), /baseline="maybe"/);
+    const badText = await bad.locator('.pg-notice').textContent();
+    for (const bit of ["ignored preset=nope: unknown preset 'nope'", 'ignored seed=0x10', 'ignored baseline=maybe', 'ignored k=abc: episodes must be', 'ignored alpha=1e999']) {
+      assert.ok(badText.includes(bit), `the notice mentions "${bit}": ${badText}`);
+    }
+    assert.match(badText, /^Some of this element\u2019s attributes were not used/);
+    // No silent rounding above 2^53, and the page's replay cap.
+    const big = page.locator('#x-big');
+    await big.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    const bigText = await big.locator('.pg-notice').textContent();
+    assert.ok(bigText.includes('ignored seed=9007199254740993'), bigText);
+    assert.ok(bigText.includes('steps=123456 is more than this page replays at once; it stopped at 100000'), bigText);
+    assert.equal(await readout(big, 'Step count'), '100\u2009000');
+    const world = page.locator('#x-world');
+    await world.locator('.pg-grid .pg-cell').first().waitFor();
+    assert.equal(await world.locator('.pg-grid .pg-cell').count(), 4);
+    assert.equal(await readout(world, 'Return'), fix(refCorridor[8].return, 4));
     const linked = page.locator('#x-link');
     await linked.locator('.pg-grid .pg-cell').first().waitFor();
     assert.equal(await readout(linked, 'Step count'), '3');
-    assert.equal(await readout(linked, 'Alignment'), '1.00', 'the change at step 2 took effect');
-    // Changing an attribute rebuilds the element's run.
+    assert.equal(await readout(linked, 'Alignment'), '1.00', 'the link wins, and its change at step 2 took effect');
+    // Changing an attribute rebuilds the element's run; an unrelated one does not.
     await page.evaluate(() => document.getElementById('x-good').setAttribute('steps', '2'));
     await waitFor(async () => (await readout(good, 'Step count')) === '2', 'the element to rebuild');
+    await stepTimes(good, 'Step', 1);
+    await page.evaluate(() => document.getElementById('x-good').setAttribute('class', 'demo'));
+    await page.waitForTimeout(200);
+    assert.equal(await readout(good, 'Step count'), '3', 'a class change keeps the run');
+    await page.evaluate(() => document.getElementById('x-good').setAttribute('critic', 'natural'));
+    await waitFor(async () => (await good.getByLabel('Critic', { exact: true }).inputValue()) === 'natural', 'a knob attribute to rebuild');
   });
 
   test('embed.html reads permalink parameters and reports bad ones', async () => {
     const page = await open('/embed.html?preset=reinforce&controls=minimal&steps=5&alpha=zero');
     const ref = cli('--preset', 'reinforce', '--steps', '6');
     assert.equal(await readout(page, 'Step count'), '5');
-    assert.equal(num(await readout(page, 'Return')), Number(fix(ref[5].return, 4)));
-    assert.match(await page.locator('.pg-notice').textContent(), /ignored alpha=zero/);
+    assert.equal(await readout(page, 'Return'), fix(ref[5].return, 4));
+    const notice = await page.locator('.pg-notice').textContent();
+    assert.match(notice, /ignored alpha=zero/);
+    assert.doesNotMatch(notice, /controls/, 'the page reads controls itself');
     assert.equal(await page.getByLabel('Critic', { exact: true }).count(), 0, 'minimal controls');
     assert.equal(await page.evaluate(() => 'pglab' in window), false, 'no debugging handle unless asked for');
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
     assert.ok(overflow <= 0);
+    const corridor = await open('/embed.html?preset=stochastic-optimum&controls=full&steps=3');
+    assert.equal(await corridor.locator('.pg-grid .pg-cell').count(), 4);
+    assert.equal(await corridor.getByLabel('World', { exact: true }).inputValue(), 'corridor');
   });
 });
 

@@ -45,6 +45,11 @@ export class Core {
     return this.byName.get(name) ?? null;
   }
 
+  /** A knob's label on the page (its name when the table has no such knob). */
+  label(name) {
+    return this.knob(name)?.label ?? name;
+  }
+
   /** The label of a choice of a knob (the value itself when the table has no such choice). */
   choiceLabel(name, value) {
     return this.knob(name)?.choices.find((c) => c.value === value)?.label ?? String(value);

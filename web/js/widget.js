@@ -95,8 +95,8 @@ export class SimulationWidget {
           this.controls.settings,
         ),
         minimal ? null : this.inspector.el,
+        minimal ? null : this.log.el,
       ),
-      minimal ? null : h('div', { class: 'pg-lower' }, this.log.el),
       this.status,
     );
     container.replaceChildren(this.root);
@@ -194,12 +194,14 @@ export class SimulationWidget {
 
   /** The story above the grid: the preset's, and where the run departs from its world and features. */
   storyText(view) {
-    const p = view.preset ? this.core.preset(view.preset) : null;
-    const label = (name, value) => this.core.choiceLabel(name, value);
+    const c = this.core;
+    const p = view.preset ? c.preset(view.preset) : null;
+    const world = `${c.label('world')}: ${view.world ? c.choiceLabel('world', view.world) : 'a world of its own'}`;
+    const features = `${c.label('features')}: ${c.choiceLabel('features', view.features)}`;
+    if (!p) return `A run of its own. ${world}; ${features} (${view.parameters} parameters).`;
     const changed = [];
-    if (p && (view.world ?? '') !== p.world) changed.push(`${this.core.knob('world')?.label ?? 'World'}: ${view.world ? label('world', view.world) : 'a world of its own'}`);
-    if (p && view.features !== p.features) changed.push(`${this.core.knob('features')?.label ?? 'Features'}: ${label('features', view.features)}`);
-    if (!p) return `A run of its own. ${this.core.knob('world')?.label ?? 'World'}: ${view.world ? label('world', view.world) : 'a world of its own'}; ${this.core.knob('features')?.label ?? 'Features'}: ${label('features', view.features)} (${view.parameters} parameters).`;
+    if ((view.world ?? '') !== p.world) changed.push(world);
+    if (view.features !== p.features) changed.push(features);
     return changed.length ? `${p.story} This run departs from the preset: ${changed.join('; ')}.` : p.story;
   }
 

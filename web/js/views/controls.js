@@ -211,8 +211,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   /** The note for a knob that does not matter now, in the table's own words. */
   function idleNote(name) {
     const [other, value] = MATTERS[name];
-    const k = core.knob(other);
-    return `Used only when ${k?.label ?? other} is \u201c${core.choiceLabel(other, value)}\u201d.`;
+    return `Used only when ${core.label(other)} is \u201c${core.choiceLabel(other, value)}\u201d.`;
   }
 
   function update(view, state) {
