@@ -366,7 +366,7 @@ describe('permalinks', () => {
       'ignored features=pixels',
       'ignored cf=0x10',
       'ignored tau=1e400',
-      'ignored colour=red: not a setting this page knows',
+      'ignored colour=red: not a setting of a pglab run',
       'it is not valid percent-encoding',
       'ignored the change 3:critic=oracle',
       'ignored the change oops',

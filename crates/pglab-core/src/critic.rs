@@ -75,6 +75,35 @@ pub enum Basis<'a> {
     Axes,
 }
 
+/// Most components one state's regressors touch (coords: 4 actions x 3).
+const MAX_SUPPORT: usize = 12;
+
+/// One state's regressors, dense over the few components they touch: `x[a][i]` is the
+/// component `support[i]` of x(s, a).
+struct Local {
+    support: [usize; MAX_SUPPORT],
+    m: usize,
+    x: [[f64; MAX_SUPPORT]; N_ACTIONS],
+}
+
+impl Local {
+    fn slot(&mut self, index: usize) -> usize {
+        match self.support[..self.m].iter().position(|&i| i == index) {
+            Some(p) => p,
+            None => {
+                self.support[self.m] = index;
+                self.m += 1;
+                self.m - 1
+            }
+        }
+    }
+
+    /// f(s, a) = w . x(s, a) for the four actions, with `w` in global coordinates.
+    fn values(&self, w: &[f64]) -> [f64; N_ACTIONS] {
+        std::array::from_fn(|a| (0..self.m).map(|i| self.x[a][i] * w[self.support[i]]).sum())
+    }
+}
+
 impl Basis<'_> {
     fn dim(&self, world: &World) -> usize {
         match self {
@@ -91,24 +120,60 @@ impl Basis<'_> {
         }
     }
 
-    /// The nonzeros of x(s, a), possibly with repeated indices (they add up).
-    fn entries(&self, s: usize, a: usize, pi_s: &[f64; N_ACTIONS], out: &mut Vec<(usize, f64)>) {
-        out.clear();
-        let push_phi = |f: &Features, b: usize, scale: f64, out: &mut Vec<(usize, f64)>| {
-            let (idx, val) = f.phi(s, b);
-            out.extend(idx.iter().zip(val).map(|(&i, &v)| (i as usize, scale * v)));
+    /// x(s, a) for the four actions of state s, dense over their support.
+    fn local(&self, s: usize, pi_s: &[f64; N_ACTIONS]) -> Local {
+        let mut l = Local {
+            support: [0; MAX_SUPPORT],
+            m: 0,
+            x: [[0.0; MAX_SUPPORT]; N_ACTIONS],
         };
         match self {
-            Basis::Score(f) => {
-                push_phi(f, a, 1.0, out);
-                for (b, &p) in pi_s.iter().enumerate() {
-                    push_phi(f, b, -p, out);
+            // The tabular fast path: state s owns components 4s..4s+4, and x(s, a) is e_a
+            // (phi) or e_a - pi(.|s) (the score).
+            Basis::Score(f) | Basis::Phi(f) if f.set() == FeatureSet::Tabular => {
+                l.m = N_ACTIONS;
+                for a in 0..N_ACTIONS {
+                    l.support[a] = s * N_ACTIONS + a;
+                    l.x[a][a] = 1.0;
+                    if let Basis::Score(_) = self {
+                        for (x, p) in l.x[a][..N_ACTIONS].iter_mut().zip(pi_s) {
+                            *x -= p;
+                        }
+                    }
                 }
             }
-            Basis::Phi(f) => push_phi(f, a, 1.0, out),
-            // Up = 0 and Down = 2 are vertical; Right = 1 and Left = 3 horizontal.
-            Basis::Axes => out.push((2 * s + a % 2, 1.0)),
+            Basis::Score(f) | Basis::Phi(f) => {
+                for a in 0..N_ACTIONS {
+                    let (idx, val) = f.phi(s, a);
+                    for (&i, &v) in idx.iter().zip(val) {
+                        let p = l.slot(i as usize);
+                        l.x[a][p] += v;
+                    }
+                }
+                if let Basis::Score(_) = self {
+                    // psi(s, a) = phi(s, a) - sum_b pi(b|s) phi(s, b).
+                    let m = l.m;
+                    let mut mean = [0.0; MAX_SUPPORT];
+                    for (i, x) in mean[..m].iter_mut().enumerate() {
+                        *x = (0..N_ACTIONS).map(|b| pi_s[b] * l.x[b][i]).sum();
+                    }
+                    for row in &mut l.x {
+                        for (x, mu) in row[..m].iter_mut().zip(&mean[..m]) {
+                            *x -= mu;
+                        }
+                    }
+                }
+            }
+            Basis::Axes => {
+                // Up = 0 and Down = 2 are vertical; Right = 1 and Left = 3 horizontal.
+                l.support[..2].copy_from_slice(&[2 * s, 2 * s + 1]);
+                l.m = 2;
+                for a in 0..N_ACTIONS {
+                    l.x[a][a % 2] = 1.0;
+                }
+            }
         }
+        l
     }
 }
 
@@ -143,80 +208,74 @@ pub fn fit_critic(
     };
     let n = world.n_states();
     let mut raw = vec![0.0; n * N_ACTIONS];
-    let mut entries = Vec::with_capacity(16);
-    let w = match basis.block() {
+    let mut w = vec![0.0; dim];
+    // Each state's regressors are rebuilt where they are needed (cheaper than keeping them).
+    let local = |s: usize| basis.local(s, &policy.row(s));
+    match basis.block() {
         Some(m) => {
-            let mut w = vec![0.0; dim];
+            // Block diagonal: each state's m x m system on its own components.
             for &s in world.live_states() {
-                let pi_s = policy.row(s);
-                // The regressors in state s's own block, dense.
-                let mut xs = [[0.0; N_ACTIONS]; N_ACTIONS];
-                for (a, x) in xs.iter_mut().enumerate() {
-                    basis.entries(s, a, &pi_s, &mut entries);
-                    for &(i, v) in &entries {
-                        x[i - s * m] += v;
-                    }
-                }
-                let ws = &mut w[s * m..(s + 1) * m];
-                debug_assert!(m == 2 || m == 4, "state-local bases have 2 or 4 per state");
+                let l = local(s);
                 match m {
-                    2 => ws.copy_from_slice(&block_fit::<2>(&xs, s, weight, eval)),
-                    _ => ws.copy_from_slice(&block_fit::<4>(&xs, s, weight, eval)),
+                    2 => scatter(&l, &block_fit::<2>(&l, s, weight, eval), &mut w),
+                    _ => scatter(&l, &block_fit::<4>(&l, s, weight, eval), &mut w),
                 }
-                for (a, x) in xs.iter().enumerate() {
-                    raw[s * N_ACTIONS + a] = x[..m].iter().zip(ws.iter()).map(|(p, c)| p * c).sum();
-                }
+                raw[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&l.values(&w));
             }
-            w
         }
         None => {
             let mut gram = vec![0.0; dim * dim];
             let mut rhs = vec![0.0; dim];
             for &s in world.live_states() {
-                let pi_s = policy.row(s);
+                let l = local(s);
                 for a in 0..N_ACTIONS {
                     let c = weight(s, a);
                     if c == 0.0 {
                         continue;
                     }
-                    basis.entries(s, a, &pi_s, &mut entries);
                     let q = eval.q[s * N_ACTIONS + a];
-                    for &(i, vi) in &entries {
-                        rhs[i] += c * vi * q;
-                        let cv = c * vi;
-                        let row = &mut gram[i * dim..(i + 1) * dim];
-                        for &(j, vj) in &entries {
-                            row[j] += cv * vj;
+                    let x = &l.x[a][..l.m];
+                    for (i, &xi) in x.iter().enumerate() {
+                        let gi = l.support[i];
+                        rhs[gi] += c * xi * q;
+                        let cx = c * xi;
+                        let row = &mut gram[gi * dim..(gi + 1) * dim];
+                        for (j, &xj) in x.iter().enumerate() {
+                            row[l.support[j]] += cx * xj;
                         }
                     }
                 }
             }
-            let w = min_norm_psd_solve_dyn(&gram, &rhs);
+            w = min_norm_psd_solve_dyn(gram, &rhs);
             for &s in world.live_states() {
-                let pi_s = policy.row(s);
-                for a in 0..N_ACTIONS {
-                    basis.entries(s, a, &pi_s, &mut entries);
-                    raw[s * N_ACTIONS + a] = entries.iter().map(|&(i, v)| v * w[i]).sum();
-                }
+                raw[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&local(s).values(&w));
             }
-            w
         }
-    };
+    }
     let f = centre(world, policy, &raw);
     let error = relative_error(world, policy, eval, &f);
     CriticFit { w, f, error }
 }
 
-/// One state's normal equations G w = b, G = sum_a c(s, a) x x^T, b = sum_a c(s, a) x Q(s, a).
+/// Put one state's weights at their global components.
+fn scatter<const M: usize>(l: &Local, ws: &[f64; M], w: &mut [f64]) {
+    for (i, x) in ws.iter().enumerate() {
+        w[l.support[i]] = *x;
+    }
+}
+
+/// One state's normal equations G w = b, G = sum_a c(s, a) x x^T, b = sum_a c(s, a) x Q(s, a),
+/// over the state's M components (in the order of its support).
 fn block_fit<const M: usize>(
-    xs: &[[f64; N_ACTIONS]; N_ACTIONS],
+    l: &Local,
     s: usize,
     weight: impl Fn(usize, usize) -> f64,
     eval: &Evaluation,
 ) -> [f64; M] {
+    debug_assert_eq!(l.m, M, "a state-local basis touches exactly its own block");
     let mut g = [[0.0; M]; M];
     let mut b = [0.0; M];
-    for (a, x) in xs.iter().enumerate() {
+    for (a, x) in l.x.iter().enumerate() {
         let c = weight(s, a);
         let q = eval.q[s * N_ACTIONS + a];
         for i in 0..M {

@@ -170,6 +170,10 @@ impl Features {
     /// out += x phi(s, a).
     #[inline]
     pub fn add_phi(&self, out: &mut [f64], s: usize, a: usize, x: f64) {
+        if self.set == FeatureSet::Tabular {
+            out[s * N_ACTIONS + a] += x;
+            return;
+        }
         let (idx, val) = self.phi(s, a);
         for (&i, &v) in idx.iter().zip(val) {
             out[i as usize] += x * v;
@@ -179,6 +183,15 @@ impl Features {
     /// out += x psi(s, a), with the score psi(s, a) = phi(s, a) - sum_b pi(b|s) phi(s, b).
     #[inline]
     pub fn add_score(&self, out: &mut [f64], pi_s: &[f64; N_ACTIONS], s: usize, a: usize, x: f64) {
+        if self.set == FeatureSet::Tabular {
+            // The tabular fast path: psi(s, a) = e_a - pi(.|s) in state s's block.
+            let block = &mut out[s * N_ACTIONS..(s + 1) * N_ACTIONS];
+            for (o, p) in block.iter_mut().zip(pi_s) {
+                *o -= x * p;
+            }
+            block[a] += x;
+            return;
+        }
         self.add_phi(out, s, a, x);
         for (b, &p) in pi_s.iter().enumerate() {
             self.add_phi(out, s, b, -x * p);

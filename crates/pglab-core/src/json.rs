@@ -285,7 +285,7 @@ pub fn clip(s: &str) -> String {
     }
 }
 
-/// Write a value as compact JSON.
+/// Write a value as compact JSON (a non-finite number as `null`).
 pub fn write(v: &Value) -> String {
     let mut out = String::new();
     write_into(v, &mut out);
@@ -296,6 +296,8 @@ fn write_into(v: &Value, out: &mut String) {
     match v {
         Value::Null => out.push_str("null"),
         Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        // JSON has no NaN or infinity: they are written as null (the core never sends one).
+        Value::Number(x) if !x.is_finite() => out.push_str("null"),
         Value::Number(x) => {
             let _ = write!(out, "{}", Num(*x));
         }

@@ -50,5 +50,5 @@ pub use policy::Policy;
 pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};
 pub use recipe::{Edit, LinkRead, Recipe};
 pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
-pub use simulation::{Event, EventKind, Simulation, StepRecord, StepReport};
+pub use simulation::{Event, EventKind, Replay, Simulation, StepRecord, StepReport};
 pub use world::{Action, Cell, CellKind, Terminal, World, WorldSpec, ACTIONS, N_ACTIONS};

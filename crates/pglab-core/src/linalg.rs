@@ -225,93 +225,138 @@ pub fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f
 
 /// [`min_norm_psd_solve`] for a K x K system of any size, `g` row-major (K^2 entries).
 ///
-/// Pivoted Cholesky gives G = B B^T with B (K x r) of full column rank; the minimum-norm
-/// solution is w = B C^-2 B^T b with C = B^T B. Cost: about K^2 r + K r^2 multiply-adds.
-pub fn min_norm_psd_solve_dyn(g: &[f64], b: &[f64]) -> Vec<f64> {
+/// Pivoted Cholesky gives P G P^T = [L11; L21] [L11; L21]^T with L11 (r x r) nonsingular.
+/// The basic solution z = [L11^-T L11^-1 (P b)_1; 0] is then projected off the null space,
+/// spanned by the columns of N = [-M; I] with M = L11^-T L21^T:
+/// w = z - N (N^T N)^-1 N^T z. About K^3 / 3 + (K - r) r^2 multiply-adds.
+///
+/// `g` is taken by value: it is factored in place.
+pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
     let k = b.len();
     debug_assert_eq!(g.len(), k * k);
-    let mut w = vec![0.0; k];
     let max_diag = (0..k).map(|i| g[i * k + i]).fold(0.0, f64::max);
     if !(max_diag.is_finite() && max_diag > 0.0) {
-        return w;
+        return vec![0.0; k];
     }
     let tol = 1e-11 * max_diag;
-    let mut a = g.to_vec();
-    // Columns of B, each of length K, stored one after another.
-    let mut cols: Vec<f64> = Vec::new();
-    let mut used = vec![false; k];
-    let mut r = 0;
-    loop {
-        let mut p = k;
-        let mut best = tol;
-        for (i, &u) in used.iter().enumerate() {
-            if !u && a[i * k + i] > best {
-                best = a[i * k + i];
-                p = i;
-            }
-        }
-        if p == k {
+    let mut a = g;
+    let mut perm: Vec<usize> = (0..k).collect();
+    let mut col = Vec::with_capacity(k);
+    let mut r = k;
+    for j in 0..k {
+        let q = (j..k)
+            .max_by(|&x, &y| a[x * k + x].total_cmp(&a[y * k + y]))
+            .unwrap_or(j);
+        if a[q * k + q] <= tol {
+            r = j;
             break;
         }
-        used[p] = true;
-        let root = best.sqrt();
-        let mut col = vec![0.0; k];
-        for (i, c) in col.iter_mut().enumerate() {
-            if i == p {
-                *c = root;
-            } else if !used[i] {
-                *c = a[i * k + p] / root;
+        if q != j {
+            // Swap rows and columns j and q: P G P^T, one transposition at a time.
+            for t in 0..k {
+                a.swap(j * k + t, q * k + t);
             }
+            for t in 0..k {
+                a.swap(t * k + j, t * k + q);
+            }
+            perm.swap(j, q);
         }
-        // Only the rows and columns not yet pivoted are read again.
-        for i in (0..k).filter(|&i| !used[i]) {
-            let ci = col[i];
-            if ci == 0.0 {
+        let root = a[j * k + j].sqrt();
+        a[j * k + j] = root;
+        for i in j + 1..k {
+            a[i * k + j] /= root;
+        }
+        // The trailing block loses the new column's outer product (kept symmetric); the
+        // column is copied out first so the inner loop runs over contiguous memory.
+        col.clear();
+        col.extend((j + 1..k).map(|t| a[t * k + j]));
+        for (i, &li) in (j + 1..k).zip(col.iter()) {
+            if li == 0.0 {
                 continue;
             }
-            let row = &mut a[i * k..(i + 1) * k];
-            for (j, x) in row.iter_mut().enumerate() {
-                *x -= ci * col[j];
+            let row = &mut a[i * k + j + 1..(i + 1) * k];
+            for (x, &lt) in row.iter_mut().zip(col.iter()) {
+                *x -= li * lt;
             }
         }
-        cols.extend_from_slice(&col);
-        r += 1;
     }
-    if r == 0 {
-        return w;
-    }
-    let col = |i: usize| &cols[i * k..(i + 1) * k];
-    let dotv = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
-    // C = B^T B (r x r, positive definite), y = B^T b; its Cholesky factor in `ch` (lower).
-    let mut y: Vec<f64> = (0..r).map(|i| dotv(col(i), b)).collect();
-    let mut ch = vec![0.0; r * r];
-    for i in 0..r {
-        for j in 0..=i {
-            let c = dotv(col(i), col(j));
-            let s = c - (0..j).map(|t| ch[i * r + t] * ch[j * r + t]).sum::<f64>();
-            ch[i * r + j] = if i == j {
-                s.max(f64::MIN_POSITIVE).sqrt()
-            } else {
-                s / ch[j * r + j]
-            };
-        }
-    }
-    let chol_solve = |v: &mut [f64]| {
+    let l = |i: usize, j: usize| a[i * k + j];
+    // L11 y = (P b)_1, then L11^T z = y.
+    let forward = |v: &mut [f64]| {
         for i in 0..r {
-            let s = v[i] - (0..i).map(|t| ch[i * r + t] * v[t]).sum::<f64>();
-            v[i] = s / ch[i * r + i];
-        }
-        for i in (0..r).rev() {
-            let s = v[i] - (i + 1..r).map(|t| ch[t * r + i] * v[t]).sum::<f64>();
-            v[i] = s / ch[i * r + i];
+            let s: f64 = (0..i).map(|t| l(i, t) * v[t]).sum();
+            v[i] = (v[i] - s) / l(i, i);
         }
     };
-    chol_solve(&mut y);
-    chol_solve(&mut y);
-    for (i, &yi) in y.iter().enumerate() {
-        for (wk, &bk) in w.iter_mut().zip(col(i)) {
-            *wk += bk * yi;
+    let backward = |v: &mut [f64]| {
+        for i in (0..r).rev() {
+            let s: f64 = (i + 1..r).map(|t| l(t, i) * v[t]).sum();
+            v[i] = (v[i] - s) / l(i, i);
         }
+    };
+    let mut z: Vec<f64> = (0..r).map(|i| b[perm[i]]).collect();
+    forward(&mut z);
+    backward(&mut z);
+    let mut wp = vec![0.0; k];
+    wp[..r].copy_from_slice(&z);
+    let n = k - r;
+    if n > 0 {
+        // Column c of M solves L11^T m = (row r + c of L21).
+        let mut m = vec![0.0; n * r];
+        for c in 0..n {
+            let col = &mut m[c * r..(c + 1) * r];
+            for (t, x) in col.iter_mut().enumerate() {
+                *x = l(r + c, t);
+            }
+            backward(col);
+        }
+        // N^T z = -M^T z (z is 0 below r); N^T N = M^T M + I, solved by Cholesky.
+        let mut rhs: Vec<f64> = (0..n)
+            .map(|c| {
+                -m[c * r..(c + 1) * r]
+                    .iter()
+                    .zip(&z)
+                    .map(|(x, y)| x * y)
+                    .sum::<f64>()
+            })
+            .collect();
+        let mut ntn = vec![0.0; n * n];
+        for c in 0..n {
+            for e in 0..=c {
+                let dotp: f64 = m[c * r..(c + 1) * r]
+                    .iter()
+                    .zip(&m[e * r..(e + 1) * r])
+                    .map(|(x, y)| x * y)
+                    .sum();
+                ntn[c * n + e] = dotp + f64::from(u8::from(c == e));
+            }
+        }
+        for c in 0..n {
+            for e in 0..=c {
+                let s =
+                    ntn[c * n + e] - (0..e).map(|t| ntn[c * n + t] * ntn[e * n + t]).sum::<f64>();
+                ntn[c * n + e] = if c == e { s.sqrt() } else { s / ntn[e * n + e] };
+            }
+        }
+        for c in 0..n {
+            let s: f64 = (0..c).map(|t| ntn[c * n + t] * rhs[t]).sum();
+            rhs[c] = (rhs[c] - s) / ntn[c * n + c];
+        }
+        for c in (0..n).rev() {
+            let s: f64 = (c + 1..n).map(|t| ntn[t * n + c] * rhs[t]).sum();
+            rhs[c] = (rhs[c] - s) / ntn[c * n + c];
+        }
+        // w = z - N u = [z + M u; -u].
+        for (c, &u) in rhs.iter().enumerate() {
+            for (t, x) in m[c * r..(c + 1) * r].iter().enumerate() {
+                wp[t] += x * u;
+            }
+            wp[r + c] = -u;
+        }
+    }
+    let mut w = vec![0.0; k];
+    for (i, &p) in perm.iter().enumerate() {
+        w[p] = wp[i];
     }
     w
 }
@@ -380,7 +425,7 @@ mod tests {
         }
         let w = min_norm_psd_solve(&g, &b);
         let flat: Vec<f64> = g.iter().flatten().copied().collect();
-        let wd = min_norm_psd_solve_dyn(&flat, &b);
+        let wd = min_norm_psd_solve_dyn(flat, &b);
         for i in 0..4 {
             assert!((w[i] - w_true[i]).abs() < 1e-10, "{w:?}");
             assert!((wd[i] - w_true[i]).abs() < 1e-10, "{wd:?}");

@@ -36,8 +36,14 @@ impl Policy {
     pub fn new(world: &World, features: &Features, theta: &[f64]) -> Result<Self> {
         features.check_theta(theta)?;
         let mut probs = vec![0.25; world.n_states() * N_ACTIONS];
+        let tabular = features.set() == crate::features::FeatureSet::Tabular;
         for &s in world.live_states() {
-            let logits: [f64; N_ACTIONS] = std::array::from_fn(|a| features.dot(theta, s, a));
+            let logits: [f64; N_ACTIONS] = if tabular {
+                // The tabular fast path: the logits are theta's own row.
+                std::array::from_fn(|a| theta[s * N_ACTIONS + a])
+            } else {
+                std::array::from_fn(|a| features.dot(theta, s, a))
+            };
             probs[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&softmax_row(&logits));
         }
         Ok(Policy { probs })

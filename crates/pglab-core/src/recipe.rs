@@ -22,6 +22,9 @@ pub const MAX_CHANGES: usize = 100_000;
 /// Longest link query read.
 pub const MAX_QUERY_BYTES: usize = 1 << 20;
 
+/// The keys of a link besides the knobs' own ([`crate::settings::KnobSpec::key`]).
+pub const LINK_KEYS: [&str; 5] = ["preset", "world", "features", "steps", "changes"];
+
 /// A timed edit of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Edit {
@@ -291,7 +294,7 @@ impl Recipe {
                 ))
             }
         }
-        r.validate()?;
+        r.validate().map_err(|e| bad(WHAT, e.to_string()))?;
         Ok(r)
     }
 
@@ -373,14 +376,11 @@ impl Recipe {
             }
             pairs.push((k, v));
         }
-        let ours = |k: &str| {
-            matches!(k, "preset" | "world" | "features" | "steps" | "changes")
-                || Knob::from_key(k).is_some()
-        };
+        let ours = |k: &str| LINK_KEYS.contains(&k) || Knob::from_key(k).is_some();
         for (k, v) in &pairs {
             if !ours(k) && !known.contains(&k.as_str()) {
                 notices.push(format!(
-                    "ignored {}={}: not a setting this page knows",
+                    "ignored {}={}: not a setting of a pglab run",
                     json::clip(k),
                     json::clip(v)
                 ));

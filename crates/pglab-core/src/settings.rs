@@ -223,6 +223,9 @@ pub struct KnobSpec {
     pub default: Value,
     /// Can it change while the run goes on? (World and features fix K; the rest do not.)
     pub live: bool,
+    /// When it matters: `(knob name, values)`, e.g. episodes only when the critic is
+    /// `sampled`; `None` when it always matters. The page greys it otherwise.
+    pub relevant: Option<(&'static str, &'static [&'static str])>,
 }
 
 /// The estimators, for menus.
@@ -269,6 +272,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         accepts: Accepts::Choice(WORLD_CHOICES),
         default: Value::Name("classic"),
         live: false,
+        relevant: None,
     },
     KnobSpec {
         name: "features",
@@ -278,6 +282,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         accepts: Accepts::Choice(FEATURE_CHOICES),
         default: Value::Name("tabular"),
         live: false,
+        relevant: None,
     },
     KnobSpec {
         name: "critic",
@@ -287,6 +292,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         accepts: Accepts::Choice(CRITIC_CHOICES),
         default: Value::Name("true"),
         live: true,
+        relevant: None,
     },
     KnobSpec {
         name: "critic_features",
@@ -296,6 +302,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         accepts: Accepts::Choice(CRITIC_FEATURE_CHOICES),
         default: Value::Name("axes"),
         live: true,
+        relevant: Some(("critic", &["incompatible"])),
     },
     KnobSpec {
         name: "baseline",
@@ -305,6 +312,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         accepts: Accepts::Switch,
         default: Value::Switch(true),
         live: true,
+        relevant: Some(("critic", &["sampled"])),
     },
     KnobSpec {
         name: "alpha",
@@ -320,6 +328,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(20.0),
         live: true,
+        relevant: None,
     },
     KnobSpec {
         name: "schedule",
@@ -329,6 +338,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         accepts: Accepts::Choice(SCHEDULE_CHOICES),
         default: Value::Name("constant"),
         live: true,
+        relevant: None,
     },
     KnobSpec {
         name: "tau",
@@ -344,6 +354,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(100.0),
         live: true,
+        relevant: Some(("schedule", &["shrinking"])),
     },
     KnobSpec {
         name: "episodes",
@@ -359,6 +370,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(1.0),
         live: true,
+        relevant: Some(("critic", &["sampled"])),
     },
     KnobSpec {
         name: "horizon",
@@ -374,6 +386,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(DEFAULT_HORIZON as f64),
         live: true,
+        relevant: Some(("critic", &["sampled"])),
     },
     KnobSpec {
         name: "seed",
@@ -389,6 +402,7 @@ pub const KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(1.0),
         live: true,
+        relevant: Some(("critic", &["sampled"])),
     },
 ];
 
@@ -471,7 +485,7 @@ impl KnobSpec {
                     Err(self.refuse(x))
                 }
             }
-            (_, other) => Err(self.refuse(format!("{other:?}"))),
+            (_, other) => Err(self.refuse(value_text(other))),
         }
     }
 
@@ -582,7 +596,7 @@ impl Change {
             Value::Number(x) => x,
             _ => f64::NAN,
         };
-        let bad = || spec.refuse(format!("{v:?}"));
+        let bad = || spec.refuse(value_text(v));
         Ok(match knob {
             Knob::Critic => Change::Critic(Critic::from_name(name(v)).map_err(|_| bad())?),
             Knob::CriticFeatures => {

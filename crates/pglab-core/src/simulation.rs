@@ -124,6 +124,25 @@ impl Event {
     }
 }
 
+/// A recipe being replayed: the edits still to apply and the step count to reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    changes: Vec<(u64, Edit)>,
+    next: usize,
+    steps: u64,
+}
+
+impl Replay {
+    /// Steps left when the run's clock is at `clock`.
+    pub fn remaining(&self, clock: u64) -> u64 {
+        self.steps.saturating_sub(clock)
+    }
+    /// The step count the replay reaches.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+}
+
 /// A policy-gradient run on one world.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -402,6 +421,14 @@ impl Simulation {
     /// Rebuild a run by replaying its recipe: the same bits as the original, generator
     /// included. Fails on an invalid recipe or a refused step.
     pub fn from_recipe(recipe: &Recipe) -> Result<Self> {
+        let (mut sim, mut replay) = Simulation::start_replay(recipe)?;
+        sim.replay(&mut replay, u64::MAX)?;
+        Ok(sim)
+    }
+
+    /// Begin replaying a recipe a few steps at a time (so a page can stay responsive): the
+    /// run at its start, and the replay to pass to [`Simulation::replay`].
+    pub fn start_replay(recipe: &Recipe) -> Result<(Self, Replay)> {
         recipe.validate()?;
         let world = World::new(recipe.world.clone())?;
         let mut sim = Simulation::new(world, recipe.features, recipe.start)?;
@@ -413,16 +440,37 @@ impl Simulation {
                 seed: recipe.start.seed,
             });
         }
-        let mut pending = recipe.changes.iter().peekable();
-        for k in 0..=recipe.steps {
-            while let Some(&(_, edit)) = pending.next_if(|(at, _)| *at == k) {
-                sim.apply(edit)?;
-            }
-            if k < recipe.steps {
-                sim.step()?;
-            }
+        let mut replay = Replay {
+            changes: recipe.changes.clone(),
+            next: 0,
+            steps: recipe.steps,
+        };
+        sim.apply_due(&mut replay)?;
+        Ok((sim, replay))
+    }
+
+    /// Take up to `max_steps` more steps of a replay, applying each edit at its step;
+    /// returns how many steps remain (0 when the replay is done).
+    pub fn replay(&mut self, replay: &mut Replay, max_steps: u64) -> Result<u64> {
+        let mut taken = 0;
+        while self.clock < replay.steps && taken < max_steps {
+            self.step()?;
+            taken += 1;
+            self.apply_due(replay)?;
         }
-        Ok(sim)
+        Ok(replay.remaining(self.clock))
+    }
+
+    /// Apply the replay's edits timed at the current clock.
+    fn apply_due(&mut self, replay: &mut Replay) -> Result<()> {
+        while let Some(&(at, edit)) = replay.changes.get(replay.next) {
+            if at != self.clock {
+                break;
+            }
+            self.apply(edit)?;
+            replay.next += 1;
+        }
+        Ok(())
     }
 
     /// Apply one edit through its setter (so it is logged and recorded again).

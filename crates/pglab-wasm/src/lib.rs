@@ -14,8 +14,6 @@ use wasm_bindgen::prelude::*;
 mod input;
 mod view;
 
-pub use view::Snapshot;
-
 use input::{number, text, whole};
 
 /// Install the panic hook once, so an internal bug shows as a readable console error.
@@ -69,10 +67,7 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
         )?,
     };
     let read = core::Recipe::from_query(&query, &known, max_steps);
-    view::to_js(&view::LinkView {
-        recipe: read.recipe.map(|r| r.to_json()),
-        notices: read.notices,
-    })
+    view::to_js(&view::link(read.recipe.map(|r| r.to_json()), &read.notices))
 }
 
 /// A simulation handle.
@@ -80,12 +75,15 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
 pub struct Simulation {
     inner: core::Simulation,
     selected: Option<usize>,
+    /// A replay still under way (see [`Simulation::start_replay`]).
+    replay: Option<core::Replay>,
 }
 
 fn wrap(inner: core::Simulation) -> Simulation {
     Simulation {
         inner,
         selected: None,
+        replay: None,
     }
 }
 
@@ -113,6 +111,45 @@ impl Simulation {
         core::Simulation::from_recipe(&recipe)
             .map(wrap)
             .map_err(js_err)
+    }
+
+    /// Begin replaying a run description (JSON text) without taking its steps yet: the run
+    /// at its start. Then call `replay(n)` until it returns 0, so a long replay can run in
+    /// chunks between frames (with a progress bar and a way to stop). The state after all
+    /// chunks is the same, bit for bit, as `fromRecipe`.
+    #[wasm_bindgen(js_name = startReplay)]
+    pub fn start_replay(recipe: JsValue) -> Result<Simulation, JsError> {
+        let json = text("the run description", &recipe, MAX_TEXT)?;
+        let recipe = core::Recipe::from_json(&json).map_err(js_err)?;
+        let (inner, replay) = core::Simulation::start_replay(&recipe).map_err(js_err)?;
+        Ok(Simulation {
+            inner,
+            selected: None,
+            replay: Some(replay),
+        })
+    }
+
+    /// Take up to `n` more steps of the replay begun by `startReplay`; returns how many
+    /// remain (0 when it is done, and always 0 for a run that is not replaying). A refused
+    /// step throws and ends the replay where it stopped.
+    pub fn replay(&mut self, n: JsValue) -> Result<f64, JsError> {
+        let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
+        let Some(mut replay) = self.replay.take() else {
+            return Ok(0.0);
+        };
+        let left = self.inner.replay(&mut replay, n).map_err(js_err)?;
+        if left > 0 {
+            self.replay = Some(replay);
+        }
+        Ok(left as f64)
+    }
+
+    /// Steps the replay still has to take (0 when not replaying).
+    #[wasm_bindgen(js_name = replayRemaining)]
+    pub fn replay_remaining(&self) -> f64 {
+        self.replay
+            .as_ref()
+            .map_or(0.0, |r| r.remaining(self.inner.clock()) as f64)
     }
 
     /// A new run from theta = 0 with this run's current settings, and `name` (`world` or
@@ -158,8 +195,12 @@ impl Simulation {
 
     /// Take `n` steps (a whole number, 0 to 1000000) and return how many were taken. A
     /// refused step (it would make theta non-finite) throws; the steps before it are kept.
+    ///
+    /// Stepping, setting a knob, resetting or a new sample ends a replay under way (the run
+    /// keeps the steps it replayed).
     pub fn step(&mut self, n: JsValue) -> Result<f64, JsError> {
         let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
+        self.replay = None;
         for taken in 0..n {
             if let Err(e) = self.inner.step() {
                 return Err(JsError::new(&format!(
@@ -200,11 +241,13 @@ impl Simulation {
             }
         };
         let change = core::Change::new(knob, v).map_err(js_err)?;
+        self.replay = None;
         self.inner.set(change).map_err(js_err)
     }
 
     /// theta back to 0, the step count to 0, the episode stream to the start of its seed.
     pub fn reset(&mut self) {
+        self.replay = None;
         self.inner.reset();
     }
 
@@ -215,6 +258,7 @@ impl Simulation {
         getrandom::getrandom(&mut bytes)
             .map_err(|e| JsError::new(&format!("no entropy for a new sample: {e}")))?;
         let seed = u64::from(u32::from_le_bytes(bytes));
+        self.replay = None;
         self.inner.new_sample(seed).map_err(js_err)?;
         Ok(seed as f64)
     }
@@ -246,7 +290,7 @@ impl Simulation {
             true => 0,
             false => whole("eventsAfter", &events_after, 0.0, 9_007_199_254_740_991.0)?,
         };
-        view::to_js(&Snapshot::new(&self.inner, self.selected, after))
+        view::to_js(&view::snapshot(&self.inner, self.selected, after))
     }
 
     /// The largest |theta_self - theta_other| over all entries (0 for identical runs).

@@ -1,379 +1,262 @@
-//! The plain view models handed to JavaScript. Field names are camelCase for the page.
+//! The plain view models handed to JavaScript, written as the core's JSON and parsed by the
+//! browser's `JSON.parse` (smaller than a serde serializer in the module, and as fast).
+//! Field names are camelCase for the page.
 
 use pglab_core as core;
-use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use core::json::Value as J;
 use core::settings::{Accepts, Value, KNOBS, LIVE_KNOBS};
 use core::{CellKind, N_ACTIONS};
 
-pub(crate) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    // Plain objects, not Maps, so the page can read fields directly.
-    let ser = serde_wasm_bindgen::Serializer::json_compatible();
-    value
-        .serialize(&ser)
-        .map_err(|e| JsError::new(&format!("could not build the view model: {e}")))
+pub(crate) fn to_js(value: &J) -> Result<JsValue, JsError> {
+    js_sys::JSON::parse(&core::json::write(value))
+        .map_err(|_| JsError::new("could not build the view model"))
 }
 
-/// What `readLink` returns.
-#[derive(Serialize)]
-pub struct LinkView {
-    /// The run description as JSON text, or `null`.
-    pub recipe: Option<String>,
-    /// One sentence per ignored part.
-    pub notices: Vec<String>,
+fn obj(fields: Vec<(&str, J)>) -> J {
+    J::Object(
+        fields
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
+    )
+}
+fn num(x: f64) -> J {
+    J::Number(x)
+}
+fn text(s: &str) -> J {
+    J::String(s.to_string())
+}
+fn opt(x: Option<f64>) -> J {
+    x.map_or(J::Null, J::Number)
+}
+fn nums(v: &[f64]) -> J {
+    J::Array(v.iter().map(|&x| J::Number(x)).collect())
+}
+fn list<T>(items: impl IntoIterator<Item = T>, f: impl Fn(T) -> J) -> J {
+    J::Array(items.into_iter().map(f).collect())
 }
 
-/// A knob value as JavaScript sees it: a string, a boolean or a number.
-#[derive(Serialize, Clone, Copy)]
-#[serde(untagged)]
-pub enum ValueView {
-    Name(&'static str),
-    Switch(bool),
-    Number(f64),
+/// What `readLink` returns: `{recipe, notices}`.
+pub fn link(recipe: Option<String>, notices: &[String]) -> J {
+    obj(vec![
+        ("recipe", recipe.map_or(J::Null, J::String)),
+        ("notices", list(notices, |n| text(n))),
+    ])
 }
 
-impl From<Value> for ValueView {
-    fn from(v: Value) -> Self {
-        match v {
-            Value::Name(n) => ValueView::Name(n),
-            Value::Switch(b) => ValueView::Switch(b),
-            Value::Number(x) => ValueView::Number(x),
-        }
+/// A knob value: a string, a boolean or a number.
+fn value(v: Value) -> J {
+    match v {
+        Value::Name(n) => text(n),
+        Value::Switch(b) => J::Bool(b),
+        Value::Number(x) => num(x),
     }
 }
 
 /// The live settings, by the knob table's names.
-fn settings(s: &core::Settings) -> Vec<(&'static str, ValueView)> {
-    LIVE_KNOBS
-        .iter()
-        .map(|&k| (k.spec().name, s.get(k).into()))
-        .collect()
+fn settings(s: &core::Settings) -> J {
+    J::Object(
+        LIVE_KNOBS
+            .iter()
+            .map(|&k| (k.spec().name.to_string(), value(s.get(k))))
+            .collect(),
+    )
 }
 
-/// Serialise a list of (name, value) pairs as one object.
-struct Fields(Vec<(&'static str, ValueView)>);
-
-impl Serialize for Fields {
-    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut m = ser.serialize_map(Some(self.0.len()))?;
-        for (k, v) in &self.0 {
-            m.serialize_entry(k, v)?;
-        }
-        m.end()
-    }
+/// The presets for menus: `[{name, title, story, world, features, settings}]`.
+pub fn presets() -> J {
+    list(&core::PRESETS, |p| {
+        obj(vec![
+            ("name", text(p.name)),
+            ("title", text(p.title)),
+            ("story", text(p.story)),
+            ("world", text(p.world)),
+            ("features", text(p.features.name())),
+            ("settings", settings(&p.settings)),
+        ])
+    })
 }
 
-/// A preset for menus.
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct PresetView {
-    name: &'static str,
-    title: &'static str,
-    story: &'static str,
-    world: &'static str,
-    features: &'static str,
-    /// The starting settings, by knob name (`critic`, `critic_features`, `alpha`, ...).
-    settings: Fields,
-}
-
-pub fn presets() -> Vec<PresetView> {
-    core::PRESETS
-        .iter()
-        .map(|p| PresetView {
-            name: p.name,
-            title: p.title,
-            story: p.story,
-            world: p.world,
-            features: p.features.name(),
-            settings: Fields(settings(&p.settings)),
-        })
-        .collect()
-}
-
-/// A choice of a menu.
-#[derive(Serialize)]
-pub struct ChoiceView {
-    value: &'static str,
-    label: &'static str,
-}
-
-/// A row of the knob table.
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct KnobView {
-    name: &'static str,
-    key: &'static str,
-    label: &'static str,
-    help: &'static str,
-    live: bool,
-    /// "choice", "switch" or "number".
-    kind: &'static str,
-    choices: Vec<ChoiceView>,
-    min: Option<f64>,
-    max: Option<f64>,
-    open_min: bool,
-    whole: bool,
-    /// `[min, max, step]` of the page's slider; step 0 means a logarithmic slider.
-    slider: Option<[f64; 3]>,
-    default: ValueView,
-    /// What it accepts, in words.
-    expected: String,
-}
-
-pub fn knobs() -> Vec<KnobView> {
-    KNOBS
-        .iter()
-        .map(|k| {
-            let (kind, choices, range) = match k.accepts {
-                Accepts::Choice(list) => (
-                    "choice",
-                    list.iter()
-                        .map(|&(value, label)| ChoiceView { value, label })
-                        .collect(),
-                    None,
-                ),
-                Accepts::Switch => ("switch", Vec::new(), None),
-                Accepts::Number {
-                    min,
-                    max,
-                    open_min,
-                    whole,
-                    slider,
-                } => (
-                    "number",
-                    Vec::new(),
-                    Some((min, max, open_min, whole, slider)),
-                ),
-            };
-            KnobView {
-                name: k.name,
-                key: k.key,
-                label: k.label,
-                help: k.help,
-                live: k.live,
-                kind,
-                choices,
-                min: range.map(|r| r.0),
-                max: range.map(|r| r.1),
-                open_min: range.is_some_and(|r| r.2),
-                whole: range.is_some_and(|r| r.3),
-                slider: range.and_then(|r| r.4).map(|(a, b, c)| [a, b, c]),
-                default: k.default.into(),
-                expected: k.expected(),
-            }
-        })
-        .collect()
-}
-
-/// One cell of the grid.
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct CellView {
-    row: usize,
-    col: usize,
-    /// "open", "swapped", "wall" or "terminal".
-    kind: &'static str,
-    /// A terminal's name and reward.
-    name: Option<String>,
-    reward: Option<f64>,
-    /// pi(a|s) for up, right, down, left (empty for non-live cells).
-    probs: Vec<f64>,
-    /// A(s, a) in the same order.
-    adv: Vec<f64>,
-    /// Q(s, a) in the same order.
-    q: Vec<f64>,
-    v: f64,
-    d: f64,
-}
-
-/// A terminal, for legends.
-#[derive(Serialize)]
-pub struct TerminalView {
-    row: usize,
-    col: usize,
-    reward: f64,
-    name: String,
-}
-
-/// A log line.
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct EventView {
-    step: u64,
-    /// "loaded", "optimal", "changed", "reset" or "new-sample".
-    kind: &'static str,
-    message: String,
-}
-
-/// The return curve as parallel arrays.
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct HistoryView {
-    steps: Vec<u64>,
-    returns: Vec<f64>,
-    /// `null` where undefined.
-    alignments: Vec<Option<f64>>,
-}
-
-/// Everything the page draws.
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Snapshot {
-    rows: usize,
-    cols: usize,
-    start: [usize; 2],
-    gamma: f64,
-    step_reward: f64,
-    /// The built-in world's name (`classic`, `corridor`), or `null` for a world of its own.
-    world: Option<&'static str>,
-    terminals: Vec<TerminalView>,
-    cells: Vec<CellView>,
-    /// The policy's feature set and K.
-    features: &'static str,
-    parameters: usize,
-    /// Index into `cells` of the inspected cell.
-    selected: Option<usize>,
-    /// The current critic's centred values f_w(s, a) at the selected cell (the fit the next
-    /// step uses), `null` without a selection or without a fit.
-    selected_fw: Option<Vec<f64>>,
-    step: u64,
-    /// Steps since the start, across resets.
-    clock: u64,
-    /// J(theta) now.
-    ret: f64,
-    /// J*.
-    optimal: f64,
-    reached_optimal: bool,
-    /// cos(g_hat, g*) of the last step; `null` before the first step or when undefined.
-    alignment: Option<f64>,
-    /// The last step's critic error, `null` without a fit.
-    critic_error: Option<f64>,
-    /// alpha_k of the last step (the current alpha before any step).
-    step_size: f64,
-    /// |g*| at the current theta.
-    grad_norm: f64,
-    /// The critic the last step used (the current one before any step).
-    last_critic: &'static str,
-    /// The current settings by knob name.
-    settings: Fields,
-    preset: Option<&'static str>,
-    history: HistoryView,
-    /// The kept events (at most 200), oldest first, less those the caller has seen.
-    events: Vec<EventView>,
-    /// How many events were ever logged; pass it back as `eventsAfter`.
-    events_total: u64,
-}
-
-impl Snapshot {
-    /// The view of `sim`; `events_after` of the events ever logged are left out (the caller
-    /// has them already).
-    pub(crate) fn new(sim: &core::Simulation, selected: Option<usize>, events_after: u64) -> Self {
-        let world = sim.world();
-        let eval = sim.evaluation();
-        let policy = sim.policy();
-        let cells = (0..world.n_states())
-            .map(|s| {
-                let c = world.cell(s);
-                let live = world.is_live(s);
-                let pick = |v: &[f64]| -> Vec<f64> {
-                    if live {
-                        v[s * N_ACTIONS..(s + 1) * N_ACTIONS].to_vec()
-                    } else {
-                        Vec::new()
-                    }
-                };
-                let (kind, terminal) = match world.kind(s) {
-                    CellKind::Open => ("open", None),
-                    CellKind::Swapped => ("swapped", None),
-                    CellKind::Wall => ("wall", None),
-                    CellKind::Terminal(i) => ("terminal", world.terminals().get(i)),
-                };
-                CellView {
-                    row: c.row,
-                    col: c.col,
-                    kind,
-                    name: terminal.map(|t| t.name.clone()),
-                    reward: terminal.map(|t| t.reward),
-                    probs: pick(policy.probs()),
-                    adv: pick(&eval.adv),
-                    q: pick(&eval.q),
-                    v: eval.v[s],
-                    d: eval.d[s],
-                }
-            })
-            .collect();
-        let selected_fw = selected.filter(|&s| world.is_live(s)).and_then(|s| {
-            sim.critic_fit()
-                .map(|fit| fit.f[s * N_ACTIONS..(s + 1) * N_ACTIONS].to_vec())
-        });
-        let points = sim.history().points();
-        let history = HistoryView {
-            steps: points.iter().map(|p| p.step).collect(),
-            returns: points.iter().map(|p| p.ret).collect(),
-            alignments: points.iter().map(|p| p.alignment).collect(),
+/// The knob table: `[{name, key, label, help, live, kind, choices, min, max, openMin, whole,
+/// slider, when, default, expected}]`; `slider` is `[min, max, step]`, step 0 meaning
+/// logarithmic; `when` is `{knob, values}` (it matters only when that knob has one of those
+/// values) or `null` (it always matters).
+pub fn knobs() -> J {
+    list(&KNOBS, |k| {
+        let (kind, choices, range) = match k.accepts {
+            Accepts::Choice(c) => (
+                "choice",
+                list(c, |&(v, l)| {
+                    obj(vec![("value", text(v)), ("label", text(l))])
+                }),
+                None,
+            ),
+            Accepts::Switch => ("switch", J::Array(Vec::new()), None),
+            Accepts::Number {
+                min,
+                max,
+                open_min,
+                whole,
+                slider,
+            } => (
+                "number",
+                J::Array(Vec::new()),
+                Some((min, max, open_min, whole, slider)),
+            ),
         };
-        let total = sim.events_total();
-        let kept = sim.events().count() as u64;
-        // The first kept event's ordinal among all events ever logged.
-        let first = total.saturating_sub(kept);
-        let skip = events_after.saturating_sub(first).min(kept) as usize;
-        let events = sim
-            .events()
-            .skip(skip)
-            .map(|e| EventView {
-                step: e.step,
-                kind: match e.kind {
-                    core::EventKind::Loaded { .. } => "loaded",
-                    core::EventKind::ReachedOptimal { .. } => "optimal",
-                    core::EventKind::Changed { .. } => "changed",
-                    core::EventKind::Reset => "reset",
-                    core::EventKind::NewSample { .. } => "new-sample",
-                },
-                message: e.message(),
-            })
-            .collect();
-        let s = sim.settings();
-        let last = sim.last_record();
-        let start = world.start();
-        Snapshot {
-            rows: world.rows(),
-            cols: world.cols(),
-            start: [start.row, start.col],
-            gamma: world.gamma(),
-            step_reward: world.step_reward(),
-            world: world.spec().builtin_name(),
-            terminals: world
-                .terminals()
-                .iter()
-                .map(|t| TerminalView {
-                    row: t.at.row,
-                    col: t.at.col,
-                    reward: t.reward,
-                    name: t.name.clone(),
-                })
-                .collect(),
-            cells,
-            features: sim.features().set().name(),
-            parameters: sim.features().dim(),
-            selected,
-            selected_fw,
-            step: sim.step_count(),
-            clock: sim.clock(),
-            ret: sim.ret(),
-            optimal: sim.optimal_return(),
-            reached_optimal: sim.reached_optimal(),
-            alignment: last.and_then(|r| r.alignment),
-            critic_error: last.and_then(|r| r.critic_error),
-            step_size: last.map_or(s.step_size(sim.step_count()), |r| r.step_size),
-            grad_norm: core::estimators::norm(sim.gradient()),
-            last_critic: last.map_or(s.critic, |r| r.critic).name(),
-            settings: Fields(settings(s)),
-            preset: sim.preset().map(|p| p.name),
-            history,
-            events,
-            events_total: total,
-        }
-    }
+        obj(vec![
+            ("name", text(k.name)),
+            ("key", text(k.key)),
+            ("label", text(k.label)),
+            ("help", text(k.help)),
+            ("live", J::Bool(k.live)),
+            ("kind", text(kind)),
+            ("choices", choices),
+            ("min", opt(range.map(|r| r.0))),
+            ("max", opt(range.map(|r| r.1))),
+            ("openMin", J::Bool(range.is_some_and(|r| r.2))),
+            ("whole", J::Bool(range.is_some_and(|r| r.3))),
+            (
+                "slider",
+                range
+                    .and_then(|r| r.4)
+                    .map_or(J::Null, |(a, b, c)| nums(&[a, b, c])),
+            ),
+            (
+                "when",
+                k.relevant.map_or(J::Null, |(knob, values)| {
+                    obj(vec![
+                        ("knob", text(knob)),
+                        ("values", list(values, |v| text(v))),
+                    ])
+                }),
+            ),
+            ("default", value(k.default)),
+            ("expected", text(&k.expected())),
+        ])
+    })
+}
+
+/// Everything the page draws: rows, cols, start, gamma, stepReward, world, terminals,
+/// cells (`{row, col, kind, name, reward, probs, adv, q, v, d}`), features, parameters,
+/// selected, selectedFw, step, clock, ret, optimal, reachedOptimal, alignment, criticError,
+/// stepSize, gradNorm, lastCritic, settings, preset, history, events, eventsTotal.
+///
+/// `events_after` of the events ever logged are left out (the caller has them already).
+pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_after: u64) -> J {
+    let world = sim.world();
+    let eval = sim.evaluation();
+    let policy = sim.policy();
+    let cells = list(0..world.n_states(), |s| {
+        let c = world.cell(s);
+        let live = world.is_live(s);
+        let pick = |v: &[f64]| {
+            if live {
+                nums(&v[s * N_ACTIONS..(s + 1) * N_ACTIONS])
+            } else {
+                J::Array(Vec::new())
+            }
+        };
+        let (kind, terminal) = match world.kind(s) {
+            CellKind::Open => ("open", None),
+            CellKind::Swapped => ("swapped", None),
+            CellKind::Wall => ("wall", None),
+            CellKind::Terminal(i) => ("terminal", world.terminals().get(i)),
+        };
+        obj(vec![
+            ("row", num(c.row as f64)),
+            ("col", num(c.col as f64)),
+            ("kind", text(kind)),
+            ("name", terminal.map_or(J::Null, |t| text(&t.name))),
+            ("reward", opt(terminal.map(|t| t.reward))),
+            ("probs", pick(policy.probs())),
+            ("adv", pick(&eval.adv)),
+            ("q", pick(&eval.q)),
+            ("v", num(eval.v[s])),
+            ("d", num(eval.d[s])),
+        ])
+    });
+    // The critic the next step uses, at the selected cell: its estimate of A there.
+    let selected_fw = selected
+        .filter(|&s| world.is_live(s))
+        .and_then(|s| {
+            sim.critic_fit()
+                .map(|fit| nums(&fit.f[s * N_ACTIONS..(s + 1) * N_ACTIONS]))
+        })
+        .unwrap_or(J::Null);
+    let points = sim.history().points();
+    let history = obj(vec![
+        ("steps", list(&points, |p| num(p.step as f64))),
+        ("returns", list(&points, |p| num(p.ret))),
+        ("alignments", list(&points, |p| opt(p.alignment))),
+    ]);
+    let total = sim.events_total();
+    let kept = sim.events().count() as u64;
+    // The first kept event's ordinal among all events ever logged.
+    let first = total.saturating_sub(kept);
+    let skip = events_after.saturating_sub(first).min(kept) as usize;
+    let events = list(sim.events().skip(skip), |e| {
+        let kind = match e.kind {
+            core::EventKind::Loaded { .. } => "loaded",
+            core::EventKind::ReachedOptimal { .. } => "optimal",
+            core::EventKind::Changed { .. } => "changed",
+            core::EventKind::Reset => "reset",
+            core::EventKind::NewSample { .. } => "new-sample",
+        };
+        obj(vec![
+            ("step", num(e.step as f64)),
+            ("kind", text(kind)),
+            ("message", text(&e.message())),
+        ])
+    });
+    let s = sim.settings();
+    let last = sim.last_record();
+    let start = world.start();
+    obj(vec![
+        ("rows", num(world.rows() as f64)),
+        ("cols", num(world.cols() as f64)),
+        ("start", nums(&[start.row as f64, start.col as f64])),
+        ("gamma", num(world.gamma())),
+        ("stepReward", num(world.step_reward())),
+        ("world", world.spec().builtin_name().map_or(J::Null, text)),
+        (
+            "terminals",
+            list(world.terminals(), |t| {
+                obj(vec![
+                    ("row", num(t.at.row as f64)),
+                    ("col", num(t.at.col as f64)),
+                    ("reward", num(t.reward)),
+                    ("name", text(&t.name)),
+                ])
+            }),
+        ),
+        ("cells", cells),
+        ("features", text(sim.features().set().name())),
+        ("parameters", num(sim.features().dim() as f64)),
+        ("selected", opt(selected.map(|s| s as f64))),
+        ("selectedFw", selected_fw),
+        ("step", num(sim.step_count() as f64)),
+        ("clock", num(sim.clock() as f64)),
+        ("ret", num(sim.ret())),
+        ("optimal", num(sim.optimal_return())),
+        ("reachedOptimal", J::Bool(sim.reached_optimal())),
+        ("alignment", opt(last.and_then(|r| r.alignment))),
+        ("criticError", opt(last.and_then(|r| r.critic_error))),
+        (
+            "stepSize",
+            num(last.map_or(s.step_size(sim.step_count()), |r| r.step_size)),
+        ),
+        ("gradNorm", num(core::estimators::norm(sim.gradient()))),
+        (
+            "lastCritic",
+            text(last.map_or(s.critic, |r| r.critic).name()),
+        ),
+        ("settings", settings(s)),
+        ("preset", sim.preset().map_or(J::Null, |p| text(p.name))),
+        ("history", history),
+        ("events", events),
+        ("eventsTotal", num(total as f64)),
+    ])
 }

@@ -320,3 +320,69 @@ fn the_knob_table_checks_every_setting() {
     }
     assert!(Change::new(Knob::Alpha, Value::Name("x")).is_err());
 }
+
+#[test]
+fn a_replay_in_chunks_equals_the_whole_replay() {
+    let mut sim = Simulation::from_preset("reinforce", None).unwrap();
+    sim.run(9).unwrap();
+    sim.set(Change::Baseline(false)).unwrap();
+    sim.run(4).unwrap();
+    sim.reset();
+    sim.run(6).unwrap();
+    let recipe = sim.recipe();
+    let (mut part, mut replay) = Simulation::start_replay(&recipe).unwrap();
+    assert_eq!(replay.remaining(part.clock()), 19);
+    let mut chunks = 0;
+    while part.replay(&mut replay, 4).unwrap() > 0 {
+        chunks += 1;
+    }
+    assert_eq!(chunks, 4);
+    assert_eq!(part.theta(), sim.theta());
+    assert_eq!(part.recipe(), recipe);
+    assert_eq!(part.step_count(), 6);
+}
+
+#[test]
+fn a_refused_step_leaves_theta_return_generator_and_log_as_they_were() {
+    // Fault injection by construction: the corridor (gamma = 1) with a huge sampled step
+    // drives the policy to one that never finishes, and the solve refuses it.
+    let settings = Settings {
+        critic: Critic::Sampled,
+        alpha: 1e6,
+        episodes: 2,
+        seed: 5,
+        ..Settings::default()
+    };
+    let mut sim = Simulation::new(World::corridor(), FeatureSet::Aliased, settings).unwrap();
+    let mut refused = None;
+    for _ in 0..50 {
+        let before = sim.clone();
+        match sim.step() {
+            Ok(_) => {}
+            Err(e) => {
+                refused = Some((before, e));
+                break;
+            }
+        }
+    }
+    let (before, e) = refused.expect("a step of alpha 1e6 in the corridor is refused");
+    assert!(
+        matches!(
+            e,
+            pglab_core::Error::Singular | pglab_core::Error::NonFinite(_)
+        ),
+        "{e}"
+    );
+    assert_eq!(sim.theta(), before.theta());
+    assert_eq!(sim.ret().to_bits(), before.ret().to_bits());
+    assert_eq!(sim.step_count(), before.step_count());
+    assert_eq!(sim.events_total(), before.events_total());
+    assert_eq!(sim.recipe(), before.recipe());
+    // The generator too: with a small step, both draw the same episodes from here on.
+    let (mut a, mut b) = (sim, before);
+    for s in [&mut a, &mut b] {
+        s.set(Change::Alpha(1e-6)).unwrap();
+    }
+    let (ra, rb) = (a.step().unwrap(), b.step().unwrap());
+    assert_eq!(ra.estimate, rb.estimate);
+}

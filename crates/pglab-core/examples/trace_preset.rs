@@ -1,3 +1,5 @@
+//! A preset with a chosen step size, printed every few steps (J, alignment, critic error,
+//! the start cell's policy): `cargo run --release -p pglab-core --example trace_preset -- PRESET ALPHA STEPS`.
 #![allow(missing_docs, clippy::unwrap_used)]
 use pglab_core::{Change, Simulation};
 fn main() {
