@@ -244,9 +244,12 @@ pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
     let mut col = Vec::with_capacity(k);
     let mut r = k;
     for j in 0..k {
-        let q = (j..k)
-            .max_by(|&x, &y| a[x * k + x].total_cmp(&a[y * k + y]))
-            .unwrap_or(j);
+        let mut q = j;
+        for x in j + 1..k {
+            if a[x * k + x] > a[q * k + q] {
+                q = x;
+            }
+        }
         if a[q * k + q] <= tol {
             r = j;
             break;
@@ -281,17 +284,25 @@ pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
         }
     }
     let l = |i: usize, j: usize| a[i * k + j];
+    // U = L11^T, row-major, so both triangular solves read contiguous rows.
+    let mut u = vec![0.0; r * r];
+    for i in 0..r {
+        for t in i..r {
+            u[i * r + t] = l(t, i);
+        }
+    }
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>();
     // L11 y = (P b)_1, then L11^T z = y.
     let forward = |v: &mut [f64]| {
         for i in 0..r {
-            let s: f64 = (0..i).map(|t| l(i, t) * v[t]).sum();
+            let s = dot(&a[i * k..i * k + i], &v[..i]);
             v[i] = (v[i] - s) / l(i, i);
         }
     };
     let backward = |v: &mut [f64]| {
         for i in (0..r).rev() {
-            let s: f64 = (i + 1..r).map(|t| l(t, i) * v[t]).sum();
-            v[i] = (v[i] - s) / l(i, i);
+            let s = dot(&u[i * r + i + 1..(i + 1) * r], &v[i + 1..r]);
+            v[i] = (v[i] - s) / u[i * r + i];
         }
     };
     let mut z: Vec<f64> = (0..r).map(|i| b[perm[i]]).collect();
