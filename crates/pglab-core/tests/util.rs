@@ -237,3 +237,40 @@ pub fn jacobi_eigen(mut a: Vec<f64>, n: usize) -> (Vec<f64>, Vec<f64>) {
     }
     (values, vecs)
 }
+
+/// A seeded random world: 4 to 7 rows and columns, a few walls, two to four terminals with
+/// rewards in [-1, 1], a swapped cell, a small step cost; gamma below 1 so any layout is valid.
+pub fn random_world(seed: u64) -> World {
+    use pglab_core::rng::{generator, uniform01};
+    let mut rng = generator(seed);
+    let mut pick = |n: usize| (uniform01(&mut rng) * n as f64) as usize;
+    let (rows, cols) = (4 + pick(4), 4 + pick(4));
+    let mut used = std::collections::HashSet::new();
+    let mut cell = |pick: &mut dyn FnMut(usize) -> usize| loop {
+        let c = Cell::new(pick(rows), pick(cols));
+        if used.insert(c) {
+            return c;
+        }
+    };
+    let start = cell(&mut pick);
+    let terminals = (0..2 + pick(3))
+        .map(|i| Terminal {
+            at: cell(&mut pick),
+            reward: pick(2001) as f64 / 1000.0 - 1.0,
+            name: format!("t{i}"),
+        })
+        .collect();
+    let walls = (0..pick(5)).map(|_| cell(&mut pick)).collect();
+    let swapped = vec![cell(&mut pick)];
+    World::new(WorldSpec {
+        rows,
+        cols,
+        start,
+        gamma: 0.85 + pick(100) as f64 / 1000.0,
+        step_reward: -(pick(5) as f64) / 100.0,
+        terminals,
+        walls,
+        swapped,
+    })
+    .unwrap()
+}

@@ -23,11 +23,13 @@ fn est(at: &At, critic: Critic, basis: Basis<'_>) -> pglab_core::Estimate {
     estimate(critic, at.oracle(), basis, opts(), &mut generator(0))
 }
 
-fn worlds() -> [(&'static str, World); 3] {
+fn worlds() -> [(&'static str, World); 5] {
     [
         ("classic", World::classic()),
         ("corridor", World::corridor()),
         ("walled", walled_world()),
+        ("random 1", random_world(1)),
+        ("random 2", random_world(2)),
     ]
 }
 
