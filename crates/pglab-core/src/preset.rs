@@ -75,7 +75,7 @@ const fn classic(
 }
 
 /// All presets, in menu order.
-pub const PRESETS: [Preset; 9] = [
+pub static PRESETS: [Preset; 9] = [
     classic(
         "true-gradient",
         "Follow the true gradient",

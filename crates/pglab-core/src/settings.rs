@@ -229,7 +229,7 @@ pub struct KnobSpec {
 }
 
 /// The estimators, for menus.
-pub const CRITIC_CHOICES: &[(&str, &str)] = &[
+pub static CRITIC_CHOICES: &[(&str, &str)] = &[
     ("true", "True gradient (exact Q)"),
     ("compatible", "Compatible critic"),
     ("incompatible", "Incompatible critic"),
@@ -238,14 +238,14 @@ pub const CRITIC_CHOICES: &[(&str, &str)] = &[
     ("sampled", "Sampled returns (REINFORCE)"),
 ];
 /// The policy feature sets, for menus.
-pub const FEATURE_CHOICES: &[(&str, &str)] = &[
+pub static FEATURE_CHOICES: &[(&str, &str)] = &[
     ("tabular", "Tabular"),
     ("rowcol", "Rows and columns"),
     ("coords", "Coordinates"),
     ("aliased", "Aliased: every state looks the same"),
 ];
 /// The incompatible critic's bases, for menus.
-pub const CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
+pub static CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
     ("axes", "Axes (up = down, left = right)"),
     ("tabular", "Tabular, uncentred"),
     ("rowcol", "Rows and columns, uncentred"),
@@ -253,17 +253,17 @@ pub const CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
     ("aliased", "Aliased, uncentred"),
 ];
 /// The built-in worlds, for menus.
-pub const WORLD_CHOICES: &[(&str, &str)] =
+pub static WORLD_CHOICES: &[(&str, &str)] =
     &[("classic", "Classic 5 x 5"), ("corridor", "Short corridor")];
 /// The step-size schedules, for menus.
-pub const SCHEDULE_CHOICES: &[(&str, &str)] = &[
+pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
     ("constant", "Constant"),
     ("shrinking", "Shrinking: \u{3b1} / (1 + k / \u{3c4})"),
 ];
 
 /// The whole table: the run-level settings (world, features) first, then the live knobs in
 /// [`LIVE_KNOBS`] order.
-pub const KNOBS: [KnobSpec; 11] = [
+pub static KNOBS: [KnobSpec; 11] = [
     KnobSpec {
         name: "world",
         key: "world",
