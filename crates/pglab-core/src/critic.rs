@@ -252,7 +252,8 @@ pub fn fit_critic(
             }
         }
     }
-    let f = centre(world, policy, &raw);
+    let mut f = raw;
+    centre(world, policy, &mut f);
     let error = relative_error(world, policy, eval, &f);
     CriticFit { w, f, error }
 }
@@ -288,17 +289,16 @@ fn block_fit<const M: usize>(
     min_norm_psd_solve(&g, &b)
 }
 
-/// f(s, a) - sum_b pi(b|s) f(s, b) in every live state.
-fn centre(world: &World, policy: &Policy, raw: &[f64]) -> Vec<f64> {
-    let mut f = vec![0.0; raw.len()];
+/// f(s, a) <- f(s, a) - sum_b pi(b|s) f(s, b) in every live state.
+fn centre(world: &World, policy: &Policy, f: &mut [f64]) {
     for &s in world.live_states() {
-        let row = &raw[s * N_ACTIONS..(s + 1) * N_ACTIONS];
-        let mean: f64 = (0..N_ACTIONS).map(|a| policy.prob(s, a) * row[a]).sum();
-        for a in 0..N_ACTIONS {
-            f[s * N_ACTIONS + a] = row[a] - mean;
+        let pi = policy.row(s);
+        let row = &mut f[s * N_ACTIONS..(s + 1) * N_ACTIONS];
+        let mean: f64 = row.iter().zip(&pi).map(|(x, p)| p * x).sum();
+        for x in row.iter_mut() {
+            *x -= mean;
         }
     }
-    f
 }
 
 /// sqrt(sum d pi (f - A)^2 / sum d pi A^2), `None` when the denominator is 0.

@@ -255,11 +255,16 @@ pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
             break;
         }
         if q != j {
-            // Swap rows and columns j and q: P G P^T, one transposition at a time.
-            for t in 0..k {
+            // Swap rows and columns j and q of the symmetric matrix held in its lower
+            // triangle (P G P^T one transposition at a time; only lower entries move).
+            a.swap(j * k + j, q * k + q);
+            for t in 0..j {
                 a.swap(j * k + t, q * k + t);
             }
-            for t in 0..k {
+            for t in j + 1..q {
+                a.swap(t * k + j, q * k + t);
+            }
+            for t in q + 1..k {
                 a.swap(t * k + j, t * k + q);
             }
             perm.swap(j, q);
@@ -269,16 +274,17 @@ pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
         for i in j + 1..k {
             a[i * k + j] /= root;
         }
-        // The trailing block loses the new column's outer product (kept symmetric); the
-        // column is copied out first so the inner loop runs over contiguous memory.
+        // The trailing block loses the new column's outer product, in its lower triangle
+        // only; the column is copied out first so the inner loop runs over contiguous memory.
         col.clear();
         col.extend((j + 1..k).map(|t| a[t * k + j]));
-        for (i, &li) in (j + 1..k).zip(col.iter()) {
+        for (n, &li) in col.iter().enumerate() {
             if li == 0.0 {
                 continue;
             }
-            let row = &mut a[i * k + j + 1..(i + 1) * k];
-            for (x, &lt) in row.iter_mut().zip(col.iter()) {
+            let i = j + 1 + n;
+            let row = &mut a[i * k + j + 1..=i * k + i];
+            for (x, &lt) in row.iter_mut().zip(&col[..=n]) {
                 *x -= li * lt;
             }
         }
