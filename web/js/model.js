@@ -1,10 +1,22 @@
 // The one facade over the WebAssembly binding (STYLE 16): nothing else on the page imports
 // pkg/. It loads the module once per page, reads the core's tables (presets, knobs), reads
 // links with the core's codec, and owns the `Simulation` handles. It holds no math: every
-// number comes from the core's snapshot. A call that can fail returns an error message
-// instead of throwing, and the handle keeps its last good state.
+// number comes from the core's snapshot.
+//
+// Handles: the raw wasm-bindgen handle lives in a private field of a facade `Simulation`,
+// so no other code can keep it past `free()`, forge one (the generated glue trusts a plain
+// `__wbg_ptr` property), or pass another object where a handle belongs. A call on a freed
+// or replaced handle throws "this simulation was freed"; never the glue's null-pointer error.
+// Arguments go to the binding as they are: it checks their type without coercion, so no
+// `valueOf`, `toString` or getter of the caller runs while a handle is in use.
+//
+// `SimModel` is one run for a widget: it swaps handles (freeing the old one) and turns every
+// failure into a returned message, so the run keeps its last good state.
 
 let ready = null;
+
+/** What a call on a freed (or replaced) handle says. */
+export const FREED = 'this simulation was freed';
 
 function message(e) {
   return e instanceof Error ? e.message : String(e);
@@ -15,7 +27,7 @@ export function loadCore() {
   if (!ready) {
     ready = import('../pkg/pglab_wasm.js').then(async (mod) => {
       await mod.default({ module_or_path: new URL('../pkg/pglab_wasm_bg.wasm', import.meta.url) });
-      return new Core(mod);
+      return new Core(mod, MINT);
     });
     // A failed load may be retried (e.g. after a network blip).
     ready.catch(() => {
@@ -25,13 +37,113 @@ export function loadCore() {
   return ready;
 }
 
-/** The stateless part of the module: its tables and its link codec. */
+/** Only this module makes handles and cores (the constructors check for it). */
+const MINT = Symbol('pglab facade');
+
+/**
+ * A simulation handle of the facade. Every method is the binding's, on a live handle; a
+ * freed one throws `FREED`. Methods that make a run (`restartWith`) return a new handle.
+ */
+export class Simulation {
+  #raw;
+
+  constructor(mint, raw) {
+    if (mint !== MINT) throw new TypeError('simulations come from the core: core.simulation(preset), core.fromRecipe(json) or core.startReplay(json)');
+    this.#raw = raw;
+  }
+
+  /** The raw handle of `s`, checking that `s` is one of ours and still live. */
+  static #live(s) {
+    if (typeof s !== 'object' || s === null || !(#raw in s)) throw new TypeError('not a pglab simulation');
+    if (!s.#raw) throw new Error(FREED);
+    return s.#raw;
+  }
+
+  /** Is `x` a handle of this facade (live or freed)? Runs no code of `x` (no Proxy trap). */
+  static is(x) {
+    return typeof x === 'object' && x !== null && #raw in x;
+  }
+
+  /** True once freed (or replaced by its model). */
+  get freed() {
+    return !this.#raw;
+  }
+
+  step(n) {
+    return Simulation.#live(this).step(n);
+  }
+  /** Take up to `n` more steps of a replay (see `core.startReplay`); returns the steps left. */
+  replay(n) {
+    return Simulation.#live(this).replay(n);
+  }
+  replayRemaining() {
+    return Simulation.#live(this).replayRemaining();
+  }
+  set(name, value) {
+    return Simulation.#live(this).set(name, value);
+  }
+  reset() {
+    return Simulation.#live(this).reset();
+  }
+  newSample() {
+    return Simulation.#live(this).newSample();
+  }
+  selectCell(row, col) {
+    return Simulation.#live(this).selectCell(row, col);
+  }
+  clearSelection() {
+    return Simulation.#live(this).clearSelection();
+  }
+  /** A new run from theta = 0 with this run's settings and `name` (world, features) set. */
+  restartWith(name, value) {
+    return new Simulation(MINT, Simulation.#live(this).restartWith(name, value));
+  }
+  link() {
+    return Simulation.#live(this).link();
+  }
+  recipe() {
+    return Simulation.#live(this).recipe();
+  }
+  snapshot(eventsAfter) {
+    return Simulation.#live(this).snapshot(eventsAfter);
+  }
+  theta() {
+    return Simulation.#live(this).theta();
+  }
+  stepCount() {
+    return Simulation.#live(this).stepCount();
+  }
+  clock() {
+    return Simulation.#live(this).clock();
+  }
+
+  /** The largest |theta_this - theta_other| against another live simulation of ours. */
+  maxThetaDiff(other) {
+    const raw = Simulation.#live(this);
+    if (typeof other !== 'object' || other === null || !(#raw in other)) throw new TypeError('maxThetaDiff takes another pglab simulation');
+    if (!other.#raw) throw new Error(`the other ${FREED.slice(5)}`);
+    return raw.maxThetaDiff(other.#raw);
+  }
+
+  /** Free the wasm memory; later calls throw `FREED`. Freeing twice does nothing. */
+  free() {
+    if (typeof this !== 'object' || this === null || !(#raw in this)) throw new TypeError('not a pglab simulation');
+    const raw = this.#raw;
+    this.#raw = null;
+    raw?.free();
+  }
+}
+
+/** The stateless part of the module: its tables, its link codec, and new handles. */
 export class Core {
-  constructor(mod) {
-    this.mod = mod;
+  #mod;
+
+  constructor(mod, mint) {
+    if (mint !== MINT) throw new TypeError('the core comes from loadCore()');
+    this.#mod = mod;
     /** [{name, title, story, world, features, settings}], in menu order. */
     this.presets = mod.presets();
-    /** The knob table: [{name, key, label, help, live, kind, choices, slider, ...}]. */
+    /** The knob table: [{name, key, label, help, live, kind, choices, slider, when, ...}]. */
     this.knobs = mod.knobs();
     this.byName = new Map(this.knobs.map((k) => [k.name, k]));
   }
@@ -47,7 +159,7 @@ export class Core {
 
   /** A knob's label on the page (its name when the table has no such knob). */
   label(name) {
-    return this.knob(name)?.label ?? name;
+    return this.knob(name)?.label ?? String(name);
   }
 
   /** The label of a choice of a knob (the value itself when the table has no such choice). */
@@ -60,11 +172,27 @@ export class Core {
    * description (JSON text) or null when the query names no run. Never throws.
    */
   readLink(query, knownKeys = [], maxSteps = undefined) {
+    if (typeof query !== 'string') return { recipe: null, notices: ['the link must be text'] };
     try {
-      return this.mod.readLink(String(query ?? ''), knownKeys, maxSteps);
+      return this.#mod.readLink(query, knownKeys, maxSteps);
     } catch (e) {
       return { recipe: null, notices: [message(e)] };
     }
+  }
+
+  /** A new run of the named preset (`seed` optional). Throws on a bad name or seed. */
+  simulation(preset, seed = undefined) {
+    return new Simulation(MINT, new this.#mod.Simulation(preset, seed));
+  }
+
+  /** A run rebuilt from its description (JSON text), all steps taken. Throws on a bad one. */
+  fromRecipe(json) {
+    return new Simulation(MINT, this.#mod.Simulation.fromRecipe(json));
+  }
+
+  /** A run at the start of its description, to be replayed with `replay(n)` in chunks. */
+  startReplay(json) {
+    return new Simulation(MINT, this.#mod.Simulation.startReplay(json));
   }
 
   /** A model with no run loaded yet. */
@@ -75,43 +203,70 @@ export class Core {
 
 /** One run: a `Simulation` handle and the bookkeeping to read it cheaply. */
 export class SimModel {
+  #sim = null;
+  #destroyed = false;
+
   constructor(core) {
     this.core = core;
-    this.sim = null;
     this.eventsSeen = 0;
     this.generation = 0; // bumps whenever a new handle replaces the old one
     this.lastGeneration = -1;
   }
 
+  /** The current handle (a facade `Simulation`), or null before a load and after destroy. */
+  get sim() {
+    return this.#sim;
+  }
+
+  /** Why nothing can be done, or null when a run is loaded. */
+  #why() {
+    if (this.#destroyed) return FREED;
+    return this.#sim ? null : 'no simulation loaded';
+  }
+
   /** Load a preset; on error the old run stays. */
   load(name) {
-    return this.replace(() => new this.core.mod.Simulation(String(name)));
+    return this.replace(() => this.core.simulation(name));
   }
 
   /** Rebuild a run from its description (JSON text); on error the old run stays. */
   loadRecipe(json) {
-    return this.replace(() => this.core.mod.Simulation.fromRecipe(json));
+    return this.replace(() => this.core.fromRecipe(json));
+  }
+
+  /** Begin replaying a run description; take its steps with `replay(n)`. */
+  startReplay(json) {
+    return this.replace(() => this.core.startReplay(json));
   }
 
   /** Swap in the handle `make()` builds, freeing the old one; a throw keeps the old run. */
   replace(make) {
+    if (this.#destroyed) return FREED;
+    let next;
     try {
-      const next = make();
-      this.sim?.free();
-      this.sim = next;
-      this.eventsSeen = 0;
-      this.generation += 1;
-      return null;
+      next = make();
     } catch (e) {
       return message(e);
     }
+    if (!Simulation.is(next)) return 'a model holds only simulations made by the core';
+    if (this.#destroyed) {
+      // make() ran code that destroyed this model: do not bring it back.
+      next.free();
+      return FREED;
+    }
+    this.#sim?.free();
+    this.#sim = next;
+    this.eventsSeen = 0;
+    this.generation += 1;
+    return null;
   }
 
   /** Call `fn(sim)`; a thrown error becomes the returned message. */
   attempt(fn) {
-    if (!this.sim) return 'no simulation loaded';
+    const why = this.#why();
+    if (why) return why;
     try {
-      fn(this.sim);
+      fn(this.#sim);
       return null;
     } catch (e) {
       return message(e);
@@ -127,8 +282,9 @@ export class SimModel {
   set(name, value) {
     const knob = this.core.knob(name);
     if (knob && !knob.live) {
-      if (!this.sim) return 'no simulation loaded';
-      const sim = this.sim;
+      const why = this.#why();
+      if (why) return why;
+      const sim = this.#sim;
       return this.replace(() => sim.restartWith(name, value));
     }
     return this.attempt((sim) => sim.set(name, value));
@@ -143,38 +299,61 @@ export class SimModel {
   newSample() {
     return this.attempt((sim) => sim.newSample());
   }
+
+  /** Take up to `n` steps of the replay under way (nothing when none is). */
+  replay(n) {
+    return this.attempt((sim) => sim.replay(n));
+  }
+
+  /** Steps the replay under way still has to take (0 when none is). */
+  get replayLeft() {
+    return this.#sim ? this.#sim.replayRemaining() : 0;
+  }
+
   /** Select `[row, col]` for the inspector, or clear the selection with null. */
   select(cell) {
-    return this.attempt((sim) => (cell ? sim.selectCell(cell[0], cell[1]) : sim.clearSelection()));
+    let row;
+    let col;
+    try {
+      // Read the cell before the handle: a getter on it runs no code while the handle is in use.
+      if (cell !== null && cell !== undefined) [row, col] = [cell[0], cell[1]];
+    } catch (e) {
+      return message(e);
+    }
+    return this.attempt((sim) => (cell !== null && cell !== undefined ? sim.selectCell(row, col) : sim.clearSelection()));
   }
 
   /** The permalink query of the run (no '?'), or "" when nothing is loaded. */
   link() {
-    return this.sim ? this.sim.link() : '';
+    return this.#sim ? this.#sim.link() : '';
   }
 
   /** The run description as the core's JSON text, or null. */
   recipe() {
-    return this.sim ? this.sim.recipe() : null;
+    return this.#sim ? this.#sim.recipe() : null;
   }
 
   /** theta, a Float64Array copy (empty when nothing is loaded). */
   theta() {
-    return this.sim ? this.sim.theta() : new Float64Array(0);
+    return this.#sim ? this.#sim.theta() : new Float64Array(0);
   }
 
-  /** The largest |theta_a - theta_b| against another model, or null when K differs. */
+  /**
+   * The largest |theta_a - theta_b| against another model, or null when there is nothing to
+   * compare (a model without a run, not a model, or a different number of parameters).
+   */
   maxThetaDiff(other) {
-    if (!this.sim || !other?.sim) return null;
+    if (typeof other !== 'object' || other === null || !(#sim in other)) return null;
+    if (!this.#sim || !other.#sim) return null;
     try {
-      return this.sim.maxThetaDiff(other.sim);
+      return this.#sim.maxThetaDiff(other.#sim);
     } catch {
       return null;
     }
   }
 
   get stepCount() {
-    return this.sim ? this.sim.stepCount() : 0;
+    return this.#sim ? this.#sim.stepCount() : 0;
   }
 
   /**
@@ -183,16 +362,20 @@ export class SimModel {
    * world may have changed).
    */
   view() {
+    const why = this.#why();
+    if (why) throw new Error(why);
     const restart = this.lastGeneration !== this.generation;
-    const v = this.sim.snapshot(restart ? 0 : this.eventsSeen);
+    const v = this.#sim.snapshot(restart ? 0 : this.eventsSeen);
     this.lastGeneration = this.generation;
     this.eventsSeen = v.eventsTotal;
     v.eventsRestart = restart;
     return v;
   }
 
+  /** Free the handle; every later call says `FREED`. */
   destroy() {
-    this.sim?.free();
-    this.sim = null;
+    this.#destroyed = true;
+    this.#sim?.free();
+    this.#sim = null;
   }
 }
