@@ -10,6 +10,7 @@ import { afterEach, describe, test } from 'node:test';
 
 import { fullPageShot, openPage } from './helpers/browser.mjs';
 import { bitDiff, cli, cliLink, cliRecipe, fix, num } from './helpers/reference.mjs';
+import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
@@ -35,7 +36,11 @@ async function open(path = '/', { ready = '.pg-grid .pg-cell', handle = false, .
   const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
   sessions.push(s);
   await s.page.goto(`${suite.server.origin}${path}`);
-  if (ready) await s.page.locator(ready).first().waitFor({ timeout: 60_000 });
+  if (ready) {
+    await s.page.locator(ready).first().waitFor({ timeout: 60_000 });
+    // A link replays between frames (a short one before the first frame): wait for its end.
+    await replayDone(s.page);
+  }
   return s.page;
 }
 
@@ -396,6 +401,7 @@ describe('permalinks', () => {
   test('an over-long replay is cut short with a notice; the wasm refuses bad run descriptions clearly', async () => {
     const page = await open('/?preset=true-gradient&steps=250000', { ready: '.pg-notice:not([hidden])', handle: true });
     assert.match(await page.locator('.pg-notice').textContent(), /steps=250000 is more than this page replays at once; it stopped at 100000/);
+    await replayDone(page);
     assert.equal(await readout(page, 'Step count'), '100\u2009000');
     const errors = await page.evaluate(async () => {
       const raw = await import('/pkg/pglab_wasm.js');
@@ -510,6 +516,7 @@ describe('embedding', () => {
     });
     const good = page.locator('#x-good');
     await good.locator('.pg-grid .pg-cell').first().waitFor();
+    await replayDone(good);
     assert.equal(await readout(good, 'Step count'), '10');
     assert.equal(await readout(good, 'Return'), fix(ref[10].return, 4));
     assert.equal(await good.getByLabel('Critic', { exact: true }).count(), 1, 'controls="full" has the settings');
@@ -526,13 +533,16 @@ describe('embedding', () => {
     const bigText = await big.locator('.pg-notice').textContent();
     assert.ok(bigText.includes('ignored seed=9007199254740993'), bigText);
     assert.ok(bigText.includes('steps=123456 is more than this page replays at once; it stopped at 100000'), bigText);
+    await replayDone(big);
     assert.equal(await readout(big, 'Step count'), '100\u2009000');
     const world = page.locator('#x-world');
     await world.locator('.pg-grid .pg-cell').first().waitFor();
+    await replayDone(world);
     assert.equal(await world.locator('.pg-grid .pg-cell').count(), 4);
     assert.equal(await readout(world, 'Return'), fix(refCorridor[8].return, 4));
     const linked = page.locator('#x-link');
     await linked.locator('.pg-grid .pg-cell').first().waitFor();
+    await replayDone(linked);
     assert.equal(await readout(linked, 'Step count'), '3');
     assert.equal(await readout(linked, 'Alignment'), '1.00', 'the link wins, and its change at step 2 took effect');
     // Changing an attribute rebuilds the element's run; an unrelated one does not.

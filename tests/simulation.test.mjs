@@ -10,6 +10,7 @@ import { afterEach, describe, test } from 'node:test';
 
 import { fullPageShot, openPage } from './helpers/browser.mjs';
 import { CORRIDOR, cli, fix, num, pct } from './helpers/reference.mjs';
+import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 /** The presets of SPEC 6 and issue 7, in menu order, with their titles. */
@@ -44,6 +45,7 @@ async function open({ handle = false, path = '/', ...options } = {}) {
   await page.goto(`${suite.server.origin}${path}`);
   // Generous: the machine is shared, and a link may replay hundreds of steps first.
   await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+  await replayDone(page);
   return page;
 }
 

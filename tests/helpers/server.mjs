@@ -26,7 +26,8 @@ const TYPES = {
 /** Start serving `root`; resolves to `{ origin, port, close() }`. */
 export async function serveStatic(root = DIST, { gzip = false } = {}) {
   const base = resolve(root);
-  const server = createServer(async (req, res) => {
+  // Long addresses reach the page (Chromium opens up to 2 MB; Node's default stops at 16 KB).
+  const server = createServer({ maxHeaderSize: 8 << 20 }, async (req, res) => {
     try {
       const url = new URL(req.url, 'http://x');
       let path = normalize(join(base, decodeURIComponent(url.pathname)));

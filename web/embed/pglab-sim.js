@@ -4,7 +4,8 @@
 //   <pglab-sim preset="incompatible-critic" controls="minimal"></pglab-sim>
 //
 // Attributes (all optional): preset, controls (minimal | full), steps (take this many steps
-// on load, at most 100000), any setting of the core's knob table by its name (world,
+// on load, at most 100000, replayed between frames with a progress bar and Stop, and cut
+// short with a message after 5 s of work, as a link is), any setting of the core's knob table by its name (world,
 // features, critic, critic_features, baseline (on | off), alpha, schedule, tau, episodes,
 // horizon, seed), and link (a permalink query such as "preset=reinforce&steps=40", which wins
 // over the others). The attributes become one permalink query, read by the core's own link
@@ -87,6 +88,7 @@ export class PglabSimElement extends HTMLElement {
         const widget = new SimulationWidget(this.box, core, {
           controls: this.getAttribute('controls')?.trim() === 'full' ? 'full' : 'minimal',
           query: queryFrom(this, core),
+          source: this.hasAttribute('link') ? 'this element\u2019s link' : 'the run this element describes',
           noticeLead: this.hasAttribute('link')
             ? 'Some of this element\u2019s link was not used, so those settings keep their defaults'
             : 'Some of this element\u2019s attributes were not used, so those settings keep their defaults',

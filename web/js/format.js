@@ -50,3 +50,23 @@ export function percent(x) {
 export function terminalText(cell) {
   return `${cell.name ?? 'end'} ${rewardText(cell.reward ?? 0)}`;
 }
+
+/** A length of time for a sentence: 0.4 s, 12 s, 3 min, 2 h, 5 days (a no-break space before the unit). */
+export function duration(ms) {
+  if (typeof ms !== 'number' || !Number.isFinite(ms) || ms < 0) return DASH;
+  const s = ms / 1000;
+  if (s < 1) return `${s.toFixed(1)}\u00a0s`;
+  if (s < 90) return `${Math.round(s)}\u00a0s`;
+  if (s < 90 * 60) return `${Math.round(s / 60)}\u00a0min`;
+  if (s < 48 * 3600) return `${Math.round(s / 3600)}\u00a0h`;
+  return `${count(s / 86400)}\u00a0days`;
+}
+
+/** The cost of one step for a sentence: 4 µs, 0.3 ms, 114 ms, 2.1 s. */
+export function stepCost(ms) {
+  if (typeof ms !== 'number' || !Number.isFinite(ms) || ms < 0) return DASH;
+  if (ms < 0.1) return `${Math.max(1, Math.round(ms * 1000))}\u00a0\u00b5s`;
+  if (ms < 10) return `${ms.toPrecision(2)}\u00a0ms`;
+  if (ms < 1000) return `${Math.round(ms)}\u00a0ms`;
+  return `${(ms / 1000).toPrecision(2)}\u00a0s`;
+}

@@ -36,18 +36,31 @@ function openCompare(presets) {
 }
 compareOpen?.addEventListener('click', () => openCompare());
 
-/** Keep the address bar on the widget's permalink, throttled, keeping any #fragment. */
+/**
+ * Keep the address bar on the widget's permalink, throttled, keeping any #fragment. Not while
+ * a replay runs (the address is the link being replayed), and not past the length a link may
+ * have: then the address stops following, and the widget says so and offers the run as a file.
+ */
 function keepAddress(widget) {
   let last = 0;
   let timer = 0;
   let written = location.search.slice(1);
+  let stopped = false;
   const write = () => {
     timer = 0;
     last = performance.now();
-    const q = widget.query();
-    if (q === written) return;
-    written = q;
-    history.replaceState(history.state, '', `${location.pathname}?${q}${location.hash}`);
+    if (widget.replaying || widget.destroyed) return;
+    const link = widget.linkState();
+    if (!link.ok) {
+      if (!stopped) widget.linkTooLong(link, 'address');
+      stopped = true;
+      return;
+    }
+    if (stopped) widget.controls.shareNote('');
+    stopped = false;
+    if (link.query === written) return;
+    written = link.query;
+    history.replaceState(history.state, '', `${location.pathname}?${link.query}${location.hash}`);
   };
   widget.onChange(() => {
     if (timer) return;

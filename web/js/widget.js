@@ -3,22 +3,39 @@
 // (playing, speed, the inspected cell). A control sends an action, the model changes, then
 // one render(view) from the core's snapshot. The DOM and SVG are built once (the grid again
 // when the world changes); render only updates attributes and text.
+//
+// Work is paced by its measured cost (pacing.js): Play takes as many steps in a frame as fit
+// FRAME_MS (a step that alone costs more than that is still taken, one per frame, with a
+// note saying so); a replay (a link, a run file, an element's `steps`) runs in chunks between
+// frames with a progress bar and Stop, and stops where it is after REPLAY_BUDGET_MS of work,
+// or at once when its first frame says the whole would take longer; Continue goes on.
 
 import { createAnimator } from './animation.js';
 import { h } from './dom.js';
+import { count, duration, stepCost } from './format.js';
 import { loadCore } from './model.js';
+import { FRAME_MS, Pacer, REPLAY_BUDGET_MS } from './pacing.js';
+import { ReplayRun } from './replay.js';
 import { createState, PAGE_REPLAY_CAP, setSpeed, SPEEDS } from './state.js';
 import { createControls } from './views/controls.js';
 import { createCurve } from './views/curve.js';
 import { createGrid } from './views/grid.js';
 import { createInspector } from './views/inspector.js';
 import { createLog } from './views/log.js';
+import { createProgress } from './views/progress.js';
 import { createReadouts } from './views/readouts.js';
 
 /** At full speed, stepping stops after this long in a frame, leaving room to draw at 60 fps. */
 const FULL_SPEED_BUDGET_MS = 5;
 /** Render-time samples kept for `stats()`. */
 const STATS_KEEP = 600;
+/** A link longer than this, or with more recorded changes, is offered as a file instead. */
+export const MAX_LINK_CHARS = 8000;
+export const MAX_LINK_CHANGES = 1000;
+/** The largest run file "Open run" reads (the core reads at most 4 MiB of text). */
+const MAX_RUN_FILE_BYTES = 4 << 20;
+/** Actions that leave the run as it is (they do not end a replay). */
+const KEEPS_RUN = new Set(['select', 'speed', 'copyLink', 'downloadRun', 'stopReplay', 'continueReplay', 'dismissReplay', 'pause']);
 
 /** Load the core (once per page) and mount a widget into `container`. */
 export async function mountSimulation(container, options = {}) {
@@ -32,8 +49,10 @@ export class SimulationWidget {
    * `query` (a permalink query to rebuild with the core's codec: what it gets wrong is shown
    * as a notice), `knownKeys` (query keys the host page reads itself), `noticeLead` (the
    * sentence before those notices), `speed`, `controls` ("full" or "minimal"), `presetMenu`
-   * (show the Preset menu even when minimal), `copyLink` (a "Copy link" button; `linkBase` is
-   * the address the link starts with, by default this page's).
+   * (show the Preset menu even when minimal), `copyLink` (a "Copy link" button, with
+   * "Download run" for a run too long for a link and "Open run" for a file; `linkBase` is
+   * the address the link starts with, by default this page's), `source` (what the query
+   * is called in the replay's messages: "the link" by default).
    */
   constructor(container, core, options = {}) {
     this.container = container;
@@ -43,6 +62,11 @@ export class SimulationWidget {
     this.renderTimes = [];
     this.listeners = new Set();
     this.stepCarry = 0;
+    this.pacer = new Pacer(); // what a step of Play costs, measured
+    /** The replay under way or stopped short: {run, source, budgetMs, status, why}, or null. */
+    this.replay = null;
+    this.source = options.source ?? 'the link';
+    this.tooLong = null; // {generation, length, changes} once this run's link is too long
     this.destroyed = false;
     this.lastView = null;
     this.noticeLead = options.noticeLead ?? 'Some of this link was not used, so those settings keep their defaults';
@@ -64,6 +88,11 @@ export class SimulationWidget {
     this.log = createLog();
     this.story = h('p', { class: 'pg-story' });
     this.status = h('p', { class: 'pg-status', role: 'alert', hidden: true });
+    this.progress = createProgress({
+      onStop: () => send({ type: 'stopReplay' }),
+      onContinue: () => send({ type: 'continueReplay' }),
+      onDismiss: () => send({ type: 'dismissReplay' }),
+    });
     this.noticeText = h('span', { class: 'pg-notice-text' });
     this.notice = h(
       'div',
@@ -75,6 +104,7 @@ export class SimulationWidget {
     this.root = h(
       'div',
       { class: `pg${minimal ? ' pg-minimal' : ''}` },
+      this.progress.el,
       this.notice,
       this.controls.bar,
       minimal ? null : this.story,
@@ -102,12 +132,13 @@ export class SimulationWidget {
     container.replaceChildren(this.root);
 
     this.animator = createAnimator((dt) => this.tick(dt));
+    this.replayAnimator = createAnimator(() => this.replayTick());
     const link = options.query ? core.readLink(options.query, options.knownKeys ?? [], PAGE_REPLAY_CAP) : null;
     /** True when the run was rebuilt from a permalink query. */
     this.fromLink = Boolean(link?.recipe);
+    if (link?.notices.length) this.showNotices(link.notices);
     if (link?.recipe) this.loadRecipe(link.recipe, options.preset);
     else this.loadPreset(options.preset ?? core.presets[0].name);
-    if (link?.notices.length) this.showNotices(link.notices);
     this.render();
     if (!performance.getEntriesByName('pglab:first-grid').length) {
       // Drawn into the DOM; and, one frame later, painted on screen.
@@ -132,15 +163,150 @@ export class SimulationWidget {
     this.afterLoad();
   }
 
-  /** Rebuild a run from its description (JSON text); on error, `fallback` (a preset) afresh. */
+  /**
+   * Rebuild a run from its description (JSON text) by a budgeted replay; on error, `fallback`
+   * (a preset) afresh.
+   */
   loadRecipe(json, fallback) {
-    const err = this.model.loadRecipe(json);
+    const err = this.beginReplay(json);
     if (err) {
       this.loadPreset(fallback ?? this.core.presets[0].name);
-      this.fail(`this link could not be replayed, so the preset starts afresh: ${err}`);
-      return;
+      this.fail(`${this.source} could not be replayed, so the preset starts afresh: ${err}`);
     }
+  }
+
+  /**
+   * Begin replaying a run description (JSON text): the first frame's worth now (a short
+   * replay is then done before anything is drawn), the rest between frames. `budget: false`
+   * replays to the end however long it takes (Stop still stops it). Returns an error
+   * message, and then the old run stays.
+   */
+  beginReplay(json, { source = this.source, budget = true } = {}) {
+    const err = this.model.startReplay(json);
+    if (err) return err;
     this.afterLoad();
+    this.pacer.reset();
+    const run = new ReplayRun(this.model, json);
+    this.replay = { run, source, budgetMs: budget ? REPLAY_BUDGET_MS : Infinity, status: 'running', why: null, estimated: false };
+    run.run(FRAME_MS);
+    if (run.done) {
+      this.finishReplay();
+      return null;
+    }
+    this.showReplay();
+    return null;
+  }
+
+  /**
+   * One frame of the replay under way. After the first (the slice before it also compiled
+   * the module's code, so its cost says little), the estimate of the whole: a replay that
+   * would take longer than the budget stops at once and says so.
+   */
+  replayTick() {
+    const r = this.replay;
+    if (this.destroyed || !r || r.status !== 'running') return false;
+    r.run.run(FRAME_MS);
+    if (r.run.done) {
+      this.finishReplay();
+      return false;
+    }
+    const estimate = r.estimated ? null : r.run.estimateMs();
+    r.estimated = true;
+    if (estimate !== null && r.run.workMs + estimate > r.budgetMs) {
+      this.stopReplay('estimate');
+      return false;
+    }
+    if (r.run.workMs > r.budgetMs) {
+      this.stopReplay('budget');
+      return false;
+    }
+    this.progress.running(r.run.step, r.run.total);
+    this.render();
+    return true;
+  }
+
+  /** Show the replay under way: progress, Stop, every other control disabled. */
+  showReplay() {
+    const r = this.replay;
+    if (this.state.playing) {
+      this.state.playing = false;
+      this.animator.pause();
+    }
+    this.controls.setBusy(true);
+    this.root.dataset.replay = 'running';
+    this.progress.running(r.run.step, r.run.total);
+    this.replayAnimator.start();
+  }
+
+  /** The replay reached its end (or a refused step ended it, which `fail` reports). */
+  finishReplay() {
+    const r = this.replay;
+    this.replay = null;
+    this.replayAnimator.pause();
+    this.progress.hide();
+    this.controls.setBusy(false);
+    delete this.root.dataset.replay;
+    if (r?.run.error) this.fail(`the replay stopped at step ${count(r.run.step)} of ${count(r.run.total)}: ${r.run.error}`);
+    this.render();
+    for (const fn of this.listeners) fn(this.state);
+  }
+
+  /**
+   * Stop the replay where it is (`why`: 'user', 'budget' or 'estimate') and say so; the run is
+   * then the first steps of its description, and Continue replays the rest.
+   */
+  stopReplay(why) {
+    const r = this.replay;
+    if (!r || r.status !== 'running') return;
+    r.status = 'stopped';
+    r.why = why;
+    this.replayAnimator.pause();
+    this.controls.setBusy(false);
+    this.root.dataset.replay = 'stopped';
+    const { step, total } = r.run;
+    const est = r.run.estimateMs();
+    const rest = est === null ? '' : ` The rest would take about ${duration(est)}.`;
+    const prefix = `this run is ${step === 1 ? 'the first step' : `the first ${count(step)} steps`} of ${r.source}.`;
+    let text;
+    if (why === 'estimate') {
+      const per = r.run.pacer.perStep;
+      text = `${sentence(r.source)} asks for ${count(total)} steps at about ${stepCost(per)} each: about ${duration(r.run.workMs + est)} of work, more than the ${duration(r.budgetMs)} a replay may take. It stopped at step ${count(step)}; ${prefix}`;
+    } else if (why === 'budget') {
+      text = `The replay stopped at step ${count(step)} of ${count(total)} after ${duration(r.run.workMs)} of work; ${prefix}${rest}`;
+    } else {
+      text = `The replay stopped at step ${count(step)} of ${count(total)}; ${prefix}${rest}`;
+    }
+    this.progress.stopped(text, true);
+    this.render();
+    for (const fn of this.listeners) fn(this.state);
+  }
+
+  /** Go on with a stopped replay, to its end (Stop still stops it). */
+  continueReplay() {
+    const r = this.replay;
+    if (!r || r.status !== 'stopped' || this.model.replayLeft === 0) return;
+    r.status = 'running';
+    r.budgetMs = Infinity;
+    r.run.pacer.reset();
+    this.showReplay();
+  }
+
+  /**
+   * Forget the replay (the run keeps the steps it replayed): the box goes, and the binding
+   * ends the replay itself at the next step, setting or reset.
+   */
+  endReplay() {
+    if (!this.replay) return;
+    this.replay = null;
+    this.replayAnimator.pause();
+    this.progress.hide();
+    this.controls.setBusy(false);
+    delete this.root.dataset.replay;
+  }
+
+  /** True while a replay runs (not when it stopped short). */
+  get replaying() {
+    return this.replay?.status === 'running';
   }
 
   /** A new handle: select the same cell if this world has it, else its start. */
@@ -173,8 +339,80 @@ export class SimulationWidget {
     return `${base.href}?${this.query()}`;
   }
 
+  /**
+   * Whether this run's link can be shared: `{ok: true, query}`, or `{ok: false, length,
+   * changes}` when it is longer than MAX_LINK_CHARS or records more than MAX_LINK_CHANGES
+   * changes. A run's link only grows, so once too long it is not built again for this run.
+   */
+  linkState() {
+    if (this.tooLong?.generation === this.model.generation) return this.tooLong;
+    const query = this.query();
+    let changes = 0;
+    if (query.length <= MAX_LINK_CHARS) {
+      try {
+        changes = JSON.parse(this.model.recipe() ?? '{}').changes?.length ?? 0;
+      } catch {
+        changes = 0;
+      }
+      if (changes <= MAX_LINK_CHANGES) return { ok: true, query };
+    }
+    this.tooLong = { ok: false, generation: this.model.generation, length: query.length, changes, step: this.model.sim?.clock() ?? 0 };
+    return this.tooLong;
+  }
+
+  /** Say that the link is too long (`where`: 'copy' or 'address') and offer the file. */
+  linkTooLong(state, where) {
+    const size = state.length > MAX_LINK_CHARS ? `${count(state.length)} characters` : `${count(state.changes)} changes`;
+    const text =
+      where === 'address'
+        ? `The address bar stopped following this run: its link is too long (${size}). Download run saves all of it.`
+        : `This run is too long for a link (${size}). Download run saves it as a file.`;
+    this.controls.shareNote(text, { offerDownload: true });
+  }
+
+  /** Save the run description as a .json file (`pglab run --recipe FILE` replays it). */
+  downloadRun() {
+    const json = this.model.recipe();
+    if (!json) return;
+    const url = URL.createObjectURL(new Blob([json], { type: 'application/json' }));
+    const a = h('a', { href: url, download: `pglab-${this.preset ?? 'run'}-step-${this.model.sim.clock()}.json`, hidden: true });
+    this.root.append(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(url), 60_000);
+  }
+
+  /** Open a run file (a File or Blob of the core's JSON) through the budgeted replay. */
+  async openRun(file) {
+    if (!(file instanceof Blob)) return this.fail('Open run takes a file');
+    if (file.size > MAX_RUN_FILE_BYTES) {
+      this.fail(`that file is ${count(file.size)} bytes; a run file is at most ${count(MAX_RUN_FILE_BYTES)}`);
+      return this.render();
+    }
+    let text;
+    try {
+      text = await file.text();
+    } catch (e) {
+      return this.fail(`that file could not be read: ${e instanceof Error ? e.message : e}`);
+    }
+    if (this.destroyed) return;
+    this.endReplay();
+    if (this.state.playing) this.apply({ type: 'pause' });
+    const err = this.beginReplay(text, { source: 'the run file' });
+    if (err) this.fail(`that file is not a run pglab can replay: ${err}`);
+    else this.clearStatus();
+    this.render();
+    for (const fn of this.listeners) fn(this.state);
+  }
+
   /** Put the permalink on the clipboard (or, failing that, show where to find it). */
   async copyLink() {
+    const state = this.linkState();
+    if (!state.ok) {
+      this.linkTooLong(state, 'copy');
+      for (const fn of this.listeners) fn(this.state, { copied: null });
+      return;
+    }
     const link = this.permalink();
     this.controls.linked(link, '');
     try {
@@ -217,6 +455,13 @@ export class SimulationWidget {
     const st = this.state;
     const v = action.value;
     let err = null;
+    // Anything that changes the run ends a replay (its controls are disabled meanwhile, but
+    // a script or the article's tour may still ask), keeping the steps replayed so far; and
+    // a step may cost anything afterwards, so its cost is measured again.
+    if (!KEEPS_RUN.has(action.type)) {
+      this.endReplay();
+      this.pacer.reset();
+    }
     switch (action.type) {
       case 'preset':
         this.loadPreset(v);
@@ -231,6 +476,7 @@ export class SimulationWidget {
       case 'pause':
         st.playing = false;
         this.animator.pause();
+        this.controls.paced('');
         break;
       case 'step':
         err = this.model.step(1);
@@ -257,6 +503,21 @@ export class SimulationWidget {
       case 'copyLink':
         this.copyLink();
         break;
+      case 'downloadRun':
+        this.downloadRun();
+        break;
+      case 'openRun':
+        this.openRun(v);
+        break;
+      case 'stopReplay':
+        this.stopReplay('user');
+        break;
+      case 'continueReplay':
+        this.continueReplay();
+        break;
+      case 'dismissReplay':
+        if (this.replay?.status === 'stopped') this.endReplay();
+        break;
       case 'select':
         err = this.model.select(v);
         if (!err) st.selected = v;
@@ -265,7 +526,7 @@ export class SimulationWidget {
         err = `unknown action ${action.type}`;
     }
     if (err) this.fail(err);
-    else if (action.type !== 'select' && action.type !== 'speed') this.clearStatus();
+    else if (!KEEPS_RUN.has(action.type) && action.type !== 'openRun') this.clearStatus();
   }
 
   /** Show an error, pause, keep the last good state (the model never applied the bad value). */
@@ -273,6 +534,7 @@ export class SimulationWidget {
     if (this.state.playing) {
       this.state.playing = false;
       this.animator.pause();
+      this.controls.paced('');
     }
     this.status.textContent = message;
     this.status.hidden = false;
@@ -284,31 +546,35 @@ export class SimulationWidget {
     this.status.hidden = true;
   }
 
-  /** One animation frame: a paced number of steps, then one render. */
+  /**
+   * One animation frame of Play: the steps its speed asks for, as many as fit the frame's
+   * time at the measured cost of a step (at full speed, as many as fit), then one render. A
+   * step that alone costs more than a frame is still taken, one per frame, with a note.
+   */
   tick(dt) {
     if (!this.state.playing || this.destroyed) return false;
     const rate = SPEEDS[this.state.speed - 1];
-    let err = null;
-    if (rate === Infinity) {
-      // As many steps as fit the budget, in chunks sized from the last chunk's cost.
-      const t0 = performance.now();
-      let chunk = 4;
-      while (!err) {
-        const c0 = performance.now();
-        err = this.model.step(chunk);
-        const now = performance.now();
-        const per = (now - c0) / chunk;
-        const left = FULL_SPEED_BUDGET_MS - (now - t0);
-        if (left <= per) break;
-        chunk = Math.max(1, Math.min(256, Math.floor((left / per) * 0.8)));
-      }
-    } else {
+    let want = Infinity;
+    if (rate !== Infinity) {
       this.stepCarry += (rate * dt) / 1000;
       // Never more than a tenth of a second's worth at once (no bursts after a stall).
-      const n = Math.min(Math.floor(this.stepCarry), Math.ceil(rate / 10));
-      this.stepCarry = Math.min(this.stepCarry - n, 1);
-      if (n > 0) err = this.model.step(n);
+      want = Math.min(Math.floor(this.stepCarry), Math.ceil(rate / 10));
     }
+    let err = null;
+    let taken = 0;
+    if (want > 0) {
+      const work = (n) => {
+        err = this.model.step(n);
+        if (err) return { taken: 0, stop: true };
+        taken += n;
+        return { taken: n, stop: taken >= want };
+      };
+      this.pacer.slice(rate === Infinity ? FULL_SPEED_BUDGET_MS : FRAME_MS, work, (n) => Math.min(n, want - taken));
+    }
+    if (rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - taken, 1);
+    const per = this.pacer.perStep;
+    const held = per !== null && per > FRAME_MS && taken < want;
+    this.controls.paced(held ? `A step takes about ${stepCost(per)} at these settings, longer than a frame: Play takes one step per frame.` : '');
     if (err) this.fail(err);
     this.render();
     for (const fn of this.listeners) fn(this.state);
@@ -366,9 +632,16 @@ export class SimulationWidget {
     if (this.destroyed) return;
     this.destroyed = true;
     this.animator.destroy();
+    this.replayAnimator.destroy();
+    this.replay = null;
     this.curve.destroy();
     this.model.destroy();
     this.root.remove();
     this.listeners.clear();
   }
+}
+
+/** "the link" -> "The link". */
+function sentence(text) {
+  return text.charAt(0).toUpperCase() + text.slice(1);
 }

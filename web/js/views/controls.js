@@ -1,7 +1,10 @@
 // The controls, built from the core's knob table (STYLE 14): each knob's label, choices,
-// range, slider and help come from `core.knobs`, so a knob is added in one place. Each
-// control reports an intent through `send(action)`; `update(view, state)` keeps them in step
-// with the core's snapshot (the settings) and the page state (playing, speed). Accessible
+// range, slider, help and when it matters (`when`: the knob counts only while another knob
+// has one of some values; otherwise its control is greyed, still usable for the next switch,
+// with a note naming the condition in the table's words) come from `core.knobs`, so a knob
+// is added in one place. Each control reports an intent through `send(action)`;
+// `update(view, state)` keeps them in step with the core's snapshot (the settings) and the
+// page state (playing, speed); `setBusy` disables them all while a replay runs. Accessible
 // names are the table's labels plus Preset, Play/Pause, Step, Reset, New sample and Speed.
 
 import { h, setAttr, setText, uniqueId } from '../dom.js';
@@ -16,18 +19,6 @@ import { SPEEDS } from '../state.js';
 const ORDER = ['world', 'features', 'critic', 'critic_features', ['baseline', 'episodes', 'horizon'], 'alpha', 'schedule', 'tau', 'speed'];
 /** Shown in the toolbar as text (New sample changes it), not as a control. */
 const IN_TOOLBAR = 'seed';
-
-/**
- * When a knob matters: while another knob has this value. Otherwise its control is greyed
- * (still usable, for the next switch) with a note naming the condition in the table's words.
- */
-const MATTERS = {
-  critic_features: ['critic', 'incompatible'],
-  baseline: ['critic', 'sampled'],
-  episodes: ['critic', 'sampled'],
-  horizon: ['critic', 'sampled'],
-  tau: ['schedule', 'shrinking'],
-};
 
 /** Positions per decade of a logarithmic slider. */
 const LOG_STEPS = 50;
@@ -135,15 +126,36 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   const seed = h('span', { class: 'pg-seed' });
   const copied = h('span', { class: 'pg-copied', role: 'status', 'aria-live': 'polite' });
   const copy = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link') : null;
+  // A run whose link is too long to share goes to a file instead (`pglab run --recipe FILE`
+  // replays it too), and a file opens here again through the same budgeted replay.
+  const download = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-download', hidden: true, onclick: () => send({ type: 'downloadRun' }) }, 'Download run') : null;
+  const file = copyLink
+    ? h('input', {
+        type: 'file',
+        class: 'pg-file',
+        accept: '.json,application/json',
+        hidden: true,
+        onchange: () => {
+          const f = file.files?.[0];
+          file.value = '';
+          if (f) send({ type: 'openRun', value: f });
+        },
+      })
+    : null;
+  const open = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-open', onclick: () => file.click() }, 'Open run') : null;
+  // Why Play takes fewer steps than asked (a step that costs more than a frame).
+  const pace = h('span', { class: 'pg-pace', role: 'status' });
   const seedKnob = core.knob(IN_TOOLBAR);
+  const seedNote = minimal || !seedKnob ? null : h('span', { class: 'pg-seed-note', title: seedKnob.help }, `${seedKnob.label.toLowerCase()} `, seed);
 
   const bar = h(
     'div',
     { class: 'pg-toolbar' },
     presetMenu ? h('div', { class: 'pg-field pg-preset' }, h('label', { for: presetId }, 'Preset'), preset) : null,
     h('div', { class: 'pg-transport' }, play, step, reset, minimal ? null : sample),
-    minimal || !seedKnob ? null : h('span', { class: 'pg-seed-note', title: seedKnob.help }, `${seedKnob.label.toLowerCase()} `, seed),
-    copy ? h('span', { class: 'pg-share' }, copy, copied) : null,
+    seedNote,
+    copy ? h('span', { class: 'pg-share' }, copy, download, open, file, copied) : null,
+    pace,
   );
 
   const knobs = []; // every knob control, with its `box` (the element greyed when it does not matter)
@@ -208,10 +220,16 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     settings = h('div', { class: 'pg-settings' }, boxes);
   }
 
-  /** The note for a knob that does not matter now, in the table's own words. */
-  function idleNote(name) {
-    const [other, value] = MATTERS[name];
-    return `Used only when ${core.label(other)} is \u201c${core.choiceLabel(other, value)}\u201d.`;
+  /** The value of knob `name` in a snapshot (run-level knobs are fields of their own). */
+  const valueIn = (view, name) => (core.knob(name)?.live === false ? view[name] : view.settings[name]);
+
+  /** Null when `knob` matters in `view`, else the note saying when it does. */
+  function idleNote(knob, view) {
+    const w = knob.when;
+    if (!w || w.values.includes(valueIn(view, w.knob))) return null;
+    const values = w.values.map((v) => `\u201c${core.choiceLabel(w.knob, v)}\u201d`);
+    const list = values.length > 1 ? `${values.slice(0, -1).join(', ')} or ${values[values.length - 1]}` : values[0];
+    return `Used only when ${core.label(w.knob)} is ${list}.`;
   }
 
   function update(view, state) {
@@ -220,15 +238,20 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     setText(play, state.playing ? 'Pause' : 'Play');
     setAttr(play, 'data-playing', state.playing);
     setText(seed, String(view.settings[IN_TOOLBAR] ?? ''));
+    if (seedNote) {
+      const note = idleNote(seedKnob, view);
+      seedNote.classList.toggle('pg-idle', note !== null);
+      setAttr(seedNote, 'title', note ? `${seedKnob.help} ${note}` : seedKnob.help);
+    }
     const idleBoxes = new Map();
     for (const c of knobs) {
       // Live knobs are in the snapshot's settings; run-level ones (world, features) are
       // fields of the snapshot under their own names.
-      c.set(c.knob.live ? view.settings[c.knob.name] : view[c.knob.name]);
-      const m = MATTERS[c.knob.name];
-      const idle = Boolean(m) && view.settings[m[0]] !== m[1];
-      if (!idleBoxes.has(c.box) || idle) idleBoxes.set(c.box, idle ? idleNote(c.knob.name) : null);
-      if (c.box === c.wrap) setText(c.helpText, idle ? idleNote(c.knob.name) : c.knob.help);
+      c.set(valueIn(view, c.knob.name));
+      const note = idleNote(c.knob, view);
+      // A box of several knobs is idle when any of them is (they matter together).
+      if (!idleBoxes.has(c.box) || note !== null) idleBoxes.set(c.box, note);
+      if (c.box === c.wrap) setText(c.helpText, note ?? c.knob.help);
     }
     for (const [box, note] of idleBoxes) {
       box.classList.toggle('pg-idle', note !== null);
@@ -253,5 +276,28 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     setText(copied, note);
   }
 
-  return { bar, settings, update, linked };
+  /** A note beside the share buttons, and whether to offer "Download run". */
+  function shareNote(note, { offerDownload = false } = {}) {
+    if (!copy) return;
+    setText(copied, note);
+    download.hidden = !offerDownload;
+  }
+
+  /** Why Play goes slower than asked ("" for no note). */
+  function paced(note) {
+    setText(pace, note);
+  }
+
+  /**
+   * While a replay runs, every control is disabled (the replay's own Stop is not one of
+   * these); afterwards, enabled again.
+   */
+  function setBusy(busy) {
+    for (const el of [bar, settings]) {
+      if (!el) continue;
+      for (const c of el.querySelectorAll('button, input, select')) c.disabled = busy;
+    }
+  }
+
+  return { bar, settings, update, linked, shareNote, paced, setBusy };
 }

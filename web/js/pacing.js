@@ -1,0 +1,69 @@
+// Work sized from measured cost, so the page stays responsive whatever the settings: a frame
+// takes as many steps as fit its time slice, judged from what the last chunk cost. The clock
+// of a page without cross-origin isolation ticks in 0.1 ms, so a chunk that reads as "no
+// time at all" counts as one tick: the estimate is then an upper bound, never too low, and
+// chunks grow from one step by at most GROWTH a time.
+
+/** The longest a frame may spend stepping (a replay, or Play): room left to draw at 60 fps. */
+export const FRAME_MS = 8;
+/** Measured work a replay may take before it stops and says where (a link, a file, an element). */
+export const REPLAY_BUDGET_MS = 5000;
+/** The clock's resolution assumed when a chunk reads as taking no time. */
+const TICK_MS = 0.1;
+/** A chunk is at most this many times the last one (costs can climb as a policy changes). */
+const GROWTH = 8;
+/** The largest chunk (one call into the core). */
+const MAX_CHUNK = 100_000;
+
+export class Pacer {
+  constructor() {
+    this.reset();
+  }
+
+  /** Forget the measured cost (the settings changed: a step may now cost anything). */
+  reset() {
+    /** Milliseconds per step, from the last chunk (an upper bound); null before any. */
+    this.perStep = null;
+    this.lastChunk = 0;
+  }
+
+  /** How many steps fit in `ms` (at least one: a step is never refused for its cost). */
+  fit(ms) {
+    if (this.perStep === null) return 1;
+    const n = Math.floor(ms / this.perStep);
+    return Math.max(1, Math.min(n, MAX_CHUNK, Math.max(1, this.lastChunk) * GROWTH));
+  }
+
+  /** Record that `n` steps took `ms`. */
+  record(n, ms) {
+    if (n <= 0) return;
+    this.perStep = Math.max(ms, TICK_MS) / n;
+    this.lastChunk = n;
+  }
+
+  /**
+   * Spend up to `ms` on `work(n)`, which takes up to n steps and returns
+   * `{taken, stop, unknown}`: `stop` when there is nothing more to do (or it failed),
+   * `unknown` when the settings changed at the chunk's end, so the next step may cost
+   * anything (the estimate starts over). At least one chunk runs. `cap(n)` may shrink a chunk
+   * (e.g. to end it at such a change). Returns `{steps, ms}` spent.
+   */
+  slice(ms, work, cap = (n) => n) {
+    const t0 = performance.now();
+    let steps = 0;
+    for (;;) {
+      const left = ms - (performance.now() - t0);
+      const n = cap(this.fit(Math.max(left, 0)));
+      const c0 = performance.now();
+      const { taken, stop, unknown } = work(n);
+      const c1 = performance.now();
+      if (taken > 0) this.record(taken, c1 - c0);
+      if (unknown) this.reset();
+      steps += taken;
+      if (stop || taken <= 0) break;
+      // Another chunk while a step fits (after a change, one step measures the new cost).
+      if (ms - (c1 - t0) < (this.perStep ?? 0) || c1 - t0 >= ms) break;
+    }
+    return { steps, ms: performance.now() - t0 };
+  }
+}
