@@ -2,7 +2,7 @@
 // Measure the simulation page in headless Chromium and print the figures (no assertions):
 //   - wasm size, raw and gzip; the gzipped weight of everything the page loads
 //   - time from navigation to the first drawn grid (the 'pglab:first-grid' mark), on localhost
-//   - steps per second of each estimator inside the page
+//   - steps per second of each estimator inside the page (through web/js/model.js, the facade)
 //   - the time to draw one frame (render(): snapshot + DOM/SVG updates), median and p95
 //   - frames per second while playing at full speed
 //
@@ -90,24 +90,28 @@ try {
   await page.goto(`${server.origin}/`);
   await page.waitForFunction(() => window.pglab?.widget);
 
-  results.stepsPerSecond = await page.evaluate(() => {
-    const { core } = window.pglab.widget.model;
+  // Through the page's own facade (web/js/model.js: the one module that touches pkg/), which
+  // is the module instance the page runs.
+  results.stepsPerSecond = await page.evaluate(async () => {
+    const core = await (await import('/js/model.js')).loadCore();
     const out = {};
     const cases = [
       ['true', 'true-gradient'],
       ['compatible', 'compatible-critic'],
       ['incompatible', 'incompatible-critic'],
       ['sampled (K=4, baseline)', 'reinforce'],
+      ['rowcol compatible', 'few-features'],
+      ['rowcol natural', 'natural-gradient'],
     ];
     // Warm up every estimator first, so V8 has tiered the wasm up before anything is timed.
     for (const [, preset] of cases) {
-      const sim = new core.Simulation(preset);
+      const sim = core.simulation(preset);
       const t0 = performance.now();
       while (performance.now() - t0 < 400) sim.step(20);
       sim.free();
     }
     for (const [label, preset] of cases) {
-      const sim = new core.Simulation(preset);
+      const sim = core.simulation(preset);
       let n = 0;
       const t0 = performance.now();
       while (performance.now() - t0 < 600) {
