@@ -1,7 +1,7 @@
 // Accessibility audit with axe-core (injected from node_modules, so nothing leaves the origin):
 // the main page in light and dark schemes, with the side-by-side view open, the corridor and
 // the few-features run with a cell inspected, the embedding example and the iframe page must
-// have no serious or critical violation.
+// have no serious or critical violation; so must a heavy link's replay box, stopped and running.
 //
 //   node --test tests/accessibility.test.mjs      (after scripts/build.sh)
 
@@ -78,3 +78,15 @@ test('the embedding example and the iframe page', async () => {
   await embed.locator('.pg-grid .pg-cell').first().waitFor();
   assert.deepEqual(await audit(embed), []);
 });
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`a heavy link: the replay stopped with its reason, then running with progress and Stop (${colorScheme})`, async () => {
+    const page = await open('/?preset=reinforce&k=1000&steps=10000', '.pg-replay[data-state="stopped"]', { colorScheme });
+    assert.deepEqual(await audit(page), []);
+    await page.getByRole('button', { name: 'Continue replay', exact: true }).click();
+    await page.locator('.pg-replay[data-state="running"]').waitFor();
+    assert.deepEqual(await audit(page), []);
+    await page.getByRole('button', { name: 'Stop', exact: true }).click();
+    await page.locator('.pg-replay[data-state="stopped"]').waitFor();
+  });
+}
