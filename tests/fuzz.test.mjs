@@ -17,7 +17,9 @@
 //
 // The raw glue is fuzzed with the handles it made itself: it trusts a handle's writable
 // `__wbg_ptr`, so a forged raw handle is out of its reach (the facade keeps raw handles in a
-// private field, so page code never holds one; a forged facade handle is refused).
+// private field, so page code never holds one; a forged facade handle is refused). A second
+// test pins what the glue does today (a freed handle: "null pointer passed to rust", not a
+// trap; a forged pointer: a trap) against what the facade says.
 
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
@@ -519,6 +521,69 @@ test(`seeded fuzz (seed ${SEED}, ${CALLS} calls a round) of every export and fac
     await page.getByRole('button', { name: 'Step', exact: true }).click();
     await page.waitForFunction(() => window.pglab.widget.model.stepCount === 10);
     assert.deepEqual(problems, [], 'no console error (a panic prints one), page error or failed request');
+  } finally {
+    await context.close();
+  }
+});
+
+test('what the raw glue does with a freed or forged handle, and what the facade says instead', async () => {
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin);
+  try {
+    await page.goto(`${suite.server.origin}/embed.html`);
+    await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    const r = await page.evaluate(async () => {
+      const raw = await import('/pkg/pglab_wasm.js');
+      const core = await (await import('/js/model.js')).loadCore();
+      const err = (f) => {
+        try {
+          f();
+          return 'no error';
+        } catch (e) {
+          return `${e.constructor.name}: ${e.message}`;
+        }
+      };
+      const a = new raw.Simulation('reinforce');
+      const b = new raw.Simulation('reinforce');
+      a.free();
+      const s = core.simulation('reinforce');
+      const t = core.simulation('reinforce');
+      s.free();
+      const out = {
+        // wasm-bindgen 0.2: free() zeroes the handle's pointer; every later call passes 0.
+        rawStep: err(() => a.step(1)),
+        rawFreeTwice: err(() => a.free()),
+        rawDiffFreed: err(() => b.maxThetaDiff(a)),
+        rawDiffObject: err(() => b.maxThetaDiff({})),
+        facadeStep: err(() => s.step(1)),
+        facadeFreeTwice: err(() => s.free()),
+        facadeDiffFreed: err(() => t.maxThetaDiff(s)),
+        facadeDiffRaw: err(() => t.maxThetaDiff(b)),
+        facadeForeignThis: err(() => Object.getPrototypeOf(t).step.call(Object.create(Object.getPrototypeOf(t)), 1)),
+        facadeNew: err(() => new (Object.getPrototypeOf(t).constructor)(Symbol('x'), b)),
+      };
+      // The glue trusts a handle's writable __wbg_ptr: a forged one reaches wasm memory. This is
+      // why page code never holds a raw handle (the facade keeps it in a private field).
+      const forged = Object.create(raw.Simulation.prototype);
+      forged.__wbg_ptr = 3;
+      out.rawForged = err(() => forged.step(1));
+      out.bStillSteps = err(() => b.step(2));
+      b.free();
+      t.free();
+      return out;
+    });
+    assert.equal(r.rawStep, 'Error: null pointer passed to rust');
+    assert.equal(r.rawFreeTwice, 'Error: null pointer passed to rust');
+    assert.equal(r.rawDiffFreed, 'Error: null pointer passed to rust');
+    assert.equal(r.rawDiffObject, 'Error: expected instance of Simulation');
+    assert.equal(r.facadeStep, 'Error: this simulation was freed');
+    assert.equal(r.facadeFreeTwice, 'no error');
+    assert.equal(r.facadeDiffFreed, 'Error: the other simulation was freed');
+    assert.equal(r.facadeDiffRaw, 'TypeError: maxThetaDiff takes another pglab simulation');
+    assert.match(r.facadeForeignThis, /^TypeError: not a pglab simulation$/);
+    assert.match(r.facadeNew, /^TypeError: simulations come from the core/);
+    assert.match(r.rawForged, /^RuntimeError: /, 'a forged raw handle traps (the glue\'s limit, kept out of page code by the facade)');
+    assert.equal(r.bStillSteps, 'no error');
+    assert.deepEqual(problems, []);
   } finally {
     await context.close();
   }
