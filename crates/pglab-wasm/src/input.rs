@@ -91,7 +91,8 @@ pub fn names(what: &str, v: &JsValue) -> Result<Vec<String>, JsError> {
             "{what}: at most 64 entries are read"
         )));
     }
-    // Array.prototype.at on a real array runs no getter of ours (holes read as undefined).
+    // Reading an element can run the caller's code (an accessor index, a Proxy): harmless
+    // here, since no handle is borrowed while a free function reads its arguments.
     (0..list.length())
         .map(|i| text(what, &list.get(i), 64))
         .collect()
