@@ -6,10 +6,9 @@
 //! state (tabular, axes) the normal equations are block diagonal and split into one small
 //! system per state; otherwise one K x K system is solved.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::exact::Evaluation;
 use crate::features::{FeatureSet, Features};
-use crate::json;
 use crate::linalg::{min_norm_psd_solve, min_norm_psd_solve_dyn};
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};
@@ -44,14 +43,12 @@ impl CriticBasis {
 
     /// Parse a short name.
     pub fn from_name(name: &str) -> Result<Self> {
-        CriticBasis::ALL
-            .into_iter()
-            .find(|c| c.name() == name)
-            .ok_or_else(|| Error::InvalidSetting {
-                name: "critic features",
-                expected: "one of axes, tabular, rowcol, coords, aliased",
-                got: format!("'{}'", json::clip(name)),
-            })
+        crate::error::by_name(
+            &CriticBasis::ALL,
+            CriticBasis::name,
+            name,
+            "critic features",
+        )
     }
 }
 

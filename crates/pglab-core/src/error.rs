@@ -112,3 +112,27 @@ impl std::error::Error for Error {}
 
 /// Shorthand used across the core.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// The member of `all` called `name` (by `name_of`), or an error naming `setting` that lists
+/// the names it accepts.
+pub(crate) fn by_name<T: Copy>(
+    all: &[T],
+    name_of: fn(T) -> &'static str,
+    name: &str,
+    setting: &'static str,
+) -> Result<T> {
+    all.iter()
+        .copied()
+        .find(|&x| name_of(x) == name)
+        .ok_or_else(|| Error::Knob {
+            name: setting,
+            expected: format!(
+                "one of {}",
+                all.iter()
+                    .map(|&x| name_of(x))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            got: format!("'{}'", crate::json::clip(name)),
+        })
+}

@@ -8,10 +8,9 @@
 use rand_core::RngCore;
 
 use crate::critic::{fit_critic, Basis, CriticFit, Weighting};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::exact::Evaluation;
 use crate::features::Features;
-use crate::json;
 use crate::policy::Policy;
 use crate::rng::uniform01;
 use crate::world::{World, N_ACTIONS};
@@ -58,14 +57,7 @@ impl Critic {
 
     /// Parse a short name.
     pub fn from_name(name: &str) -> Result<Self> {
-        Critic::ALL
-            .into_iter()
-            .find(|c| c.name() == name)
-            .ok_or_else(|| Error::InvalidSetting {
-                name: "critic",
-                expected: "one of true, compatible, incompatible, unweighted, natural, sampled",
-                got: format!("'{}'", json::clip(name)),
-            })
+        crate::error::by_name(&Critic::ALL, Critic::name, name, "critic")
     }
 
     /// True when the estimate draws random episodes.

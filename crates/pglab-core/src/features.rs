@@ -5,7 +5,6 @@
 //! theta . phi, the score and the gradient are all short sparse loops.
 
 use crate::error::{Error, Result};
-use crate::json;
 use crate::world::{World, N_ACTIONS};
 
 /// The feature sets of a policy (and, used as they are, of an incompatible critic).
@@ -44,14 +43,7 @@ impl FeatureSet {
 
     /// Parse a short name.
     pub fn from_name(name: &str) -> Result<Self> {
-        FeatureSet::ALL
-            .into_iter()
-            .find(|f| f.name() == name)
-            .ok_or_else(|| Error::InvalidSetting {
-                name: "features",
-                expected: "one of tabular, rowcol, coords, aliased",
-                got: format!("'{}'", json::clip(name)),
-            })
+        crate::error::by_name(&FeatureSet::ALL, FeatureSet::name, name, "features")
     }
 
     /// K on a world of this size.
