@@ -265,16 +265,18 @@ describe('heavy replays', () => {
   });
 
   test('a replay whose steps grow dear midway stops after 5 s of measured work, and is that prefix', { timeout: 180_000 }, async (t) => {
-    // Cheap steps at first (so the first frame's estimate is well under the budget), then
-    // K = 3000 episodes a step from step 3000: the measured budget, not the estimate, stops it.
-    const link = 'preset=reinforce&steps=60000&changes=3000:k=3000';
+    // Exact true-gradient steps at first (a few microseconds each, so the first frame's estimate
+    // of all 20 000 is well under the budget even on a machine ten times slower), then sampled
+    // returns with K = 10 000 episodes a step from step 3000 (milliseconds each): the measured
+    // budget, not the estimate, stops it.
+    const link = 'preset=reinforce&critic=true&steps=20000&changes=3000:critic=sampled;3000:k=10000';
     const page = await open(`/embed.html?${link}`, { ready: '.pg-replay[data-state]' });
     const box = page.locator('.pg-replay');
     await waitFor(async () => (await box.getAttribute('data-state')) === 'stopped', 'the budget to stop the replay', 60_000);
     const text = await box.textContent();
-    assert.match(text, /The replay stopped at step [\d\u2009]+ of 60\u2009000 after [56]\ss of work; this run is the first [\d\u2009]+ steps of the link\. The rest would take about/);
+    assert.match(text, /The replay stopped at step [\d\u2009]+ of 20\u2009000 after [56]\ss of work; this run is the first [\d\u2009]+ steps of the link\. The rest would take about/);
     const at = stoppedAt(text);
-    assert.ok(at > 3000 && at < 60_000, `stopped after the change, at ${at}`);
+    assert.ok(at > 3000 && at < 20_000, `stopped after the change, at ${at}`);
     t.diagnostic(`stopped by the budget at step ${at}`);
     const state = await runState(page);
     assert.equal(state.clock, at);
