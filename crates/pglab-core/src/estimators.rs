@@ -206,56 +206,131 @@ pub fn natural_gradient(compatible: &CriticFit) -> Vec<f64> {
 ///
 /// gamma^t is accumulated forward along the episode (never as gamma^H / gamma^(H - t), which
 /// underflows to 0 for long episodes and would zero the whole estimate).
+///
+/// All K episodes at once: [`Reinforce`] run to the end, the same operations in the same order.
 pub fn reinforce(sampler: Sampler<'_>, opts: SampleOptions, rng: &mut impl RngCore) -> Vec<f64> {
-    let Sampler {
-        world,
-        features,
-        policy,
-        baseline,
-    } = sampler;
-    let gamma = world.gamma();
-    let mut g = vec![0.0; features.dim()];
-    let cap = opts.horizon.min(1024);
-    let (mut states, mut actions, mut rewards, mut discounts) = (
-        Vec::with_capacity(cap),
-        Vec::with_capacity(cap),
-        Vec::with_capacity(cap),
-        Vec::with_capacity(cap),
-    );
-    for _ in 0..opts.episodes {
-        states.clear();
-        actions.clear();
-        rewards.clear();
-        discounts.clear();
-        let mut s = world.start_index();
-        let mut discount = 1.0;
-        for _ in 0..opts.horizon {
-            let a = sample_action(&policy.row(s), rng);
-            states.push(s);
-            actions.push(a);
-            rewards.push(world.reward(s, a));
-            discounts.push(discount);
-            discount *= gamma;
-            s = world.next(s, a);
-            if !world.is_live(s) {
-                break;
+    let mut acc = Reinforce::new(sampler, opts);
+    acc.run(sampler, u64::MAX, rng);
+    acc.finish()
+}
+
+/// REINFORCE a few episodes at a time: the sum over episodes of
+/// sum_t gamma^t (G_t - b(s_t)) psi(s_t, a_t), accumulated in episode order, and the 1/K
+/// of [`reinforce`] applied by [`Reinforce::finish`].
+///
+/// Why: at K = 10 000 episodes of up to H = 10 000 steps one estimate simulates up to 10^8
+/// transitions (seconds), and a page that must draw every ~16 ms can then take it in slices
+/// between frames. The slices draw from one generator in episode order, so the estimate is
+/// the same, bit for bit, however it is sliced. The sampler (world, policy, baseline) must be
+/// the same at every call; the caller starts over when it changes.
+#[derive(Debug, Clone)]
+pub struct Reinforce {
+    opts: SampleOptions,
+    /// sum over the episodes so far of sum_t gamma^t (G_t - b(s_t)) psi(s_t, a_t).
+    g: Vec<f64>,
+    episodes_done: usize,
+    transitions: u64,
+    // One episode's trajectory, reused (an episode is never split across slices).
+    states: Vec<usize>,
+    actions: Vec<usize>,
+    rewards: Vec<f64>,
+    discounts: Vec<f64>,
+}
+
+impl Reinforce {
+    /// An estimate under way with no episode sampled yet, for the policy of `sampler`.
+    pub fn new(sampler: Sampler<'_>, opts: SampleOptions) -> Self {
+        let cap = opts.horizon.min(1024);
+        Reinforce {
+            opts,
+            g: vec![0.0; sampler.features.dim()],
+            episodes_done: 0,
+            transitions: 0,
+            states: Vec::with_capacity(cap),
+            actions: Vec::with_capacity(cap),
+            rewards: Vec::with_capacity(cap),
+            discounts: Vec::with_capacity(cap),
+        }
+    }
+
+    /// Sample whole episodes until this call has simulated at least `max_transitions`
+    /// transitions (at least one episode, so every call makes progress) or all K are done;
+    /// returns true when all K are done.
+    pub fn run(
+        &mut self,
+        sampler: Sampler<'_>,
+        max_transitions: u64,
+        rng: &mut impl RngCore,
+    ) -> bool {
+        let Sampler {
+            world,
+            features,
+            policy,
+            baseline,
+        } = sampler;
+        let gamma = world.gamma();
+        let first = self.transitions;
+        while self.episodes_done < self.opts.episodes {
+            if self.transitions - first >= max_transitions.max(1) {
+                return false;
             }
+            self.states.clear();
+            self.actions.clear();
+            self.rewards.clear();
+            self.discounts.clear();
+            let mut s = world.start_index();
+            let mut discount = 1.0;
+            for _ in 0..self.opts.horizon {
+                let a = sample_action(&policy.row(s), rng);
+                self.states.push(s);
+                self.actions.push(a);
+                self.rewards.push(world.reward(s, a));
+                self.discounts.push(discount);
+                discount *= gamma;
+                s = world.next(s, a);
+                if !world.is_live(s) {
+                    break;
+                }
+            }
+            // Walk backwards: G_t = r_{t+1} + gamma G_{t+1}.
+            let mut ret = 0.0;
+            for t in (0..self.states.len()).rev() {
+                ret = self.rewards[t] + gamma * ret;
+                let s = self.states[t];
+                let b = baseline.map_or(0.0, |v| v[s]);
+                let scale = self.discounts[t] * (ret - b);
+                features.add_score(&mut self.g, &policy.row(s), s, self.actions[t], scale);
+            }
+            self.transitions += self.states.len() as u64;
+            self.episodes_done += 1;
         }
-        // Walk backwards: G_t = r_{t+1} + gamma G_{t+1}.
-        let mut ret = 0.0;
-        for t in (0..states.len()).rev() {
-            ret = rewards[t] + gamma * ret;
-            let s = states[t];
-            let b = baseline.map_or(0.0, |v| v[s]);
-            let scale = discounts[t] * (ret - b);
-            features.add_score(&mut g, &policy.row(s), s, actions[t], scale);
+        true
+    }
+
+    /// Episodes sampled so far.
+    pub fn episodes_done(&self) -> usize {
+        self.episodes_done
+    }
+
+    /// K, the episodes the estimate takes.
+    pub fn episodes(&self) -> usize {
+        self.opts.episodes
+    }
+
+    /// Transitions simulated so far.
+    pub fn transitions(&self) -> u64 {
+        self.transitions
+    }
+
+    /// g_hat = (1/K) times the sum so far (the estimate once [`Reinforce::run`] said done).
+    pub fn finish(self) -> Vec<f64> {
+        let mut g = self.g;
+        let inv_k = 1.0 / self.opts.episodes.max(1) as f64;
+        for x in &mut g {
+            *x *= inv_k;
         }
+        g
     }
-    let inv_k = 1.0 / opts.episodes.max(1) as f64;
-    for x in &mut g {
-        *x *= inv_k;
-    }
-    g
 }
 
 /// Draw an action from pi(.|s) by inverting the cumulative distribution; an action of

@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 
 use crate::critic::{fit_critic, Basis, CriticBasis, CriticFit, Weighting};
 use crate::error::{Error, Result};
-use crate::estimators::{cosine, estimate, norm, Critic, Oracle};
+use crate::estimators::{cosine, estimate, norm, Critic, Estimate, Oracle, Reinforce, Sampler};
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
 use crate::features::{FeatureSet, Features};
 use crate::history::{History, Point};
@@ -124,6 +124,37 @@ impl Event {
     }
 }
 
+/// Where a step taken in slices ([`Simulation::step_partial`]) stands after one slice.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Progress {
+    /// The step is under way: `episodes` of its `of` episodes sampled; `transitions` is what
+    /// this slice simulated (for pacing). theta, the generator and the log are as before it.
+    Working {
+        /// Episodes sampled so far.
+        episodes: usize,
+        /// K.
+        of: usize,
+        /// Transitions this slice simulated.
+        transitions: u64,
+    },
+    /// The step was taken; `transitions` is what the last slice simulated (0 for an exact
+    /// estimator, which has none).
+    Done {
+        /// The step's report, as [`Simulation::step`] returns it.
+        report: Box<StepReport>,
+        /// Transitions this slice simulated.
+        transitions: u64,
+    },
+}
+
+/// A sampled step under way: its own copy of the generator and the REINFORCE sum so far.
+/// The run's generator and theta move only when it is done (and not if it is refused).
+#[derive(Debug, Clone)]
+struct Pending {
+    rng: Generator,
+    acc: Reinforce,
+}
+
 /// A recipe being replayed: the edits still to apply and the step count to reach.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Replay {
@@ -170,6 +201,8 @@ pub struct Simulation {
     /// Settings at the start, and every edit since, for [`Simulation::recipe`].
     start: Settings,
     changes: Vec<(u64, Edit)>,
+    /// A sampled step begun by [`Simulation::step_partial`] and not yet done.
+    pending: Option<Pending>,
 }
 
 impl Simulation {
@@ -204,6 +237,7 @@ impl Simulation {
             events_total: 0,
             start: settings,
             changes: Vec::new(),
+            pending: None,
         })
     }
 
@@ -217,14 +251,106 @@ impl Simulation {
         Simulation::from_recipe(&recipe)
     }
 
-    /// Take one ascent step theta <- theta + alpha_k g_hat with the current settings.
+    /// Take one ascent step theta <- theta + alpha_k g_hat with the current settings (or
+    /// finish the one [`Simulation::step_partial`] began: the same step).
     ///
     /// On error (a non-finite estimate, theta or solve) nothing changes, not even the generator.
     pub fn step(&mut self) -> Result<StepReport> {
+        // One slice without a transition limit always finishes (K episodes are finite).
+        loop {
+            if let Progress::Done { report, .. } = self.step_partial(u64::MAX)? {
+                return Ok(*report);
+            }
+        }
+    }
+
+    /// Work on one step for at most about `max_transitions` simulated transitions: a sampled
+    /// estimate runs whole episodes until this call has simulated at least that many (at
+    /// least one episode), then returns [`Progress::Working`]; the call that samples the last
+    /// episode takes the step. Exact estimators take the step in one call.
+    ///
+    /// Why: a page keeps each frame short by slicing a long step. The slices draw from a
+    /// copy of the generator in episode order, so the step is the same, bit for bit, as
+    /// [`Simulation::step`], however it is sliced. Until it is done the run is as before it
+    /// (theta, generator, log, recipe), and any edit (a setting, a reset, a new sample, a
+    /// replay) discards it first. On error nothing changes and the step under way is dropped.
+    pub fn step_partial(&mut self, max_transitions: u64) -> Result<Progress> {
         let s = self.settings;
-        let mut rng = self.rng.clone();
-        let oracle = self.oracle();
-        let est = estimate(s.critic, oracle, self.basis(), s.sample_options(), &mut rng);
+        if !s.critic.is_sampled() {
+            self.pending = None;
+            let mut rng = self.rng.clone();
+            let est = estimate(
+                s.critic,
+                self.oracle(),
+                self.basis(),
+                s.sample_options(),
+                &mut rng,
+            );
+            let report = self.take_step(est, rng)?;
+            return Ok(Progress::Done {
+                report: Box::new(report),
+                transitions: 0,
+            });
+        }
+        let pending = self.pending.take();
+        let sampler = self.sampler();
+        let mut pending = match pending {
+            Some(p) => p,
+            None => Pending {
+                rng: self.rng.clone(),
+                acc: Reinforce::new(sampler, s.sample_options()),
+            },
+        };
+        let before = pending.acc.transitions();
+        let done = pending.acc.run(sampler, max_transitions, &mut pending.rng);
+        let transitions = pending.acc.transitions() - before;
+        if !done {
+            let progress = Progress::Working {
+                episodes: pending.acc.episodes_done(),
+                of: pending.acc.episodes(),
+                transitions,
+            };
+            self.pending = Some(pending);
+            return Ok(progress);
+        }
+        let est = Estimate {
+            g_hat: pending.acc.finish(),
+            fit: None,
+        };
+        let report = self.take_step(est, pending.rng)?;
+        Ok(Progress::Done {
+            report: Box::new(report),
+            transitions,
+        })
+    }
+
+    /// The sampled step under way, as (episodes sampled, K), or `None`.
+    pub fn pending_step(&self) -> Option<(usize, usize)> {
+        self.pending
+            .as_ref()
+            .map(|p| (p.acc.episodes_done(), p.acc.episodes()))
+    }
+
+    /// Drop the sampled step under way, if any (the run is exactly as before it began);
+    /// returns whether there was one.
+    pub fn cancel_step(&mut self) -> bool {
+        self.pending.take().is_some()
+    }
+
+    /// What the sampling estimator sees now (the value baseline when it is on).
+    fn sampler(&self) -> Sampler<'_> {
+        Sampler {
+            world: &self.world,
+            features: &self.features,
+            policy: &self.policy,
+            baseline: self.settings.baseline.then_some(self.eval.v.as_slice()),
+        }
+    }
+
+    /// theta <- theta + alpha_k g_hat with the estimate `est`, drawn with `rng` (which
+    /// becomes the run's generator). On error nothing changes.
+    fn take_step(&mut self, est: Estimate, rng: Generator) -> Result<StepReport> {
+        let s = self.settings;
         if est.g_hat.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite("the gradient estimate"));
         }
@@ -320,6 +446,7 @@ impl Simulation {
     /// theta back to 0, the step count to 0, the generator back to the start of its seed.
     /// The run's description keeps everything before it (a link replays through the reset).
     pub fn reset(&mut self) {
+        self.pending = None;
         let theta = vec![0.0; self.features.dim()];
         // theta = 0 is finite and the world is valid, so these cannot fail; keep the old
         // state if they somehow do.
@@ -346,6 +473,7 @@ impl Simulation {
             crate::settings::Knob::Seed,
             crate::settings::Value::Number(seed as f64),
         )?;
+        self.pending = None;
         self.settings.seed = seed;
         self.rng = generator(seed);
         self.record(Edit::Set(Change::Seed(seed)));
@@ -355,9 +483,13 @@ impl Simulation {
 
     /// Turn one knob; takes effect on the next step. The value is checked against the knob
     /// table; an unchanged value records nothing. A seed always restarts the episode stream.
+    /// A valid change drops the sampled step under way, if any.
     pub fn set(&mut self, change: Change) -> Result<()> {
         let knob = change.knob();
         let change = Change::new(knob, change.value())?;
+        // A step under way was sampled with the old settings: it is dropped, even when the
+        // value turns out unchanged (the run is then exactly as if it never began).
+        self.pending = None;
         if let Change::Seed(seed) = change {
             return self.new_sample(seed);
         }
@@ -452,6 +584,7 @@ impl Simulation {
     /// Take up to `max_steps` more steps of a replay, applying each edit at its step;
     /// returns how many steps remain (0 when the replay is done).
     pub fn replay(&mut self, replay: &mut Replay, max_steps: u64) -> Result<u64> {
+        self.pending = None;
         let mut taken = 0;
         while self.clock < replay.steps && taken < max_steps {
             self.step()?;

@@ -5,6 +5,7 @@ mod util;
 
 mod tests {
     mod codec;
+    mod cooperative;
     mod estimators;
     mod exact;
     mod properties;
