@@ -284,6 +284,8 @@ async function fuzzRound({ seed, calls, round }) {
 
   const RAW_METHODS = {
     step: () => [steps()],
+    stepPartial: () => [steps()],
+    cancelStep: () => [],
     replay: () => [steps()],
     replayRemaining: () => [],
     set: () => [value(), value()],
@@ -308,6 +310,8 @@ async function fuzzRound({ seed, calls, round }) {
     replace: () => [value()],
     set: () => [value(), value()],
     step: () => [steps()],
+    stepPartial: () => [steps()],
+    cancelStep: () => [],
     replay: () => [steps()],
     reset: () => [],
     select: () => [pick([value(), [1, 2], [9, 9], [-1, 0], trap([1, 1])])],

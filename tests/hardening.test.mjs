@@ -12,7 +12,7 @@ import { readFileSync } from 'node:fs';
 import { afterEach, describe, test } from 'node:test';
 
 import { openPage } from './helpers/browser.mjs';
-import { bitDiff, cliLink, cliRecipe, num } from './helpers/reference.mjs';
+import { bitDiff, cli, cliLink, cliRecipe, flat, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -309,7 +309,7 @@ describe('heavy replays', () => {
     assert.equal(num(await readout(heavy, 'Step count')), at);
   });
 
-  test('Play at K = 10000 takes one step per frame with a note, and Pause answers within 1 s', { timeout: 120_000 }, async (t) => {
+  test('Play at K = 10000 spreads each step over frames with a note, and Pause answers within 1 s', { timeout: 120_000 }, async (t) => {
     const page = await open('/embed.html?preset=reinforce&k=10000&controls=full');
     await recordClickDelays(page);
     await page.getByLabel('Speed', { exact: true }).evaluate((el) => {
@@ -318,7 +318,7 @@ describe('heavy replays', () => {
     });
     await button(page, 'Play').click();
     const pace = page.locator('.pg-pace');
-    await waitFor(async () => /longer than a frame: Play takes one step per frame/.test(await pace.textContent()), 'the note');
+    await waitFor(async () => /longer than a frame: Play spreads each step over several frames/.test(await pace.textContent()), 'the note');
     const paceNote = await pace.textContent();
     assert.match(paceNote, /^A step takes about [\d.]+\s(ms|s) at these settings/);
     await waitFor(async () => num(await readout(page, 'Step count')) >= 3, 'a few steps');
@@ -339,6 +339,107 @@ describe('heavy replays', () => {
     await waitFor(async () => num(await readout(page, 'Step count')) > k + 500, 'fast play');
     await button(page, 'Pause').click();
     assert.equal(await pace.textContent(), '');
+  });
+});
+
+describe('a step dearer than a frame', () => {
+  // Every episode runs to the cut: the goal is behind a wall, so a step of K = 1000 episodes
+  // simulates 10^7 transitions (seconds in the page). Baseline off, so the returns (-1 a
+  // step) give an estimate that depends on every draw.
+  const WALLED = { rows: 1, cols: 4, start: [0, 0], gamma: 0.9, step_reward: -1, terminals: [{ at: [0, 3], reward: 1, name: 'goal' }], walls: [[0, 2]], swapped: [] };
+  const HEAVY_STEP = `preset=reinforce&world=${encodeURIComponent(JSON.stringify(WALLED))}&baseline=off&k=1000&h=10000`;
+
+  /** theta after one step from the link's start, natively: theta_0 + alpha_0 g_hat_0 from the trace of step 0. */
+  function nativeOneStep() {
+    const [line] = cli('--link', `${HEAVY_STEP}&steps=0`, '--steps', '1', '--trace');
+    const theta = flat(line.theta);
+    const g = flat(line.estimate);
+    return theta.map((x, i) => x + line.step_size * g[i]);
+  }
+
+  test('one Step is spread over frames (no frame near the step\'s length), a click answers within 1 s, and theta is the native one bit for bit; a step under way drops cleanly', { timeout: 180_000 }, async (t) => {
+    const page = await open(`/embed.html?${HEAVY_STEP}&controls=full`);
+    await recordClickDelays(page);
+    const supported = await page.evaluate(() => {
+      const w = window.pglab.widget;
+      const rec = (window.__frames = { times: [], long: [], clicks: [], done: null });
+      const long = PerformanceObserver.supportedEntryTypes.includes('longtask');
+      if (long) new PerformanceObserver((list) => rec.long.push(...list.getEntries().map((e) => ({ start: e.startTime, ms: e.duration })))).observe({ type: 'longtask' });
+      document.addEventListener('click', (e) => rec.clicks.push(e.timeStamp), true);
+      const frame = (now) => {
+        rec.times.push(now);
+        if (rec.clicks.length && !w.stepping && w.stepCount >= 1) rec.done = now;
+        else requestAnimationFrame(frame);
+      };
+      requestAnimationFrame(frame);
+      return long;
+    });
+    const step = button(page, 'Step');
+    await clickNow(page, step);
+    const bar = page.locator('.pg-stepping');
+    await waitFor(async () => /^Sampling episode [\d\u2009]+ of 1\u2009000/.test((await bar.isVisible()) ? await bar.textContent() : ''), 'the step\'s progress');
+    assert.equal(await step.getAttribute('aria-busy'), 'true', 'the Step button says a step is under way');
+    assert.equal(num(await readout(page, 'Step count')), 0, 'the run shows the state before the step');
+    // A control that keeps the run (the inspector's cell) answers while the step goes on.
+    await clickNow(page, page.locator('.pg-grid .pg-cell').nth(1));
+    await waitFor(() => page.evaluate(() => window.__clickDelays.length === 2), 'the cell click');
+    await waitFor(() => page.evaluate(() => window.__frames.done !== null), 'the step to finish', 120_000);
+    const rec = await page.evaluate(() => window.__frames);
+    const clicked = await page.evaluate(() => window.__clickDelays);
+    assert.ok(clicked[1].ms < CLICK_MS, `the cell click waited ${clicked[1].ms} ms`);
+    const [t0] = rec.clicks;
+    const stepMs = rec.done - t0;
+    const gaps = [];
+    for (let i = 1; i < rec.times.length; i++) if (rec.times[i] > t0 && rec.times[i - 1] < rec.done) gaps.push(rec.times[i] - rec.times[i - 1]);
+    const maxGap = Math.max(...gaps);
+    const longest = Math.max(0, ...rec.long.filter((l) => l.start + l.ms > t0 && l.start < rec.done).map((l) => l.ms));
+    t.diagnostic(`one step took ${Math.round(stepMs)} ms over ${gaps.length} frames; longest frame gap ${maxGap.toFixed(1)} ms; longest long task ${supported ? `${Math.round(longest)} ms` : 'not observable'}; the cell click waited ${Math.round(clicked[1].ms)} ms`);
+    // Ratios, not timings: a step taken in one go would be one frame (and one task) as long as the step.
+    assert.ok(stepMs > 500, `the step is heavy enough to test (${stepMs} ms)`);
+    assert.ok(gaps.length >= 10, `the step spans frames (${gaps.length})`);
+    assert.ok(maxGap < 0.25 * stepMs, `the longest frame gap ${maxGap} ms against a step of ${stepMs} ms`);
+    assert.ok(longest < 0.25 * stepMs, `the longest task ${longest} ms against a step of ${stepMs} ms`);
+    assert.equal(num(await readout(page, 'Step count')), 1);
+    assert.equal(await bar.isVisible(), false);
+    assert.equal(await step.getAttribute('aria-busy'), null);
+    const one = await runState(page);
+    assert.deepEqual(bitDiff(one.theta, nativeOneStep()), [], 'theta after one step, sliced over frames, equals the native whole step');
+    assert.ok(one.theta.some((x) => x !== 0), 'the step moved theta');
+
+    // A step asked for by a script: a Promise, under way after the call returns; Cancel step
+    // drops it (the promise says so, the log too) and the run is exactly as before it.
+    const asked = await page.evaluate(() => {
+      const w = window.pglab.widget;
+      window.__asked = w.dispatch({ type: 'steps', value: 1 });
+      return { promise: window.__asked instanceof Promise, steps: w.stepCount, stepping: w.stepping };
+    });
+    assert.deepEqual(asked, { promise: true, steps: 1, stepping: true });
+    await waitFor(async () => (await bar.isVisible()) && (await button(bar, 'Cancel step').isVisible()), 'Cancel step');
+    await clickNow(page, button(bar, 'Cancel step'));
+    assert.match(await page.evaluate(() => window.__asked), /^1 step was not taken: Cancel step came first$/);
+    await waitFor(async () => !(await bar.isVisible()), 'the progress to go');
+    assert.match(await page.locator('.pg-log').first().textContent(), /Cancel step dropped the step under way at episode [\d\u2009]+ of 1\u2009000; the run is as it was before it\./);
+    const after = await runState(page);
+    assert.equal(after.clock, 1);
+    assert.deepEqual(bitDiff(after.theta, one.theta), []);
+    // The link is the run's: one step, as the CLI replays it.
+    assert.match(await page.evaluate(() => window.pglab.widget.query()), /steps=1/);
+  });
+
+  test('Step, the steps action and advance() of cheap steps are done when they return', async () => {
+    const page = await open('/embed.html?preset=reinforce&controls=full');
+    const out = await page.evaluate(async () => {
+      const w = window.pglab.widget;
+      w.dispatch({ type: 'step' });
+      const a = w.stepCount;
+      const p = w.dispatch({ type: 'steps', value: 5 });
+      const b = w.stepCount;
+      const q = w.advance(3);
+      return { a, b, c: w.stepCount, p: await p, q: await q, bad: await w.dispatch({ type: 'steps', value: 1.5 }), d: w.stepCount };
+    });
+    assert.deepEqual(out, { a: 1, b: 6, c: 9, p: null, q: null, bad: 'the number of steps must be a whole number from 0 to 1\u2009000\u2009000', d: 9 });
+    const state = await runState(page);
+    assert.deepEqual(bitDiff(state.theta, cliLink('preset=reinforce&steps=9').theta), []);
   });
 });
 

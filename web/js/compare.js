@@ -94,10 +94,22 @@ export class CompareView {
     this.update();
   }
 
-  /** n steps on every panel, then one readout. */
+  /**
+   * n steps on every panel (each on its frame budget: cheap steps are taken at once, dear
+   * ones over frames), then one readout; a Promise of the panels' results (null when taken).
+   */
   stepTogether(n) {
-    for (const p of this.panels) p.widget.advance(n);
+    const all = Promise.all(this.panels.map((p) => p.widget.advance(n)));
     this.update();
+    return all.then((results) => {
+      this.update();
+      return results;
+    });
+  }
+
+  /** True while a panel still has steps to take. */
+  get stepping() {
+    return this.panels.some((p) => p.widget.stepping);
   }
 
   resetAll() {
@@ -123,6 +135,11 @@ export class CompareView {
   tick(dt) {
     if (!this.playing) return false;
     this.carry += (TOGETHER_RATE * dt) / 1000;
+    // Lockstep: no new steps while a panel is still taking the last ones.
+    if (this.stepping) {
+      this.carry = Math.min(this.carry, 1);
+      return this.playing;
+    }
     const n = Math.min(Math.floor(this.carry), Math.ceil(TOGETHER_RATE / 10));
     this.carry = Math.min(this.carry - n, 1);
     if (n > 0) this.stepTogether(n);

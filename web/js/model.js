@@ -72,6 +72,17 @@ export class Simulation {
   step(n) {
     return Simulation.#live(this).step(n);
   }
+  /**
+   * Work on one step for about `maxTransitions` sampled transitions: `{done, episodes, of,
+   * transitions}` (see the binding's `stepPartial`; the step equals `step(1)` bit for bit).
+   */
+  stepPartial(maxTransitions) {
+    return Simulation.#live(this).stepPartial(maxTransitions);
+  }
+  /** Drop the step `stepPartial` began (the run is as before it); true when there was one. */
+  cancelStep() {
+    return Simulation.#live(this).cancelStep();
+  }
   /** Take up to `n` more steps of a replay (see `core.startReplay`); returns the steps left. */
   replay(n) {
     return Simulation.#live(this).replay(n);
@@ -292,6 +303,31 @@ export class SimModel {
 
   step(n = 1) {
     return this.attempt((sim) => sim.step(n));
+  }
+
+  /**
+   * Work on one step for about `maxTransitions` transitions (see `Simulation.stepPartial`):
+   * `{done, episodes, of, transitions}`, or the message of why not (a string: nothing
+   * loaded, a bad argument, or a refused step, after which the run is as before the step).
+   */
+  stepPartial(maxTransitions) {
+    const why = this.#why();
+    if (why) return why;
+    try {
+      return this.#sim.stepPartial(maxTransitions);
+    } catch (e) {
+      return message(e);
+    }
+  }
+
+  /** Drop the step under way, if any; true when there was one. */
+  cancelStep() {
+    if (!this.#sim) return false;
+    try {
+      return this.#sim.cancelStep();
+    } catch {
+      return false;
+    }
   }
   reset() {
     return this.attempt((sim) => sim.reset());

@@ -4,9 +4,12 @@
 // one render(view) from the core's snapshot. The DOM and SVG are built once (the grid again
 // when the world changes); render only updates attributes and text.
 //
-// Work is paced by its measured cost (pacing.js): Play takes as many steps in a frame as fit
-// FRAME_MS (a step that alone costs more than that is still taken, one per frame, with a
-// note saying so); a replay (a link, a run file, an element's `steps`) runs in chunks between
+// Work is paced by its measured cost (pacing.js, stepping.js): Play, Step, the `steps` action
+// and `advance(n)` take as many whole steps in a frame as fit FRAME_MS, and a step that alone
+// costs more than that (or whose cost is not known yet) is spread over frames in slices of
+// whole episodes, with its progress shown ("Sampling episode 3 200 of 10 000") and the Step
+// button marked busy; Pause (during Play), Cancel step or any change of the run drops a step
+// under way, which the log says, and the run is exactly as before it. A replay (a link, a run file, an element's `steps`) runs in chunks between
 // frames with a progress bar and Stop, and stops where it is after REPLAY_BUDGET_MS of work,
 // or at once when its first frame says the whole would take longer; Continue goes on.
 
@@ -14,8 +17,9 @@ import { createAnimator } from './animation.js';
 import { h } from './dom.js';
 import { count, duration, stepCost } from './format.js';
 import { loadCore } from './model.js';
-import { FRAME_MS, Pacer, REPLAY_BUDGET_MS } from './pacing.js';
+import { FRAME_MS, REPLAY_BUDGET_MS } from './pacing.js';
 import { ReplayRun } from './replay.js';
+import { Stepper } from './stepping.js';
 import { createState, PAGE_REPLAY_CAP, setSpeed, SPEEDS } from './state.js';
 import { createControls } from './views/controls.js';
 import { createCurve } from './views/curve.js';
@@ -35,7 +39,11 @@ export const MAX_LINK_CHANGES = 1000;
 /** The largest run file "Open run" reads (the core reads at most 4 MiB of text). */
 const MAX_RUN_FILE_BYTES = 4 << 20;
 /** Actions that leave the run as it is (they do not end a replay). */
-const KEEPS_RUN = new Set(['select', 'speed', 'copyLink', 'downloadRun', 'stopReplay', 'continueReplay', 'dismissReplay', 'pause']);
+const KEEPS_RUN = new Set(['select', 'speed', 'copyLink', 'downloadRun', 'stopReplay', 'continueReplay', 'dismissReplay', 'pause', 'cancelStep']);
+/** Actions that go on with a step under way (the others drop it first). */
+const KEEPS_STEP = new Set([...KEEPS_RUN, 'toggle', 'play', 'step', 'steps']);
+/** Most steps one `steps` action or `advance(n)` asks for (the binding's limit a call). */
+const MAX_STEPS_ASKED = 1_000_000;
 
 /** Load the core (once per page) and mount a widget into `container`. */
 export async function mountSimulation(container, options = {}) {
@@ -62,7 +70,11 @@ export class SimulationWidget {
     this.renderTimes = [];
     this.listeners = new Set();
     this.stepCarry = 0;
-    this.pacer = new Pacer(); // what a step of Play costs, measured
+    this.stepper = new Stepper(this.model); // what a step costs, measured; a step under way
+    /** Steps asked for (Step, `steps`, `advance`) and not taken yet, and who waits for them. */
+    this.owed = 0;
+    this.stepsTaken = 0;
+    this.waiters = [];
     /** The replay under way or stopped short: {run, source, budgetMs, status, why}, or null. */
     this.replay = null;
     this.source = options.source ?? 'the link';
@@ -182,10 +194,11 @@ export class SimulationWidget {
    * message, and then the old run stays.
    */
   beginReplay(json, { source = this.source, budget = true } = {}) {
+    if (this.stepping) this.dropSteps({ type: 'replay' });
     const err = this.model.startReplay(json);
     if (err) return err;
     this.afterLoad();
-    this.pacer.reset();
+    this.stepper.reset();
     const run = new ReplayRun(this.model, json);
     this.replay = { run, source, budgetMs: budget ? REPLAY_BUDGET_MS : Infinity, status: 'running', why: null, estimated: false };
     run.run(FRAME_MS);
@@ -443,12 +456,18 @@ export class SimulationWidget {
     return changed.length ? `${p.story} This run departs from the preset: ${changed.join('; ')}.` : p.story;
   }
 
-  /** One control change: state, model, then one render. */
+  /**
+   * One control change: state, model, then one render. `step` and `steps` return a Promise
+   * that resolves when the steps are taken (null) or could not be (the message: a refused
+   * step, or a change of the run that dropped them); the first frame's worth is taken at once,
+   * so cheap steps are done when dispatch returns.
+   */
   dispatch(action) {
-    if (this.destroyed) return;
-    this.apply(action);
+    if (this.destroyed) return undefined;
+    const out = this.apply(action);
     this.render();
     for (const fn of this.listeners) fn(this.state);
+    return out;
   }
 
   apply(action) {
@@ -458,9 +477,10 @@ export class SimulationWidget {
     // Anything that changes the run ends a replay (its controls are disabled meanwhile, but
     // a script or the article's tour may still ask), keeping the steps replayed so far; and
     // a step may cost anything afterwards, so its cost is measured again.
+    if (!KEEPS_STEP.has(action.type)) this.dropSteps(action);
     if (!KEEPS_RUN.has(action.type)) {
       this.endReplay();
-      this.pacer.reset();
+      this.stepper.reset();
     }
     switch (action.type) {
       case 'preset':
@@ -475,14 +495,21 @@ export class SimulationWidget {
         break;
       case 'pause':
         st.playing = false;
-        this.animator.pause();
         this.controls.paced('');
+        // Play's own step under way goes with it; steps asked for by Step go on.
+        if (this.owed === 0) {
+          this.dropSteps({ type: 'pause' });
+          this.animator.pause();
+        }
         break;
       case 'step':
-        err = this.model.step(1);
-        break;
+        // One step at a time from the button: a click while one is under way does nothing.
+        if (this.owed === 0) return this.requestSteps(1);
+        return Promise.resolve(null);
       case 'steps':
-        err = this.model.step(v);
+        return this.requestSteps(v);
+      case 'cancelStep':
+        this.dropSteps({ type: 'cancelStep' });
         break;
       case 'reset':
         err = this.model.reset();
@@ -529,6 +556,82 @@ export class SimulationWidget {
     else if (!KEEPS_RUN.has(action.type) && action.type !== 'openRun') this.clearStatus();
   }
 
+  /**
+   * Ask for `n` more steps: a frame's worth now, the rest between frames (stepping.js).
+   * Returns a Promise of null when they are taken, or of the message when they are not.
+   */
+  requestSteps(n) {
+    if (!(Number.isInteger(n) && n >= 0 && n <= MAX_STEPS_ASKED)) {
+      const err = `the number of steps must be a whole number from 0 to ${count(MAX_STEPS_ASKED)}`;
+      this.fail(err);
+      return Promise.resolve(err);
+    }
+    if (!this.model.sim) return Promise.resolve(this.model.step(n));
+    this.clearStatus();
+    this.owed += n;
+    const target = this.stepsTaken + this.owed;
+    const done = new Promise((resolve) => this.waiters.push({ target, resolve }));
+    this.stepFrame(FRAME_MS, 0);
+    if (this.owed > 0 || this.stepper.pending) this.animator.start();
+    this.showStepping();
+    return done;
+  }
+
+  /**
+   * One frame's stepping: the steps owed plus `playWant` for Play, within `ms`. Returns the
+   * steps taken for Play (those beyond the owed ones).
+   */
+  stepFrame(ms, playWant) {
+    const want = this.owed + playWant;
+    if (want <= 0 && !this.stepper.pending) return 0;
+    const { taken, error } = this.stepper.work(ms, want);
+    const forOwed = Math.min(taken, this.owed);
+    this.owed -= forOwed;
+    this.stepsTaken += taken;
+    this.settleWaiters(null);
+    if (error) this.fail(error);
+    return taken - forOwed;
+  }
+
+  /** Resolve the waiters whose steps are all taken; with `message`, every one (dropped). */
+  settleWaiters(message) {
+    const keep = [];
+    for (const w of this.waiters) {
+      if (message !== null) w.resolve(message);
+      else if (this.stepsTaken >= w.target) w.resolve(null);
+      else keep.push(w);
+    }
+    this.waiters = keep;
+  }
+
+  /**
+   * Drop the step under way and the steps owed, because of `action` (a change of the run,
+   * Pause, Cancel step): the run is exactly as before that step, and the log says so.
+   */
+  dropSteps(action) {
+    const was = this.stepper.pending ? this.stepper.cancel() : null;
+    const owed = this.owed;
+    this.owed = 0;
+    const why = action.type === 'pause' ? 'Pause' : action.type === 'cancelStep' ? 'Cancel step' : 'a change of the run';
+    if (was) {
+      const left = owed > 1 ? ` (and ${count(owed - 1)} more asked for)` : '';
+      this.log.add({ step: this.model.stepCount, kind: 'dropped', message: `${why} dropped the step under way at episode ${count(was.episodes)} of ${count(was.of)}${left}; the run is as it was before it.` });
+    }
+    this.settleWaiters(`${owed} step${owed === 1 ? ' was' : 's were'} not taken: ${why} came first`);
+    this.showStepping();
+  }
+
+  /** The Step button and the progress of a step under way (hidden when there is none). */
+  showStepping() {
+    const p = this.stepper.pending;
+    this.controls.stepping(p ? { episodes: p.episodes, of: p.of, cancel: this.owed > 0 && !this.state.playing } : null, this.owed > 0);
+  }
+
+  /** True while steps are asked for or a step is under way. */
+  get stepping() {
+    return this.owed > 0 || this.stepper.pending !== null;
+  }
+
   /** Show an error, pause, keep the last good state (the model never applied the bad value). */
   fail(message) {
     if (this.state.playing) {
@@ -539,6 +642,12 @@ export class SimulationWidget {
     this.status.textContent = message;
     this.status.hidden = false;
     this.log.add({ step: this.model.stepCount, kind: 'error', message });
+    // Steps still asked for are not taken (a refused step already left the run as before it).
+    if (this.stepper.pending) this.stepper.cancel();
+    const owed = this.owed;
+    this.owed = 0;
+    if (owed > 0 || this.waiters.length) this.settleWaiters(message);
+    this.showStepping();
   }
 
   clearStatus() {
@@ -547,47 +656,47 @@ export class SimulationWidget {
   }
 
   /**
-   * One animation frame of Play: the steps its speed asks for, as many as fit the frame's
-   * time at the measured cost of a step (at full speed, as many as fit), then one render. A
-   * step that alone costs more than a frame is still taken, one per frame, with a note.
+   * One animation frame of stepping: the steps owed (Step, `steps`, `advance`) and, during
+   * Play, the steps its speed asks for, as many as fit the frame's time at the measured cost
+   * of a step (at full speed, as many as fit), then one render. A step that alone costs more
+   * than a frame goes on over several frames, with its progress shown.
    */
   tick(dt) {
-    if (!this.state.playing || this.destroyed) return false;
-    const rate = SPEEDS[this.state.speed - 1];
-    let want = Infinity;
-    if (rate !== Infinity) {
-      this.stepCarry += (rate * dt) / 1000;
-      // Never more than a tenth of a second's worth at once (no bursts after a stall).
-      want = Math.min(Math.floor(this.stepCarry), Math.ceil(rate / 10));
+    if (this.destroyed) return false;
+    const st = this.state;
+    let playWant = 0;
+    let rate = Infinity;
+    if (st.playing) {
+      rate = SPEEDS[st.speed - 1];
+      if (rate === Infinity) playWant = Infinity;
+      else {
+        this.stepCarry += (rate * dt) / 1000;
+        // Never more than a tenth of a second's worth at once (no bursts after a stall).
+        playWant = Math.min(Math.floor(this.stepCarry), Math.ceil(rate / 10));
+      }
     }
-    let err = null;
-    let taken = 0;
-    if (want > 0) {
-      const work = (n) => {
-        err = this.model.step(n);
-        if (err) return { taken: 0, stop: true };
-        taken += n;
-        return { taken: n, stop: taken >= want };
-      };
-      this.pacer.slice(rate === Infinity ? FULL_SPEED_BUDGET_MS : FRAME_MS, work, (n) => Math.min(n, want - taken));
-    }
-    if (rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - taken, 1);
-    const per = this.pacer.perStep;
-    const held = per !== null && per > FRAME_MS && taken < want;
-    this.controls.paced(held ? `A step takes about ${stepCost(per)} at these settings, longer than a frame: Play takes one step per frame.` : '');
-    if (err) this.fail(err);
+    const fast = st.playing && rate === Infinity && this.owed === 0;
+    const forPlay = this.stepFrame(fast ? FULL_SPEED_BUDGET_MS : FRAME_MS, playWant);
+    if (st.playing && rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - forPlay, 1);
+    const per = this.stepper.pacer.perStep;
+    const dear = st.playing && per !== null && per > FRAME_MS;
+    this.controls.paced(dear ? `A step takes about ${stepCost(per)} at these settings, longer than a frame: Play spreads each step over several frames.` : '');
+    this.showStepping();
     this.render();
     for (const fn of this.listeners) fn(this.state);
-    return this.state.playing;
+    return st.playing || this.stepping;
   }
 
-  /** Take `n` steps now and draw once (the compare view steps its panels this way). */
+  /**
+   * Take `n` steps on the frame budget and draw (the compare view steps its panels this way):
+   * a Promise of null once they are taken, or of the message when they are not.
+   */
   advance(n) {
-    if (this.destroyed) return;
-    const err = this.model.step(n);
-    if (err) this.fail(err);
+    if (this.destroyed) return Promise.resolve('this simulation was removed');
+    const done = this.requestSteps(n);
     this.render();
     for (const fn of this.listeners) fn(this.state);
+    return done;
   }
 
   /** Steps taken since the start or the last reset. */
@@ -632,6 +741,7 @@ export class SimulationWidget {
     if (this.destroyed) return;
     this.destroyed = true;
     this.animator.destroy();
+    this.settleWaiters('this simulation was removed');
     this.replayAnimator.destroy();
     this.replay = null;
     this.curve.destroy();

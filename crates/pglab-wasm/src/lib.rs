@@ -33,6 +33,8 @@ pub const MAX_STEPS_PER_CALL: f64 = 1_000_000.0;
 const MAX_TEXT: u32 = 4 << 20;
 /// Longest name (preset, knob, value) read.
 const MAX_NAME: u32 = 64;
+/// The largest whole number a JavaScript number holds exactly, 2^53 - 1.
+const MAX_SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
 
 /// The presets, for building menus: `[{name, title, story, world, features, critic, ...}]`.
 #[wasm_bindgen]
@@ -211,6 +213,35 @@ impl Simulation {
         Ok(n as f64)
     }
 
+    /// Work on one step for about `maxTransitions` simulated transitions (a whole number
+    /// from 1 to 2^53 - 1), so a step of many sampled episodes can be spread over frames:
+    /// returns `{done, episodes, of, transitions}` (`episodes` of `of` sampled so far,
+    /// `transitions` simulated by this call). Episodes are never split, so a call may simulate
+    /// up to one episode's cut more than asked. The call that samples the last episode takes
+    /// the step (`done: true`); exact estimators take it in one call. The step is the same,
+    /// bit for bit, as `step(1)`; until it is done the run shows the state before it, and
+    /// `cancelStep`, a setting, a reset, a new sample or a replay drops it. A refused step
+    /// throws, and the run stays as before it.
+    #[wasm_bindgen(js_name = stepPartial)]
+    pub fn step_partial(&mut self, max_transitions: JsValue) -> Result<JsValue, JsError> {
+        let max = whole(
+            "the number of transitions",
+            &max_transitions,
+            1.0,
+            MAX_SAFE_INTEGER,
+        )?;
+        self.replay = None;
+        let progress = self.inner.step_partial(max).map_err(js_err)?;
+        view::to_js(&view::progress(&self.inner, &progress))
+    }
+
+    /// Drop the step under way (see `stepPartial`), if any: the run is exactly as before it
+    /// began. Returns whether there was one.
+    #[wasm_bindgen(js_name = cancelStep)]
+    pub fn cancel_step(&mut self) -> bool {
+        self.inner.cancel_step()
+    }
+
     /// Turn one knob of the table (`knobs()`), by its name: a choice as a string, a switch
     /// as a boolean, a number as a number. Takes effect on the next step.
     pub fn set(&mut self, name: JsValue, value: JsValue) -> Result<(), JsError> {
@@ -288,7 +319,7 @@ impl Simulation {
     pub fn snapshot(&self, events_after: JsValue) -> Result<JsValue, JsError> {
         let after = match events_after.is_undefined() || events_after.is_null() {
             true => 0,
-            false => whole("eventsAfter", &events_after, 0.0, 9_007_199_254_740_991.0)?,
+            false => whole("eventsAfter", &events_after, 0.0, MAX_SAFE_INTEGER)?,
         };
         view::to_js(&view::snapshot(&self.inner, self.selected, after))
     }

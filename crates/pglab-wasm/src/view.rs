@@ -46,6 +46,30 @@ pub fn link(recipe: Option<String>, notices: &[String]) -> J {
     ])
 }
 
+/// What `stepPartial` returns: `{done, episodes, of, transitions}`. A step that is done has
+/// sampled all of its episodes (none for an exact estimator: 0 of 0).
+pub fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> J {
+    use core::simulation::Progress;
+    let (done, episodes, of, transitions) = match *p {
+        Progress::Working {
+            episodes,
+            of,
+            transitions,
+        } => (false, episodes, of, transitions),
+        Progress::Done { transitions, .. } => {
+            let s = sim.settings();
+            let of = if s.critic.is_sampled() { s.episodes } else { 0 };
+            (true, of, of, transitions)
+        }
+    };
+    obj(vec![
+        ("done", J::Bool(done)),
+        ("episodes", num(episodes as f64)),
+        ("of", num(of as f64)),
+        ("transitions", num(transitions as f64)),
+    ])
+}
+
 /// A knob value: a string, a boolean or a number.
 fn value(v: Value) -> J {
     match v {

@@ -8,7 +8,7 @@
 // names are the table's labels plus Preset, Play/Pause, Step, Reset, New sample and Speed.
 
 import { h, setAttr, setText, uniqueId } from '../dom.js';
-import { valueText } from '../format.js';
+import { count, valueText } from '../format.js';
 import { SPEEDS } from '../state.js';
 
 /**
@@ -145,6 +145,12 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   const open = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-open', onclick: () => file.click() }, 'Open run') : null;
   // Why Play takes fewer steps than asked (a step that costs more than a frame).
   const pace = h('span', { class: 'pg-pace', role: 'status' });
+  // A step spread over frames: how far its episodes are, and a way to drop it. Not a live
+  // region (it changes every frame); the Step button's aria-busy says a step is under way.
+  const stepText = h('span', { class: 'pg-step-text' });
+  const stepBar = h('progress', { class: 'pg-step-bar', max: 1, value: 0, 'aria-label': 'Step progress' });
+  const stepCancel = h('button', { type: 'button', class: 'pg-btn pg-step-cancel', onclick: () => send({ type: 'cancelStep' }) }, 'Cancel step');
+  const stepBox = h('span', { class: 'pg-stepping', hidden: true }, stepText, stepBar, stepCancel);
   const seedKnob = core.knob(IN_TOOLBAR);
   const seedNote = minimal || !seedKnob ? null : h('span', { class: 'pg-seed-note', title: seedKnob.help }, `${seedKnob.label.toLowerCase()} `, seed);
 
@@ -155,6 +161,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     h('div', { class: 'pg-transport' }, play, step, reset, minimal ? null : sample),
     seedNote,
     copy ? h('span', { class: 'pg-share' }, copy, download, open, file, copied) : null,
+    stepBox,
     pace,
   );
 
@@ -289,6 +296,27 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   }
 
   /**
+   * A step under way (`{episodes, of, cancel}`: show its progress, and Cancel step when
+   * `cancel`), or null; `busy`: the Step button's step is not taken yet (a click then does
+   * nothing, and says so with aria-disabled and aria-busy, keeping the focus where it is).
+   */
+  function stepping(p, busy) {
+    for (const name of ['aria-disabled', 'aria-busy']) {
+      if (busy) setAttr(step, name, 'true');
+      else step.removeAttribute(name);
+    }
+    stepBox.hidden = !p;
+    if (!p) return;
+    const of = Math.max(p.of, 1);
+    const text = `Sampling episode ${count(p.episodes)} of ${count(p.of)}`;
+    setText(stepText, text);
+    if (Number(stepBar.max) !== of) stepBar.max = of;
+    stepBar.value = p.episodes;
+    setAttr(stepBar, 'aria-valuetext', text);
+    stepCancel.hidden = !p.cancel;
+  }
+
+  /**
    * While a replay runs, every control is disabled (the replay's own Stop is not one of
    * these); afterwards, enabled again.
    */
@@ -299,5 +327,5 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     }
   }
 
-  return { bar, settings, update, linked, shareNote, paced, setBusy };
+  return { bar, settings, update, linked, shareNote, paced, setBusy, stepping };
 }

@@ -1,0 +1,117 @@
+// Steps on a frame budget, however dear a step is. Cheap steps (a measured cost of at most
+// FRAME_MS) are taken whole, as many to a frame as fit (pacing.js). A dearer step, or one
+// whose cost is not known yet (the settings just changed), is taken cooperatively: the core's
+// `stepPartial` samples whole episodes until a slice has simulated about as many
+// transitions as fit the time left, and the step goes on in the next frame. The slices draw
+// from the core's copy of the generator in episode order, so the step is the same, bit for
+// bit, as one taken whole; until it is done the run shows the state before it.
+//
+// Why not a worker: the run lives in one wasm instance on the main thread (links, the
+// element, the inspector all read it); slicing keeps every frame short without a second
+// copy of the run to keep in step.
+
+import { FRAME_MS, Pacer } from './pacing.js';
+
+/** The clock's resolution assumed when a slice reads as taking no time. */
+const TICK_MS = 0.1;
+/** What a transition is assumed to cost before one is measured (a slow machine's wasm). */
+const FIRST_GUESS_MS = 4e-4;
+/** A slice is at most this many times the transitions of the last one. */
+const GROWTH = 8;
+/** The largest whole number the binding takes. */
+const MAX_TRANSITIONS = Number.MAX_SAFE_INTEGER;
+
+export class Stepper {
+  /** `model` is a SimModel (model.js). */
+  constructor(model) {
+    this.model = model;
+    /** Milliseconds per whole step (an upper bound), from the last one taken. */
+    this.pacer = new Pacer();
+    /** Milliseconds per sampled transition, measured; kept across settings (a machine's cost). */
+    this.perTransition = null;
+    this.lastSlice = 0;
+    /** The step under way: `{episodes, of, workMs}`, or null. */
+    this.pending = null;
+  }
+
+  /** The settings changed: a step may now cost anything, so its cost is measured again. */
+  reset() {
+    this.pacer.reset();
+  }
+
+  /** A step is known to fit a frame: take steps whole. */
+  get cheap() {
+    const per = this.pacer.perStep;
+    return !this.pending && per !== null && per <= FRAME_MS;
+  }
+
+  /** Transitions that fit `ms` at the measured cost (at least one: a slice is one episode or more). */
+  transitionsFor(ms) {
+    const per = this.perTransition ?? FIRST_GUESS_MS;
+    let n = Math.floor(ms / per);
+    if (this.lastSlice > 0) n = Math.min(n, this.lastSlice * GROWTH);
+    return Math.max(1, Math.min(n, MAX_TRANSITIONS));
+  }
+
+  /**
+   * Spend about `ms` on up to `want` steps (`Infinity`: as many as fit); a step under way is
+   * always carried on, even with `want` 0. At least one call into the core is made. Returns
+   * `{taken, error}`: the steps completed, and the message of a refused step (the run is then
+   * as before it, and the step under way is gone).
+   */
+  work(ms, want) {
+    const t0 = performance.now();
+    let taken = 0;
+    let error = null;
+    for (;;) {
+      const left = Math.max(ms - (performance.now() - t0), 0);
+      if (this.cheap) {
+        const n = Math.min(this.pacer.fit(left), want - taken);
+        if (n <= 0) break;
+        const sim = this.model.sim;
+        const before = sim ? sim.clock() : 0;
+        const c0 = performance.now();
+        error = this.model.step(n);
+        const c1 = performance.now();
+        const done = sim && !sim.freed ? sim.clock() - before : 0;
+        if (done > 0) this.pacer.record(done, c1 - c0);
+        taken += done;
+        if (error) break;
+        // Another chunk while a step fits in what is left.
+        if (ms - (c1 - t0) < (this.pacer.perStep ?? 0)) break;
+      } else {
+        if (!this.pending && taken >= want) break;
+        const c0 = performance.now();
+        const p = this.model.stepPartial(this.transitionsFor(Math.max(left, TICK_MS)));
+        const c1 = performance.now();
+        if (typeof p === 'string') {
+          error = p;
+          this.pending = null;
+          break;
+        }
+        if (p.transitions > 0) {
+          this.perTransition = Math.max(c1 - c0, TICK_MS) / p.transitions;
+          this.lastSlice = p.transitions;
+        }
+        const workMs = (this.pending?.workMs ?? 0) + (c1 - c0);
+        if (p.done) {
+          this.pending = null;
+          this.pacer.record(1, workMs);
+          taken += 1;
+        } else {
+          this.pending = { episodes: p.episodes, of: p.of, workMs };
+        }
+      }
+      if (performance.now() - t0 >= ms) break;
+    }
+    return { taken, error };
+  }
+
+  /** Drop the step under way: its `{episodes, of}`, or null when there was none. */
+  cancel() {
+    const was = this.pending;
+    this.pending = null;
+    this.model.cancelStep();
+    return was;
+  }
+}
