@@ -27,13 +27,83 @@ pub struct Evaluation {
     pub j: f64,
 }
 
-/// Solve V, Q, A and d for `policy` with one banded LU of I - gamma P_pi.
+/// Which linear solver [`evaluate`] uses for I - gamma P_pi. Both give V and d to rounding;
+/// the choice is only about speed, and [`Method::for_world`] makes it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The banded LU of [`crate::linalg::BandLu`] over every cell: O(n cols^2), best on
+    /// small or narrow worlds.
+    Banded,
+    /// The sparse multifrontal LU of [`crate::sparse`] over the live cells, in a
+    /// nested-dissection order: O(n^1.5), best on large worlds.
+    Sparse,
+}
+
+/// The banded solve's work, n * bandwidth^2, above which the sparse solve is faster. Measured
+/// with `cargo run --release -p pglab-core --example bench_solve -- --crossover`: on open
+/// fields the two cost the same between 14 x 14 and 18 x 18 (band work 4 10^4 to 10^5), and
+/// at 20 x 20 (1.6 10^5) the sparse solve takes about 0.6 of the band's time (walls only
+/// make the sparse solve cheaper). The classic world (625) and the corridor (36) stay on
+/// the band, bit for bit what they always gave.
+const BANDED_MAX_WORK: usize = 100_000;
+
+impl Method {
+    /// The faster solver for this world.
+    pub fn for_world(world: &World) -> Method {
+        let n = world.n_states();
+        let bw = world.cols().min(n - 1);
+        if n * bw * bw <= BANDED_MAX_WORK {
+            Method::Banded
+        } else {
+            Method::Sparse
+        }
+    }
+}
+
+/// Solve V, Q, A and d for `policy`: one LU of I - gamma P_pi, then V from
+/// (I - gamma P_pi) V = r_pi and d from (I - gamma P_pi)^T d = e_start with the same factors.
+///
+/// The solver is the faster one for the world's size ([`Method::for_world`]).
+pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
+    evaluate_with(world, policy, Method::for_world(world))
+}
+
+/// [`evaluate`] with a chosen solver (for tests and benchmarks that compare the two).
+pub fn evaluate_with(world: &World, policy: &Policy, method: Method) -> Result<Evaluation> {
+    let n = world.n_states();
+    let (v, d) = match method {
+        Method::Banded => banded(world, policy)?,
+        Method::Sparse => {
+            let mut r = vec![0.0; n];
+            reward_pi(world, policy, &mut r);
+            let mut e = vec![0.0; n];
+            e[world.start_index()] = 1.0;
+            let (mut v, mut d) = (vec![0.0; n], vec![0.0; n]);
+            world
+                .solver()
+                .solve(world, policy, &r, &e, &mut v, &mut d)?;
+            (v, d)
+        }
+    };
+    finish(world, v, d)
+}
+
+/// r_pi(s) = sum_a pi(a|s) r(s, a) at the live cells (in action order, as the band sums it).
+fn reward_pi(world: &World, policy: &Policy, r: &mut [f64]) {
+    for &s in world.live_states() {
+        for a in 0..N_ACTIONS {
+            r[s] += policy.prob(s, a) * world.reward(s, a);
+        }
+    }
+}
+
+/// V and d by one banded LU of I - gamma P_pi.
 ///
 /// The system is set up over every cell: a non-live cell (goal, trap, wall) gets the row and
 /// column of the identity with a zero right-hand side, which pins V = 0 and d = 0 there
 /// without a separate index of live states. Moves change the index by 1 or `cols`, so the
 /// half-bandwidth is `cols`.
-pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
+fn banded(world: &World, policy: &Policy) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = world.n_states();
     let gamma = world.gamma();
     let mut lu = BandLu::zeros(n, world.cols().min(n - 1));
@@ -56,7 +126,13 @@ pub fn evaluate(world: &World, policy: &Policy) -> Result<Evaluation> {
     let mut d = vec![0.0; n];
     d[world.start_index()] = 1.0;
     lu.solve_transposed(&mut d);
+    Ok((v, d))
+}
 
+/// Q, A and J from V and d, refusing anything not finite.
+fn finish(world: &World, v: Vec<f64>, d: Vec<f64>) -> Result<Evaluation> {
+    let n = world.n_states();
+    let gamma = world.gamma();
     let mut q = vec![0.0; n * N_ACTIONS];
     let mut adv = vec![0.0; n * N_ACTIONS];
     for &s in world.live_states() {

@@ -5,7 +5,8 @@
 //!
 //! A linear Gibbs policy pi(a|s) = softmax_a(theta . phi(s, a)) over a feature set (tabular,
 //! rows and columns, coordinates, or one aliased state) is evaluated exactly at every step
-//! (V, Q, A and the discounted visitation d by a banded linear solve) and stepped with one
+//! (V, Q, A and the discounted visitation d by a banded linear solve on small worlds and a
+//! sparse LU on large ones) and stepped with one
 //! estimator: the true gradient (Theorem 1), a compatible critic (Theorem 2: the same step,
 //! however wrong the critic is), an incompatible or unweighted critic (biased), the natural
 //! gradient, or sampled returns (REINFORCE). A [`Recipe`] describes a run and replays it.
@@ -39,12 +40,13 @@ pub mod recipe;
 pub mod rng;
 pub mod settings;
 pub mod simulation;
+pub mod sparse;
 pub mod world;
 
 pub use critic::{CriticBasis, CriticFit};
 pub use error::{Error, Result};
 pub use estimators::{Critic, Estimate, Oracle, SampleOptions, Sampler};
-pub use exact::{evaluate, optimal_return, policy_gradient, Evaluation};
+pub use exact::{evaluate, evaluate_with, optimal_return, policy_gradient, Evaluation, Method};
 pub use features::{FeatureSet, Features};
 pub use policy::Policy;
 pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};

@@ -387,6 +387,9 @@ pub struct World {
     rewards: Vec<f64>,
     /// The live states in index order.
     live: Vec<usize>,
+    /// The sparse exact solver's symbolic analysis and buffers, a function of the fields
+    /// above (built on first use, so a world stays immutable to its users).
+    solver: crate::sparse::Cache,
 }
 
 impl Default for World {
@@ -544,6 +547,7 @@ impl World {
             next,
             rewards,
             live,
+            solver: crate::sparse::Cache::default(),
         };
         if gamma == 1.0 {
             if let Some(s) = world.stranded_cell() {
@@ -659,6 +663,10 @@ impl World {
     /// The live (decision) states in index order.
     pub fn live_states(&self) -> &[usize] {
         &self.live
+    }
+    /// The sparse solver kept with this world (see [`crate::sparse`]).
+    pub(crate) fn solver(&self) -> &crate::sparse::Cache {
+        &self.solver
     }
 }
 

@@ -10,5 +10,6 @@ mod tests {
     mod exact;
     mod properties;
     mod simulation;
+    mod sparse;
     mod theorems;
 }

@@ -1,0 +1,80 @@
+//! Wall-clock medians of one exact evaluation (V, Q, A, d) on the benchmark worlds, as JSON
+//! lines: `cargo run --release -p pglab-core --example bench_solve`. Each line has the world,
+//! its live cells, the median milliseconds of `evaluate` (the dispatch), of the sparse and of
+//! the banded solve, and of building the world with its symbolic analysis.
+//! `-- --crossover` instead times both solvers on open fields of 6 x 6 to 24 x 24, with the
+//! banded work n cols^2 that `Method::for_world` compares with its threshold.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+#[path = "bench_worlds/mod.rs"]
+mod bench_worlds;
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use pglab_core::sparse::{Numeric, Symbolic};
+use pglab_core::{evaluate, evaluate_with, Method, World};
+
+/// Median milliseconds of `f` over at least 7 runs and about `budget` seconds.
+fn median_ms(budget: f64, mut f: impl FnMut()) -> f64 {
+    f(); // warm the caches and the solver's buffers
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < 7 || (start.elapsed().as_secs_f64() < budget && times.len() < 20_000) {
+        let t = Instant::now();
+        f();
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--crossover") {
+        for k in (6..=24).step_by(2) {
+            let w = bench_worlds::open_field(k);
+            let p = bench_worlds::policy(&w);
+            let banded = median_ms(0.3, || {
+                black_box(evaluate_with(&w, &p, Method::Banded).unwrap());
+            });
+            let sparse = median_ms(0.3, || {
+                black_box(evaluate_with(&w, &p, Method::Sparse).unwrap());
+            });
+            let n = w.n_states();
+            println!(
+                "{{\"side\": {k}, \"band_work\": {}, \"banded_ms\": {banded:.5}, \"sparse_ms\": {sparse:.5}, \"chosen\": \"{:?}\"}}",
+                n * k * k,
+                Method::for_world(&w)
+            );
+        }
+        return;
+    }
+    for (name, w) in bench_worlds::worlds() {
+        let p = bench_worlds::policy(&w);
+        let auto = median_ms(1.0, || {
+            black_box(evaluate(&w, &p).unwrap());
+        });
+        let sparse = median_ms(1.0, || {
+            black_box(evaluate_with(&w, &p, Method::Sparse).unwrap());
+        });
+        let banded = median_ms(1.0, || {
+            black_box(evaluate_with(&w, &p, Method::Banded).unwrap());
+        });
+        // A new world, its symbolic analysis and the numeric buffers.
+        let spec = w.spec().clone();
+        let setup = median_ms(0.5, || {
+            let w = World::new(spec.clone()).unwrap();
+            let sym = Symbolic::new(&w);
+            black_box(Numeric::new(&sym));
+        });
+        let sym = Symbolic::new(&w);
+        println!(
+            "{{\"world\": \"{name}\", \"live\": {}, \"method\": \"{:?}\", \"evaluate_ms\": {auto:.5}, \"sparse_ms\": {sparse:.5}, \"banded_ms\": {banded:.5}, \"setup_ms\": {:.5}, \"factor_entries\": {}, \"gflops\": {:.2}}}",
+            w.live_states().len(),
+            Method::for_world(&w),
+            setup,
+            sym.factor_entries(),
+            sym.factor_flops() / sparse / 1e6
+        );
+    }
+}
