@@ -10,7 +10,10 @@ fn main() {
     let what = std::env::args().nth(1).unwrap_or_else(|| "eval".into());
     let features = std::env::args().nth(2).unwrap_or_else(|| "tabular".into());
     let features = FeatureSet::from_name(&features).unwrap();
-    let reps = 20_000;
+    let reps: usize = std::env::var("REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(20_000);
     if what == "eval" {
         let world = World::classic();
         let theta: Vec<f64> = (0..100).map(|i| (i as f64 * 0.37).sin()).collect();

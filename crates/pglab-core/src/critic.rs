@@ -9,7 +9,7 @@
 use crate::error::Result;
 use crate::exact::Evaluation;
 use crate::features::{FeatureSet, Features};
-use crate::linalg::{min_norm_psd_solve, min_norm_psd_solve_dyn};
+use crate::linalg::{completed_psd_solve, min_norm_psd_solve, min_norm_psd_solve_dyn};
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};
 
@@ -93,11 +93,6 @@ impl Local {
                 self.m - 1
             }
         }
-    }
-
-    /// f(s, a) = w . x(s, a) for the four actions, with `w` in global coordinates.
-    fn values(&self, w: &[f64]) -> [f64; N_ACTIONS] {
-        std::array::from_fn(|a| (0..self.m).map(|i| self.x[a][i] * w[self.support[i]]).sum())
     }
 }
 
@@ -198,58 +193,145 @@ pub fn fit_critic(
     policy: &Policy,
     eval: &Evaluation,
 ) -> CriticFit {
+    let tabular_score = matches!(basis, Basis::Score(f) if f.set() == FeatureSet::Tabular);
+    let w = if tabular_score && weighting == Weighting::OnPolicy {
+        tabular_compatible_weights(basis, world, policy, eval)
+    } else {
+        fit_weights(basis, weighting, world, policy, eval)
+    };
+    finish(basis, w, world, policy, eval)
+}
+
+/// The minimum-norm weights w of the fit, by the normal equations over `basis`.
+fn fit_weights(
+    basis: Basis<'_>,
+    weighting: Weighting,
+    world: &World,
+    policy: &Policy,
+    eval: &Evaluation,
+) -> Vec<f64> {
     let dim = basis.dim(world);
     let weight = |s: usize, a: usize| match weighting {
         Weighting::OnPolicy => eval.d[s] * policy.prob(s, a),
         Weighting::Uniform => eval.d[s] / N_ACTIONS as f64,
     };
-    let n = world.n_states();
-    let mut raw = vec![0.0; n * N_ACTIONS];
-    let mut w = vec![0.0; dim];
     // Each state's regressors are rebuilt where they are needed (cheaper than keeping them).
     let local = |s: usize| basis.local(s, &policy.row(s));
     match basis.block() {
         Some(m) => {
             // Block diagonal: each state's m x m system on its own components.
+            let mut w = vec![0.0; dim];
             for &s in world.live_states() {
                 let l = local(s);
                 match m {
                     2 => scatter(&l, &block_fit::<2>(&l, s, weight, eval), &mut w),
                     _ => scatter(&l, &block_fit::<4>(&l, s, weight, eval), &mut w),
                 }
-                raw[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&l.values(&w));
             }
+            w
         }
         None => {
+            // G = sum_s G_s, b = sum_s b_s: each state's block is summed densely over its few
+            // components, then added into the lower triangle of G (all the solve reads).
             let mut gram = vec![0.0; dim * dim];
             let mut rhs = vec![0.0; dim];
             for &s in world.live_states() {
                 let l = local(s);
-                for a in 0..N_ACTIONS {
+                let m = l.m;
+                let mut gs = [[0.0; MAX_SUPPORT]; MAX_SUPPORT];
+                let mut bs = [0.0; MAX_SUPPORT];
+                for (a, x) in l.x.iter().enumerate() {
                     let c = weight(s, a);
                     if c == 0.0 {
                         continue;
                     }
                     let q = eval.q[s * N_ACTIONS + a];
-                    let x = &l.x[a][..l.m];
-                    for (i, &xi) in x.iter().enumerate() {
-                        let gi = l.support[i];
-                        rhs[gi] += c * xi * q;
-                        let cx = c * xi;
-                        let row = &mut gram[gi * dim..(gi + 1) * dim];
-                        for (j, &xj) in x.iter().enumerate() {
-                            row[l.support[j]] += cx * xj;
+                    for i in 0..m {
+                        let cx = c * x[i];
+                        bs[i] += cx * q;
+                        for (g, &xj) in gs[i][..=i].iter_mut().zip(&x[..=i]) {
+                            *g += cx * xj;
                         }
                     }
                 }
+                for i in 0..m {
+                    let gi = l.support[i];
+                    rhs[gi] += bs[i];
+                    for (j, &g) in gs[i][..=i].iter().enumerate() {
+                        let gj = l.support[j];
+                        let (r, c) = if gi >= gj { (gi, gj) } else { (gj, gi) };
+                        gram[r * dim + c] += g;
+                    }
+                }
             }
-            w = min_norm_psd_solve_dyn(gram, &rhs);
-            for &s in world.live_states() {
-                raw[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&local(s).values(&w));
-            }
+            let projector = match basis {
+                Basis::Score(f) => f.score_null_projector(),
+                _ => None,
+            };
+            projector
+                .and_then(|p| completed_psd_solve(&gram, &rhs, p))
+                .unwrap_or_else(|| min_norm_psd_solve_dyn(gram, &rhs))
         }
     }
-    let mut f = raw;
+}
+
+/// The compatible fit of a tabular policy in closed form, state by state.
+///
+/// With x(s, a) = e_a - pi(.|s) and weights d pi, the normal equations of state s are
+/// d (diag pi - pi pi^T) w_s = d pi o A_s; when d(s) > 0 and every pi(a|s) > 0 their solutions
+/// are A_s + c 1 (A_s = Q_s - pi . Q_s), and the minimum-norm one is w_s = A_s - mean_a A(s, a): the fit is A itself,
+/// the special case in which Theorem 2 is an identity. Any other state takes the general
+/// 4 x 4 solve.
+fn tabular_compatible_weights(
+    basis: Basis<'_>,
+    world: &World,
+    policy: &Policy,
+    eval: &Evaluation,
+) -> Vec<f64> {
+    let n = world.n_states();
+    let mut w = vec![0.0; n * N_ACTIONS];
+    for &s in world.live_states() {
+        let pi = policy.row(s);
+        let ws = &mut w[s * N_ACTIONS..(s + 1) * N_ACTIONS];
+        if eval.d[s] > 0.0 && pi.iter().all(|&p| p > 0.0) {
+            // A_s from the target Q_s (the fit reads Q, as every other fit does).
+            let q = &eval.q[s * N_ACTIONS..(s + 1) * N_ACTIONS];
+            let v: f64 = pi.iter().zip(q).map(|(p, q)| p * q).sum();
+            let mean = q.iter().map(|q| q - v).sum::<f64>() / N_ACTIONS as f64;
+            for (x, q) in ws.iter_mut().zip(q) {
+                *x = (q - v) - mean;
+            }
+        } else {
+            let weight = |s: usize, a: usize| eval.d[s] * policy.prob(s, a);
+            let l = basis.local(s, &pi);
+            ws.copy_from_slice(&block_fit::<4>(&l, s, weight, eval));
+        }
+    }
+    w
+}
+
+/// The critic's centred values and its error, from its weights.
+///
+/// f_w(s, a) = w . x(s, a) centred under pi: for the score and for phi alike that is
+/// w . phi(s, a) - sum_b pi(b|s) w . phi(s, b), read straight from the sparse features.
+fn finish(
+    basis: Basis<'_>,
+    w: Vec<f64>,
+    world: &World,
+    policy: &Policy,
+    eval: &Evaluation,
+) -> CriticFit {
+    let mut f = vec![0.0; world.n_states() * N_ACTIONS];
+    for &s in world.live_states() {
+        let row = &mut f[s * N_ACTIONS..(s + 1) * N_ACTIONS];
+        for (a, x) in row.iter_mut().enumerate() {
+            *x = match basis {
+                Basis::Score(phi) | Basis::Phi(phi) => phi.dot(&w, s, a),
+                // Up = 0 and Down = 2 share 2s; Right = 1 and Left = 3 share 2s + 1.
+                Basis::Axes => w[2 * s + a % 2],
+            };
+        }
+    }
     centre(world, policy, &mut f);
     let error = relative_error(world, policy, eval, &f);
     CriticFit { w, f, error }
@@ -311,4 +393,106 @@ pub fn relative_error(world: &World, policy: &Policy, eval: &Evaluation, f: &[f6
     }
     let e = (num / den).sqrt();
     (den > 0.0 && e.is_finite()).then_some(e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::evaluate;
+    use crate::rng::normal_theta;
+
+    /// The closed form of the tabular compatible fit against the general 4 x 4 solve of the
+    /// same normal equations, also with Q perturbed (so it reads Q, not a copy of A).
+    #[test]
+    fn tabular_closed_form_is_the_general_fit() {
+        for (world, seed) in [
+            (World::classic(), 3),
+            (World::corridor(), 4),
+            (World::classic(), 5),
+        ] {
+            let f = Features::new(FeatureSet::Tabular, &world);
+            let theta: Vec<f64> = normal_theta(f.dim(), seed)
+                .iter()
+                .map(|x| 1.5 * x)
+                .collect();
+            let policy = Policy::new(&world, &f, &theta).unwrap();
+            let mut eval = evaluate(&world, &policy).unwrap();
+            for bump in [0.0, 0.7] {
+                eval.q[world.start_index() * N_ACTIONS + 1] += bump;
+                let basis = Basis::Score(&f);
+                let fast = tabular_compatible_weights(basis, &world, &policy, &eval);
+                let general = fit_weights(basis, Weighting::OnPolicy, &world, &policy, &eval);
+                let scale = general.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                for (a, b) in fast.iter().zip(&general) {
+                    assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
+                }
+            }
+        }
+    }
+
+    /// The completed solve (the cached null space of the score) against the pivoted
+    /// minimum-norm solve of the same normal equations, for every non-block set, both
+    /// weightings, at random theta; and the completed path is the one taken.
+    #[test]
+    fn completed_fit_is_the_pivoted_fit() {
+        for set in [FeatureSet::RowCol, FeatureSet::Coords, FeatureSet::Aliased] {
+            for (world, seed) in [(World::classic(), 8), (World::corridor(), 9)] {
+                let f = Features::new(set, &world);
+                let theta: Vec<f64> = normal_theta(f.dim(), seed)
+                    .iter()
+                    .map(|x| 0.8 * x)
+                    .collect();
+                let policy = Policy::new(&world, &f, &theta).unwrap();
+                let eval = evaluate(&world, &policy).unwrap();
+                let p = f.score_null_projector().expect("kept for K <= 256");
+                for weighting in [Weighting::OnPolicy, Weighting::Uniform] {
+                    let fit = fit_weights(Basis::Score(&f), weighting, &world, &policy, &eval);
+                    // The same normal equations, solved by the pivoted path.
+                    let (g, b) = normal_equations(&f, weighting, &world, &policy, &eval);
+                    assert!(
+                        completed_psd_solve(&g, &b, p).is_some(),
+                        "{set:?}: completed"
+                    );
+                    let slow = min_norm_psd_solve_dyn(g, &b);
+                    let scale = slow.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
+                    for (a, c) in fit.iter().zip(&slow) {
+                        assert!(
+                            (a - c).abs() <= 1e-9 * scale,
+                            "{set:?} {weighting:?}: {a} vs {c}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// G and b written out directly from psi (independent of the per-state blocks).
+    fn normal_equations(
+        f: &Features,
+        weighting: Weighting,
+        world: &World,
+        policy: &Policy,
+        eval: &Evaluation,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let k = f.dim();
+        let (mut g, mut b) = (vec![0.0; k * k], vec![0.0; k]);
+        for &s in world.live_states() {
+            let pi = policy.row(s);
+            for a in 0..N_ACTIONS {
+                let mut psi = vec![0.0; k];
+                f.add_score(&mut psi, &pi, s, a, 1.0);
+                let c = match weighting {
+                    Weighting::OnPolicy => eval.d[s] * pi[a],
+                    Weighting::Uniform => eval.d[s] / 4.0,
+                };
+                for i in 0..k {
+                    b[i] += c * psi[i] * eval.q[s * N_ACTIONS + a];
+                    for j in 0..k {
+                        g[i * k + j] += c * psi[i] * psi[j];
+                    }
+                }
+            }
+        }
+        (g, b)
+    }
 }

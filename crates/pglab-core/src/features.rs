@@ -103,7 +103,14 @@ pub struct Features {
     start: Vec<u32>,
     index: Vec<u32>,
     value: Vec<f64>,
+    /// The projector onto the null space every compatible Fisher matrix of this layout shares
+    /// (see [`Features::score_null_projector`]); `None` for block sets and large K.
+    score_null: Option<Vec<f64>>,
 }
+
+/// The largest K whose score null-space projector is kept (K^2 entries, one K^3 factorisation
+/// when the world is laid out).
+const MAX_PROJECTED_DIM: usize = 256;
 
 impl Features {
     /// Lay `set` out on `world`.
@@ -122,13 +129,55 @@ impl Features {
             }
         }
         let (index, value) = pairs.into_iter().unzip();
-        Features {
+        let mut f = Features {
             set,
             dim: set.dim(rows, cols),
             start,
             index,
             value,
+            score_null: None,
+        };
+        if set.block().is_none() && f.dim <= MAX_PROJECTED_DIM {
+            f.score_null = Some(f.score_null_space(world));
         }
+        f
+    }
+
+    /// The null space of F = sum_s d(s) sum_a pi(a|s) psi psi^T (and of the same sum with
+    /// weights d / 4) for every policy with pi > 0: w with psi(s, a) . w = 0 at every pair
+    /// weighted, i.e. phi(s, a) . w the same for all four a at each state the start reaches
+    /// (exactly the states with d(s) > 0). It does not depend on pi, so it is found once, as
+    /// the null space of sum_s sum_a (phi_a - mean_b phi_b)(phi_a - mean_b phi_b)^T over those
+    /// states, and critic fits solve with it (`linalg::completed_psd_solve`).
+    fn score_null_space(&self, world: &World) -> Vec<f64> {
+        let k = self.dim;
+        let mut g = vec![0.0; k * k];
+        let mut x = vec![0.0; k];
+        for s in reachable(world) {
+            let mut mean = vec![0.0; k];
+            for a in 0..N_ACTIONS {
+                self.add_phi(&mut mean, s, a, 1.0 / N_ACTIONS as f64);
+            }
+            for a in 0..N_ACTIONS {
+                x.copy_from_slice(&mean);
+                x.iter_mut().for_each(|v| *v = -*v);
+                self.add_phi(&mut x, s, a, 1.0);
+                for i in 0..k {
+                    if x[i] != 0.0 {
+                        for j in 0..=i {
+                            g[i * k + j] += x[i] * x[j];
+                        }
+                    }
+                }
+            }
+        }
+        crate::linalg::null_space_projector(g, k)
+    }
+
+    /// The projector (row-major K x K) onto the null space shared by every compatible Fisher
+    /// matrix of this layout, when it is kept (not for block sets or K above 256).
+    pub fn score_null_projector(&self) -> Option<&[f64]> {
+        self.score_null.as_deref()
     }
 
     /// Which set this is.
@@ -204,6 +253,27 @@ impl Features {
         }
         Ok(())
     }
+}
+
+/// The live states an episode from the start can visit under a policy with every pi > 0.
+fn reachable(world: &World) -> Vec<usize> {
+    let mut seen = vec![false; world.n_states()];
+    let start = world.start_index();
+    let mut stack = vec![start];
+    seen[start] = true;
+    let mut out = Vec::new();
+    while let Some(s) = stack.pop() {
+        out.push(s);
+        for a in 0..N_ACTIONS {
+            let t = world.next(s, a);
+            if world.is_live(t) && !seen[t] {
+                seen[t] = true;
+                stack.push(t);
+            }
+        }
+    }
+    out.sort_unstable();
+    out
 }
 
 #[cfg(test)]
