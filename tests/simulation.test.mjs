@@ -416,13 +416,10 @@ describe('the simulation page', () => {
     assert.match(await logText(page), /Reached optimal/);
   });
 
-  test('the article\'s "Try it" buttons drive the simulation', async (t) => {
+  test('the article\'s "Try it" buttons drive the simulation', async () => {
     const page = await open();
     const load = page.locator('button[data-tour-preset="incompatible-critic"]').first();
-    if ((await load.count()) === 0) {
-      t.skip('no article rendered into dist/');
-      return;
-    }
+    assert.ok((await load.count()) > 0, 'the article is rendered into dist/ (scripts/build.sh)');
     await load.click();
     assert.equal(await control(page, 'Preset').inputValue(), 'incompatible-critic');
     assert.equal(await button(page, 'Pause').count(), 1, 'the tour step starts playback');
