@@ -594,6 +594,36 @@ impl Simulation {
         Ok(replay.remaining(self.clock))
     }
 
+    /// Work on a replay for about `max_transitions` simulated transitions, at most one step
+    /// a call: the edits due at the current clock first (as [`Simulation::replay`] applies
+    /// them), then the replay's next step is begun or carried on with
+    /// [`Simulation::step_partial`], and when it is done the edits timed after it. Returns
+    /// `None` when the replay has no step left (nothing is done), else the step's
+    /// [`Progress`]. The state after the last step equals [`Simulation::replay`]'s, bit for
+    /// bit, however it is sliced.
+    ///
+    /// Why: a replay of steps that each cost seconds (K = 1000 episodes of H = 10 000) would
+    /// block a page for a whole step per frame; in slices it can draw between them. Edits
+    /// never fall inside a step under way, since the clock moves only when a step is done.
+    /// On error nothing of the refused step stays (the steps before it do).
+    pub fn replay_partial(
+        &mut self,
+        replay: &mut Replay,
+        max_transitions: u64,
+    ) -> Result<Option<Progress>> {
+        // Edits due now were applied when the clock got here; this is for a replay handed
+        // in fresh. An edit drops a step under way, which then begins anew after it.
+        self.apply_due(replay)?;
+        if self.clock >= replay.steps {
+            return Ok(None);
+        }
+        let progress = self.step_partial(max_transitions)?;
+        if let Progress::Done { .. } = progress {
+            self.apply_due(replay)?;
+        }
+        Ok(Some(progress))
+    }
+
     /// Apply the replay's edits timed at the current clock.
     fn apply_due(&mut self, replay: &mut Replay) -> Result<()> {
         while let Some(&(at, edit)) = replay.changes.get(replay.next) {

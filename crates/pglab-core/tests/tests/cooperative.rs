@@ -280,3 +280,163 @@ fn a_refused_sliced_step_leaves_everything_as_before_it() {
     }
     assert_eq!(a.step().unwrap().estimate, b.step().unwrap().estimate);
 }
+
+/// A recipe on the walled world with edits at steps 2 to 5 and after the last: more episodes,
+/// a reset, a new seed, an exact critic for one step and back, so slices cross every kind of
+/// edit.
+fn edited_recipe() -> Recipe {
+    let mut recipe = Recipe::fresh(None);
+    recipe.world = walled_world().spec().clone();
+    recipe.start = settings(30, 120, true);
+    recipe.changes = vec![
+        (2, Edit::Set(Change::Episodes(45))),
+        (3, Edit::Reset),
+        (3, Edit::Set(Change::Seed(7))),
+        (4, Edit::Set(Change::Critic(Critic::True))),
+        (5, Edit::Set(Change::Critic(Critic::Sampled))),
+        (5, Edit::Set(Change::Baseline(false))),
+        (7, Edit::Set(Change::Alpha(1.5))),
+    ];
+    recipe.steps = 7;
+    recipe
+}
+
+/// Replay `recipe` with `replay_partial` in slices of `slice` transitions; returns the run and
+/// how many slices said Working.
+fn sliced_replay(recipe: &Recipe, slice: u64) -> (Simulation, usize) {
+    let (mut sim, mut replay) = Simulation::start_replay(recipe).unwrap();
+    let mut working = 0;
+    let mut last_clock = sim.clock();
+    while let Some(progress) = sim.replay_partial(&mut replay, slice).unwrap() {
+        match progress {
+            Progress::Working { episodes, of, .. } => {
+                assert_eq!(
+                    sim.clock(),
+                    last_clock,
+                    "the clock moves only when a step is done"
+                );
+                assert_eq!(sim.pending_step(), Some((episodes, of)));
+                working += 1;
+            }
+            Progress::Done { .. } => {
+                assert_eq!(sim.clock(), last_clock + 1, "one step a call at most");
+                last_clock = sim.clock();
+            }
+        }
+    }
+    assert_eq!(replay.remaining(sim.clock()), 0);
+    (sim, working)
+}
+
+#[test]
+fn a_replay_in_slices_equals_the_whole_step_replay_and_the_edits_applied_by_hand() {
+    let recipe = edited_recipe();
+    let whole = Simulation::from_recipe(&recipe).unwrap();
+    // The reference by hand: each edit through its setter at its step, then a whole step.
+    let mut by_hand = Simulation::new(walled_world(), FeatureSet::Tabular, recipe.start).unwrap();
+    for k in 0..recipe.steps {
+        for &(_, edit) in recipe.changes.iter().filter(|(at, _)| *at == k) {
+            by_hand.apply(edit).unwrap();
+        }
+        by_hand.step().unwrap();
+    }
+    assert_eq!(
+        bits(whole.theta()),
+        bits(by_hand.theta()),
+        "replay vs by hand"
+    );
+    for slice in [1, 50, 700, 5000, u64::MAX] {
+        let (sim, working) = sliced_replay(&recipe, slice);
+        assert_eq!(bits(sim.theta()), bits(whole.theta()), "slices of {slice}");
+        assert_eq!(
+            sim.ret().to_bits(),
+            whole.ret().to_bits(),
+            "slices of {slice}"
+        );
+        assert_eq!(sim.recipe(), whole.recipe(), "slices of {slice}");
+        assert_eq!(
+            sim.events_total(),
+            whole.events_total(),
+            "slices of {slice}"
+        );
+        assert_eq!(sim.step_count(), whole.step_count(), "slices of {slice}");
+        assert_eq!(sim.pending_step(), None);
+        // Six of the seven steps are sampled with 30 or more episodes of up to 120 moves:
+        // slices of an episode or less split each of them.
+        if slice <= 50 {
+            assert!(working >= 6 * 10, "slices of {slice}: {working} Working");
+        }
+        if slice == u64::MAX {
+            assert_eq!(working, 0, "an unbounded slice takes each step whole");
+        }
+        // The generator too: the next steps of both are the same.
+        let (mut a, mut b) = (sim, whole.clone());
+        a.run(2).unwrap();
+        b.run(2).unwrap();
+        assert_eq!(bits(a.theta()), bits(b.theta()), "slices of {slice}, after");
+    }
+}
+
+#[test]
+fn a_replay_in_slices_mixes_with_whole_step_chunks_and_edits_due_at_the_start() {
+    // Edits at step 0 of a fresh replay are folded into its start; edits at the clock a
+    // Replay is handed in at are applied by replay_partial before the step begins.
+    let recipe = edited_recipe();
+    let whole = Simulation::from_recipe(&recipe).unwrap();
+    let (mut sim, mut replay) = Simulation::start_replay(&recipe).unwrap();
+    assert_eq!(sim.replay(&mut replay, 2).unwrap(), 5);
+    // At clock 2 the episodes edit is already applied; begin step 3 in slices.
+    assert_eq!(sim.settings().episodes, 45);
+    let mut slices = 0;
+    while sim.clock() < 4 {
+        sim.replay_partial(&mut replay, 40).unwrap().unwrap();
+        slices += 1;
+    }
+    assert!(slices > 2, "{slices} slices for two steps");
+    assert_eq!(sim.replay(&mut replay, 1).unwrap(), 2);
+    let (mut left, mut calls) = (1, 0);
+    while left > 0 {
+        sim.replay_partial(&mut replay, 200).unwrap().unwrap();
+        left = replay.remaining(sim.clock());
+        calls += 1;
+    }
+    assert!(calls > 2, "{calls} calls for two steps");
+    assert!(sim.replay_partial(&mut replay, 200).unwrap().is_none());
+    assert_eq!(bits(sim.theta()), bits(whole.theta()));
+    assert_eq!(sim.recipe(), whole.recipe());
+}
+
+#[test]
+fn a_refused_step_in_a_sliced_replay_keeps_the_steps_before_it() {
+    // The corridor at alpha 1e6 (as above): some step of a 50-step replay is refused.
+    let mut recipe = Recipe::fresh(None);
+    recipe.world = World::corridor().spec().clone();
+    recipe.features = FeatureSet::Aliased;
+    recipe.start = Settings {
+        critic: Critic::Sampled,
+        alpha: 1e6,
+        episodes: 3,
+        seed: 5,
+        ..Settings::default()
+    };
+    recipe.steps = 50;
+    let (mut whole, mut whole_replay) = Simulation::start_replay(&recipe).unwrap();
+    let whole_err = whole.replay(&mut whole_replay, u64::MAX).unwrap_err();
+    let (mut sim, mut replay) = Simulation::start_replay(&recipe).unwrap();
+    let err = loop {
+        let before = sim.clone();
+        match sim.replay_partial(&mut replay, 1) {
+            Ok(Some(_)) => {}
+            Ok(None) => panic!("the replay was not refused"),
+            Err(e) => {
+                assert_eq!(sim.theta(), before.theta());
+                assert_eq!(sim.recipe(), before.recipe());
+                break e;
+            }
+        }
+    };
+    assert_eq!(err.to_string(), whole_err.to_string());
+    assert_eq!(sim.pending_step(), None);
+    assert_eq!(sim.clock(), whole.clock(), "refused at the same step");
+    assert_eq!(bits(sim.theta()), bits(whole.theta()));
+}
