@@ -87,6 +87,14 @@ export class Simulation {
   replay(n) {
     return Simulation.#live(this).replay(n);
   }
+  /**
+   * Work on the replay for about `maxTransitions` transitions, at most one step a call:
+   * `{done, episodes, of, transitions, left}` (see the binding's `replayPartial`; the replay
+   * equals `replay(n)` bit for bit).
+   */
+  replayPartial(maxTransitions) {
+    return Simulation.#live(this).replayPartial(maxTransitions);
+  }
   replayRemaining() {
     return Simulation.#live(this).replayRemaining();
   }
@@ -311,10 +319,24 @@ export class SimModel {
    * loaded, a bad argument, or a refused step, after which the run is as before the step).
    */
   stepPartial(maxTransitions) {
+    return this.#progress((sim) => sim.stepPartial(maxTransitions));
+  }
+
+  /**
+   * Work on the replay under way for about `maxTransitions` transitions (see
+   * `Simulation.replayPartial`): `{done, episodes, of, transitions, left}`, or the message of
+   * why not, as `stepPartial` says it.
+   */
+  replayPartial(maxTransitions) {
+    return this.#progress((sim) => sim.replayPartial(maxTransitions));
+  }
+
+  /** `fn(sim)`'s progress object, or the message of why there is none (a string). */
+  #progress(fn) {
     const why = this.#why();
     if (why) return why;
     try {
-      return this.#sim.stepPartial(maxTransitions);
+      return fn(this.#sim);
     } catch (e) {
       return message(e);
     }

@@ -40,30 +40,4 @@ export class Pacer {
     this.perStep = Math.max(ms, TICK_MS) / n;
     this.lastChunk = n;
   }
-
-  /**
-   * Spend up to `ms` on `work(n)`, which takes up to n steps and returns
-   * `{taken, stop, unknown}`: `stop` when there is nothing more to do (or it failed),
-   * `unknown` when the settings changed at the chunk's end, so the next step may cost
-   * anything (the estimate starts over). At least one chunk runs. `cap(n)` may shrink a chunk
-   * (e.g. to end it at such a change). Returns `{steps, ms}` spent.
-   */
-  slice(ms, work, cap = (n) => n) {
-    const t0 = performance.now();
-    let steps = 0;
-    for (;;) {
-      const left = ms - (performance.now() - t0);
-      const n = cap(this.fit(Math.max(left, 0)));
-      const c0 = performance.now();
-      const { taken, stop, unknown } = work(n);
-      const c1 = performance.now();
-      if (taken > 0) this.record(taken, c1 - c0);
-      if (unknown) this.reset();
-      steps += taken;
-      if (stop || taken <= 0) break;
-      // Another chunk while a step fits (after a change, one step measures the new cost).
-      if (ms - (c1 - t0) < (this.perStep ?? 0) || c1 - t0 >= ms) break;
-    }
-    return { steps, ms: performance.now() - t0 };
-  }
 }

@@ -1,9 +1,13 @@
-// A replay run in chunks (a link, a run file, an element's `steps`): the core's
-// startReplay/replay, paced so a frame never spends more than FRAME_MS on it. A chunk never
-// runs past a change of settings in the run description: what a step costs after a change
-// (more episodes, a longer horizon) is measured afresh, from one step.
+// A replay run in chunks (a link, a run file, an element's `steps`), paced as stepping.js
+// paces the run's own steps: cheap steps whole with the core's `replay(n)`, as many to a
+// frame as fit FRAME_MS; a step dearer than a frame (or of unknown cost) in slices of whole
+// episodes with `replayPartial`, so a replay of steps that take seconds each still draws
+// every frame. The slices are bit for bit the steps taken whole. A chunk never runs past a
+// change of settings in the run description: what a step costs after a change (more
+// episodes, a longer horizon) is measured afresh.
 
-import { FRAME_MS, Pacer } from './pacing.js';
+import { FRAME_MS } from './pacing.js';
+import { Stepper } from './stepping.js';
 
 /** The steps (clock values) where a run description changes its settings, in order. */
 function changeSteps(json) {
@@ -15,14 +19,26 @@ function changeSteps(json) {
   }
 }
 
+/** How a replay takes its steps (see stepping.js's RUN_STEPS), with its changes at `changes`. */
+function replaySteps(changes) {
+  let next = 0;
+  return {
+    whole: (model, n) => model.replay(n),
+    partial: (model, maxTransitions) => model.replayPartial(maxTransitions),
+    /** The first change after `clock` (the clock only moves forward in a replay). */
+    nextChange(clock) {
+      while (next < changes.length && changes[next] <= clock) next += 1;
+      return changes[next] ?? Infinity;
+    },
+  };
+}
+
 export class ReplayRun {
   /** `model` has just begun replaying `json` (SimModel.startReplay). */
   constructor(model, json) {
     this.model = model;
     this.total = model.sim.clock() + model.replayLeft;
-    this.changes = changeSteps(json);
-    this.next = 0;
-    this.pacer = new Pacer();
+    this.stepper = new Stepper(model, replaySteps(changeSteps(json)));
     /** Milliseconds spent replaying so far (measured, not wall time). */
     this.workMs = 0;
     /** The message of a refused step, if one ended the replay. */
@@ -42,30 +58,29 @@ export class ReplayRun {
     return this.error !== null || this.left === 0;
   }
 
-  /** Replay for up to `ms` (at least one step); returns the steps taken. */
-  run(ms = FRAME_MS) {
-    const sim = this.model.sim;
-    let boundary;
-    const cap = (n) => {
-      const clock = sim.clock();
-      while (this.next < this.changes.length && this.changes[this.next] <= clock) this.next += 1;
-      boundary = this.changes[this.next];
-      return boundary === undefined ? n : Math.max(1, Math.min(n, boundary - clock));
-    };
-    const work = (n) => {
-      const before = sim.clock();
-      const err = this.model.replay(n);
-      const after = sim.clock();
-      if (err) this.error = err;
-      return { taken: after - before, stop: this.done, unknown: after === boundary };
-    };
-    const { steps, ms: spent } = this.pacer.slice(ms, work, cap);
-    this.workMs += spent;
-    return steps;
+  /** The step under way, `{episodes, of}`, or null (steps are whole or cheap). */
+  get pending() {
+    return this.stepper.pending;
   }
 
-  /** Milliseconds the rest would take at the last measured cost (null before any). */
+  /** Milliseconds a step costs, as far as measured (null before anything is). */
+  get perStepMs() {
+    return this.stepper.perStepMs;
+  }
+
+  /** Replay for about `ms` (at least one call into the core); returns the steps completed. */
+  run(ms = FRAME_MS) {
+    const t0 = performance.now();
+    const { taken, error } = this.stepper.work(ms, this.left);
+    this.workMs += performance.now() - t0;
+    if (error) this.error = error;
+    return taken;
+  }
+
+  /** Milliseconds the rest would take at the measured cost (null before any). */
   estimateMs() {
-    return this.pacer.perStep === null ? null : this.left * this.pacer.perStep;
+    const per = this.perStepMs;
+    if (per === null) return null;
+    return Math.max(this.left * per - (this.pending?.workMs ?? 0), 0);
   }
 }

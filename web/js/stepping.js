@@ -21,10 +21,22 @@ const GROWTH = 8;
 /** The largest whole number the binding takes. */
 const MAX_TRANSITIONS = Number.MAX_SAFE_INTEGER;
 
+/**
+ * How a Stepper takes steps: the run's own next steps. A replay (replay.js) passes its own:
+ * `replay(n)`, `replayPartial` and the clock of its next change of settings (a chunk of
+ * whole steps never runs past one, and the cost is measured afresh after it).
+ */
+export const RUN_STEPS = {
+  whole: (model, n) => model.step(n),
+  partial: (model, maxTransitions) => model.stepPartial(maxTransitions),
+  nextChange: () => Infinity,
+};
+
 export class Stepper {
-  /** `model` is a SimModel (model.js). */
-  constructor(model) {
+  /** `model` is a SimModel (model.js); `steps` says how a step is taken (RUN_STEPS). */
+  constructor(model, steps = RUN_STEPS) {
     this.model = model;
+    this.steps = steps;
     /** Milliseconds per whole step (an upper bound), from the last one taken. */
     this.pacer = new Pacer();
     /** Milliseconds per sampled transition, measured; kept across settings (a machine's cost). */
@@ -37,6 +49,16 @@ export class Stepper {
   /** The settings changed: a step may now cost anything, so its cost is measured again. */
   reset() {
     this.pacer.reset();
+  }
+
+  /**
+   * Milliseconds a step costs, as far as is known: the last whole step's, or else the step
+   * under way's work so far scaled to all its episodes; null before either.
+   */
+  get perStepMs() {
+    if (this.pacer.perStep !== null) return this.pacer.perStep;
+    const p = this.pending;
+    return p && p.episodes > 0 ? (p.workMs * p.of) / p.episodes : null;
   }
 
   /** A step is known to fit a frame: take steps whole. */
@@ -65,16 +87,19 @@ export class Stepper {
     let error = null;
     for (;;) {
       const left = Math.max(ms - (performance.now() - t0), 0);
+      const sim = this.model.sim;
+      const before = sim ? sim.clock() : 0;
+      const change = this.steps.nextChange(before);
       if (this.cheap) {
-        const n = Math.min(this.pacer.fit(left), want - taken);
+        const n = Math.min(this.pacer.fit(left), want - taken, change - before);
         if (n <= 0) break;
-        const sim = this.model.sim;
-        const before = sim ? sim.clock() : 0;
         const c0 = performance.now();
-        error = this.model.step(n);
+        error = this.steps.whole(this.model, n);
         const c1 = performance.now();
         const done = sim && !sim.freed ? sim.clock() - before : 0;
         if (done > 0) this.pacer.record(done, c1 - c0);
+        // Past a change of settings a step may cost anything: measure it afresh.
+        if (before + done === change) this.pacer.reset();
         taken += done;
         if (error) break;
         // Another chunk while a step fits in what is left.
@@ -82,7 +107,7 @@ export class Stepper {
       } else {
         if (!this.pending && taken >= want) break;
         const c0 = performance.now();
-        const p = this.model.stepPartial(this.transitionsFor(Math.max(left, TICK_MS)));
+        const p = this.steps.partial(this.model, this.transitionsFor(Math.max(left, TICK_MS)));
         const c1 = performance.now();
         if (typeof p === 'string') {
           error = p;
@@ -96,8 +121,12 @@ export class Stepper {
         const workMs = (this.pending?.workMs ?? 0) + (c1 - c0);
         if (p.done) {
           this.pending = null;
-          this.pacer.record(1, workMs);
-          taken += 1;
+          // A replay's slice says done with no step when there was none left.
+          const done = sim && !sim.freed ? sim.clock() - before : 0;
+          if (done > 0) this.pacer.record(done, workMs);
+          if (before + done === change) this.pacer.reset();
+          taken += done;
+          if (done === 0) break;
         } else {
           this.pending = { episodes: p.episodes, of: p.of, workMs };
         }

@@ -9,9 +9,11 @@
 // costs more than that (or whose cost is not known yet) is spread over frames in slices of
 // whole episodes, with its progress shown ("Sampling episode 3 200 of 10 000") and the Step
 // button marked busy; Pause (during Play), Cancel step or any change of the run drops a step
-// under way, which the log says, and the run is exactly as before it. A replay (a link, a run file, an element's `steps`) runs in chunks between
-// frames with a progress bar and Stop, and stops where it is after REPLAY_BUDGET_MS of work,
-// or at once when its first frame says the whole would take longer; Continue goes on.
+// under way, which the log says, and the run is exactly as before it. A replay (a link, a
+// run file, an element's `steps`) is paced the same way (replay.js), with a progress bar that
+// names the step and, for a step spread over frames, its episode, and Stop; it stops where it
+// is after REPLAY_BUDGET_MS of measured work, or at once when its first frame says the whole
+// would take longer; Continue goes on (a step under way included).
 
 import { createAnimator } from './animation.js';
 import { h } from './dom.js';
@@ -233,7 +235,7 @@ export class SimulationWidget {
       this.stopReplay('budget');
       return false;
     }
-    this.progress.running(r.run.step, r.run.total);
+    this.progress.running(r.run.step, r.run.total, r.run.pending);
     this.render();
     return true;
   }
@@ -247,7 +249,7 @@ export class SimulationWidget {
     }
     this.controls.setBusy(true);
     this.root.dataset.replay = 'running';
-    this.progress.running(r.run.step, r.run.total);
+    this.progress.running(r.run.step, r.run.total, r.run.pending);
     this.replayAnimator.start();
   }
 
@@ -279,10 +281,11 @@ export class SimulationWidget {
     const { step, total } = r.run;
     const est = r.run.estimateMs();
     const rest = est === null ? '' : ` The rest would take about ${duration(est)}.`;
-    const prefix = `this run is ${step === 1 ? 'the first step' : `the first ${count(step)} steps`} of ${r.source}.`;
+    const steps = step === 0 ? 'the start' : step === 1 ? 'the first step' : `the first ${count(step)} steps`;
+    const prefix = `this run is ${steps} of ${r.source}.`;
     let text;
     if (why === 'estimate') {
-      const per = r.run.pacer.perStep;
+      const per = r.run.perStepMs;
       text = `${sentence(r.source)} asks for ${count(total)} steps at about ${stepCost(per)} each: about ${duration(r.run.workMs + est)} of work, more than the ${duration(r.budgetMs)} a replay may take. It stopped at step ${count(step)}; ${prefix}`;
     } else if (why === 'budget') {
       text = `The replay stopped at step ${count(step)} of ${count(total)} after ${duration(r.run.workMs)} of work; ${prefix}${rest}`;
@@ -300,13 +303,15 @@ export class SimulationWidget {
     if (!r || r.status !== 'stopped' || this.model.replayLeft === 0) return;
     r.status = 'running';
     r.budgetMs = Infinity;
-    r.run.pacer.reset();
+    r.run.stepper.reset();
     this.showReplay();
   }
 
   /**
    * Forget the replay (the run keeps the steps it replayed): the box goes, and the binding
-   * ends the replay itself at the next step, setting or reset.
+   * ends the replay itself at the next step, setting or reset. A step the replay had under
+   * way stays in the core: it is this run's next step, bit for bit, so a Step carries it on
+   * and a change drops it.
    */
   endReplay() {
     if (!this.replay) return;

@@ -36,6 +36,17 @@ const MAX_NAME: u32 = 64;
 /// The largest whole number a JavaScript number holds exactly, 2^53 - 1.
 const MAX_SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
 
+/// A slice's `maxTransitions` (`stepPartial`, `replayPartial`): a whole number from 1 to
+/// 2^53 - 1.
+fn transitions(max_transitions: &JsValue) -> Result<u64, JsError> {
+    whole(
+        "the number of transitions",
+        max_transitions,
+        1.0,
+        MAX_SAFE_INTEGER,
+    )
+}
+
 /// The presets, for building menus: `[{name, title, story, world, features, critic, ...}]`.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsError> {
@@ -146,6 +157,31 @@ impl Simulation {
         Ok(left as f64)
     }
 
+    /// Work on the replay begun by `startReplay` for about `maxTransitions` simulated
+    /// transitions (a whole number from 1 to 2^53 - 1), at most one step a call: its edits
+    /// due now, then its next step begun or carried on as `stepPartial` does it. Returns
+    /// `{done, episodes, of, transitions, left}`: `done` when that step was taken (or there
+    /// was none), `episodes` of `of` sampled so far, `transitions` simulated by this call,
+    /// `left` the steps still to take (0 when the replay is done, and always for a run that
+    /// is not replaying). After the last slice the run is the same, bit for bit, as after
+    /// `replay(n)`. A refused step throws and ends the replay where it stopped.
+    #[wasm_bindgen(js_name = replayPartial)]
+    pub fn replay_partial(&mut self, max_transitions: JsValue) -> Result<JsValue, JsError> {
+        let max = transitions(&max_transitions)?;
+        let Some(mut replay) = self.replay.take() else {
+            return view::to_js(&view::replay_progress(&self.inner, None, 0));
+        };
+        let progress = self
+            .inner
+            .replay_partial(&mut replay, max)
+            .map_err(js_err)?;
+        let left = replay.remaining(self.inner.clock());
+        if left > 0 {
+            self.replay = Some(replay);
+        }
+        view::to_js(&view::replay_progress(&self.inner, progress.as_ref(), left))
+    }
+
     /// Steps the replay still has to take (0 when not replaying).
     #[wasm_bindgen(js_name = replayRemaining)]
     pub fn replay_remaining(&self) -> f64 {
@@ -224,12 +260,7 @@ impl Simulation {
     /// throws, and the run stays as before it.
     #[wasm_bindgen(js_name = stepPartial)]
     pub fn step_partial(&mut self, max_transitions: JsValue) -> Result<JsValue, JsError> {
-        let max = whole(
-            "the number of transitions",
-            &max_transitions,
-            1.0,
-            MAX_SAFE_INTEGER,
-        )?;
+        let max = transitions(&max_transitions)?;
         self.replay = None;
         let progress = self.inner.step_partial(max).map_err(js_err)?;
         view::to_js(&view::progress(&self.inner, &progress))

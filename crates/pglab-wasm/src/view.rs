@@ -49,6 +49,14 @@ pub fn link(recipe: Option<String>, notices: &[String]) -> J {
 /// What `stepPartial` returns: `{done, episodes, of, transitions}`. A step that is done has
 /// sampled all of its episodes (none for an exact estimator: 0 of 0).
 pub fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> J {
+    obj(progress_fields(sim, p))
+}
+
+/// The fields of [`progress`].
+fn progress_fields(
+    sim: &core::Simulation,
+    p: &core::simulation::Progress,
+) -> Vec<(&'static str, J)> {
     use core::simulation::Progress;
     let (done, episodes, of, transitions) = match *p {
         Progress::Working {
@@ -62,12 +70,32 @@ pub fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> J {
             (true, of, of, transitions)
         }
     };
-    obj(vec![
+    vec![
         ("done", J::Bool(done)),
         ("episodes", num(episodes as f64)),
         ("of", num(of as f64)),
         ("transitions", num(transitions as f64)),
-    ])
+    ]
+}
+
+/// A slice of a replay (`replayPartial`): `progress`'s fields, `done` and no episodes when
+/// there was no step left, and `left`, the steps still to take.
+pub fn replay_progress(
+    sim: &core::Simulation,
+    p: Option<&core::simulation::Progress>,
+    left: u64,
+) -> J {
+    let mut fields = match p {
+        Some(p) => progress_fields(sim, p),
+        None => vec![
+            ("done", J::Bool(true)),
+            ("episodes", num(0.0)),
+            ("of", num(0.0)),
+            ("transitions", num(0.0)),
+        ],
+    };
+    fields.push(("left", num(left as f64)));
+    obj(fields)
 }
 
 /// A knob value: a string, a boolean or a number.

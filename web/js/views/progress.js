@@ -1,4 +1,5 @@
-// The replay box: while a replay runs, "Replaying step X of N", a progress bar and Stop;
+// The replay box: while a replay runs, "Replaying step X of N" (with the episode of a step
+// spread over frames: "Replaying step 2 of 3, episode 400 of 1 000"), a progress bar and Stop;
 // once it stopped short, why and where, with Continue and Dismiss. Hidden otherwise.
 
 import { h, setAttr, setText } from '../dom.js';
@@ -18,17 +19,23 @@ export function createProgress({ onStop, onContinue, onDismiss }) {
   /** Does the box hold the focus (then a button that goes away hands it to one that stays)? */
   const focused = () => el.contains(el.getRootNode().activeElement);
 
-  /** Show the replay under way at `step` of `total`. */
-  function running(step, total) {
+  /**
+   * Show the replay under way: `step` of `total` steps replayed and, when a step dearer than
+   * a frame is under way (`pending`: {episodes, of}), that step and its episode.
+   */
+  function running(step, total, pending = null) {
     const first = el.hidden || el.dataset.state !== 'running';
     const keep = first && focused();
     el.hidden = false;
     el.dataset.state = 'running';
-    setText(text, `Replaying step ${count(step)} of ${count(total)}`);
+    const where = pending
+      ? `step ${count(step + 1)} of ${count(total)}, episode ${count(pending.episodes)} of ${count(pending.of)}`
+      : `step ${count(step)} of ${count(total)}`;
+    setText(text, `Replaying ${where}`);
     const max = Math.max(total, 1);
     if (Number(bar.max) !== max) bar.max = max;
-    bar.value = step;
-    setAttr(bar, 'aria-valuetext', `step ${count(step)} of ${count(total)}`);
+    bar.value = pending ? step + pending.episodes / Math.max(pending.of, 1) : step;
+    setAttr(bar, 'aria-valuetext', where);
     bar.hidden = false;
     stop.hidden = false;
     more.hidden = true;
