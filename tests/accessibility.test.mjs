@@ -8,21 +8,17 @@
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
-import { afterEach, test } from 'node:test';
+import { test } from 'node:test';
 
-import { openPage, showDeferred } from './helpers/browser.mjs';
+import { showDeferred } from './helpers/browser.mjs';
+import { pageOpener } from './helpers/page.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 const suite = browserSuite();
-let session;
-
-afterEach(async () => {
-  const s = session;
-  session = null;
-  await s?.context.close();
-  assert.deepEqual(s?.problems ?? [], [], 'console errors, failed requests or requests outside the origin');
-});
+const openAt = pageOpener(suite);
+/** Open `path` and wait for the selector `ready` (a link's replay is not waited for). */
+const open = (path, ready, options = {}) => openAt(path, { ready, ...options });
 
 /** Serious and critical violations on the page as it stands, one line each. */
 async function audit(page) {
@@ -39,13 +35,6 @@ async function audit(page) {
       .filter((v) => v.impact === 'serious' || v.impact === 'critical')
       .map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
   });
-}
-
-async function open(path, ready, options = {}) {
-  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options });
-  await session.page.goto(`${suite.server.origin}${path}`);
-  await session.page.locator(ready).first().waitFor();
-  return session.page;
 }
 
 for (const colorScheme of ['light', 'dark']) {

@@ -2,12 +2,12 @@
 //   node --test tests/article.test.mjs
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync, spawnSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, readFileSync, cpSync, existsSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { buildCli } from './helpers/reference.mjs';
+import { buildCli, cli } from './helpers/reference.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const RENDER = path.join(ROOT, 'scripts', 'render-article.mjs');
@@ -275,11 +275,6 @@ test('the levels and "How it works" carry the function-approximation story', () 
 // Each claim pairs a phrase that must be in the article with what the core (the native `pglab`
 // binary) computes: change either and this fails. J* = 0.9^7 on the classic world.
 const J_STAR = 0.9 ** 7;
-/** `pglab run ARGS` as parsed JSON lines (the binary helpers/reference.mjs builds). */
-function cli(...args) {
-  const out = execFileSync(path.join(ROOT, 'target', 'debug', 'pglab'), ['run', ...args], { encoding: 'utf8', maxBuffer: 1 << 28 });
-  return out.trim().split('\n').map((l) => JSON.parse(l));
-}
 const firstAt = (lines, frac) => lines.find((r) => r.return >= frac * J_STAR)?.step ?? null;
 const near = (x, want, tol, what) => assert.ok(Math.abs(x - want) <= tol, `${what}: ${x}, expected ${want} +- ${tol}`);
 

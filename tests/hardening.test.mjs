@@ -9,9 +9,9 @@
 
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { afterEach, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { openPage } from './helpers/browser.mjs';
+import { addElements, button, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliRecipe, flat, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -28,47 +28,7 @@ const URL_FUZZ_LOADS = 24;
  */
 const CLICK_MS = 1000;
 
-let sessions = [];
-
-afterEach(async () => {
-  const open = sessions;
-  sessions = [];
-  const problems = [];
-  for (const s of open) {
-    await s.context.close();
-    problems.push(...s.problems);
-  }
-  assert.deepEqual(problems, [], 'console errors, CSP violations, failed requests or requests outside the origin');
-});
-
-async function open(path, { handle = true, ready = '.pg-grid .pg-cell', ...options } = {}) {
-  const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
-  sessions.push(s);
-  await s.page.goto(`${suite.server.origin}${path}`);
-  if (ready) await s.page.locator(ready).first().waitFor({ timeout: 60_000 });
-  return s.page;
-}
-
-const readout = (scope, name) => scope.getByLabel(name, { exact: true }).textContent();
-const button = (scope, name) => scope.getByRole('button', { name, exact: true });
-
-async function waitFor(fn, what, timeout = 20_000) {
-  const t0 = Date.now();
-  for (;;) {
-    const v = await fn();
-    if (v) return v;
-    if (Date.now() - t0 > timeout) throw new Error(`timed out waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 25));
-  }
-}
-
-/** theta and the clock of the page's (main or embed) widget. */
-function runState(page) {
-  return page.evaluate(() => {
-    const m = window.pglab.widget.model;
-    return { theta: Array.from(m.theta()), clock: m.sim.clock(), ret: m.sim.snapshot().ret };
-  });
-}
+const open = pageOpener(suite, { handle: true });
 
 /** The step a stopped replay's message names ("... stopped at step 1 234 ..."). */
 function stoppedAt(text) {
@@ -196,9 +156,7 @@ describe('hostile addresses', () => {
       const k = num(await readout(scope, 'Step count'));
       await button(scope, 'Step').click();
       await waitFor(async () => num(await readout(scope, 'Step count')) === k + 1, `a step on ${path}?${q.query}`);
-      const s = sessions.pop();
-      await s.context.close();
-      assert.deepEqual(s.problems, [], `${path}?${q.query}`);
+      assert.deepEqual(await open.close(p), [], `${path}?${q.query}`);
     }
     assert.deepEqual(loads, []);
   });
@@ -214,7 +172,8 @@ describe('heavy replays', () => {
     const text = await box.textContent();
     assert.match(text, /The link asks for 100\u2009000 steps at about [\d.]+\s(ms|s) each: about [\d\u2009]+\s(min|h|days) of work, more than the 5\ss a replay may take/);
     const at = stoppedAt(text);
-    assert.ok(at >= 1 && at < 100, `stopped early, at step ${at}`);
+    // A step of K = 10 000 may be dearer than a frame: the first frames may not finish one.
+    assert.ok(at >= 0 && at < 100, `stopped early, at step ${at}`);
     assert.equal(num(await readout(sim, 'Step count')), at);
     // Exactly the first `at` steps of the link, as the native binary computes them.
     const state = await runState(page);
@@ -242,7 +201,7 @@ describe('heavy replays', () => {
     assert.equal(await button(sim, 'Play').isDisabled(), true, 'other controls are disabled while replaying');
     assert.equal(await button(sim, 'Step').isDisabled(), true);
     const running = await sim.locator('.pg-replay-text').textContent();
-    assert.match(running, /^Replaying step [\d\u2009]+ of 100\u2009000$/);
+    assert.match(running, /^Replaying step [\d\u2009]+ of 100\u2009000(, episode [\d\u2009]+ of 10\u2009000)?$/);
     await page.waitForTimeout(1500);
     const before = await runState(page);
     assert.ok(before.clock > at, 'the replay goes on between frames');
@@ -285,17 +244,10 @@ describe('heavy replays', () => {
 
   test('<pglab-sim steps="1000000"> is capped and replayed on the same budget as a link; so is a heavy element', { timeout: 120_000 }, async () => {
     const page = await open('/examples/', { ready: '#demo-incompatible .pg-grid .pg-cell' });
-    await page.evaluate(() => {
-      for (const [id, attrs] of [
-        ['x-million', { steps: '1000000' }],
-        ['x-heavy', { preset: 'reinforce', episodes: '10000', steps: '100000' }],
-      ]) {
-        const el = document.createElement('pglab-sim');
-        el.id = id;
-        for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
-        document.querySelector('main').append(el);
-      }
-    });
+    await addElements(page, [
+      ['x-million', { steps: '1000000' }],
+      ['x-heavy', { preset: 'reinforce', episodes: '10000', steps: '100000' }],
+    ]);
     const million = page.locator('#x-million');
     await million.locator('.pg-grid .pg-cell').first().waitFor();
     assert.match(await million.locator('.pg-notice').textContent(), /steps=1000000 is more than this page replays at once; it stopped at 100000/);
@@ -349,9 +301,14 @@ describe('a step dearer than a frame', () => {
   const WALLED = { rows: 1, cols: 4, start: [0, 0], gamma: 0.9, step_reward: -1, terminals: [{ at: [0, 3], reward: 1, name: 'goal' }], walls: [[0, 2]], swapped: [] };
   const HEAVY_STEP = `preset=reinforce&world=${encodeURIComponent(JSON.stringify(WALLED))}&baseline=off&k=1000&h=10000`;
 
-  /** theta after one step from the link's start, natively: theta_0 + alpha_0 g_hat_0 from the trace of step 0. */
-  function nativeOneStep() {
-    const [line] = cli('--link', `${HEAVY_STEP}&steps=0`, '--steps', '1', '--trace');
+  /**
+   * theta after `n` steps of the link, natively: theta_{n-1} + alpha_{n-1} g_hat_{n-1} from the
+   * trace of step n - 1 (what the core computes; cliLink would take a step more, ~10 s here).
+   */
+  function nativeAfter(n) {
+    const lines = cli('--link', `${HEAVY_STEP}&steps=${n - 1}`, '--steps', '1', '--trace');
+    const line = lines[lines.length - 1];
+    assert.equal(line.step, n - 1);
     const theta = flat(line.theta);
     const g = flat(line.estimate);
     return theta.map((x, i) => x + line.step_size * g[i]);
@@ -403,7 +360,7 @@ describe('a step dearer than a frame', () => {
     assert.equal(await bar.isVisible(), false);
     assert.equal(await step.getAttribute('aria-busy'), null);
     const one = await runState(page);
-    assert.deepEqual(bitDiff(one.theta, nativeOneStep()), [], 'theta after one step, sliced over frames, equals the native whole step');
+    assert.deepEqual(bitDiff(one.theta, nativeAfter(1)), [], 'theta after one step, sliced over frames, equals the native whole step');
     assert.ok(one.theta.some((x) => x !== 0), 'the step moved theta');
 
     // A step asked for by a script: a Promise, under way after the call returns; Cancel step
@@ -424,6 +381,78 @@ describe('a step dearer than a frame', () => {
     assert.deepEqual(bitDiff(after.theta, one.theta), []);
     // The link is the run's: one step, as the CLI replays it.
     assert.match(await page.evaluate(() => window.pglab.widget.query()), /steps=1/);
+  });
+
+  /**
+   * Runs in the page before its scripts: from the first frame of a running replay to its end,
+   * the frame gaps while it runs (a stopped replay does no work), the long tasks, and every
+   * progress text seen.
+   */
+  function recordReplayFrames() {
+    const rec = (window.__replay = { gaps: [], long: [], texts: [], start: null, end: null, longtask: false });
+    if (PerformanceObserver.supportedEntryTypes.includes('longtask')) {
+      rec.longtask = true;
+      new PerformanceObserver((list) => rec.long.push(...list.getEntries().map((e) => ({ start: e.startTime, ms: e.duration })))).observe({ type: 'longtask' });
+    }
+    let prev = null;
+    const frame = (now) => {
+      const w = window.pglab?.widget;
+      if (prev !== null) rec.gaps.push(now - prev);
+      prev = w?.replaying ? now : null;
+      if (w?.replaying) {
+        rec.start ??= now;
+        const text = w.root.querySelector('.pg-replay-text').textContent;
+        if (rec.texts.at(-1) !== text) rec.texts.push(text);
+      }
+      if (rec.start !== null && !w.replay) rec.end = now;
+      else requestAnimationFrame(frame);
+    };
+    requestAnimationFrame(frame);
+  }
+
+  test('a link of such steps replays in slices too (no frame near a step\'s length), Stop answers within 1 s, and theta is the native one bit for bit', { timeout: 240_000 }, async (t) => {
+    const STEPS = 3;
+    const page = await open(`/embed.html?${HEAVY_STEP}&steps=${STEPS}&controls=full`, { ready: '.pg-replay[data-state]', init: recordReplayFrames });
+    await recordClickDelays(page);
+    const box = page.locator('.pg-replay');
+    const state = () => box.getAttribute('data-state');
+    // Its first frames may say the whole is over the 5 s budget: it stops, and Continue goes on.
+    if ((await state()) === 'stopped') {
+      assert.match(await box.textContent(), /^The link asks for 3 steps at about [\d.]+\s(ms|s) each/);
+      await button(box, 'Continue replay').click();
+    }
+    // Stop, in the middle of a step: it answers at once, and Continue carries that step on.
+    const text = box.locator('.pg-replay-text');
+    await waitFor(async () => /^Replaying step 1 of 3, episode [\d\u2009]+ of 1\u2009000$/.test(await text.textContent()), 'the first step under way');
+    await clickNow(page, button(box, 'Stop'));
+    await waitFor(async () => (await state()) === 'stopped', 'Stop to stop the replay');
+    const stop = (await page.evaluate(() => window.__clickDelays)).filter((d) => d.on === 'Stop');
+    assert.equal(stop.length, 1);
+    assert.ok(stop[0].ms < CLICK_MS, `Stop answered after ${stop[0].ms} ms`);
+    assert.match(await box.textContent(), /^The replay stopped at step [0-2] of 3; this run is the (start|first step|first 2 steps) of the link\./);
+    await button(box, 'Continue replay').click();
+    await waitFor(() => page.evaluate(() => window.__replay.end !== null), 'the replay to end', 180_000);
+    assert.equal(await box.isHidden(), true);
+
+    const rec = await page.evaluate(() => window.__replay);
+    const runMs = rec.gaps.reduce((a, b) => a + b, 0);
+    const stepMs = runMs / STEPS;
+    const maxGap = Math.max(...rec.gaps);
+    const longest = Math.max(0, ...rec.long.filter((l) => l.start + l.ms > rec.start && l.start < rec.end).map((l) => l.ms));
+    const episodes = rec.texts.filter((x) => /, episode /.test(x));
+    t.diagnostic(`${STEPS} steps replayed in ${Math.round(runMs)} ms of running frames (${Math.round(stepMs)} ms a step) over ${rec.gaps.length} frames; longest frame gap ${maxGap.toFixed(1)} ms; longest long task ${rec.longtask ? `${Math.round(longest)} ms` : 'not observable'}; Stop answered after ${Math.round(stop[0].ms)} ms; ${episodes.length} progress texts with an episode`);
+    // Ratios, not timings: a replay taking each step whole would have a frame (and a task) as
+    // long as a step.
+    assert.ok(stepMs > 500, `the steps are heavy enough to test (${stepMs} ms)`);
+    assert.ok(rec.gaps.length >= 10 * STEPS, `the replay spans frames (${rec.gaps.length})`);
+    assert.ok(maxGap < 0.25 * stepMs, `the longest frame gap ${maxGap} ms against a step of ${stepMs} ms`);
+    assert.ok(longest < 0.25 * stepMs, `the longest task ${longest} ms against a step of ${stepMs} ms`);
+    // Every step was under way over frames, and said so.
+    for (let k = 1; k <= STEPS; k++) assert.ok(episodes.some((x) => x.startsWith(`Replaying step ${k} of 3, episode`)), `step ${k}: ${rec.texts.join(' | ')}`);
+    const end = await runState(page);
+    assert.equal(end.clock, STEPS);
+    assert.deepEqual(bitDiff(end.theta, nativeAfter(STEPS)), [], 'theta after the sliced replay equals the native replay bit for bit');
+    assert.match(await page.evaluate(() => window.pglab.widget.query()), new RegExp(`steps=${STEPS}`));
   });
 
   test('Step, the steps action and advance() of cheap steps are done when they return', async () => {

@@ -6,63 +6,17 @@
 //   bash scripts/build.sh && node --test --test-concurrency=1 tests/
 
 import assert from 'node:assert/strict';
-import { afterEach, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { fullPageShot, openPage } from './helpers/browser.mjs';
+import { fullPageShot } from './helpers/browser.mjs';
+import { addElements, button, clickSteps, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliRecipe, fix, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
-
-let sessions = [];
-
-afterEach(async () => {
-  const open = sessions;
-  sessions = [];
-  const problems = [];
-  for (const s of open) {
-    await s.context.close();
-    problems.push(...s.problems);
-  }
-  assert.deepEqual(problems, [], 'console errors, failed requests or requests outside the origin');
-});
-
-/**
- * Open `path` in a fresh context and wait for `ready` (a selector); `handle: true` asks the
- * page for its `window.pglab` handle.
- */
-async function open(path = '/', { ready = '.pg-grid .pg-cell', handle = false, ...options } = {}) {
-  const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
-  sessions.push(s);
-  await s.page.goto(`${suite.server.origin}${path}`);
-  if (ready) {
-    await s.page.locator(ready).first().waitFor({ timeout: 60_000 });
-    // A link replays between frames (a short one before the first frame): wait for its end.
-    await replayDone(s.page);
-  }
-  return s.page;
-}
-
-/** Readouts and buttons inside `scope` (a page or a locator; locators pierce shadow roots). */
-const readout = (scope, name) => scope.getByLabel(name, { exact: true }).textContent();
-const button = (scope, name) => scope.getByRole('button', { name, exact: true });
-
-async function waitFor(fn, what, timeout = 10_000) {
-  const t0 = Date.now();
-  for (;;) {
-    const v = await fn();
-    if (v) return v;
-    if (Date.now() - t0 > timeout) throw new Error(`timed out waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 25));
-  }
-}
-
-async function stepTimes(scope, name, n) {
-  const start = num(await readout(scope, 'Step count'));
-  for (let i = 0; i < n; i++) await button(scope, name).click();
-  await waitFor(async () => num(await readout(scope, 'Step count')) === start + n, `step ${start + n}`);
-}
+// A link replays between frames (a short one before the first frame): open waits for its end.
+const open = pageOpener(suite, { replay: true });
 
 describe('the tour', () => {
   test('every "Try it" button is answered, in the article\'s order', async () => {
@@ -153,7 +107,7 @@ describe('the side-by-side view', () => {
     assert.equal(await panels.nth(0).getByLabel('Preset', { exact: true }).inputValue(), 'true-gradient');
     assert.equal(await panels.nth(1).getByLabel('Preset', { exact: true }).inputValue(), 'compatible-critic');
     const diff = cmp.getByLabel('Largest theta difference', { exact: true });
-    await stepTimes(panels.nth(0), 'Step', 0); // sanity: readable
+    await clickSteps(panels.nth(0), 'Step', 0); // sanity: readable
     for (let i = 0; i < 200; i++) await button(cmp, 'Step together').click();
     const ref = cli('--preset', 'true-gradient', '--steps', '201');
     for (let j = 0; j < 2; j++) {
@@ -221,15 +175,6 @@ describe('the side-by-side view', () => {
   });
 });
 
-/** The run's numbers that a permalink must reproduce. */
-async function runState(page) {
-  return page.evaluate(() => {
-    const w = window.pglab.widget;
-    const v = w.model.sim.snapshot();
-    return { step: v.step, clock: v.clock, ret: v.ret, alignment: v.alignment, criticError: v.criticError, settings: v.settings, world: v.world, features: v.features, theta: Array.from(w.model.theta()) };
-  });
-}
-
 /** Copy the link and return it (and check the button and the address bar hold it too). */
 async function copyLink(page, sim) {
   await button(sim, 'Copy link').click();
@@ -246,14 +191,14 @@ describe('permalinks', () => {
     const page = await open('/', { handle: true, permissions: ['clipboard-read', 'clipboard-write'] });
     const sim = page.locator('#simulation');
     await sim.getByLabel('Preset', { exact: true }).selectOption('reinforce');
-    await stepTimes(sim, 'Step', 12);
+    await clickSteps(sim, 'Step', 12);
     await sim.getByLabel('Value baseline', { exact: true }).uncheck();
-    await stepTimes(sim, 'Step', 6);
+    await clickSteps(sim, 'Step', 6);
     await button(sim, 'New sample').click();
     await sim.getByLabel('Critic', { exact: true }).selectOption('compatible');
-    await stepTimes(sim, 'Step', 5);
+    await clickSteps(sim, 'Step', 5);
     await sim.getByLabel('Critic', { exact: true }).selectOption('sampled');
-    await stepTimes(sim, 'Step', 4);
+    await clickSteps(sim, 'Step', 4);
     const before = await runState(page);
     assert.equal(before.step, 27);
 
@@ -279,22 +224,22 @@ describe('permalinks', () => {
     assert.deepEqual(bitDiff(after.theta, native.theta), []);
     assert.ok(Object.is(after.ret, native.ret));
     // Both go on identically.
-    await stepTimes(sim, 'Step', 3);
-    await stepTimes(again.locator('#simulation'), 'Step', 3);
+    await clickSteps(sim, 'Step', 3);
+    await clickSteps(again.locator('#simulation'), 'Step', 3);
     assert.deepEqual(await runState(again), await runState(page));
   });
 
   test('features, critic changes and a reset: a fresh page and the native CLI replay the link bit for bit', async () => {
     const page = await open('/', { handle: true, permissions: ['clipboard-read', 'clipboard-write'] });
     const sim = page.locator('#simulation');
-    await stepTimes(sim, 'Step', 2); // dropped: choosing features starts a new run
+    await clickSteps(sim, 'Step', 2); // dropped: choosing features starts a new run
     await sim.getByLabel('Policy features', { exact: true }).selectOption('rowcol');
     await waitFor(async () => (await readout(sim, 'Step count')) === '0', 'a new run');
-    await stepTimes(sim, 'Step', 6);
+    await clickSteps(sim, 'Step', 6);
     await sim.getByLabel('Critic', { exact: true }).selectOption('compatible');
-    await stepTimes(sim, 'Step', 5);
+    await clickSteps(sim, 'Step', 5);
     await button(sim, 'Reset').click();
-    await stepTimes(sim, 'Step', 4);
+    await clickSteps(sim, 'Step', 4);
     await sim.getByLabel('Critic', { exact: true }).selectOption('natural');
     await sim.getByLabel('Step size', { exact: true }).evaluate((el) => {
       // One drag: several positions at one step, one change in the link (the core coalesces).
@@ -303,7 +248,7 @@ describe('permalinks', () => {
         el.dispatchEvent(new Event('input', { bubbles: true }));
       }
     });
-    await stepTimes(sim, 'Step', 7);
+    await clickSteps(sim, 'Step', 7);
     const before = await runState(page);
     assert.equal(before.step, 11);
     assert.equal(before.clock, 22);
@@ -392,7 +337,7 @@ describe('permalinks', () => {
     assert.deepEqual(bitDiff(state.theta, native.theta), []);
     assert.notEqual(cli('--preset', 'true-gradient', '--steps', '13')[12].return, state.ret, 'the change at step 5 mattered');
     // The page still works, and Dismiss hides the notice.
-    await stepTimes(sim, 'Step', 1);
+    await clickSteps(sim, 'Step', 1);
     await button(notice, 'Dismiss').click();
     assert.equal(await notice.isHidden(), true);
     for (const part of ['.pg-stage', '.pg-readouts', '.pg-curve', '.pg-inspector']) assert.ok(!/NaN/.test(await sim.locator(part).textContent()), part);
@@ -457,14 +402,14 @@ describe('embedding', () => {
     const refA = cli('--preset', 'incompatible-critic', '--steps', '5');
     const refB = cli('--preset', 'reinforce', '--steps', '3');
     assert.equal(await readout(a, 'Return'), fix(refA[0].return, 4));
-    await stepTimes(a, 'Step', 4);
+    await clickSteps(a, 'Step', 4);
     assert.equal(await readout(b, 'Step count'), '0', 'stepping one leaves the other alone');
     assert.equal(await readout(b, 'Alignment'), '\u2014');
     assert.equal(await readout(b, 'Return'), fix(refB[0].return, 4));
     assert.equal(await readout(a, 'Alignment'), fix(refA[3].alignment, 2));
     assert.ok(num(await readout(a, 'Alignment')) < 1);
     assert.equal(await readout(a, 'Return'), fix(refA[4].return, 4));
-    await stepTimes(b, 'Step', 2);
+    await clickSteps(b, 'Step', 2);
     assert.equal(await readout(b, 'Alignment'), fix(refB[1].alignment, 2));
     assert.equal(await readout(b, 'Return'), fix(refB[2].return, 4));
     assert.equal(await readout(a, 'Step count'), '4');
@@ -483,7 +428,7 @@ describe('embedding', () => {
     const frame = page.frameLocator('#demo-frame');
     await frame.locator('.pg-grid .pg-cell').first().waitFor();
     const refT = cli('--preset', 'true-gradient', '--steps', '3');
-    await stepTimes(frame.locator('body'), 'Step', 2);
+    await clickSteps(frame.locator('body'), 'Step', 2);
     assert.equal(await readout(frame.locator('body'), 'Return'), fix(refT[2].return, 4));
     assert.equal(await readout(frame.locator('body'), 'Alignment'), '1.00');
     // Removing an element stops it and frees its handle.
@@ -500,20 +445,13 @@ describe('embedding', () => {
     const page = await open('/examples/', { ready: '#demo-incompatible .pg-grid .pg-cell' });
     const ref = cli('--preset', 'compatible-critic', '--steps', '11');
     const refCorridor = cli('--preset', 'stochastic-optimum', '--features', 'rowcol', '--critic', 'compatible', '--steps', '9');
-    await page.evaluate(() => {
-      for (const [id, attrs] of [
-        ['x-good', { preset: 'compatible-critic', steps: '10', controls: 'full' }],
-        ['x-bad', { preset: 'nope', seed: '0x10', baseline: 'maybe', episodes: 'abc', alpha: '1e999' }],
-        ['x-big', { seed: '9007199254740993', steps: '123456' }],
-        ['x-world', { world: 'corridor', features: 'rowcol', critic: 'compatible', alpha: '0.1', steps: '8', preset: 'stochastic-optimum' }],
-        ['x-link', { link: 'preset=incompatible-critic&steps=3&changes=2:critic=true', critic: 'sampled' }],
-      ]) {
-        const el = document.createElement('pglab-sim');
-        el.id = id;
-        for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
-        document.querySelector('main').append(el);
-      }
-    });
+    await addElements(page, [
+      ['x-good', { preset: 'compatible-critic', steps: '10', controls: 'full' }],
+      ['x-bad', { preset: 'nope', seed: '0x10', baseline: 'maybe', episodes: 'abc', alpha: '1e999' }],
+      ['x-big', { seed: '9007199254740993', steps: '123456' }],
+      ['x-world', { world: 'corridor', features: 'rowcol', critic: 'compatible', alpha: '0.1', steps: '8', preset: 'stochastic-optimum' }],
+      ['x-link', { link: 'preset=incompatible-critic&steps=3&changes=2:critic=true', critic: 'sampled' }],
+    ]);
     const good = page.locator('#x-good');
     await good.locator('.pg-grid .pg-cell').first().waitFor();
     await replayDone(good);
@@ -548,7 +486,7 @@ describe('embedding', () => {
     // Changing an attribute rebuilds the element's run; an unrelated one does not.
     await page.evaluate(() => document.getElementById('x-good').setAttribute('steps', '2'));
     await waitFor(async () => (await readout(good, 'Step count')) === '2', 'the element to rebuild');
-    await stepTimes(good, 'Step', 1);
+    await clickSteps(good, 'Step', 1);
     await page.evaluate(() => document.getElementById('x-good').setAttribute('class', 'demo'));
     await page.waitForTimeout(200);
     assert.equal(await readout(good, 'Step count'), '3', 'a class change keeps the run');

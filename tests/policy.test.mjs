@@ -10,6 +10,7 @@ import { join, relative } from 'node:path';
 import { test } from 'node:test';
 
 import { openPage } from './helpers/browser.mjs';
+import { waitFor } from './helpers/page.mjs';
 import { DIST } from './helpers/server.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
@@ -22,16 +23,6 @@ function htmlFiles(dir) {
   return readdirSync(dir, { withFileTypes: true }).flatMap((e) =>
     e.isDirectory() ? htmlFiles(join(dir, e.name)) : e.name.endsWith('.html') ? [join(dir, e.name)] : [],
   );
-}
-
-async function waitFor(fn, what, timeout = 10_000) {
-  const t0 = Date.now();
-  for (;;) {
-    const v = await fn();
-    if (v) return v;
-    if (Date.now() - t0 > timeout) throw new Error(`timed out waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 25));
-  }
 }
 
 test('every page in dist/ declares the policy before anything it loads', () => {

@@ -6,11 +6,11 @@
 //   node --test --test-concurrency=1 tests/      (scripts/test.sh builds dist/ first)
 
 import assert from 'node:assert/strict';
-import { afterEach, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { fullPageShot, openPage } from './helpers/browser.mjs';
+import { fullPageShot } from './helpers/browser.mjs';
+import { button, clickSteps, control, pageOpener, readout } from './helpers/page.mjs';
 import { CORRIDOR, cli, fix, num, pct } from './helpers/reference.mjs';
-import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 /** The presets of SPEC 6 and issue 7, in menu order, with their titles. */
@@ -27,31 +27,8 @@ const TITLES = {
 };
 
 const suite = browserSuite();
-
-let session; // { context, page, problems } of the current test
-
-afterEach(async () => {
-  if (!session) return;
-  const { problems, context } = session;
-  session = null;
-  await context.close();
-  assert.deepEqual(problems, [], 'console errors, CSP violations, failed requests or requests outside the origin');
-});
-
-/** Open the page (at `path`); `handle: true` asks it for its `window.pglab` handle. */
-async function open({ handle = false, path = '/', ...options } = {}) {
-  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...options }, { handle });
-  const { page } = session;
-  await page.goto(`${suite.server.origin}${path}`);
-  // Generous: the machine is shared, and a link may replay hundreds of steps first.
-  await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
-  await replayDone(page);
-  return page;
-}
-
-const readout = (page, name) => page.getByLabel(name, { exact: true }).textContent();
-const button = (page, name) => page.getByRole('button', { name, exact: true });
-const control = (page, name) => page.getByLabel(name, { exact: true });
+// Every page waits for a link's replay to end (hundreds of steps may replay first).
+const open = pageOpener(suite, { replay: true });
 
 async function choosePreset(page, name) {
   await control(page, 'Preset').selectOption({ label: TITLES[name] });
@@ -59,11 +36,7 @@ async function choosePreset(page, name) {
   assert.equal(await control(page, 'Preset').inputValue(), name);
 }
 
-async function steps(page, n) {
-  const start = num(await readout(page, 'Step count'));
-  for (let i = 0; i < n; i++) await button(page, 'Step').click();
-  await waitForStep(page, (k) => k === start + n);
-}
+const steps = (page, n) => clickSteps(page, 'Step', n);
 
 async function waitForStep(page, ok, timeout = 15_000) {
   const t0 = Date.now();
@@ -433,7 +406,7 @@ describe('the simulation page', () => {
   });
 
   test('bad input is refused with a message and the run keeps its last good state', async () => {
-    const page = await open({ handle: true });
+    const page = await open('/', { handle: true });
     await steps(page, 3);
     const result = await page.evaluate(async () => {
       const { model } = window.pglab.widget;
@@ -526,7 +499,7 @@ describe('the simulation page', () => {
         ['stochastic-optimum', 300, 'Cell (0, 1), moves reversed here'],
       ]) {
         test(`screenshot ${name} ${width}x${height} ${scheme}`, async () => {
-          const page = await open({ path: `/?preset=${name}&steps=${n}`, viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: 2 });
+          const page = await open(`/?preset=${name}&steps=${n}`, { viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: 2 });
           await page.getByRole('button', { name: cell, exact: true }).click();
           // Nothing may stick out sideways on a phone.
           const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);

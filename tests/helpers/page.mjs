@@ -1,0 +1,108 @@
+// Pages for a browser test file and what the tests read from them: opening a page in a fresh
+// context (closed after each test, which fails on any problem helpers/browser.mjs records),
+// the widget's readouts, buttons and controls by their accessible names, waiting on a
+// condition, and the run's state from the page's debugging handle.
+
+import assert from 'node:assert/strict';
+import { afterEach } from 'node:test';
+
+import { openPage } from './browser.mjs';
+import { num } from './reference.mjs';
+import { replayDone } from './replay.mjs';
+
+/**
+ * The `open(path, options)` of a test file of `suite` (helpers/suite.mjs): open `path` in a
+ * fresh context and wait for the selector `ready` (null: do not wait). Options, each
+ * defaulting to `defaults`' and then to the value shown: `ready` ('.pg-grid .pg-cell'),
+ * `handle` (false; true asks the page for `window.pglab`), `replay` (false; true also waits
+ * for a link's replay to end, continuing it when the budget stops it), `init` (a function run
+ * in every document before its scripts, e.g. to record frames from the start); anything else
+ * is a context option (the viewport is 1280 x 800 unless given). Every context opened is
+ * closed after each test, and the test fails on a console error, a CSP violation, a failed
+ * request or one outside the origin in any of them; `open.close(page)` closes one sooner.
+ */
+export function pageOpener(suite, defaults = {}) {
+  let sessions = [];
+  afterEach(async () => {
+    const open = sessions;
+    sessions = [];
+    const problems = [];
+    for (const s of open) {
+      await s.context.close();
+      problems.push(...s.problems);
+    }
+    assert.deepEqual(problems, [], 'console errors, CSP violations, failed requests or requests outside the origin');
+  });
+  async function open(path = '/', options = {}) {
+    const { ready = '.pg-grid .pg-cell', handle = false, replay = false, init = null, ...context } = { ...defaults, ...options };
+    const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...context }, { handle });
+    sessions.push(s);
+    if (init) await s.context.addInitScript(init);
+    await s.page.goto(`${suite.server.origin}${path}`);
+    if (ready) {
+      // Generous: the machine is shared, and a link may replay hundreds of steps first.
+      await s.page.locator(ready).first().waitFor({ timeout: 60_000 });
+      if (replay) await replayDone(s.page);
+    }
+    return s.page;
+  }
+  /** Close `page`'s context now (a test that opens many pages) and return its problems. */
+  open.close = async (page) => {
+    const i = sessions.findIndex((s) => s.page === page);
+    assert.ok(i >= 0, 'a page this opener opened and has not closed');
+    const [s] = sessions.splice(i, 1);
+    await s.context.close();
+    return s.problems;
+  };
+  return open;
+}
+
+/** A readout's text inside `scope` (a page or a locator; locators pierce shadow roots). */
+export const readout = (scope, name) => scope.getByLabel(name, { exact: true }).textContent();
+/** A button inside `scope` by its exact name. */
+export const button = (scope, name) => scope.getByRole('button', { name, exact: true });
+/** A labelled control (select, input) inside `scope` by its exact label. */
+export const control = (scope, name) => scope.getByLabel(name, { exact: true });
+
+/** Poll `fn` every 25 ms until it returns something truthy (returned); fail after `timeout` ms (generous: the machine is shared). */
+export async function waitFor(fn, what, timeout = 20_000) {
+  const t0 = Date.now();
+  for (;;) {
+    const v = await fn();
+    if (v) return v;
+    if (Date.now() - t0 > timeout) throw new Error(`timed out waiting for ${what}`);
+    await new Promise((r) => setTimeout(r, 25));
+  }
+}
+
+/** Click the button `name` inside `scope` `n` times and wait for the step count to grow by n. */
+export async function clickSteps(scope, name, n, timeout = 15_000) {
+  const steps = async () => num(await readout(scope, 'Step count'));
+  const start = await steps();
+  for (let i = 0; i < n; i++) await button(scope, name).click();
+  await waitFor(async () => (await steps()) === start + n, `step ${start + n}`, timeout);
+}
+
+/**
+ * The run of the page's main widget (or an embed page's), from the debugging handle (open
+ * with `handle: true`): the snapshot's numbers that a link must reproduce, and theta.
+ */
+export function runState(page) {
+  return page.evaluate(() => {
+    const w = window.pglab.widget;
+    const v = w.model.sim.snapshot();
+    return { step: v.step, clock: v.clock, ret: v.ret, alignment: v.alignment, criticError: v.criticError, settings: v.settings, world: v.world, features: v.features, theta: Array.from(w.model.theta()) };
+  });
+}
+
+/** Add `<pglab-sim>` elements to the page's <main> by script: `[[id, {attribute: value}], ...]`. */
+export function addElements(page, elements) {
+  return page.evaluate((list) => {
+    for (const [id, attrs] of list) {
+      const el = document.createElement('pglab-sim');
+      el.id = id;
+      for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+      document.querySelector('main').append(el);
+    }
+  }, elements);
+}
