@@ -126,7 +126,7 @@ pub struct WorldArgs {
 }
 
 /// Flags that describe a run; none of them may come with --recipe or --link.
-const RUN_SETTINGS: [&str; 12] = [
+const RUN_SETTINGS: [&str; 13] = [
     "preset",
     "world",
     "features",
@@ -139,6 +139,7 @@ const RUN_SETTINGS: [&str; 12] = [
     "episodes",
     "horizon",
     "seed",
+    "discount_score",
 ];
 
 #[derive(Debug, Args)]
@@ -170,6 +171,8 @@ pub struct RunArgs {
     pub horizon: Option<String>,
     #[arg(long, value_name = "S", help = knob_help(Knob::Seed), allow_hyphen_values = true)]
     pub seed: Option<String>,
+    #[arg(long, value_name = "on|off", help = knob_help(Knob::DiscountScore), allow_hyphen_values = true)]
+    pub discount_score: Option<String>,
     /// Also print theta, grad (g*), estimate (g_hat) and policy (pi) per step.
     #[arg(long)]
     pub trace: bool,
@@ -203,6 +206,8 @@ pub struct EstimateArgs {
     pub samples: String,
     #[arg(long, value_name = "S", help = knob_help(Knob::Seed), allow_hyphen_values = true)]
     pub seed: Option<String>,
+    #[arg(long, value_name = "on|off", help = knob_help(Knob::DiscountScore), allow_hyphen_values = true)]
+    pub discount_score: Option<String>,
     /// theta as JSON in the trace layout (at most 4 MB).
     #[arg(long, value_name = "FILE", allow_hyphen_values = true)]
     pub theta: Option<PathBuf>,

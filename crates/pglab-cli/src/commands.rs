@@ -54,11 +54,12 @@ fn flag_of(knob: Knob) -> &'static str {
         Knob::Episodes => "--episodes",
         Knob::Horizon => "--horizon",
         Knob::Seed => "--seed",
+        Knob::DiscountScore => "--discount-score",
     }
 }
 
 /// The knob flags of `run` with what was given, in the knob table's order.
-fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 9] {
+fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 10] {
     [
         (Knob::Critic, args.critic.as_deref()),
         (Knob::CriticFeatures, args.critic_features.as_deref()),
@@ -69,6 +70,7 @@ fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 9] {
         (Knob::Episodes, args.episodes.as_deref()),
         (Knob::Horizon, args.horizon.as_deref()),
         (Knob::Seed, args.seed.as_deref()),
+        (Knob::DiscountScore, args.discount_score.as_deref()),
     ]
 }
 
@@ -185,6 +187,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
         (Knob::Episodes, args.episodes.as_deref()),
         (Knob::Horizon, args.horizon.as_deref()),
         (Knob::Seed, args.seed.as_deref()),
+        (Knob::DiscountScore, args.discount_score.as_deref()),
     ];
     for (knob, text) in flags {
         if let Some(change) = input::knob(flag_of(knob), knob, text)? {

@@ -110,8 +110,10 @@ fn assert_usage_error(args: &[&str], needle: &str) {
     assert!(out.stdout.is_empty(), "{shown:?} wrote to stdout");
     assert_eq!(err.trim_end().lines().count(), 1, "{shown:?}: {err}");
     assert!(err.starts_with("pglab: "), "{shown:?}: {err}");
+    // At most ~60 characters of the input are quoted; the longest line is the list of the
+    // eleven presets an unknown one is refused with.
     assert!(
-        err.chars().count() < 300,
+        err.chars().count() < 360,
         "{shown:?}: the error is {} characters",
         err.chars().count()
     );

@@ -199,7 +199,24 @@ pub fn fit_critic(
     } else {
         fit_weights(basis, weighting, world, policy, eval)
     };
-    finish(basis, w, world, policy, eval)
+    let f = centred_values(basis, &w, world, policy);
+    let error = relative_error(world, policy, eval, &f);
+    CriticFit { w, f, error }
+}
+
+/// A fit with weights and targets that come from samples (an actor-critic): per pair the
+/// weight c(s, a) >= 0 and the target y(s, a). The error is left `None`: it needs the exact
+/// A, which a sample-based critic does not see ([`relative_error`] can fill it in).
+pub fn fit_from_samples(
+    basis: Basis<'_>,
+    world: &World,
+    policy: &Policy,
+    weight: impl Fn(usize, usize) -> f64,
+    target: impl Fn(usize, usize) -> f64,
+) -> CriticFit {
+    let w = fit_weights_by(basis, world, policy, weight, target);
+    let f = centred_values(basis, &w, world, policy);
+    CriticFit { w, f, error: None }
 }
 
 /// The minimum-norm weights w of the fit, by the normal equations over `basis`.
@@ -210,11 +227,23 @@ fn fit_weights(
     policy: &Policy,
     eval: &Evaluation,
 ) -> Vec<f64> {
-    let dim = basis.dim(world);
     let weight = |s: usize, a: usize| match weighting {
         Weighting::OnPolicy => eval.d[s] * policy.prob(s, a),
         Weighting::Uniform => eval.d[s] / N_ACTIONS as f64,
     };
+    let target = |s: usize, a: usize| eval.q[s * N_ACTIONS + a];
+    fit_weights_by(basis, world, policy, weight, target)
+}
+
+/// The minimum-norm w of sum_(s, a) weight(s, a) (target(s, a) - w . x(s, a))^2.
+fn fit_weights_by(
+    basis: Basis<'_>,
+    world: &World,
+    policy: &Policy,
+    weight: impl Fn(usize, usize) -> f64,
+    target: impl Fn(usize, usize) -> f64,
+) -> Vec<f64> {
+    let dim = basis.dim(world);
     // Each state's regressors are rebuilt where they are needed (cheaper than keeping them).
     let local = |s: usize| basis.local(s, &policy.row(s));
     match basis.block() {
@@ -224,8 +253,8 @@ fn fit_weights(
             for &s in world.live_states() {
                 let l = local(s);
                 match m {
-                    2 => scatter(&l, &block_fit::<2>(&l, s, weight, eval), &mut w),
-                    _ => scatter(&l, &block_fit::<4>(&l, s, weight, eval), &mut w),
+                    2 => scatter(&l, &block_fit::<2>(&l, s, &weight, &target), &mut w),
+                    _ => scatter(&l, &block_fit::<4>(&l, s, &weight, &target), &mut w),
                 }
             }
             w
@@ -245,7 +274,7 @@ fn fit_weights(
                     if c == 0.0 {
                         continue;
                     }
-                    let q = eval.q[s * N_ACTIONS + a];
+                    let q = target(s, a);
                     for i in 0..m {
                         let cx = c * x[i];
                         bs[i] += cx * q;
@@ -303,38 +332,32 @@ fn tabular_compatible_weights(
             }
         } else {
             let weight = |s: usize, a: usize| eval.d[s] * policy.prob(s, a);
+            let target = |s: usize, a: usize| eval.q[s * N_ACTIONS + a];
             let l = basis.local(s, &pi);
-            ws.copy_from_slice(&block_fit::<4>(&l, s, weight, eval));
+            ws.copy_from_slice(&block_fit::<4>(&l, s, &weight, &target));
         }
     }
     w
 }
 
-/// The critic's centred values and its error, from its weights.
+/// The critic's centred values from its weights.
 ///
 /// f_w(s, a) = w . x(s, a) centred under pi: for the score and for phi alike that is
 /// w . phi(s, a) - sum_b pi(b|s) w . phi(s, b), read straight from the sparse features.
-fn finish(
-    basis: Basis<'_>,
-    w: Vec<f64>,
-    world: &World,
-    policy: &Policy,
-    eval: &Evaluation,
-) -> CriticFit {
+fn centred_values(basis: Basis<'_>, w: &[f64], world: &World, policy: &Policy) -> Vec<f64> {
     let mut f = vec![0.0; world.n_states() * N_ACTIONS];
     for &s in world.live_states() {
         let row = &mut f[s * N_ACTIONS..(s + 1) * N_ACTIONS];
         for (a, x) in row.iter_mut().enumerate() {
             *x = match basis {
-                Basis::Score(phi) | Basis::Phi(phi) => phi.dot(&w, s, a),
+                Basis::Score(phi) | Basis::Phi(phi) => phi.dot(w, s, a),
                 // Up = 0 and Down = 2 share 2s; Right = 1 and Left = 3 share 2s + 1.
                 Basis::Axes => w[2 * s + a % 2],
             };
         }
     }
     centre(world, policy, &mut f);
-    let error = relative_error(world, policy, eval, &f);
-    CriticFit { w, f, error }
+    f
 }
 
 /// Put one state's weights at their global components.
@@ -349,15 +372,15 @@ fn scatter<const M: usize>(l: &Local, ws: &[f64; M], w: &mut [f64]) {
 fn block_fit<const M: usize>(
     l: &Local,
     s: usize,
-    weight: impl Fn(usize, usize) -> f64,
-    eval: &Evaluation,
+    weight: &impl Fn(usize, usize) -> f64,
+    target: &impl Fn(usize, usize) -> f64,
 ) -> [f64; M] {
     debug_assert_eq!(l.m, M, "a state-local basis touches exactly its own block");
     let mut g = [[0.0; M]; M];
     let mut b = [0.0; M];
     for (a, x) in l.x.iter().enumerate() {
         let c = weight(s, a);
-        let q = eval.q[s * N_ACTIONS + a];
+        let q = target(s, a);
         for i in 0..M {
             b[i] += c * x[i] * q;
             for j in 0..M {

@@ -7,7 +7,7 @@
 
 use rand_core::RngCore;
 
-use crate::critic::{fit_critic, Basis, CriticFit, Weighting};
+use crate::critic::{fit_critic, fit_from_samples, Basis, CriticFit, Weighting};
 use crate::error::Result;
 use crate::exact::Evaluation;
 use crate::features::Features;
@@ -30,17 +30,24 @@ pub enum Critic {
     Natural,
     /// REINFORCE from sampled episodes, with or without the exact value as baseline.
     Sampled,
+    /// Actor-critic: a compatible critic regressed on sampled returns, then the policy
+    /// gradient with its values over every action of the visited states.
+    SampledCompatible,
+    /// Actor-critic along the sampled compatible critic's weights w (a natural gradient).
+    SampledNatural,
 }
 
 impl Critic {
     /// Every critic, in menu order.
-    pub const ALL: [Critic; 6] = [
+    pub const ALL: [Critic; 8] = [
         Critic::True,
         Critic::Compatible,
         Critic::Incompatible,
         Critic::Unweighted,
         Critic::Natural,
         Critic::Sampled,
+        Critic::SampledCompatible,
+        Critic::SampledNatural,
     ];
 
     /// The short name used by the command line, the URL and the page.
@@ -52,6 +59,8 @@ impl Critic {
             Critic::Unweighted => "unweighted",
             Critic::Natural => "natural",
             Critic::Sampled => "sampled",
+            Critic::SampledCompatible => "sampled-compatible",
+            Critic::SampledNatural => "sampled-natural",
         }
     }
 
@@ -62,7 +71,15 @@ impl Critic {
 
     /// True when the estimate draws random episodes.
     pub fn is_sampled(self) -> bool {
-        matches!(self, Critic::Sampled)
+        matches!(
+            self,
+            Critic::Sampled | Critic::SampledCompatible | Critic::SampledNatural
+        )
+    }
+
+    /// True for the sampled estimators that fit a critic (an actor-critic).
+    pub fn fits_from_samples(self) -> bool {
+        matches!(self, Critic::SampledCompatible | Critic::SampledNatural)
     }
 }
 
@@ -105,6 +122,8 @@ pub struct SampleOptions {
     pub horizon: usize,
     /// Subtract b(s) = V(s) from the returns.
     pub baseline: bool,
+    /// Weigh step t by gamma^t (off: the paper's REINFORCE line, biased for g*).
+    pub discount_score: bool,
 }
 
 /// An estimate, with the critic it came from when there is one.
@@ -154,17 +173,17 @@ pub fn estimate(
                 fit: Some(fit),
             }
         }
-        Critic::Sampled => {
+        Critic::Sampled | Critic::SampledCompatible | Critic::SampledNatural => {
             let sampler = Sampler {
                 world: oracle.world,
                 features: oracle.features,
                 policy: oracle.policy,
-                baseline: opts.baseline.then_some(oracle.eval.v.as_slice()),
+                baseline: (critic == Critic::Sampled && opts.baseline)
+                    .then_some(oracle.eval.v.as_slice()),
             };
-            Estimate {
-                g_hat: reinforce(sampler, opts, rng),
-                fit: None,
-            }
+            let mut acc = Reinforce::for_critic(critic, sampler, opts);
+            acc.run(sampler, u64::MAX, rng);
+            acc.estimate(sampler)
         }
     }
 }
@@ -184,11 +203,23 @@ pub fn critic_gradient(oracle: Oracle<'_>, f: &[f64]) -> Vec<f64> {
         eval,
         ..
     } = oracle;
+    visited_gradient(world, features, policy, &eval.d, f)
+}
+
+/// sum_s d(s) sum_a pi(a|s) f(s, a) psi(s, a) for any visitation d (exact, or counted from
+/// samples) and centred critic values f.
+fn visited_gradient(
+    world: &World,
+    features: &Features,
+    policy: &Policy,
+    d: &[f64],
+    f: &[f64],
+) -> Vec<f64> {
     // As in `exact::policy_gradient`: phi in place of psi, since f is centred under pi.
     let mut g = vec![0.0; features.dim()];
     for &s in world.live_states() {
         for a in 0..N_ACTIONS {
-            let x = eval.d[s] * policy.prob(s, a) * f[s * N_ACTIONS + a];
+            let x = d[s] * policy.prob(s, a) * f[s * N_ACTIONS + a];
             features.add_phi(&mut g, s, a, x);
         }
     }
@@ -226,6 +257,10 @@ pub fn reinforce(sampler: Sampler<'_>, opts: SampleOptions, rng: &mut impl RngCo
 #[derive(Debug, Clone)]
 pub struct Reinforce {
     opts: SampleOptions,
+    /// For an actor-critic: per pair (s * 4 + a), sum over visits of gamma^t and of
+    /// gamma^t G_t, instead of the score sum `g`.
+    pairs: Option<PairSums>,
+    critic: Critic,
     /// sum over the episodes so far of sum_t gamma^t (G_t - b(s_t)) psi(s_t, a_t).
     g: Vec<f64>,
     episodes_done: usize,
@@ -237,12 +272,34 @@ pub struct Reinforce {
     discounts: Vec<f64>,
 }
 
+/// What an actor-critic keeps of its episodes: per pair the discounted visit count
+/// c(s, a) = sum gamma^t [s_t = s, a_t = a] and the discounted return sum y(s, a).
+#[derive(Debug, Clone)]
+struct PairSums {
+    c: Vec<f64>,
+    y: Vec<f64>,
+}
+
 impl Reinforce {
     /// An estimate under way with no episode sampled yet, for the policy of `sampler`.
     pub fn new(sampler: Sampler<'_>, opts: SampleOptions) -> Self {
+        Reinforce::for_critic(Critic::Sampled, sampler, opts)
+    }
+
+    /// The same for any sampled `critic` (REINFORCE, or an actor-critic).
+    pub fn for_critic(critic: Critic, sampler: Sampler<'_>, opts: SampleOptions) -> Self {
         let cap = opts.horizon.min(1024);
+        let pairs = critic.fits_from_samples().then(|| {
+            let n = sampler.world.n_states() * N_ACTIONS;
+            PairSums {
+                c: vec![0.0; n],
+                y: vec![0.0; n],
+            }
+        });
         Reinforce {
             opts,
+            pairs,
+            critic,
             g: vec![0.0; sampler.features.dim()],
             episodes_done: 0,
             transitions: 0,
@@ -297,8 +354,18 @@ impl Reinforce {
             for t in (0..self.states.len()).rev() {
                 ret = self.rewards[t] + gamma * ret;
                 let s = self.states[t];
+                if let Some(p) = &mut self.pairs {
+                    let k = s * N_ACTIONS + self.actions[t];
+                    p.c[k] += self.discounts[t];
+                    p.y[k] += self.discounts[t] * ret;
+                    continue;
+                }
                 let b = baseline.map_or(0.0, |v| v[s]);
-                let scale = self.discounts[t] * (ret - b);
+                let scale = if self.opts.discount_score {
+                    self.discounts[t] * (ret - b)
+                } else {
+                    ret - b
+                };
                 features.add_score(&mut self.g, &policy.row(s), s, self.actions[t], scale);
             }
             self.transitions += self.states.len() as u64;
@@ -322,6 +389,19 @@ impl Reinforce {
         self.transitions
     }
 
+    /// The estimate once [`Reinforce::run`] said done: REINFORCE's g_hat, or the
+    /// actor-critic's step with its fitted critic (whose error, which needs the exact A, the
+    /// caller may fill in).
+    pub fn estimate(self, sampler: Sampler<'_>) -> Estimate {
+        let Some(p) = &self.pairs else {
+            return Estimate {
+                g_hat: self.finish(),
+                fit: None,
+            };
+        };
+        actor_critic(sampler, self.critic, &p.c, &p.y, self.opts.episodes)
+    }
+
     /// g_hat = (1/K) times the sum so far (the estimate once [`Reinforce::run`] said done).
     pub fn finish(self) -> Vec<f64> {
         let mut g = self.g;
@@ -330,6 +410,45 @@ impl Reinforce {
             *x *= inv_k;
         }
         g
+    }
+}
+
+/// An actor-critic step from K episodes' pair sums: the compatible critic
+/// w = argmin sum_samples gamma^t (G_t - w . psi(s_t, a_t))^2 (minimum norm), i.e. the fit of
+/// Theorem 2 with d(s) pi(a|s) estimated by c(s, a) / K and Q(s, a) by y(s, a) / c(s, a); then
+/// g_hat = sum_s d_hat(s) sum_a pi(a|s) f_w(s, a) psi(s, a) over every action of the visited
+/// states (`sampled-compatible`), or g_hat = w (`sampled-natural`). As K grows both tend to
+/// the exact compatible critic's step, g* and F^+ g*. Only samples, pi and phi enter.
+fn actor_critic(sampler: Sampler<'_>, critic: Critic, c: &[f64], y: &[f64], k: usize) -> Estimate {
+    let Sampler {
+        world,
+        features,
+        policy,
+        ..
+    } = sampler;
+    let inv_k = 1.0 / k.max(1) as f64;
+    let weight = |s: usize, a: usize| c[s * N_ACTIONS + a] * inv_k;
+    let target = |s: usize, a: usize| {
+        let i = s * N_ACTIONS + a;
+        if c[i] > 0.0 {
+            y[i] / c[i]
+        } else {
+            0.0
+        }
+    };
+    let fit = fit_from_samples(Basis::Score(features), world, policy, weight, target);
+    let g_hat = if critic == Critic::SampledNatural {
+        fit.w.clone()
+    } else {
+        let n = world.n_states();
+        let d_hat: Vec<f64> = (0..n)
+            .map(|s| (0..N_ACTIONS).map(|a| weight(s, a)).sum())
+            .collect();
+        visited_gradient(world, features, policy, &d_hat, &fit.f)
+    };
+    Estimate {
+        g_hat,
+        fit: Some(fit),
     }
 }
 

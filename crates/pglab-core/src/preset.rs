@@ -25,7 +25,7 @@ pub struct Preset {
 }
 
 /// Preset keys in menu order.
-pub const PRESET_NAMES: [&str; 9] = [
+pub const PRESET_NAMES: [&str; 11] = [
     "true-gradient",
     "compatible-critic",
     "incompatible-critic",
@@ -35,6 +35,8 @@ pub const PRESET_NAMES: [&str; 9] = [
     "stochastic-optimum",
     "shrinking-steps",
     "unweighted-critic",
+    "actor-critic",
+    "actor-critic-natural",
 ];
 
 const fn settings(critic: Critic, alpha: f64, episodes: usize, seed: u64) -> Settings {
@@ -48,6 +50,7 @@ const fn settings(critic: Critic, alpha: f64, episodes: usize, seed: u64) -> Set
         episodes,
         horizon: DEFAULT_HORIZON,
         seed,
+        discount_score: true,
     }
 }
 
@@ -75,7 +78,7 @@ const fn classic(
 }
 
 /// All presets, in menu order.
-pub static PRESETS: [Preset; 9] = [
+pub static PRESETS: [Preset; 11] = [
     classic(
         "true-gradient",
         "Follow the true gradient",
@@ -140,12 +143,30 @@ pub static PRESETS: [Preset; 9] = [
         FeatureSet::RowCol,
         settings(Critic::Unweighted, FEW_ALPHA, 1, 1),
     ),
+    classic(
+        "actor-critic",
+        "Actor-critic from samples",
+        "No exact Q, V or d: each step regresses K episodes' returns on the score features (a compatible critic learned from samples) and steps with its values over every move of the visited cells. Its alignment is below 1 and rises with K; with very few episodes it can lock into a policy that never finishes.",
+        FeatureSet::Tabular,
+        settings(Critic::SampledCompatible, ACTOR_CRITIC_ALPHA, 16, 3),
+    ),
+    classic(
+        "actor-critic-natural",
+        "Natural actor-critic from samples",
+        "The critic learned from K episodes, and its weights w themselves as the step: a natural gradient estimated from samples alone.",
+        FeatureSet::Tabular,
+        settings(Critic::SampledNatural, SAMPLED_NATURAL_ALPHA, 8, 3),
+    ),
 ];
 
 /// The classic presets' step size (`true-gradient` reaches 0.99 J* in the SPEC's window).
 const ALPHA: f64 = 20.0;
 const FEW_ALPHA: f64 = 20.0;
 const NATURAL_ALPHA: f64 = 1.0;
+const SAMPLED_NATURAL_ALPHA: f64 = 0.5;
+/// With K = 16 episodes and this step size all of seeds 1-8 reach J* within 400 steps (at
+/// alpha = 20 and K = 4 most lock into a loop that never finishes: the critic's error then).
+const ACTOR_CRITIC_ALPHA: f64 = 5.0;
 const CORRIDOR_ALPHA: f64 = 0.1;
 const SHRINK_ALPHA: f64 = 40.0;
 const SHRINK_TAU: f64 = 100.0;

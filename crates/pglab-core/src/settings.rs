@@ -60,6 +60,9 @@ pub struct Settings {
     pub horizon: usize,
     /// The seed of the episode generator.
     pub seed: u64,
+    /// REINFORCE weighs step t by gamma^t (Theorem 1 with samples); off is the paper's line
+    /// and most practitioners' code, whose expected direction is not g*.
+    pub discount_score: bool,
 }
 
 impl Default for Settings {
@@ -74,6 +77,7 @@ impl Default for Settings {
             episodes: 1,
             horizon: DEFAULT_HORIZON,
             seed: 1,
+            discount_score: true,
         }
     }
 }
@@ -93,6 +97,7 @@ impl Settings {
             episodes: self.episodes,
             horizon: self.horizon,
             baseline: self.baseline,
+            discount_score: self.discount_score,
         }
     }
 
@@ -116,6 +121,7 @@ impl Settings {
             Knob::Episodes => Value::Number(self.episodes as f64),
             Knob::Horizon => Value::Number(self.horizon as f64),
             Knob::Seed => Value::Number(self.seed as f64),
+            Knob::DiscountScore => Value::Switch(self.discount_score),
         }
     }
 
@@ -132,6 +138,7 @@ impl Settings {
             Change::Episodes(k) => self.episodes = k,
             Change::Horizon(h) => self.horizon = h,
             Change::Seed(s) => self.seed = s,
+            Change::DiscountScore(b) => self.discount_score = b,
         }
         *self != before
     }
@@ -158,10 +165,12 @@ pub enum Knob {
     Horizon,
     /// The seed of the episode stream.
     Seed,
+    /// gamma^t in REINFORCE's sum.
+    DiscountScore,
 }
 
 /// Every live knob, in the order links write them.
-pub const LIVE_KNOBS: [Knob; 9] = [
+pub const LIVE_KNOBS: [Knob; 10] = [
     Knob::Critic,
     Knob::CriticFeatures,
     Knob::Baseline,
@@ -171,6 +180,7 @@ pub const LIVE_KNOBS: [Knob; 9] = [
     Knob::Episodes,
     Knob::Horizon,
     Knob::Seed,
+    Knob::DiscountScore,
 ];
 
 /// A knob's value, as the table and the codecs see it.
@@ -236,7 +246,18 @@ pub static CRITIC_CHOICES: &[(&str, &str)] = &[
     ("unweighted", "Compatible features, unweighted fit"),
     ("natural", "Natural gradient"),
     ("sampled", "Sampled returns (REINFORCE)"),
+    (
+        "sampled-compatible",
+        "Actor-critic: compatible critic from samples",
+    ),
+    (
+        "sampled-natural",
+        "Actor-critic: natural gradient from samples",
+    ),
 ];
+
+/// The estimators that sample episodes (where K, H and the seed matter).
+const SAMPLING: &[&str] = &["sampled", "sampled-compatible", "sampled-natural"];
 /// The policy feature sets, for menus.
 pub static FEATURE_CHOICES: &[(&str, &str)] = &[
     ("tabular", "Tabular"),
@@ -263,7 +284,7 @@ pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
 
 /// The whole table: the run-level settings (world, features) first, then the live knobs in
 /// [`LIVE_KNOBS`] order.
-pub static KNOBS: [KnobSpec; 11] = [
+pub static KNOBS: [KnobSpec; 12] = [
     KnobSpec {
         name: "world",
         key: "world",
@@ -370,7 +391,7 @@ pub static KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(1.0),
         live: true,
-        relevant: Some(("critic", &["sampled"])),
+        relevant: Some(("critic", SAMPLING)),
     },
     KnobSpec {
         name: "horizon",
@@ -386,7 +407,7 @@ pub static KNOBS: [KnobSpec; 11] = [
         },
         default: Value::Number(DEFAULT_HORIZON as f64),
         live: true,
-        relevant: Some(("critic", &["sampled"])),
+        relevant: Some(("critic", SAMPLING)),
     },
     KnobSpec {
         name: "seed",
@@ -401,6 +422,16 @@ pub static KNOBS: [KnobSpec; 11] = [
             slider: None,
         },
         default: Value::Number(1.0),
+        live: true,
+        relevant: Some(("critic", SAMPLING)),
+    },
+    KnobSpec {
+        name: "discount_score",
+        key: "ds",
+        label: "Discount the score (\u{3b3}^t)",
+        help: "Sampled returns: weigh step t by gamma^t, as Theorem 1 asks; off is the paper's REINFORCE line, whose mean is not g*.",
+        accepts: Accepts::Switch,
+        default: Value::Switch(true),
         live: true,
         relevant: Some(("critic", &["sampled"])),
     },
@@ -581,6 +612,8 @@ pub enum Change {
     Horizon(usize),
     /// A new seed for the episode stream ("New sample").
     Seed(u64),
+    /// gamma^t in REINFORCE on or off.
+    DiscountScore(bool),
 }
 
 impl Change {
@@ -612,6 +645,7 @@ impl Change {
             Knob::Episodes => Change::Episodes(num(v) as usize),
             Knob::Horizon => Change::Horizon(num(v) as usize),
             Knob::Seed => Change::Seed(num(v) as u64),
+            Knob::DiscountScore => Change::DiscountScore(v == Value::Switch(true)),
         })
     }
 
@@ -632,6 +666,7 @@ impl Change {
             Change::Episodes(_) => Knob::Episodes,
             Change::Horizon(_) => Knob::Horizon,
             Change::Seed(_) => Knob::Seed,
+            Change::DiscountScore(_) => Knob::DiscountScore,
         }
     }
 

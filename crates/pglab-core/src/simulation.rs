@@ -4,7 +4,7 @@
 
 use std::collections::VecDeque;
 
-use crate::critic::{fit_critic, Basis, CriticBasis, CriticFit, Weighting};
+use crate::critic::{fit_critic, relative_error, Basis, CriticBasis, CriticFit, Weighting};
 use crate::error::{Error, Result};
 use crate::estimators::{cosine, estimate, norm, Critic, Estimate, Oracle, Reinforce, Sampler};
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
@@ -298,7 +298,7 @@ impl Simulation {
             Some(p) => p,
             None => Pending {
                 rng: self.rng.clone(),
-                acc: Reinforce::new(sampler, s.sample_options()),
+                acc: Reinforce::for_critic(s.critic, sampler, s.sample_options()),
             },
         };
         let before = pending.acc.transitions();
@@ -313,10 +313,11 @@ impl Simulation {
             self.pending = Some(pending);
             return Ok(progress);
         }
-        let est = Estimate {
-            g_hat: pending.acc.finish(),
-            fit: None,
-        };
+        let mut est = pending.acc.estimate(sampler);
+        // The readout (not the estimator) compares a sampled critic with the exact A.
+        if let Some(fit) = &mut est.fit {
+            fit.error = relative_error(&self.world, &self.policy, &self.eval, &fit.f);
+        }
         let report = self.take_step(est, pending.rng)?;
         Ok(Progress::Done {
             report: Box::new(report),
@@ -343,7 +344,9 @@ impl Simulation {
             world: &self.world,
             features: &self.features,
             policy: &self.policy,
-            baseline: self.settings.baseline.then_some(self.eval.v.as_slice()),
+            // Only REINFORCE may subtract the exact V; an actor-critic sees samples alone.
+            baseline: (self.settings.critic == Critic::Sampled && self.settings.baseline)
+                .then_some(self.eval.v.as_slice()),
         }
     }
 
@@ -426,7 +429,10 @@ impl Simulation {
     pub fn critic_fit(&self) -> Option<CriticFit> {
         let o = self.oracle();
         let (basis, weighting) = match self.settings.critic {
-            Critic::True | Critic::Sampled => return None,
+            // A sample-based critic exists only after its episodes: none to show beforehand.
+            Critic::True | Critic::Sampled | Critic::SampledCompatible | Critic::SampledNatural => {
+                return None
+            }
             Critic::Compatible | Critic::Natural => (Basis::Score(o.features), Weighting::OnPolicy),
             Critic::Incompatible => (self.basis(), Weighting::OnPolicy),
             Critic::Unweighted => (Basis::Score(o.features), Weighting::Uniform),

@@ -4,6 +4,7 @@
 mod util;
 
 mod tests {
+    mod actor_critic;
     mod codec;
     mod cooperative;
     mod estimators;

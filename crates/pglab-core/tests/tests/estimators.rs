@@ -18,6 +18,7 @@ fn moments(at: &At, baseline: bool, m: usize, seed: u64) -> (Vec<f64>, Vec<f64>)
         episodes: 1,
         horizon: 200,
         baseline,
+        discount_score: true,
     };
     let mut rng = generator(seed);
     let n = at.theta.len();
@@ -84,6 +85,7 @@ fn ten_thousand_step_episodes_still_give_an_estimate() {
         episodes: 1,
         horizon: 10_000,
         baseline: false,
+        discount_score: true,
     };
     let g = reinforce(sampler, opts, &mut generator(3));
     assert!(g.iter().all(|x| x.is_finite()));

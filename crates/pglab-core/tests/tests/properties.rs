@@ -52,7 +52,7 @@ proptest! {
                 critic,
                 at.oracle(),
                 Basis::Axes,
-                pglab_core::SampleOptions { episodes: 2, horizon: 200, baseline: seed % 2 == 0 },
+                pglab_core::SampleOptions { episodes: 2, horizon: 200, baseline: seed % 2 == 0 , discount_score: true},
                 &mut pglab_core::rng::generator(seed),
             );
             prop_assert!(est.g_hat.iter().all(|x| x.is_finite()), "{critic:?}");

@@ -16,6 +16,7 @@ fn opts() -> SampleOptions {
         episodes: 1,
         horizon: 200,
         baseline: true,
+        discount_score: true,
     }
 }
 
