@@ -13,7 +13,7 @@ import { browserSuite } from './helpers/suite.mjs';
 
 const STEPS = 60;
 
-/** The presets of SPEC 6 and issue 7 (the native binary's list is checked against it). */
+/** The presets of SPEC 6 and issues 7 and 11 (the native binary's list is checked against it). */
 const PRESETS = [
   'true-gradient',
   'compatible-critic',
@@ -24,6 +24,8 @@ const PRESETS = [
   'stochastic-optimum',
   'shrinking-steps',
   'unweighted-critic',
+  'actor-critic',
+  'actor-critic-natural',
 ];
 
 /** theta_N and J(theta_N) from the native binary: `--trace` prints theta_k at step k. */

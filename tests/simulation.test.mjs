@@ -13,7 +13,7 @@ import { CORRIDOR, cli, fix, num, pct } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
-/** The presets of SPEC 6 and issue 7, in menu order, with their titles. */
+/** The presets of SPEC 6 and issues 7 and 11, in menu order, with their titles. */
 const TITLES = {
   'true-gradient': 'Follow the true gradient',
   'compatible-critic': 'Swap in a compatible critic',
@@ -24,6 +24,8 @@ const TITLES = {
   'stochastic-optimum': 'The best policy is stochastic',
   'shrinking-steps': 'Step sizes that shrink (Theorem 3)',
   'unweighted-critic': 'Compatible features, wrong weights',
+  'actor-critic': 'Actor-critic from samples',
+  'actor-critic-natural': 'Natural actor-critic from samples',
 };
 
 const suite = browserSuite();

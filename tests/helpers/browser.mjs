@@ -96,6 +96,7 @@ export async function showDeferred(page) {
  */
 export async function fullPageShot(page, path) {
   const shown = await showDeferred(page);
-  await page.screenshot({ path, fullPage: true });
+  // A tall page at 2x takes a while to capture on a loaded machine (a minute seen at load 10).
+  await page.screenshot({ path, fullPage: true, timeout: 180_000 });
   await shown.undo();
 }

@@ -277,6 +277,46 @@ fn run_prints_one_record_per_step_with_every_field() {
     assert!(pglab(&["run", "--steps", "0"]).stdout.is_empty());
 }
 
+#[test]
+fn a_learner_run_prints_the_exact_return_of_its_epsilon_greedy_policy() {
+    for learner in ["sarsa", "q-learning"] {
+        let rows = lines(&pglab(&[
+            "run",
+            "--learner",
+            learner,
+            "--steps",
+            "30",
+            "--trace",
+        ]));
+        assert_eq!(rows.len(), 30);
+        // w = 0: every action ties, so the epsilon-greedy policy is uniform (the closed form).
+        assert!((f(&rows[0]["return"]) - UNIFORM_CLASSIC).abs() < 5e-8);
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(r["step"], k);
+            assert_eq!(r["learner"], learner);
+            assert_eq!(r["epsilon"], 0.1);
+            assert!(r["alignment"].is_null() && r["critic"].is_null());
+            // Each live cell's row is epsilon-greedy: 0.025 or above on every move, summing
+            // to 1 (the goal and the trap print zeros).
+            let pi = grid(&r["policy"], 25);
+            for row in pi.chunks(4).filter(|row| row.iter().any(|&p| p != 0.0)) {
+                assert!(
+                    row.iter().all(|&p| p >= 0.025 - 1e-15),
+                    "{learner} step {k}"
+                );
+                assert!((row.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            }
+        }
+        // Learning moves w away from 0 and the return with it.
+        assert_ne!(rows[29]["theta"], rows[0]["theta"]);
+    }
+    assert_usage_error(
+        &["run", "--learner", "sarsa", "--epsilon", "2"],
+        "--epsilon",
+    );
+    assert_usage_error(&["run", "--learner", "td"], "--learner");
+}
+
 type Check = fn(&[Value]);
 
 #[test]

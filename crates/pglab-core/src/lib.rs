@@ -33,6 +33,7 @@ pub mod exact;
 pub mod features;
 pub mod history;
 pub mod json;
+pub mod learners;
 pub mod linalg;
 pub mod policy;
 pub mod preset;

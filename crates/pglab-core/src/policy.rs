@@ -49,6 +49,16 @@ impl Policy {
         Ok(Policy { probs })
     }
 
+    /// A policy given row by row (`row(s)` for every live state; rows must sum to 1): e.g.
+    /// the epsilon-greedy policy of a value-based learner.
+    pub fn from_rows(world: &World, row: impl Fn(usize) -> [f64; N_ACTIONS]) -> Self {
+        let mut probs = vec![0.25; world.n_states() * N_ACTIONS];
+        for &s in world.live_states() {
+            probs[s * N_ACTIONS..(s + 1) * N_ACTIONS].copy_from_slice(&row(s));
+        }
+        Policy { probs }
+    }
+
     /// pi(.|s) as an array.
     pub fn row(&self, s: usize) -> [f64; N_ACTIONS] {
         let mut r = [0.0; N_ACTIONS];

@@ -9,6 +9,7 @@ mod tests {
     mod cooperative;
     mod estimators;
     mod exact;
+    mod learners;
     mod properties;
     mod simulation;
     mod sparse;
