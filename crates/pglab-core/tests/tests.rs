@@ -4,10 +4,12 @@
 mod util;
 
 mod tests {
+    mod actor_critic;
     mod codec;
     mod cooperative;
     mod estimators;
     mod exact;
+    mod learners;
     mod properties;
     mod simulation;
     mod sparse;
