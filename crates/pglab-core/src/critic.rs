@@ -169,6 +169,24 @@ impl Basis<'_> {
     }
 }
 
+impl Basis<'_> {
+    /// The components x(s, a) is built from, for showing which moves of a state share one:
+    /// the nonzeros of phi(s, a) for [`Basis::Phi`] and [`Basis::Score`] (the score then
+    /// centres them under pi, so f_w(s, a) = w . psi(s, a) reads the same weights), and the
+    /// axis indicator for [`Basis::Axes`] (up and down share one, right and left another).
+    /// Empty off the live cells.
+    pub fn components(&self, world: &World, s: usize, a: usize) -> Vec<usize> {
+        if !world.is_live(s) || a >= N_ACTIONS {
+            return Vec::new();
+        }
+        match self {
+            Basis::Score(f) | Basis::Phi(f) => f.phi(s, a).0.iter().map(|&i| i as usize).collect(),
+            // As in `local`: up = 0 and down = 2 on 2s, right = 1 and left = 3 on 2s + 1.
+            Basis::Axes => vec![2 * s + a % 2],
+        }
+    }
+}
+
 /// A fitted critic.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CriticFit {

@@ -226,6 +226,8 @@ pub fn reinforce(sampler: Sampler<'_>, opts: SampleOptions, rng: &mut impl RngCo
 #[derive(Debug, Clone)]
 pub struct Reinforce {
     opts: SampleOptions,
+    /// The cells of the first episodes, for drawing (never read by the estimate).
+    episodes_seen: Episodes,
     /// sum over the episodes so far of sum_t gamma^t (G_t - b(s_t)) psi(s_t, a_t).
     g: Vec<f64>,
     episodes_done: usize,
@@ -246,6 +248,7 @@ impl Reinforce {
             g: vec![0.0; sampler.features.dim()],
             episodes_done: 0,
             transitions: 0,
+            episodes_seen: Episodes::default(),
             states: Vec::with_capacity(cap),
             actions: Vec::with_capacity(cap),
             rewards: Vec::with_capacity(cap),
@@ -301,6 +304,9 @@ impl Reinforce {
                 let scale = self.discounts[t] * (ret - b);
                 features.add_score(&mut self.g, &policy.row(s), s, self.actions[t], scale);
             }
+            // Kept for the page to draw; a copy of cells already visited, so the generator
+            // and the sum above are untouched (runs stay bit-identical).
+            self.episodes_seen.record(&self.states, s);
             self.transitions += self.states.len() as u64;
             self.episodes_done += 1;
         }
@@ -322,6 +328,11 @@ impl Reinforce {
         self.transitions
     }
 
+    /// Take the cells of the first episodes sampled so far (see [`Episodes`]), leaving none.
+    pub fn take_episodes(&mut self) -> Episodes {
+        std::mem::take(&mut self.episodes_seen)
+    }
+
     /// g_hat = (1/K) times the sum so far (the estimate once [`Reinforce::run`] said done).
     pub fn finish(self) -> Vec<f64> {
         let mut g = self.g;
@@ -330,6 +341,56 @@ impl Reinforce {
             *x *= inv_k;
         }
         g
+    }
+}
+
+/// Episodes kept of one estimate, for drawing: at most this many.
+pub const MAX_KEPT_EPISODES: usize = 32;
+/// Cells kept of one episode, from its start (the rest of a long episode is left out).
+pub const MAX_KEPT_CELLS: usize = 200;
+
+/// The cells the first [`MAX_KEPT_EPISODES`] episodes of a REINFORCE estimate visited, in
+/// order, each cut to its first [`MAX_KEPT_CELLS`] cells: the states s_0, s_1, ... where an
+/// action was drawn, then the cell the episode ended in (a terminal, or where the cut at H
+/// left it). Bounded (at most 6 400 cells however large K and H are), so a snapshot stays
+/// small; and recorded from the trajectory already simulated, never from the generator.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Episodes {
+    cells: Vec<u32>,
+    /// Episode i is `cells[ends[i - 1]..ends[i]]` (from 0 for the first).
+    ends: Vec<u32>,
+}
+
+impl Episodes {
+    /// Keep one more episode (`states` where it acted, `last` where it ended), if there is room.
+    fn record(&mut self, states: &[usize], last: usize) {
+        if self.ends.len() >= MAX_KEPT_EPISODES {
+            return;
+        }
+        let acted = states.len().min(MAX_KEPT_CELLS);
+        self.cells.extend(states[..acted].iter().map(|&s| s as u32));
+        if acted < MAX_KEPT_CELLS {
+            self.cells.push(last as u32);
+        }
+        self.ends.push(self.cells.len() as u32);
+    }
+
+    /// How many episodes are kept.
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// True when none is kept (an exact estimator, or no step yet).
+    pub fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    /// The kept episodes, each as its cell indices in visiting order.
+    pub fn iter(&self) -> impl Iterator<Item = &[u32]> {
+        let starts = std::iter::once(0).chain(self.ends.iter().copied());
+        starts
+            .zip(self.ends.iter().copied())
+            .map(|(a, b)| &self.cells[a as usize..b as usize])
     }
 }
 

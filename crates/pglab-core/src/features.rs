@@ -239,6 +239,29 @@ impl Features {
         }
     }
 
+    /// What a step along g does to every move, per unit step size: the change
+    /// phi(s, a) . g of the logit theta . phi(s, a) of each pair (`out[s * 4 + a]`, zeros off
+    /// the live cells). For the table this is g itself, the per-(s, a) component; for shared
+    /// features it is the honest per-pair reading of a parameter-space vector (g* and any
+    /// estimate alike, REINFORCE's included), where a component belongs to no single pair.
+    /// For g* under the table it equals d(s) pi(a|s) A(s, a) (Theorem 1, the score's mean
+    /// term vanishing because A averages to 0 under pi). A shift common to a state's four
+    /// logits leaves pi(.|s) as it is: only the differences between moves matter.
+    pub fn logit_change(&self, g: &[f64]) -> Vec<f64> {
+        // g has K entries; a shorter one (never passed here) reads as zeros, not a panic.
+        let at = |i: u32| g.get(i as usize).copied().unwrap_or(0.0);
+        (0..self.start.len() - 1)
+            .map(|k| {
+                let (lo, hi) = (self.start[k] as usize, self.start[k + 1] as usize);
+                self.index[lo..hi]
+                    .iter()
+                    .zip(&self.value[lo..hi])
+                    .map(|(&i, &v)| at(i) * v)
+                    .sum()
+            })
+            .collect()
+    }
+
     /// theta must have K finite entries.
     pub fn check_theta(&self, theta: &[f64]) -> Result<()> {
         if theta.len() != self.dim {

@@ -45,12 +45,12 @@ pub mod world;
 
 pub use critic::{CriticBasis, CriticFit};
 pub use error::{Error, Result};
-pub use estimators::{Critic, Estimate, Oracle, SampleOptions, Sampler};
+pub use estimators::{Critic, Episodes, Estimate, Oracle, SampleOptions, Sampler};
 pub use exact::{evaluate, evaluate_with, optimal_return, policy_gradient, Evaluation, Method};
 pub use features::{FeatureSet, Features};
 pub use policy::Policy;
 pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};
 pub use recipe::{Edit, LinkRead, Recipe};
 pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
-pub use simulation::{Event, EventKind, Replay, Simulation, StepRecord, StepReport};
+pub use simulation::{Event, EventKind, LastStep, Replay, Simulation, StepRecord, StepReport};
 pub use world::{Action, Cell, CellKind, Terminal, World, WorldSpec, ACTIONS, N_ACTIONS};

@@ -6,7 +6,9 @@ use std::collections::VecDeque;
 
 use crate::critic::{fit_critic, Basis, CriticBasis, CriticFit, Weighting};
 use crate::error::{Error, Result};
-use crate::estimators::{cosine, estimate, norm, Critic, Estimate, Oracle, Reinforce, Sampler};
+use crate::estimators::{
+    cosine, estimate, norm, Critic, Episodes, Estimate, Oracle, Reinforce, Sampler,
+};
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
 use crate::features::{FeatureSet, Features};
 use crate::history::{History, Point};
@@ -61,6 +63,19 @@ pub struct StepReport {
     pub estimate: Vec<f64>,
     /// pi_theta_k, `pi[s * 4 + a]`.
     pub policy: Vec<f64>,
+}
+
+/// The last step as it was taken, for drawing it: see [`Simulation::last_step`].
+#[derive(Debug, Clone, Copy)]
+pub struct LastStep<'a> {
+    /// Its record (step k, the estimator used, ...).
+    pub record: &'a StepRecord,
+    /// g*(theta_k), the exact gradient where the step began.
+    pub grad: &'a [f64],
+    /// g_hat_k, the estimate the step took.
+    pub estimate: &'a [f64],
+    /// For sampled returns, the cells of its first episodes (empty for exact estimators).
+    pub episodes: &'a Episodes,
 }
 
 /// What happened, for the event log.
@@ -195,6 +210,11 @@ pub struct Simulation {
     clock: u64,
     reached: bool,
     last: Option<StepRecord>,
+    /// g*, g_hat and the kept episodes of the last step (meaningful while `last` is set;
+    /// reused buffers, so a step allocates nothing for them).
+    last_grad: Vec<f64>,
+    last_estimate: Vec<f64>,
+    last_episodes: Episodes,
     history: History,
     events: VecDeque<Event>,
     events_total: u64,
@@ -232,6 +252,9 @@ impl Simulation {
             clock: 0,
             reached: false,
             last: None,
+            last_grad: Vec::new(),
+            last_estimate: Vec::new(),
+            last_episodes: Episodes::default(),
             history: History::new(HISTORY_POINTS),
             events: VecDeque::new(),
             events_total: 0,
@@ -286,7 +309,7 @@ impl Simulation {
                 s.sample_options(),
                 &mut rng,
             );
-            let report = self.take_step(est, rng)?;
+            let report = self.take_step(est, rng, Episodes::default())?;
             return Ok(Progress::Done {
                 report: Box::new(report),
                 transitions: 0,
@@ -313,11 +336,12 @@ impl Simulation {
             self.pending = Some(pending);
             return Ok(progress);
         }
+        let episodes = pending.acc.take_episodes();
         let est = Estimate {
             g_hat: pending.acc.finish(),
             fit: None,
         };
-        let report = self.take_step(est, pending.rng)?;
+        let report = self.take_step(est, pending.rng, episodes)?;
         Ok(Progress::Done {
             report: Box::new(report),
             transitions,
@@ -348,8 +372,14 @@ impl Simulation {
     }
 
     /// theta <- theta + alpha_k g_hat with the estimate `est`, drawn with `rng` (which
-    /// becomes the run's generator). On error nothing changes.
-    fn take_step(&mut self, est: Estimate, rng: Generator) -> Result<StepReport> {
+    /// becomes the run's generator) from `episodes` (kept for drawing). On error nothing
+    /// changes.
+    fn take_step(
+        &mut self,
+        est: Estimate,
+        rng: Generator,
+        episodes: Episodes,
+    ) -> Result<StepReport> {
         let s = self.settings;
         if est.g_hat.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite("the gradient estimate"));
@@ -376,6 +406,9 @@ impl Simulation {
         let old_theta = std::mem::replace(&mut self.theta, theta);
         let old_grad = std::mem::replace(&mut self.grad, grad);
         let old_policy = std::mem::replace(&mut self.policy, policy);
+        self.last_grad.clone_from(&old_grad);
+        self.last_estimate.clone_from(&est.g_hat);
+        self.last_episodes = episodes;
         self.eval = eval;
         self.rng = rng;
         self.step += 1;
@@ -410,6 +443,19 @@ impl Simulation {
             policy: &self.policy,
             eval: &self.eval,
             grad: &self.grad,
+        }
+    }
+
+    /// The basis the current estimator's critic is fit on (the score of the policy's
+    /// features for compatible, unweighted and natural; the incompatible critic's own), or
+    /// `None` for estimators without a critic.
+    pub fn critic_basis(&self) -> Option<Basis<'_>> {
+        match self.settings.critic {
+            Critic::True | Critic::Sampled => None,
+            Critic::Compatible | Critic::Natural | Critic::Unweighted => {
+                Some(Basis::Score(&self.features))
+            }
+            Critic::Incompatible => Some(self.basis()),
         }
     }
 
@@ -687,6 +733,18 @@ impl Simulation {
     /// The last step's record.
     pub fn last_record(&self) -> Option<&StepRecord> {
         self.last.as_ref()
+    }
+    /// The last step as it was taken (from theta_k to the current theta): its record, g*
+    /// and g_hat at theta_k, and the episodes it sampled; `None` before the first step and
+    /// after a reset. The page draws it ("Show the step"); `pglab run --trace` prints the
+    /// same vectors as the line of step k.
+    pub fn last_step(&self) -> Option<LastStep<'_>> {
+        self.last.as_ref().map(|record| LastStep {
+            record,
+            grad: &self.last_grad,
+            estimate: &self.last_estimate,
+            episodes: &self.last_episodes,
+        })
     }
     /// The bounded return curve of the steps taken.
     pub fn history(&self) -> &History {

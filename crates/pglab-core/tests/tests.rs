@@ -8,6 +8,7 @@ mod tests {
     mod cooperative;
     mod estimators;
     mod exact;
+    mod instruments;
     mod properties;
     mod simulation;
     mod sparse;
