@@ -138,6 +138,26 @@ try {
     return times;
   });
 
+  // The same with "Show the step" on (g* and g_hat per move, REINFORCE's episodes drawn).
+  results.renderStepMs = await page.evaluate(() => {
+    const w = window.pglab.widget;
+    w.dispatch({ type: 'preset', value: 'reinforce' });
+    const toggle = w.root.querySelector('.pg-step-toggle');
+    if (!toggle) return [NaN]; // a build without the overlay (--root)
+    toggle.checked = true;
+    toggle.dispatchEvent(new Event('change'));
+    const times = [];
+    for (let i = 0; i < 1500; i++) {
+      w.model.step(1);
+      const t0 = performance.now();
+      w.render();
+      times.push(performance.now() - t0);
+    }
+    toggle.checked = false;
+    toggle.dispatchEvent(new Event('change'));
+    return times;
+  });
+
   // Playing at full speed: frame intervals from requestAnimationFrame, render times from the widget.
   const play = await page.evaluate(
     () =>
@@ -178,7 +198,8 @@ try {
 
 const r = results;
 if (asJson) {
-  console.log(JSON.stringify({ ...r, renderMs: { median: median(r.renderMs), p95: quantile(r.renderMs, 0.95) } }, null, 2));
+  const stats = (xs) => ({ median: median(xs), p95: quantile(xs, 0.95) });
+  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs) }, null, 2));
 } else {
   const chromium = await (async () => {
     try {
@@ -199,6 +220,9 @@ if (asJson) {
   for (const [k, v] of Object.entries(r.stepsPerSecond)) console.log(`      ${k.padEnd(26)} ${v.toLocaleString('en-US')}`);
   console.log(
     `  render one frame          ${median(r.renderMs).toFixed(3)} ms median, ${quantile(r.renderMs, 0.95).toFixed(3)} ms p95 (${r.renderMs.length} frames, REINFORCE)   [target p95 < 4 ms]`,
+  );
+  console.log(
+    `  ... with Show the step   ${median(r.renderStepMs).toFixed(3)} ms median, ${quantile(r.renderStepMs, 0.95).toFixed(3)} ms p95 (${r.renderStepMs.length} frames, REINFORCE, overlays and episodes on)   [target p95 < 4 ms]`,
   );
   const p = r.playing;
   console.log(

@@ -222,7 +222,8 @@ describe('the simulation page', () => {
     const grid = page.getByRole('group', { name: 'Gridworld' });
     assert.equal(await grid.locator('.pg-cell').count(), 4);
     const box = await grid.boundingBox();
-    assert.ok(Math.abs(box.width / box.height - 408 / 108) < 0.05, `the strip is ${box.width} x ${box.height}`);
+    // Four cells of 100 and one of 100, plus the row numbers' margin (22 + 4) and the column numbers' (20 + 4).
+    assert.ok(Math.abs(box.width / box.height - 426 / 124) < 0.05, `the strip is ${box.width} x ${box.height}`);
     assert.deepEqual(await grid.locator('.pg-cell').evaluateAll((cs) => cs.map((c) => [Number(c.dataset.row), Number(c.dataset.col)])), [
       [0, 0],
       [0, 1],

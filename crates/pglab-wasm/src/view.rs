@@ -163,25 +163,107 @@ pub fn knobs() -> J {
     })
 }
 
+/// The largest |x| over the live pairs of per-pair vectors (0 when there are none).
+fn live_max(world: &core::World, vs: &[&[f64]]) -> f64 {
+    let mut m = 0.0_f64;
+    for &s in world.live_states() {
+        for v in vs {
+            for x in v.get(s * N_ACTIONS..(s + 1) * N_ACTIONS).unwrap_or(&[]) {
+                if x.is_finite() {
+                    m = m.max(x.abs());
+                }
+            }
+        }
+    }
+    m
+}
+
+/// The last step as the grid draws it, or `null` before the first step: `{step, critic,
+/// scale, episodes, of}`. `scale` is the largest |g*| or |g_hat| per pair over the grid (one
+/// scale for every cell); `episodes` the cells (state indices) of the first sampled episodes,
+/// `of` K (0 for exact estimators).
+fn last_step(sim: &core::Simulation, g_star: &[f64], g_hat: &[f64]) -> J {
+    let Some(last) = sim.last_step() else {
+        return J::Null;
+    };
+    let sampled = last.record.critic.is_sampled();
+    obj(vec![
+        ("step", num(last.record.step as f64)),
+        ("critic", text(last.record.critic.name())),
+        ("scale", num(live_max(sim.world(), &[g_star, g_hat]))),
+        (
+            "episodes",
+            list(last.episodes.iter(), |cells| {
+                J::Array(cells.iter().map(|&c| num(f64::from(c))).collect())
+            }),
+        ),
+        (
+            "of",
+            num(if sampled {
+                sim.settings().episodes as f64
+            } else {
+                0.0
+            }),
+        ),
+    ])
+}
+
+/// What the critic's features look like at cell `s`: `{basis, moves}`, `moves[a]` the
+/// components x(s, a) is built from (moves that list the same component share it), or
+/// `null` without a critic. `basis` is `score` (the compatible features, built from the
+/// policy's), `axes` or the feature set the incompatible critic uses.
+fn critic_features(sim: &core::Simulation, s: usize) -> J {
+    let Some(basis) = sim.critic_basis() else {
+        return J::Null;
+    };
+    let name = match basis {
+        core::critic::Basis::Score(_) => "score",
+        core::critic::Basis::Axes => "axes",
+        core::critic::Basis::Phi(f) => f.set().name(),
+    };
+    obj(vec![
+        ("basis", text(name)),
+        ("features", text(sim.features().set().name())),
+        (
+            "moves",
+            list(0..N_ACTIONS, |a| {
+                list(basis.components(sim.world(), s, a), |i| num(i as f64))
+            }),
+        ),
+    ])
+}
+
 /// Everything the page draws: rows, cols, start, gamma, stepReward, world, terminals,
-/// cells (`{row, col, kind, name, reward, probs, adv, q, v, d}`), features, parameters,
-/// selected, selectedFw, step, clock, ret, optimal, reachedOptimal, alignment, criticError,
-/// stepSize, gradNorm, lastCritic, settings, preset, history, events, eventsTotal.
+/// cells (`{row, col, kind, name, reward, probs, adv, q, v, d, fw, gStar, gHat}`), features,
+/// parameters, selected, selectedFw, criticFeatures, scales, lastStep, step, clock, ret,
+/// optimal, reachedOptimal, alignment, criticError, stepSize, gradNorm, lastCritic,
+/// settings, preset, history, events, eventsTotal.
+///
+/// Per cell, `fw` is the critic the next step fits (centred, as it stands in for A; empty
+/// without a critic), and `gStar` / `gHat` the last step's g* and g_hat read per move as
+/// the change phi(s, a) . g they make in that move's logit per unit step
+/// ([`core::Features::logit_change`]: for the table, g's own (s, a) component); empty
+/// before the first step. `scales` is `{q, adv}`: the largest |Q| and the largest |A| or
+/// |f_w| over the grid, so bars of different cells compare.
 ///
 /// `events_after` of the events ever logged are left out (the caller has them already).
 pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_after: u64) -> J {
     let world = sim.world();
     let eval = sim.evaluation();
     let policy = sim.policy();
+    let fit = sim.critic_fit();
+    let fw: &[f64] = fit.as_ref().map_or(&[], |f| f.f.as_slice());
+    let (g_star, g_hat) = sim.last_step().map_or((Vec::new(), Vec::new()), |l| {
+        let f = sim.features();
+        (f.logit_change(l.grad), f.logit_change(l.estimate))
+    });
     let cells = list(0..world.n_states(), |s| {
         let c = world.cell(s);
         let live = world.is_live(s);
-        let pick = |v: &[f64]| {
-            if live {
-                nums(&v[s * N_ACTIONS..(s + 1) * N_ACTIONS])
-            } else {
-                J::Array(Vec::new())
-            }
+        // Empty off the live cells, and for a vector that is not there (no critic, no step).
+        let pick = |v: &[f64]| match v.get(s * N_ACTIONS..(s + 1) * N_ACTIONS) {
+            Some(x) if live => nums(x),
+            _ => J::Array(Vec::new()),
         };
         let (kind, terminal) = match world.kind(s) {
             CellKind::Open => ("open", None),
@@ -200,16 +282,20 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
             ("q", pick(&eval.q)),
             ("v", num(eval.v[s])),
             ("d", num(eval.d[s])),
+            ("fw", pick(fw)),
+            ("gStar", pick(&g_star)),
+            ("gHat", pick(&g_hat)),
         ])
     });
     // The critic the next step uses, at the selected cell: its estimate of A there.
-    let selected_fw = selected
-        .filter(|&s| world.is_live(s))
-        .and_then(|s| {
-            sim.critic_fit()
-                .map(|fit| nums(&fit.f[s * N_ACTIONS..(s + 1) * N_ACTIONS]))
-        })
-        .unwrap_or(J::Null);
+    let live_selected = selected.filter(|&s| world.is_live(s));
+    let selected_fw = live_selected
+        .and_then(|s| fw.get(s * N_ACTIONS..(s + 1) * N_ACTIONS))
+        .map_or(J::Null, nums);
+    let scales = obj(vec![
+        ("q", num(live_max(world, &[&eval.q]))),
+        ("adv", num(live_max(world, &[&eval.adv, fw]))),
+    ]);
     let points = sim.history().points();
     let history = obj(vec![
         ("steps", list(&points, |p| num(p.step as f64))),
@@ -261,6 +347,12 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
         ("parameters", num(sim.features().dim() as f64)),
         ("selected", opt(selected.map(|s| s as f64))),
         ("selectedFw", selected_fw),
+        (
+            "criticFeatures",
+            live_selected.map_or(J::Null, |s| critic_features(sim, s)),
+        ),
+        ("scales", scales),
+        ("lastStep", last_step(sim, &g_star, &g_hat)),
         ("step", num(sim.step_count() as f64)),
         ("clock", num(sim.clock() as f64)),
         ("ret", num(sim.ret())),

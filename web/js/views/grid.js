@@ -1,16 +1,25 @@
-// The gridworld: four arrows per live cell (length by probability, the favoured one in
-// clay), green shading by discounted visitation, terminals marked with their name and reward
-// (a star for a reward, a cross for a penalty, a ring for neither), walls, and cells whose
-// moves are reversed. Built once per world layout, sized rows x cols, with a legend of what
-// this world has; `update(view)` only touches attributes that changed.
+// The gridworld: four arrows per live cell (length by probability, a clear favourite in
+// clay, tied leaders outlined), green shading by discounted visitation, terminals marked
+// with their name and reward (a star for a reward, a cross for a penalty, a ring for
+// neither), walls, cells whose moves are reversed, and row and column numbers. Built once
+// per world layout, sized rows x cols, with a legend of what this world has; `update(view)`
+// only touches attributes that changed.
+//
+// "Show the step" draws the last step on top (step.js): per cell and move the exact g* as a
+// ghost (outlined, faintly filled) and the estimate g_hat as a solid arrow, and for sampled returns the episodes
+// behind it. The numbers are the core's; this module only scales and draws them.
 
 import { h, s, setAttr, uniqueId } from '../dom.js';
-import { rewardText, terminalText } from '../format.js';
+import { fixed, rewardText, terminalText } from '../format.js';
+import { favoured, LEAD_MARGIN, LEAD_MIN } from './favour.js';
+import { createStepLayer } from './step.js';
 
 const CELL = 100;
 const ANGLE = [-90, 0, 90, 180];
 const R0 = 9; // arrows start this far from the centre
 const REACH = 35; // extra length at probability 1
+const MARGIN_LEFT = 22; // room for the row numbers
+const MARGIN_TOP = 20; // and the column numbers
 
 /** An arrow along +x from the cell centre, for probability p. */
 function arrowPath(p) {
@@ -41,18 +50,37 @@ export function createGrid({ onSelect }) {
     'aria-label': 'Gridworld',
     focusable: 'false',
   });
-  const legend = h('ul', { class: 'pg-legend', 'aria-label': 'Legend' });
+  const list = h('ul', { class: 'pg-legend', 'aria-label': 'Legend' });
+  const shadeMax = h('span', { class: 'pg-ramp-max' });
+  const layer = createStepLayer();
+  const toggle = h('input', { type: 'checkbox', class: 'pg-step-toggle' });
+  // The toggle is the page's own state (what to draw), so it lives here, not in the core.
+  toggle.addEventListener('change', () => {
+    svg.classList.toggle('pg-show-step', toggle.checked);
+    layer.key.hidden = !toggle.checked;
+    if (lastView) layer.update(lastView, toggle.checked);
+  });
+  const legend = h(
+    'div',
+    { class: 'pg-legend-box' },
+    h('label', { class: 'pg-check pg-step-check' }, toggle, 'Show the step'),
+    list,
+    layer.key,
+  );
+  layer.key.hidden = true;
   let cells = []; // per state: { g, shade, arrows, sel, kind, row, col, lastP }
   let shape = '';
   let focusIndex = 0;
   let cols = 0;
+  let lastView = null;
+  let lastShadeMax = '';
 
   function build(view) {
     cols = view.cols;
     svg.replaceChildren();
-    const w = view.cols * CELL + 8;
-    const ht = view.rows * CELL + 8;
-    svg.setAttribute('viewBox', `-4 -4 ${w} ${ht}`);
+    const w = view.cols * CELL + 4 + MARGIN_LEFT;
+    const ht = view.rows * CELL + 4 + MARGIN_TOP;
+    svg.setAttribute('viewBox', `${-MARGIN_LEFT} ${-MARGIN_TOP} ${w} ${ht}`);
     // The grid keeps the world's proportions (a 1 x 4 corridor is a strip).
     svg.style.aspectRatio = `${w} / ${ht}`;
     svg.classList.toggle('pg-grid-strip', view.cols >= 3 * view.rows);
@@ -72,6 +100,11 @@ export function createGrid({ onSelect }) {
         ),
       ),
     );
+    // Row and column numbers, as the inspector names cells: (row, col), row 0 at the top.
+    const axis = s('g', { class: 'pg-axis', 'aria-hidden': 'true' });
+    for (let c = 0; c < view.cols; c++) axis.append(s('text', { class: 'pg-axis-text', x: c * CELL + 50, y: -6, 'text-anchor': 'middle' }, String(c)));
+    for (let r = 0; r < view.rows; r++) axis.append(s('text', { class: 'pg-axis-text', x: -7, y: r * CELL + 55, 'text-anchor': 'end' }, String(r)));
+    svg.append(axis);
     if (focusIndex >= view.cells.length) focusIndex = 0;
     cells = view.cells.map((c, i) => {
       const look = c.kind === 'terminal' ? terminalKind(c.reward) : c.kind;
@@ -126,15 +159,18 @@ export function createGrid({ onSelect }) {
       }
       const isStart = c.row === view.start[0] && c.col === view.start[1];
       if (isStart) {
+        // In the top-left corner, which no arrow reaches (the up arrow's head at p = 1 spans
+        // x 39..61, the left step arrow runs at y 31..41).
         g.classList.add('pg-start');
-        g.append(s('text', { class: 'pg-start-text', x: 9, y: 19 }, 'start'));
+        g.append(s('text', { class: 'pg-start-text', x: 6, y: 16 }, 'start'));
       }
       const sel = s('rect', { class: 'pg-sel', x: 3, y: 3, width: CELL - 6, height: CELL - 6, rx: 6 });
       g.append(sel);
       g.addEventListener('click', () => choose(i, false));
       svg.append(g);
-      return { g, shade, arrows, sel, kind: c.kind, row: c.row, col: c.col, lastP: [-1, -1, -1, -1], lastFav: -1, lastShade: '' };
+      return { g, shade, arrows, sel, kind: c.kind, row: c.row, col: c.col, lastP: [-1, -1, -1, -1], lastFav: '', lastShade: '' };
     });
+    layer.build(view, svg, cells);
     buildLegend(view);
   }
 
@@ -142,10 +178,13 @@ export function createGrid({ onSelect }) {
   function buildLegend(view) {
     const sw = (cls) => h('span', { class: `pg-sw ${cls}`, 'aria-hidden': 'true' });
     const sym = (cls, text) => h('span', { class: `pg-sw-sym ${cls}`, 'aria-hidden': 'true' }, text);
+    const pct = (x) => `${Math.round(100 * x)}%`;
+    const ramp = h('span', { class: 'pg-ramp', 'aria-hidden': 'true' }, [0, 1, 2, 3, 4].map((i) => h('span', { class: `pg-ramp-${i}` })));
     const items = [
       h('li', null, sw('pg-sw-arrow'), 'arrow length = probability of that move'),
-      h('li', null, sw('pg-sw-fav'), 'the favoured move'),
-      h('li', null, sw('pg-sw-shade'), 'greener = visited more (d)'),
+      h('li', null, sw('pg-sw-fav'), `a clear favourite (above ${pct(LEAD_MIN)}, ${pct(LEAD_MARGIN)} ahead)`),
+      h('li', null, sw('pg-sw-tie'), `tied leaders (within ${pct(LEAD_MARGIN)})`),
+      h('li', { class: 'pg-shade-key' }, 'visits d(s): 0', ramp, shadeMax),
     ];
     const seen = new Set();
     for (const c of view.cells) {
@@ -159,7 +198,8 @@ export function createGrid({ onSelect }) {
     if (view.cells.some((c) => c.kind === 'swapped')) items.push(h('li', null, sym('pg-sym-swap', '\u21c4'), 'moves reversed (up \u2194 down, left \u2194 right)'));
     if (view.cells.some((c) => c.kind === 'wall')) items.push(h('li', null, sw('pg-sw-wall'), 'wall'));
     if (view.stepReward) items.push(h('li', null, `every move pays ${rewardText(view.stepReward)}`));
-    legend.replaceChildren(...items);
+    list.replaceChildren(...items);
+    lastShadeMax = '';
   }
 
   function choose(i, viaKeys) {
@@ -207,6 +247,12 @@ export function createGrid({ onSelect }) {
     }
     let dMax = 0;
     for (const c of view.cells) if (c.probs.length === 4 && c.d > dMax) dMax = c.d;
+    // The shading's scale: the darkest green is the most visited cell's d.
+    const maxText = fixed(dMax, dMax >= 10 ? 1 : dMax >= 1 ? 2 : 3);
+    if (maxText !== lastShadeMax) {
+      shadeMax.textContent = maxText;
+      lastShadeMax = maxText;
+    }
     const selected = view.selected ?? -1;
     view.cells.forEach((c, i) => {
       const cell = cells[i];
@@ -219,11 +265,8 @@ export function createGrid({ onSelect }) {
         cell.lastShade = op;
       }
       if (cell.arrows.length === 4 && c.probs.length === 4) {
-        let fav = 0;
-        for (let a = 1; a < 4; a++) if (c.probs[a] > c.probs[fav]) fav = a;
-        // A favourite only when it stands out (the uniform start has none).
-        const second = Math.max(...c.probs.filter((_, a) => a !== fav));
-        if (!(c.probs[fav] - second > 1e-3)) fav = -1;
+        const { leader, tied } = favoured(c.probs);
+        const fav = leader >= 0 ? `f${leader}` : tied.length ? `t${tied.join('')}` : '';
         for (let a = 0; a < 4; a++) {
           const p = Number.isFinite(c.probs[a]) ? Math.min(1, Math.max(0, c.probs[a])) : 0;
           const q = Math.round(p * 400) / 400;
@@ -234,8 +277,10 @@ export function createGrid({ onSelect }) {
           }
         }
         if (fav !== cell.lastFav) {
-          if (cell.lastFav >= 0) cell.arrows[cell.lastFav].classList.remove('pg-fav');
-          if (fav >= 0) cell.arrows[fav].classList.add('pg-fav');
+          cell.arrows.forEach((el, a) => {
+            el.classList.toggle('pg-fav', a === leader);
+            el.classList.toggle('pg-tie', tied.includes(a));
+          });
           cell.lastFav = fav;
         }
       }
@@ -248,6 +293,8 @@ export function createGrid({ onSelect }) {
     if (selected >= 0 && selected !== focusIndex && document.activeElement?.closest?.('.pg-grid') !== svg) {
       setFocus(selected, false);
     }
+    layer.update(view, toggle.checked);
+    lastView = view;
   }
 
   return { el: svg, legend, update };
