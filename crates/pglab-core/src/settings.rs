@@ -381,7 +381,7 @@ pub static KNOBS: [KnobSpec; 12] = [
         name: "episodes",
         key: "k",
         label: "Episodes",
-        help: "Sampled returns: K episodes per step.",
+        help: "Sampled returns and the actor-critics: K episodes per step.",
         accepts: Accepts::Number {
             min: 1.0,
             max: MAX_EPISODES as f64,
@@ -397,7 +397,7 @@ pub static KNOBS: [KnobSpec; 12] = [
         name: "horizon",
         key: "h",
         label: "Episode cut",
-        help: "Sampled returns: an episode stops after H steps.",
+        help: "Sampled returns and the actor-critics: an episode stops after H steps.",
         accepts: Accepts::Number {
             min: 1.0,
             max: MAX_HORIZON as f64,
