@@ -464,6 +464,16 @@ test('the figures the article cites are what the core computes', () => {
   const downhill = (b) => cli('--preset', 'reinforce', '--baseline', b, '--steps', '300').filter((r) => r.alignment < 0).length;
   assert.equal(downhill('off'), 59);
   assert.equal(downhill('on'), 2);
+
+  // The actor-critics learned from samples: median alignment 0.28 over the first 100 steps,
+  // 0.99 J* at step 78; the natural one at step 30.
+  cites('the median alignment over its first 100 steps is only 0.28, yet it reaches 99% of $J^*$ at step 78');
+  cites('and gets there at step 30');
+  const ac = cli('--preset', 'actor-critic', '--steps', '300');
+  const al = ac.slice(0, 100).map((r) => r.alignment).sort((a, b) => a - b);
+  near((al[49] + al[50]) / 2, 0.28, 0.005, 'actor-critic median alignment, steps 0-99');
+  assert.equal(firstAt(ac, 0.99), 78);
+  assert.equal(firstAt(cli('--preset', 'actor-critic-natural', '--steps', '300'), 0.99), 30);
 });
 
 test('assets are copied and linked, and a second run changes nothing', () => {
