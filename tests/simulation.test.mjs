@@ -105,6 +105,8 @@ describe('the simulation page', () => {
       'unweighted',
       'natural',
       'sampled',
+      'sampled-compatible',
+      'sampled-natural',
     ]);
     assert.deepEqual(await control(page, 'Step sizes').locator('option').evaluateAll((os) => os.map((o) => o.value)), ['constant', 'shrinking']);
     // Before any step: J of the uniform policy (SPEC 1), no alignment or critic error yet.
