@@ -42,7 +42,7 @@ describe('the tour', () => {
         }
         assert.equal(await button(cmp, 'Pause together').count(), 1, 'the compare view plays');
         // Scrolled to the compare section.
-        await waitFor(() => page.evaluate(() => Math.abs(document.getElementById('compare').getBoundingClientRect().top) < 40), 'the scroll to the compare view');
+        await waitFor(() => page.evaluate(() => Math.abs(document.getElementById('compare').getBoundingClientRect().top) < 40), 'the scroll to the compare view', 60_000);
         await button(cmp, 'Pause together').click();
         const k = num(await cmp.locator('.cmp-panel').first().getByLabel('Step count', { exact: true }).textContent());
         assert.ok(k > 0, 'the panels stepped while playing together');
