@@ -60,11 +60,13 @@ Examples:
 fit), step_size (alpha_k). --trace adds theta, grad (g*), estimate (g_hat) and policy (pi) of \
 the state the step started from: theta, grad and estimate as rows*cols arrays of 4 (actions \
 up, right, down, left) for tabular features and as flat arrays of K otherwise; policy always as \
-rows*cols arrays of 4, zero on terminals and walls.
+rows*cols arrays of 4, zero on terminals and walls. --csv prints the same fields as CSV \
+instead (a header, then one row per step; null is an empty field), as the page's Download CSV \
+writes it.
 
 Flags override the preset (default true-gradient). --recipe and --link print one line per \
 step of the run they describe (timed edits applied at their steps), then --steps N more; no \
-other flag but --trace may come with them. A step that would make theta non-finite stops the \
+other flag but --trace or --csv may come with them. A step that would make theta non-finite stops the \
 run: the lines before it stay printed, one line on stderr, exit 1.
 
 Examples:
@@ -73,6 +75,7 @@ Examples:
   pglab run --preset few-features --features coords --schedule shrinking --tau 50 --steps 100
   pglab run --world my-world.json --critic sampled --episodes 4 --horizon 50 --steps 100
   pglab run --recipe run.json --steps 1 --trace
+  pglab run --recipe run.json --csv > run.csv
   pglab run --link 'https://host/?preset=reinforce&steps=27&changes=12:baseline=off'"
     )]
     Run(RunArgs),
@@ -189,6 +192,10 @@ pub struct RunArgs {
     /// Also print theta, grad (g*), estimate (g_hat) and policy (pi) per step.
     #[arg(long)]
     pub trace: bool,
+    /// Print CSV instead: a header, then one row per step with the line's fields in its
+    /// order (an empty field for null), as the page's Download CSV writes it.
+    #[arg(long, conflicts_with = "trace")]
+    pub csv: bool,
     /// Replay a run description (the core's JSON, at most 4 MB).
     #[arg(long, value_name = "FILE", conflicts_with_all = RUN_SETTINGS, allow_hyphen_values = true)]
     pub recipe: Option<PathBuf>,

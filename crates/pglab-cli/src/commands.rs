@@ -5,6 +5,7 @@ use std::io::Write;
 
 use pglab_core::critic::Basis;
 use pglab_core::estimators::estimate;
+use pglab_core::export::{csv_row, CSV_HEADER};
 use pglab_core::learners::{epsilon_greedy, learn_episode, Learner, LearnerOptions};
 use pglab_core::recipe::MAX_REPLAY_STEPS;
 use pglab_core::rng::{generator, normal_theta};
@@ -161,8 +162,15 @@ fn run_steps(args: RunArgs, out: Out<'_>) -> Result<(), Failure> {
         let report = sim
             .step()
             .map_err(|e| Failure::Stopped(format!("step {clock} was refused: {e}")))?;
-        line(out, &json::step_line(&report, sim.world(), set, args.trace))
+        if args.csv {
+            line(out, &csv_row(&report.record))
+        } else {
+            line(out, &json::step_line(&report, sim.world(), set, args.trace))
+        }
     };
+    if args.csv {
+        line(out, CSV_HEADER)?;
+    }
     let mut pending = recipe.changes.iter().peekable();
     for k in 0..=recipe.steps {
         while let Some(&(_, edit)) = pending.next_if(|(at, _)| *at == k) {

@@ -409,7 +409,7 @@ fn every_run_flag_does_what_it_says() {
                 "--features",
                 "aliased",
                 "--alpha",
-                "0.05",
+                "0.1",
             ],
             |rows| {
                 assert!((f(&rows[0]["return"]) + 24.0).abs() < 1e-9);
@@ -966,11 +966,12 @@ fn bad_input_is_one_short_line_exit_2_and_no_stdout() {
         (with(&["run", "--steps"], &["-1"]), "--steps"),
         (
             with(&["run", "--alpha"], &["-1e-5"]),
-            "alpha must be a number greater than 0",
+            "alpha must be a number from 0.1 to 1000",
         ),
         (with(&["run", "--alpha"], &["nan"]), "--alpha"),
         (with(&["run", "--alpha"], &["inf"]), "--alpha"),
-        (with(&["run", "--alpha"], &["2e6"]), "at most 1000000"),
+        (with(&["run", "--alpha"], &["2e3"]), "from 0.1 to 1000"),
+        (with(&["run", "--alpha"], &["0.09"]), "from 0.1 to 1000"),
         (with(&["run", "--preset"], &["nope"]), "--preset"),
         (with(&["run"], &["--bogus"]), "--bogus"),
         // Replays: nothing but --steps and --trace may come with them.
@@ -1075,7 +1076,7 @@ fn a_refused_step_keeps_the_lines_before_it_and_exits_1() {
     let out = pglab(&[
         "run",
         "--link",
-        "world=corridor&features=aliased&alpha=0.01&steps=3&changes=3:alpha=1000000",
+        "world=corridor&features=aliased&alpha=0.1&steps=3&changes=3:alpha=1000",
         "--steps",
         "5",
     ]);

@@ -64,6 +64,19 @@ impl Critic {
         }
     }
 
+    /// What this estimator is and what a run of it shows, in two sentences: the page's story
+    /// when a run's estimator is not its preset's.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Critic::True => "The exact gradient of Theorem 1, g* = \u{3a3}_s d(s) \u{3a3}_a \u{3c0}(a|s) A(s, a) \u{3c8}(s, a), from the exact Q. Its alignment is 1.00 and the return climbs.",
+            Critic::Compatible => "A critic fit on the score features \u{3c8}, weighted by d \u{3c0} (Theorem 2). Its step is the exact gradient's to rounding, however wrong the critic is.",
+            Critic::Incompatible => "The same fit on features that are not the score. The step is biased, and the run stalls at the best policy the critic's features can tell apart.",
+            Critic::Unweighted => "The compatible features fit with weights d(s) / 4 instead of d(s) \u{3c0}(a|s). The step is biased: the weighting is part of Theorem 2.",
+            Critic::Natural => "The compatible critic's weights w = F\u{207a} g* taken as the step: the natural gradient. It climbs, though its alignment with g* is below 1.",
+            Critic::Sampled => "REINFORCE: K sampled episodes per step, with or without the value baseline. Unbiased but noisy; the baseline removes most of the noise, and some steps go downhill.",
+        }
+    }
+
     /// Parse a short name.
     pub fn from_name(name: &str) -> Result<Self> {
         crate::error::by_name(&Critic::ALL, Critic::name, name, "critic")

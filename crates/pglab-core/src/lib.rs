@@ -30,6 +30,7 @@ pub mod critic;
 pub mod error;
 pub mod estimators;
 pub mod exact;
+pub mod export;
 pub mod features;
 pub mod history;
 pub mod json;

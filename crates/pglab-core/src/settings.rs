@@ -9,8 +9,12 @@ use crate::error::{Error, Result};
 use crate::estimators::{Critic, SampleOptions};
 use crate::json;
 
-/// Largest step size accepted (larger steps only overflow theta).
-pub const MAX_ALPHA: f64 = 1e6;
+/// Smallest step size accepted: the step-size slider's left end, so every value a link or a
+/// file may carry is one the slider can show (below it a run barely moves in 100,000 steps).
+pub const MIN_ALPHA: f64 = 0.1;
+/// Largest step size accepted, the slider's right end (larger steps only overflow theta or
+/// make a policy that never ends).
+pub const MAX_ALPHA: f64 = 1000.0;
 /// Most episodes per sampled estimate.
 pub const MAX_EPISODES: usize = 10_000;
 /// Longest episode cut.
@@ -341,11 +345,11 @@ pub static KNOBS: [KnobSpec; 12] = [
         label: "Step size",
         help: "alpha: how far each step moves theta.",
         accepts: Accepts::Number {
-            min: 0.0,
+            min: MIN_ALPHA,
             max: MAX_ALPHA,
-            open_min: true,
+            open_min: false,
             whole: false,
-            slider: Some((0.01, 100.0, 0.0)),
+            slider: Some((MIN_ALPHA, MAX_ALPHA, 0.0)),
         },
         default: Value::Number(20.0),
         live: true,

@@ -120,6 +120,10 @@ pub struct Event {
     pub step: u64,
     /// What happened.
     pub kind: EventKind,
+    /// True when this event replaces the one logged just before it: the same setting changed
+    /// again at the same step (one slider drag or key-repeat is one line, as it is one change
+    /// of the recipe). Its `from` is the first event's.
+    pub merges: bool,
 }
 
 impl Event {
@@ -701,8 +705,31 @@ impl Simulation {
         }
     }
 
+    /// Log a change of `setting`; a second change of it at the same step, with nothing logged
+    /// between, replaces the first (keeping its `from`) as a new event marked `merges`, so a
+    /// reader of new events sees it and knows to replace its last line.
     fn changed(&mut self, setting: &'static str, from: String, to: String) {
+        let step = self.step;
+        let first_from = match self.events.back() {
+            Some(Event {
+                step: at,
+                kind:
+                    EventKind::Changed {
+                        setting: s, from, ..
+                    },
+                ..
+            }) if *at == step && *s == setting => Some(from.clone()),
+            _ => None,
+        };
+        let merges = first_from.is_some();
+        if merges {
+            self.events.pop_back();
+        }
+        let from = first_from.unwrap_or(from);
         self.log(EventKind::Changed { setting, from, to });
+        if let Some(e) = self.events.back_mut() {
+            e.merges = merges;
+        }
     }
 
     fn log(&mut self, kind: EventKind) {
@@ -712,6 +739,7 @@ impl Simulation {
         self.events.push_back(Event {
             step: self.step,
             kind,
+            merges: false,
         });
         self.events_total += 1;
     }
@@ -787,6 +815,17 @@ impl Simulation {
     /// The bounded return curve of the steps taken.
     pub fn history(&self) -> &History {
         &self.history
+    }
+    /// The edits of the recipe since the last reset (or the start), each with the step of the
+    /// current curve it came before: where the return curve marks a control change. The
+    /// reset that began the curve is at step 0; edits made before the first step are part of
+    /// the starting settings and have no mark.
+    pub fn marks(&self) -> impl Iterator<Item = (u64, Edit)> + '_ {
+        let begun = self.clock - self.step;
+        self.changes
+            .iter()
+            .filter(move |(at, _)| *at >= begun)
+            .map(move |&(at, e)| (at - begun, e))
     }
     /// The kept events, oldest first.
     pub fn events(&self) -> impl Iterator<Item = &Event> {

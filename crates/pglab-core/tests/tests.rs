@@ -7,6 +7,7 @@ mod tests {
     mod actor_critic;
     mod codec;
     mod cooperative;
+    mod curve;
     mod estimators;
     mod exact;
     mod instruments;

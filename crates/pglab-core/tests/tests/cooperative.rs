@@ -236,11 +236,11 @@ fn exact_estimators_take_the_step_in_one_call() {
 
 #[test]
 fn a_refused_sliced_step_leaves_everything_as_before_it() {
-    // As in the simulation tests: alpha 1e6 in the corridor drives the policy to one that never
+    // As in the simulation tests: alpha 1000 (the largest) in the corridor drives the policy to one that never
     // finishes, and the solve refuses the step; here it is taken one episode a slice.
     let s = Settings {
         critic: Critic::Sampled,
-        alpha: 1e6,
+        alpha: 1e3,
         episodes: 3,
         seed: 5,
         ..Settings::default()
@@ -260,7 +260,7 @@ fn a_refused_sliced_step_leaves_everything_as_before_it() {
             }
         }
     }
-    let (before, e) = refused.expect("a step of alpha 1e6 in the corridor is refused");
+    let (before, e) = refused.expect("a step of alpha 1000 in the corridor is refused");
     assert!(
         matches!(
             e,

@@ -230,7 +230,7 @@ fn changes_of_one_knob_at_one_step_coalesce() {
 fn a_non_finite_step_is_refused_and_the_state_kept() {
     let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
     sim.run(3).unwrap();
-    sim.set(Change::Alpha(1e6)).unwrap();
+    sim.set(Change::Alpha(1e3)).unwrap();
     for _ in 0..2000 {
         let before = (
             sim.theta().to_vec(),
@@ -269,6 +269,7 @@ fn switching_is_logged_and_takes_effect_next_step() {
     assert_eq!(r.critic, Critic::Compatible);
     assert!((r.alignment.unwrap() - 1.0).abs() < 1e-9);
     assert_eq!(sim.events_total(), before + 3);
+    assert!(sim.events().all(|e| !e.merges));
     let labels: Vec<String> = sim
         .events()
         .skip(sim.events().count() - 3)
@@ -291,7 +292,8 @@ fn history_and_log_stay_bounded() {
             sim.set(Change::Baseline(i % 20 == 0)).unwrap();
         }
     }
-    assert!(sim.history().points().len() <= pglab_core::simulation::HISTORY_POINTS + 1);
+    // The even grid's points plus the logarithmic grid's early ones (history.rs).
+    assert!(sim.history().points().len() <= 2 * pglab_core::simulation::HISTORY_POINTS);
     assert!(sim.events().count() <= pglab_core::simulation::EVENT_LOG_LEN);
     assert!(sim.events_total() > 200);
 }
@@ -348,7 +350,7 @@ fn a_refused_step_leaves_theta_return_generator_and_log_as_they_were() {
     // drives the policy to one that never finishes, and the solve refuses it.
     let settings = Settings {
         critic: Critic::Sampled,
-        alpha: 1e6,
+        alpha: 1e3,
         episodes: 2,
         seed: 5,
         ..Settings::default()
@@ -365,7 +367,7 @@ fn a_refused_step_leaves_theta_return_generator_and_log_as_they_were() {
             }
         }
     }
-    let (before, e) = refused.expect("a step of alpha 1e6 in the corridor is refused");
+    let (before, e) = refused.expect("a step of alpha 1000 in the corridor is refused");
     assert!(
         matches!(
             e,
