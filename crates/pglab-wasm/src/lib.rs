@@ -12,6 +12,7 @@ use pglab_core as core;
 use wasm_bindgen::prelude::*;
 
 mod input;
+mod instruments;
 mod view;
 
 use input::{number, text, whole};
@@ -59,6 +60,16 @@ pub fn presets() -> Result<JsValue, JsError> {
 pub fn knobs() -> Result<JsValue, JsError> {
     view::to_js(&view::knobs())
 }
+
+/// The estimators with what each is, for the page's story: `[{name, describe}]`.
+#[wasm_bindgen]
+pub fn critics() -> Result<JsValue, JsError> {
+    view::to_js(&instruments::critics())
+}
+
+/// Most steps a CSV export replays (a page's replays stop there too); `pglab run --csv`
+/// writes longer runs.
+pub const MAX_CSV_ROWS: u64 = 100_000;
 
 /// Read a link's query string (`?` optional): `{recipe, notices}` where `recipe` is the run
 /// description as JSON text (for [`Simulation::from_recipe`]), or `null` when the query holds
@@ -224,6 +235,14 @@ impl Simulation {
     /// What fixes this run's state, as the core's JSON text (for a file or `fromRecipe`).
     pub fn recipe(&self) -> String {
         self.inner.recipe().to_json()
+    }
+
+    /// This run as CSV text, one row per step (`step,return,alignment,grad_norm,critic,
+    /// critic_error,step_size`, as `pglab run --csv` writes it): its description replayed in
+    /// the core, so every step is there, bit for bit. Throws for a run longer than 100,000
+    /// steps (before any work) or a refused step.
+    pub fn csv(&self) -> Result<String, JsError> {
+        core::export::csv_of(&self.inner.recipe(), MAX_CSV_ROWS).map_err(js_err)
     }
 
     /// The permalink query of this run (without the `?`).

@@ -265,7 +265,8 @@ fn critic_features(sim: &core::Simulation, s: usize) -> J {
 /// cells (`{row, col, kind, name, reward, probs, adv, q, v, d, fw, gStar, gHat}`), features,
 /// parameters, selected, selectedFw, criticFeatures, scales, lastStep, step, clock, ret,
 /// optimal, reachedOptimal, alignment, criticError, stepSize, gradNorm, lastCritic,
-/// settings, preset, history, events, eventsTotal.
+/// settings, preset, history, events (`{step, kind, message, setting, merges}`),
+/// eventsTotal, and the instruments' downhill, recorded and marks.
 ///
 /// Per cell, `fw` is the critic the next step fits (centred, as it stands in for A; empty
 /// without a critic), and `gStar` / `gHat` the last step's g* and g_hat read per move as
@@ -343,16 +344,22 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
             core::EventKind::Reset => "reset",
             core::EventKind::NewSample { .. } => "new-sample",
         };
+        let setting = match &e.kind {
+            core::EventKind::Changed { setting, .. } => text(setting),
+            _ => J::Null,
+        };
         obj(vec![
             ("step", num(e.step as f64)),
             ("kind", text(kind)),
             ("message", text(&e.message())),
+            ("setting", setting),
+            ("merges", J::Bool(e.merges)),
         ])
     });
     let s = sim.settings();
     let last = sim.last_record();
     let start = world.start();
-    obj(vec![
+    let mut fields = vec![
         ("rows", num(world.rows() as f64)),
         ("cols", num(world.cols() as f64)),
         ("start", nums(&[start.row as f64, start.col as f64])),
@@ -402,5 +409,7 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
         ("history", history),
         ("events", events),
         ("eventsTotal", num(total as f64)),
-    ])
+    ];
+    fields.extend(crate::instruments::curve_fields(sim));
+    obj(fields)
 }
