@@ -285,6 +285,7 @@ describe('heavy replays', () => {
     await page.getByLabel('Episodes', { exact: true }).evaluate((el) => {
       el.value = '4';
       el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
     });
     const k = num(await readout(page, 'Step count'));
     await button(page, 'Play').click();

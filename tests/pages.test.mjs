@@ -242,11 +242,12 @@ describe('permalinks', () => {
     await clickSteps(sim, 'Step', 4);
     await sim.getByLabel('Critic', { exact: true }).selectOption('natural');
     await sim.getByLabel('Step size', { exact: true }).evaluate((el) => {
-      // One drag: several positions at one step, one change in the link (the core coalesces).
+      // One drag: several positions, then the release; one change in the link.
       for (const v of [60, 70, 80]) {
         el.value = String(v);
         el.dispatchEvent(new Event('input', { bubbles: true }));
       }
+      el.dispatchEvent(new Event('change', { bubbles: true }));
     });
     await clickSteps(sim, 'Step', 7);
     const before = await runState(page);

@@ -55,6 +55,7 @@ async function setRange(page, name, value) {
   await control(page, name).evaluate((el, v) => {
     el.value = String(v);
     el.dispatchEvent(new Event('input', { bubbles: true }));
+    el.dispatchEvent(new Event('change', { bubbles: true }));
   }, value);
 }
 
@@ -82,7 +83,9 @@ describe('the simulation page', () => {
     assert.match(await page.locator('.pg-trap').textContent(), /trap \u22121/);
     assert.equal(await page.getByRole('button', { name: 'Cell (0, 4), goal +1' }).count(), 1);
     assert.equal(await page.getByRole('button', { name: 'Cell (1, 3), trap \u22121' }).count(), 1);
-    for (const name of ['Play', 'Step', 'Reset', 'New sample', 'Copy link']) assert.equal(await button(page, name).count(), 1, name);
+    for (const name of ['Play', 'Step', 'Reset', 'Copy link']) assert.equal(await button(page, name).count(), 1, name);
+    // New sample only where episodes are sampled.
+    assert.equal(await button(page, 'New sample').count(), 0, 'New sample under the true gradient');
     for (const name of ['Preset', 'World', 'Policy features', 'Critic', 'Critic features', 'Step sizes']) {
       assert.equal(await page.getByRole('combobox', { name, exact: true }).count(), 1, name);
     }
@@ -118,7 +121,7 @@ describe('the simulation page', () => {
     assert.equal(await readout(page, 'Step count'), '0');
     assert.match(await readout(page, 'Parameters'), /\b100 parameters/);
     assert.match(await logText(page), /Loaded \u201cFollow the true gradient\u201d/);
-    // The step size slider is logarithmic over the table's 0.01 to 100 and reads 20.
+    // The step size slider is logarithmic over the table's 0.1 to 1000 and reads 20.
     assert.equal(await control(page, 'Step size').getAttribute('aria-valuetext'), '20');
     const mark = await page.evaluate(() => performance.getEntriesByName('pglab:first-grid').length);
     assert.equal(mark, 1);

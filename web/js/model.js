@@ -123,6 +123,10 @@ export class Simulation {
   recipe() {
     return Simulation.#live(this).recipe();
   }
+  /** The run as CSV text, one row per step, replayed in the core (at most 100,000 steps). */
+  csv() {
+    return Simulation.#live(this).csv();
+  }
   snapshot(eventsAfter) {
     return Simulation.#live(this).snapshot(eventsAfter);
   }
@@ -164,6 +168,8 @@ export class Core {
     this.presets = mod.presets();
     /** The knob table: [{name, key, label, help, live, kind, choices, slider, when, ...}]. */
     this.knobs = mod.knobs();
+    /** The estimators with what each is: [{name, describe}]. */
+    this.critics = mod.critics();
     this.byName = new Map(this.knobs.map((k) => [k.name, k]));
   }
 
@@ -389,6 +395,17 @@ export class SimModel {
   /** The run description as the core's JSON text, or null. */
   recipe() {
     return this.#sim ? this.#sim.recipe() : null;
+  }
+
+  /** The run as CSV: `{csv}` (text, one row per step), or `{error}` (the message). */
+  csv() {
+    const why = this.#why();
+    if (why) return { error: why };
+    try {
+      return { csv: this.#sim.csv() };
+    } catch (e) {
+      return { error: message(e) };
+    }
   }
 
   /** theta, a Float64Array copy (empty when nothing is loaded). */

@@ -1,5 +1,5 @@
 // What only the page knows (STYLE 13): playing or not, the playback speed, the inspected
-// cell. Every setting of the run lives in the core and is read from its snapshot; links are
+// cell, whether the curve's step axis is logarithmic and whether the key list is open. Every setting of the run lives in the core and is read from its snapshot; links are
 // the core's too (model.js). Nothing here restates a knob.
 
 /** Playback speeds in steps per second; the last is "as fast as a frame allows". */
@@ -20,6 +20,8 @@ export function createState({ speed } = {}) {
     playing: false,
     speed: isSpeed(speed) ? speed : DEFAULT_SPEED,
     selected: null,
+    logSteps: false,
+    keysOpen: false,
   };
 }
 

@@ -17,7 +17,9 @@
 
 import { createAnimator } from './animation.js';
 import { h } from './dom.js';
+import { imageOf } from './export-image.js';
 import { count, duration, stepCost } from './format.js';
+import { bindKeys, SHORTCUTS } from './keys.js';
 import { loadCore } from './model.js';
 import { FRAME_MS, REPLAY_BUDGET_MS } from './pacing.js';
 import { ReplayRun } from './replay.js';
@@ -41,7 +43,21 @@ export const MAX_LINK_CHANGES = 1000;
 /** The largest run file "Open run" reads (the core reads at most 4 MiB of text). */
 const MAX_RUN_FILE_BYTES = 4 << 20;
 /** Actions that leave the run as it is (they do not end a replay). */
-const KEEPS_RUN = new Set(['select', 'speed', 'copyLink', 'downloadRun', 'stopReplay', 'continueReplay', 'dismissReplay', 'pause', 'cancelStep']);
+const KEEPS_RUN = new Set([
+  'select',
+  'speed',
+  'copyLink',
+  'downloadRun',
+  'downloadCsv',
+  'downloadImage',
+  'logSteps',
+  'keys',
+  'stopReplay',
+  'continueReplay',
+  'dismissReplay',
+  'pause',
+  'cancelStep',
+]);
 /** Actions that go on with a step under way (the others drop it first). */
 const KEEPS_STEP = new Set([...KEEPS_RUN, 'toggle', 'play', 'step', 'steps']);
 /** Most steps one `steps` action or `advance(n)` asks for (the binding's limit a call). */
@@ -96,7 +112,20 @@ export class SimulationWidget {
       copyLink: Boolean(options.copyLink),
     });
     this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
-    this.curve = createCurve();
+    this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m) });
+    /** The change of world or features that began this run (a new run: the core cannot know). */
+    this.runMark = null;
+    this.keysList = h(
+      'aside',
+      { class: 'pg-keys', hidden: true, 'aria-label': 'Keyboard shortcuts' },
+      h('h3', { class: 'pg-h' }, 'Keys'),
+      h(
+        'dl',
+        null,
+        SHORTCUTS.flatMap((k) => [h('dt', null, h('kbd', null, k.name)), h('dd', null, k.does)]),
+      ),
+      h('p', { class: 'pg-hint' }, 'While the focus is in the simulation and not in a field. Escape closes this list.'),
+    );
     this.readouts = createReadouts({ core });
     this.inspector = createInspector();
     this.log = createLog();
@@ -121,6 +150,7 @@ export class SimulationWidget {
       this.progress.el,
       this.notice,
       this.controls.bar,
+      this.keysList,
       minimal ? null : this.story,
       h(
         'div',
@@ -144,6 +174,10 @@ export class SimulationWidget {
       this.status,
     );
     container.replaceChildren(this.root);
+    // Focus anywhere in the widget (a click on the curve, the grid, a panel) keeps the keys
+    // here; -1 so it is not an extra tab stop.
+    this.root.tabIndex = -1;
+    this.unbindKeys = bindKeys(this.root, send);
 
     this.animator = createAnimator((dt) => this.tick(dt));
     this.replayAnimator = createAnimator(() => this.replayTick());
@@ -392,12 +426,56 @@ export class SimulationWidget {
   downloadRun() {
     const json = this.model.recipe();
     if (!json) return;
-    const url = URL.createObjectURL(new Blob([json], { type: 'application/json' }));
-    const a = h('a', { href: url, download: `pglab-${this.preset ?? 'run'}-step-${this.model.sim.clock()}.json`, hidden: true });
+    this.save(new Blob([json], { type: 'application/json' }), 'json');
+  }
+
+  /**
+   * Save every step as CSV: the core replays the run's description (the running run keeps
+   * only a decimated curve), so the rows are the steps taken, bit for bit, as `pglab run
+   * --recipe FILE --csv` writes them. Past 100,000 steps the core refuses, and says so.
+   */
+  downloadCsv() {
+    const out = this.model.csv();
+    if (out.error) return this.fail(`Download CSV: ${out.error}`);
+    this.save(new Blob([out.csv], { type: 'text/csv' }), 'csv');
+  }
+
+  /** Save a PNG of the grid, the return curve and the alignment strip, at 2x. */
+  async downloadImage() {
+    const view = this.lastView;
+    if (!view) return;
+    const cs = getComputedStyle(this.root);
+    const title = view.preset ? this.core.preset(view.preset)?.title : 'A run of its own';
+    const caption = `pglab \u00b7 ${title} \u00b7 ${this.core.choiceLabel('critic', view.lastCritic)} \u00b7 step ${count(view.step)} \u00b7 J = ${view.ret.toFixed(4)}`;
+    try {
+      const png = await imageOf([[this.grid.el], this.curve.svgs()], {
+        caption,
+        background: cs.getPropertyValue('--panel').trim() || '#fff',
+        ink: cs.getPropertyValue('--ink').trim() || '#000',
+        font: cs.getPropertyValue('--sans').trim() || 'sans-serif',
+      });
+      if (!this.destroyed) this.save(png, 'png');
+    } catch (e) {
+      this.fail(`Download image: ${e instanceof Error ? e.message : e}`);
+    }
+  }
+
+  /** Hand `blob` to the browser as a download named after the run. */
+  save(blob, ext) {
+    const url = URL.createObjectURL(blob);
+    const a = h('a', { href: url, download: `pglab-${this.preset ?? 'run'}-step-${this.model.sim?.clock() ?? 0}.${ext}`, hidden: true });
     this.root.append(a);
     a.click();
     a.remove();
     setTimeout(() => URL.revokeObjectURL(url), 60_000);
+  }
+
+  /** The words for a change mark of the curve: "Critic \u2192 Natural gradient", "Reset". */
+  markLabel(m) {
+    if (m.kind === 'reset') return 'Reset: \u03b8 back to 0';
+    const knob = this.core.knob(m.knob);
+    const value = knob?.kind === 'choice' ? this.core.choiceLabel(m.knob, m.value) : m.value;
+    return `${this.core.label(m.knob)} \u2192 ${value}`;
   }
 
   /** Open a run file (a File or Blob of the core's JSON) through the budgeted replay. */
@@ -454,11 +532,16 @@ export class SimulationWidget {
     const p = view.preset ? c.preset(view.preset) : null;
     const world = `${c.label('world')}: ${view.world ? c.choiceLabel('world', view.world) : 'a world of its own'}`;
     const features = `${c.label('features')}: ${c.choiceLabel('features', view.features)}`;
-    if (!p) return `A run of its own. ${world}; ${features} (${view.parameters} parameters).`;
+    const describe = c.critics.find((x) => x.name === view.settings.critic)?.describe ?? '';
+    if (!p) return `A run of its own. ${describe} ${world}; ${features} (${view.parameters} parameters).`;
     const changed = [];
     if ((view.world ?? '') !== p.world) changed.push(world);
     if (view.features !== p.features) changed.push(features);
-    return changed.length ? `${p.story} This run departs from the preset: ${changed.join('; ')}.` : p.story;
+    // The preset's story is about its own estimator: with another one, say what this one is.
+    const critic = view.settings.critic !== p.settings.critic;
+    if (critic) changed.unshift(`${c.label('critic')}: ${c.choiceLabel('critic', view.settings.critic)}`);
+    const lead = critic ? describe : p.story;
+    return changed.length ? `${lead} This run departs from \u201c${p.title}\u201d: ${changed.join('; ')}.` : lead;
   }
 
   /**
@@ -523,12 +606,32 @@ export class SimulationWidget {
         err = this.model.newSample();
         break;
       case 'set': {
-        // A knob of the core's table; world and features start a new run (a new handle).
+        // A knob of the table; world and features start a new run (a new handle), whose
+        // curve and log begin with the change that made it (the new run cannot know it).
         const generation = this.model.generation;
+        const from = this.lastView ? this.lastView[action.name] : null;
         err = this.model.set(action.name, v);
-        if (!err && this.model.generation !== generation) this.afterLoad();
+        if (!err && this.model.generation !== generation) {
+          this.afterLoad();
+          const shown = (x) => (typeof x === 'string' && !x.startsWith('{') ? this.core.choiceLabel(action.name, x) : 'a world of its own');
+          const label = `${this.core.label(action.name)}: ${shown(from)} \u2192 ${shown(v)} (a new run from \u03b8 = 0)`;
+          const value = typeof v === 'string' ? v.slice(0, 40) : String(v);
+          this.runMark = { generation: this.model.generation, step: 0, kind: 'set', knob: action.name, value, label, logged: false };
+        }
         break;
       }
+      case 'logSteps':
+        st.logSteps = Boolean(v);
+        break;
+      case 'keys':
+        st.keysOpen = v === undefined ? !st.keysOpen : Boolean(v);
+        break;
+      case 'downloadCsv':
+        this.downloadCsv();
+        break;
+      case 'downloadImage':
+        this.downloadImage();
+        break;
       case 'speed':
         setSpeed(st, v);
         break;
@@ -717,10 +820,21 @@ export class SimulationWidget {
     this.controls.update(view, this.state);
     this.grid.update(view);
     this.readouts.update(view);
-    this.curve.update(view);
+    const mark = this.runMark?.generation === this.model.generation ? this.runMark : null;
+    this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [] });
     this.inspector.update(view);
     this.log.update(view);
-    if (view.eventsRestart || this.lastView?.preset !== view.preset) this.story.textContent = this.storyText(view);
+    if (mark && !mark.logged) {
+      mark.logged = true;
+      this.log.add({ step: 0, kind: 'changed', message: mark.label });
+    }
+    this.keysList.hidden = !this.state.keysOpen;
+    // The story follows the preset, the estimator and the run's world and features.
+    const storyKey = `${view.preset}|${view.settings.critic}|${view.world}|${view.features}`;
+    if (view.eventsRestart || storyKey !== this.storyKey) {
+      this.storyKey = storyKey;
+      this.story.textContent = this.storyText(view);
+    }
     this.root.dataset.step = String(view.step);
     this.root.dataset.world = view.world ?? 'custom';
     const dt = performance.now() - t0;
@@ -746,6 +860,7 @@ export class SimulationWidget {
     if (this.destroyed) return;
     this.destroyed = true;
     this.animator.destroy();
+    this.unbindKeys();
     this.settleWaiters('this simulation was removed');
     this.replayAnimator.destroy();
     this.replay = null;

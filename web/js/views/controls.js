@@ -1,8 +1,10 @@
 // The controls, built from the core's knob table (STYLE 14): each knob's label, choices,
 // range, slider, help and when it matters (`when`: the knob counts only while another knob
-// has one of some values; otherwise its control is greyed, still usable for the next switch,
-// with a note naming the condition in the table's words) come from `core.knobs`, so a knob
-// is added in one place. Each control reports an intent through `send(action)`;
+// has one of some values; otherwise its control is disabled, with the reason in the table's
+// words beside it and in its description) come from `core.knobs`, so a knob is added in one
+// place. The controls say what is true: the preset's name gains "(modified)" once a setting
+// differs from it, New sample shows only where episodes are sampled, and a slider sends its
+// value once per drag or key-repeat (on release), so one gesture is one change of the run. Each control reports an intent through `send(action)`;
 // `update(view, state)` keeps them in step with the core's snapshot (the settings) and the
 // page state (playing, speed); `setBusy` disables them all while a replay runs. Accessible
 // names are the table's labels plus Preset, Play/Pause, Step, Reset, New sample and Speed.
@@ -40,6 +42,17 @@ function logScale(lo, hi) {
   };
 }
 
+/** A seed for the toolbar: up to 6 digits whole, longer ones as their first 4 and an ellipsis. */
+export function shortSeed(text) {
+  return text.length > 6 ? `${text.slice(0, 4)}\u2026` : text;
+}
+
+/** Does the run in `view` depart from preset `p` (its world, features or any setting)? */
+export function departs(p, view) {
+  if ((view.world ?? '') !== p.world || view.features !== p.features) return true;
+  return Object.keys(p.settings).some((k) => p.settings[k] !== view.settings[k]);
+}
+
 /** One knob's control: `{ el, wrap, set(value), note }`, sending `{type: 'set', name, value}`. */
 function knobControl(knob, send, { placeholder } = {}) {
   const id = uniqueId('pg-f');
@@ -72,6 +85,23 @@ function knobControl(knob, send, { placeholder } = {}) {
     const [lo, hi, step] = knob.slider;
     const log = step === 0 ? logScale(lo, hi) : null;
     const out = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
+    const valueAt = () => (log ? log.value(Number(control.value)) : Number(control.value));
+    // A drag or a held key moves the thumb at once (`input`) and sends the value it ends on
+    // once: on release for the pointer (`change`), on keyup for keys (Chrome fires `change` at
+    // every repeated keydown), or when the slider loses focus. Until then the run's own value
+    // does not move the thumb back.
+    let pending = null;
+    let keying = false;
+    const show = (v) => {
+      setText(out, valueText(v));
+      setAttr(control, 'aria-valuetext', valueText(v));
+    };
+    const commit = () => {
+      if (pending === null) return;
+      const v = pending;
+      pending = null;
+      emit(v);
+    };
     control = h('input', {
       type: 'range',
       id,
@@ -79,14 +109,29 @@ function knobControl(knob, send, { placeholder } = {}) {
       min: log ? 0 : lo,
       max: log ? log.n : hi,
       step: log ? 1 : step,
-      oninput: () => emit(log ? log.value(Number(control.value)) : Number(control.value)),
+      oninput: () => {
+        pending = valueAt();
+        show(pending);
+      },
+      onchange: () => {
+        if (!keying) commit();
+      },
+      onkeydown: () => {
+        keying = true;
+      },
+      onkeyup: () => {
+        keying = false;
+        commit();
+      },
+      onblur: () => {
+        keying = false;
+        commit();
+      },
     });
     set = (v) => {
-      if (typeof v !== 'number') return;
-      const shown = log ? log.value(Number(control.value)) : Number(control.value);
-      if (shown !== v) control.value = String(log ? log.pos(v) : v);
-      setText(out, valueText(v));
-      setAttr(control, 'aria-valuetext', valueText(v));
+      if (typeof v !== 'number' || pending !== null) return;
+      if (valueAt() !== v) control.value = String(log ? log.pos(v) : v);
+      show(v);
       control.dataset.value = String(v);
     };
     body = [h('label', { for: id }, knob.label), h('div', { class: 'pg-range' }, control, out)];
@@ -119,16 +164,33 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     h('option', { value: '', disabled: true, hidden: true }, 'A run of its own'),
     core.presets.map((p) => h('option', { value: p.name }, p.title)),
   );
-  const play = h('button', { type: 'button', class: 'pg-btn pg-primary', onclick: () => send({ type: 'toggle' }) }, 'Play');
+  const play = h('button', { type: 'button', class: 'pg-btn pg-primary pg-play', onclick: () => send({ type: 'toggle' }) }, 'Play');
   const step = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'step' }) }, 'Step');
   const reset = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'reset' }) }, 'Reset');
   const sample = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'newSample' }) }, 'New sample');
-  const seed = h('span', { class: 'pg-seed' });
+  // The seed in short (a new sample's is ten digits); its full value on hover and in the
+  // abbreviation's title.
+  const seed = h('abbr', { class: 'pg-seed' });
   const copied = h('span', { class: 'pg-copied', role: 'status', 'aria-live': 'polite' });
   const copy = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link') : null;
   // A run whose link is too long to share goes to a file instead (`pglab run --recipe FILE`
   // replays it too), and a file opens here again through the same budgeted replay.
-  const download = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-download', hidden: true, onclick: () => send({ type: 'downloadRun' }) }, 'Download run') : null;
+  const download = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-download', onclick: () => send({ type: 'downloadRun' }) }, 'Download run') : null;
+  // The exports: every step as CSV (the core replays the run), the run file, a 2x picture.
+  const saves = copyLink
+    ? h(
+        'details',
+        { class: 'pg-saves' },
+        h('summary', { class: 'pg-btn' }, 'Download'),
+        h(
+          'span',
+          { class: 'pg-saves-list' },
+          h('button', { type: 'button', class: 'pg-btn pg-csv', onclick: () => send({ type: 'downloadCsv' }) }, 'Download CSV'),
+          download,
+          h('button', { type: 'button', class: 'pg-btn pg-image', onclick: () => send({ type: 'downloadImage' }) }, 'Download image'),
+        ),
+      )
+    : null;
   const file = copyLink
     ? h('input', {
         type: 'file',
@@ -143,6 +205,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       })
     : null;
   const open = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-open', onclick: () => file.click() }, 'Open run') : null;
+  const keys = minimal ? null : h('button', { type: 'button', class: 'pg-btn pg-keys-btn', 'aria-label': 'Keyboard shortcuts', title: 'Keyboard shortcuts (?)', onclick: () => send({ type: 'keys' }) }, '?');
   // Why Play takes fewer steps than asked (a step that costs more than a frame).
   const pace = h('span', { class: 'pg-pace', role: 'status' });
   // A step spread over frames: how far its episodes are, and a way to drop it. Not a live
@@ -160,12 +223,13 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     presetMenu ? h('div', { class: 'pg-field pg-preset' }, h('label', { for: presetId }, 'Preset'), preset) : null,
     h('div', { class: 'pg-transport' }, play, step, reset, minimal ? null : sample),
     seedNote,
-    copy ? h('span', { class: 'pg-share' }, copy, download, open, file, copied) : null,
+    copy ? h('span', { class: 'pg-share' }, copy, open, keys, file, saves, copied) : keys,
     stepBox,
     pace,
   );
 
   const knobs = []; // every knob control, with its `box` (the element greyed when it does not matter)
+  let busy = false; // a replay runs: every control is disabled
   let speed = null;
   let speedOut = null;
   let params = null;
@@ -239,16 +303,33 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     return `Used only when ${core.label(w.knob)} is ${list}.`;
   }
 
-  function update(view, state) {
+  /** The preset's option, its title followed by "(modified)" when the run departs from it. */
+  function showPreset(view) {
     const want = view.preset ?? '';
     if (preset.value !== want) preset.value = want;
+    const p = view.preset ? core.preset(view.preset) : null;
+    const modified = p !== null && departs(p, view);
+    for (const o of preset.options) {
+      const title = core.preset(o.value)?.title;
+      if (title) setText(o, o.value === want && modified ? `${title} (modified)` : title);
+    }
+    setAttr(preset, 'data-modified', modified);
+  }
+
+  function update(view, state) {
+    showPreset(view);
     setText(play, state.playing ? 'Pause' : 'Play');
     setAttr(play, 'data-playing', state.playing);
-    setText(seed, String(view.settings[IN_TOOLBAR] ?? ''));
+    const full = String(view.settings[IN_TOOLBAR] ?? '');
+    setText(seed, shortSeed(full));
+    setAttr(seed, 'title', full);
+    seed.dataset.seed = full;
+    const seedIdle = seedKnob ? idleNote(seedKnob, view) : null;
+    // New sample draws a new seed for the episodes: only where episodes are sampled.
+    if (!minimal) sample.hidden = seedIdle !== null;
     if (seedNote) {
-      const note = idleNote(seedKnob, view);
-      seedNote.classList.toggle('pg-idle', note !== null);
-      setAttr(seedNote, 'title', note ? `${seedKnob.help} ${note}` : seedKnob.help);
+      seedNote.classList.toggle('pg-idle', seedIdle !== null);
+      setAttr(seedNote, 'title', seedIdle ? `${seedKnob.help} ${seedIdle}` : seedKnob.help);
     }
     const idleBoxes = new Map();
     for (const c of knobs) {
@@ -256,6 +337,12 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       // fields of the snapshot under their own names.
       c.set(valueIn(view, c.knob.name));
       const note = idleNote(c.knob, view);
+      // A knob that does nothing now is disabled, its reason beside it (and in its title,
+      // shown on hover even though a disabled control takes no focus).
+      c.idle = note !== null;
+      c.el.disabled = busy || c.idle;
+      setAttr(c.wrap, 'title', note ? `${c.knob.help} ${note}` : c.knob.help);
+      c.wrap.dataset.reason = note ?? '';
       // A box of several knobs is idle when any of them is (they matter together).
       if (!idleBoxes.has(c.box) || note !== null) idleBoxes.set(c.box, note);
       if (c.box === c.wrap) setText(c.helpText, note ?? c.knob.help);
@@ -287,7 +374,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   function shareNote(note, { offerDownload = false } = {}) {
     if (!copy) return;
     setText(copied, note);
-    download.hidden = !offerDownload;
+    if (offerDownload) saves.open = true;
   }
 
   /** Why Play goes slower than asked ("" for no note). */
@@ -320,10 +407,12 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
    * While a replay runs, every control is disabled (the replay's own Stop is not one of
    * these); afterwards, enabled again.
    */
-  function setBusy(busy) {
+  function setBusy(on) {
+    busy = on;
+    const idle = new Set(knobs.filter((c) => c.idle).map((c) => c.el));
     for (const el of [bar, settings]) {
       if (!el) continue;
-      for (const c of el.querySelectorAll('button, input, select')) c.disabled = busy;
+      for (const c of el.querySelectorAll('button, input, select')) c.disabled = busy || idle.has(c);
     }
   }
 

@@ -1,12 +1,23 @@
-// The return curve J(theta_k) against the step k, with the optimal level J* drawn and
-// labelled, and a hover read-out. The SVG's coordinate system is its size in CSS pixels
-// (kept in step by a ResizeObserver), so lines and text stay crisp at any density.
+// The return curve J(theta_k) against the step k, with its axis titles, the optimal level J*,
+// a mark at every control change on it (a button each: its label on hover and on focus), a
+// linear or logarithmic step axis, and under it the alignment history: cos(g_hat, g*) per
+// step, the area below zero shaded, with the exact count of steps that went downhill.
+//
+// Everything drawn comes from the core's snapshot: the curve's points (decimated in the core,
+// history.rs, which also keeps the early steps a log axis needs), the downhill count (every
+// step, not the kept points) and the change marks (the run description's edits since the
+// last reset). The SVGs' coordinate systems are their sizes in CSS pixels (a ResizeObserver
+// keeps them in step), so lines and text stay crisp at any density.
 
 import { h, s, setAttr, setText, uniqueId } from '../dom.js';
 import { count, fixed } from '../format.js';
 
-const M = { top: 16, right: 14, bottom: 26, left: 44 };
+const M = { top: 16, right: 14, bottom: 40, left: 52 };
+/** The alignment strip's own height and margins (its left and right are the curve's). */
+const STRIP = { top: 8, bottom: 8 };
 const NICE = [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10];
+/** Marks drawn at most (the latest): beyond this they would be a solid band anyway. */
+const MAX_MARKS = 120;
 
 function niceCeil(x) {
   const e = 10 ** Math.floor(Math.log10(x));
@@ -22,9 +33,31 @@ function ticks(lo, hi, approx) {
   return out;
 }
 
-export function createCurve() {
+/**
+ * The step axis: `x(k)` in pixels, its ticks and its right end. Log scale is over 1 + k, so
+ * step 0 (the start) sits at the left edge and the decades are 1, 10, 100, ...
+ */
+export function stepAxis(lastStep, log, left, width) {
+  if (log) {
+    const max = niceCeil(Math.max(100, lastStep));
+    const span = Math.log10(1 + max);
+    const x = (k) => left + (Math.log10(1 + Math.max(0, k)) / span) * width;
+    const marks = [0];
+    for (let k = 1; k <= max; k *= 10) marks.push(k);
+    return { x, ticks: marks, max };
+  }
+  const max = niceCeil(Math.max(50, lastStep));
+  const x = (k) => left + (k / max) * width;
+  return { x, ticks: ticks(0, max, Math.max(2, Math.round(width / 90))), max };
+}
+
+/**
+ * `onLogSteps(on)`: the log-axis box was toggled. `markLabel(mark)`: the words for a change
+ * mark of the snapshot (`{step, kind, knob, value}`), in the knob table's labels.
+ */
+export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   const fillId = uniqueId('pg-fill');
-  const svg = s('svg', { class: 'pg-curve-svg', role: 'img', 'aria-label': 'Return per step, with the optimal level' });
+  const svg = s('svg', { class: 'pg-curve-svg', role: 'img', 'aria-label': 'Return per step, with the optimal level and the control changes' });
   const gradient = s(
     'linearGradient',
     { id: fillId, x1: 0, y1: 0, x2: 0, y2: 1 },
@@ -33,6 +66,9 @@ export function createCurve() {
   );
   const gridY = s('g', { class: 'pg-axis pg-axis-y' });
   const gridX = s('g', { class: 'pg-axis pg-axis-x' });
+  const titleY = s('text', { class: 'pg-axis-title', 'text-anchor': 'middle' }, 'return J(\u03b8)');
+  const titleX = s('text', { class: 'pg-axis-title', 'text-anchor': 'middle' }, 'step k');
+  const markLines = s('g', { class: 'pg-mark-lines' });
   const optLine = s('line', { class: 'pg-opt-line' });
   const optLabel = s('text', { class: 'pg-opt-label', 'text-anchor': 'end' });
   const area = s('path', { class: 'pg-area', fill: `url(#${fillId})` });
@@ -43,17 +79,36 @@ export function createCurve() {
   const hoverDot = s('circle', { class: 'pg-hover-dot', r: 4 });
   const hover = s('g', { class: 'pg-hover', visibility: 'hidden' }, hoverLine, hoverDot);
   const hit = s('rect', { class: 'pg-hit' });
-  svg.append(s('defs', null, gradient), gridY, gridX, optLine, optLabel, area, line, head, empty, hover, hit);
+  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, line, head, empty, hover, hit);
+
+  // The alignment strip: -1 to 1, the zero line, the area below zero shaded.
+  const strip = s('svg', { class: 'pg-strip-svg', role: 'img', 'aria-label': 'Alignment per step; below zero the step went downhill' });
+  const stripAxis = s('g', { class: 'pg-axis pg-axis-y' });
+  const stripTitle = s('text', { class: 'pg-axis-title', 'text-anchor': 'middle' }, 'alignment');
+  const below = s('path', { class: 'pg-downhill' });
+  const stripLine = s('path', { class: 'pg-align-line' });
+  const stripHover = s('line', { class: 'pg-hover-line', visibility: 'hidden' });
+  const stripHit = s('rect', { class: 'pg-hit' });
+  strip.append(stripAxis, stripTitle, below, stripLine, stripHover, stripHit);
 
   const tip = h('div', { class: 'pg-tip', hidden: true, 'aria-hidden': 'true' });
-  const el = h('div', { class: 'pg-curve-box' }, svg, tip);
+  const markBox = h('div', { class: 'pg-marks' });
+  const downhill = h('output', { class: 'pg-downhill-count', 'aria-label': 'Steps downhill' }, 'steps downhill: 0 of 0');
+  const logBox = h('input', { type: 'checkbox', class: 'pg-log-steps', id: uniqueId('pg-f'), onchange: () => onLogSteps?.(logBox.checked) });
+  const logLabel = h('label', { class: 'pg-check pg-log-toggle', for: logBox.id }, logBox, h('span', null, 'Log step axis'));
+  const foot = h('div', { class: 'pg-strip-foot' }, downhill, logLabel);
+  const el = h('div', { class: 'pg-curve-box' }, svg, markBox, h('div', { class: 'pg-strip-box' }, strip), foot, tip);
 
   let width = 0;
   let height = 0;
-  let last = null; // the last view
-  let pts = []; // [step, J] drawn
+  let stripHeight = 0;
+  let last = null; // the last view and options
+  let lastOpts = {};
+  let pts = []; // [step, J, alignment] drawn
   let scale = null;
   let axesKey = '';
+  let marksKey = '';
+  let markButtons = [];
 
   function layout(w, hgt) {
     if (!(w > 0 && hgt > 0)) return;
@@ -61,7 +116,14 @@ export function createCurve() {
     height = Math.max(100, Math.round(hgt));
     svg.setAttribute('viewBox', `0 0 ${width} ${height}`);
     axesKey = '';
-    if (last) update(last);
+    marksKey = '';
+    if (last) update(last, lastOpts);
+  }
+  function layoutStrip(hgt) {
+    if (!(hgt > 0)) return;
+    stripHeight = Math.max(30, Math.round(hgt));
+    axesKey = '';
+    if (last) update(last, lastOpts);
   }
 
   // The size arrives after layout and before paint, so the first frame is drawn at the right
@@ -69,26 +131,42 @@ export function createCurve() {
   const ro =
     typeof ResizeObserver === 'function'
       ? new ResizeObserver((entries) => {
-          const box = entries[entries.length - 1].contentRect;
-          layout(box.width, box.height);
+          for (const e of entries) {
+            if (e.target === svg) layout(e.contentRect.width, e.contentRect.height);
+            else layoutStrip(e.contentRect.height);
+          }
         })
       : null;
   ro?.observe(svg);
+  ro?.observe(strip);
 
-  function update(view) {
+  /**
+   * Draw `view`; `opts`: `logSteps` (a log-scale step axis) and `extraMarks` (marks the page
+   * knows and the run cannot: the change of world or features that started it).
+   */
+  function update(view, opts = {}) {
     last = view;
+    lastOpts = opts;
+    if (logBox.checked !== Boolean(opts.logSteps)) logBox.checked = Boolean(opts.logSteps);
+    setText(downhill, `steps downhill: ${count(view.downhill ?? 0)} of ${count(view.recorded ?? 0)}`);
+    setAttr(downhill, 'data-downhill', view.downhill ?? 0);
+    setAttr(downhill, 'data-of', view.recorded ?? 0);
     if (!width && !ro) {
       const r = svg.getBoundingClientRect();
       layout(r.width, r.height);
+      layoutStrip(strip.getBoundingClientRect().height);
     }
     if (!width) return;
-    const h = view.history;
-    pts = h.steps.map((k, i) => [k, h.returns[i]]);
-    // The current state is the curve's newest point: J(theta_n) after n steps.
-    if (view.step > 0 && (!pts.length || pts[pts.length - 1][0] < view.step)) pts.push([view.step, view.ret]);
-    pts = pts.filter((p) => Number.isFinite(p[1]));
+    const hist = view.history;
+    pts = [];
+    for (let i = 0; i < hist.steps.length; i++) if (Number.isFinite(hist.returns[i])) pts.push([hist.steps[i], hist.returns[i], hist.alignments[i]]);
+    // The current state is the curve's newest point: J(theta_n) after n steps (no step from
+    // it yet, so no alignment).
+    if (view.step > 0 && (!pts.length || pts[pts.length - 1][0] < view.step) && Number.isFinite(view.ret)) pts.push([view.step, view.ret, null]);
 
-    const xMax = niceCeil(Math.max(50, view.step));
+    const iw = width - M.left - M.right;
+    const ih = height - M.top - M.bottom;
+    const axis = stepAxis(view.step, Boolean(opts.logSteps), M.left, iw);
     // J*, the current J and everything drawn, with 0 when it is near; a little headroom.
     let lo = Math.min(view.optimal, view.ret);
     let hi = Math.max(view.optimal, view.ret);
@@ -101,28 +179,52 @@ export function createCurve() {
     const unit = 10 ** Math.floor(Math.log10(span)) / 10;
     const yLo = Math.floor((lo - 0.02 * span) / unit) * unit;
     const yHi = Math.max(hi + 0.08 * span, view.optimal > 0 ? 0.5 : -Infinity);
-    const iw = width - M.left - M.right;
-    const ih = height - M.top - M.bottom;
-    const x = (k) => M.left + (k / xMax) * iw;
+    const x = axis.x;
     const y = (j) => M.top + (1 - (j - yLo) / (yHi - yLo)) * ih;
-    scale = { x, y, xMax };
+    const sh = stripHeight || 64;
+    const sy = (a) => STRIP.top + ((1 - a) / 2) * (sh - STRIP.top - STRIP.bottom);
+    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max };
 
-    const key = `${width}|${height}|${xMax}|${yLo}|${yHi}|${view.optimal}`;
+    const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}`;
     if (key !== axesKey) {
       axesKey = key;
-      drawAxes(x, y, xMax, yLo, yHi, view.optimal);
-      setAttr(hit, 'x', M.left);
+      marksKey = '';
+      drawAxes(axis, y, yLo, yHi, view.optimal, sh);
+      for (const r of [hit, stripHit]) {
+        setAttr(r, 'x', M.left);
+        setAttr(r, 'width', iw);
+      }
       setAttr(hit, 'y', M.top);
-      setAttr(hit, 'width', iw);
       setAttr(hit, 'height', ih);
+      setAttr(stripHit, 'y', 0);
+      setAttr(stripHit, 'height', sh);
       setAttr(empty, 'x', M.left + iw / 2);
       setAttr(empty, 'y', M.top + ih * 0.62);
     }
 
     if (pts.length) {
       let d = '';
-      for (let i = 0; i < pts.length; i++) d += `${i ? 'L' : 'M'}${x(pts[i][0]).toFixed(1)} ${y(pts[i][1]).toFixed(1)}`;
+      let a = '';
+      let b = '';
+      const zero = sy(0).toFixed(1);
+      let open = false;
+      for (let i = 0; i < pts.length; i++) {
+        const px = x(pts[i][0]).toFixed(1);
+        d += `${i ? 'L' : 'M'}${px} ${y(pts[i][1]).toFixed(1)}`;
+        const al = pts[i][2];
+        if (typeof al === 'number') {
+          a += `${open ? 'L' : 'M'}${px} ${sy(al).toFixed(1)}`;
+          b += `${open ? 'L' : `M${px} ${zero}L`}${px} ${sy(Math.min(al, 0)).toFixed(1)}`;
+          open = true;
+        } else if (open) {
+          b += `L${x(pts[i - 1][0]).toFixed(1)} ${zero}Z`;
+          open = false;
+        }
+      }
+      if (open) b += `L${x(lastAligned(pts)).toFixed(1)} ${zero}Z`;
       line.setAttribute('d', d);
+      stripLine.setAttribute('d', a);
+      below.setAttribute('d', b);
       // The area fills down to 0 when 0 is on the plot, otherwise to the bottom.
       const base = y(yLo <= 0 && 0 <= yHi ? 0 : yLo).toFixed(1);
       area.setAttribute('d', `${d}L${x(pts[pts.length - 1][0]).toFixed(1)} ${base}L${x(pts[0][0]).toFixed(1)} ${base}Z`);
@@ -132,15 +234,20 @@ export function createCurve() {
       setAttr(head, 'visibility', 'visible');
       setAttr(empty, 'visibility', 'hidden');
     } else {
-      line.setAttribute('d', '');
-      area.setAttribute('d', '');
+      for (const p of [line, area, stripLine, below]) p.setAttribute('d', '');
       setAttr(head, 'visibility', 'hidden');
       setAttr(empty, 'visibility', 'visible');
     }
+    drawMarks(view, opts.extraMarks ?? []);
     if (hovering !== null) showHover(hovering);
   }
 
-  function drawAxes(x, y, xMax, yLo, yHi, optimal) {
+  function lastAligned(list) {
+    for (let i = list.length - 1; i >= 0; i--) if (typeof list[i][2] === 'number') return list[i][0];
+    return list[0][0];
+  }
+
+  function drawAxes(axis, y, yLo, yHi, optimal, sh) {
     gridY.replaceChildren();
     const ys = ticks(yLo, yHi, 4);
     const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
@@ -152,15 +259,18 @@ export function createCurve() {
       );
     }
     gridX.replaceChildren();
-    for (const v of ticks(0, xMax, Math.max(2, Math.round((width - M.left) / 90)))) {
+    for (const v of axis.ticks) {
       gridX.append(
-        s('line', { x1: x(v), x2: x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
-        s('text', { x: x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
+        s('line', { x1: axis.x(v), x2: axis.x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
+        s('text', { x: axis.x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
       );
     }
-    gridX.append(
-      s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }),
-    );
+    gridX.append(s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }));
+    const midY = M.top + (height - M.top - M.bottom) / 2;
+    setAttr(titleY, 'transform', `translate(13 ${midY.toFixed(1)}) rotate(-90)`);
+    setAttr(titleX, 'x', (M.left + (width - M.right)) / 2);
+    setAttr(titleX, 'y', height - 4);
+    setText(titleX, scale.log ? 'step k (log scale, from 0)' : 'step k');
     const yo = y(optimal);
     optLine.setAttribute('x1', M.left);
     optLine.setAttribute('x2', width - M.right);
@@ -169,51 +279,118 @@ export function createCurve() {
     optLabel.setAttribute('x', width - M.right - 2);
     optLabel.setAttribute('y', yo - 6);
     setText(optLabel, `optimal J* = ${fixed(optimal, 3)}`);
+
+    strip.setAttribute('viewBox', `0 0 ${width} ${sh}`);
+    stripAxis.replaceChildren();
+    for (const v of [1, 0, -1]) {
+      stripAxis.append(
+        s('line', { x1: M.left, x2: width - M.right, y1: scale.sy(v), y2: scale.sy(v), class: v === 0 ? 'pg-zero' : null }),
+        s('text', { x: M.left - 7, y: scale.sy(v) + 4, 'text-anchor': 'end' }, fixed(v, 0)),
+      );
+    }
+    setAttr(stripTitle, 'transform', `translate(13 ${(sh / 2).toFixed(1)}) rotate(-90)`);
+    setText(stripTitle, sh >= 70 ? 'alignment' : 'cos');
+  }
+
+  /** The change marks: a line each in the plot and a button above it (rebuilt when they change). */
+  function drawMarks(view, extra) {
+    const all = [...extra, ...(view.marks ?? [])].filter((m) => m.step <= Math.max(view.step, 0));
+    const shown = all.slice(-MAX_MARKS);
+    const key = `${axesKey}|${all.length}|${shown.map((m) => `${m.step}:${m.knob}:${m.value}`).join(',')}`;
+    if (key === marksKey) return;
+    marksKey = key;
+    markLines.replaceChildren();
+    markButtons = [];
+    const buttons = [];
+    // Several changes at one step share a line and a button.
+    const byStep = new Map();
+    for (const m of shown) {
+      const list = byStep.get(m.step) ?? [];
+      list.push(m);
+      byStep.set(m.step, list);
+    }
+    for (const [step, list] of byStep) {
+      const px = scale.x(step);
+      markLines.append(s('line', { class: list.some((m) => m.kind === 'reset') ? 'pg-mark-line pg-mark-reset' : 'pg-mark-line', x1: px, x2: px, y1: M.top, y2: height - M.bottom }));
+      const text = `step ${count(step)}: ${list.map((m) => m.label ?? markLabel(m)).join('; ')}`;
+      const b = h('button', { type: 'button', class: 'pg-mark', 'aria-label': `Change at ${text}`, 'data-step': step, 'data-label': text });
+      b.style.transform = `translate(${(px - 6).toFixed(1)}px, 0)`;
+      const show = () => showTip(text, px, M.top);
+      b.addEventListener('pointerenter', show);
+      b.addEventListener('focus', show);
+      b.addEventListener('pointerleave', hideTip);
+      b.addEventListener('blur', hideTip);
+      buttons.push(b);
+      markButtons.push({ step, text });
+    }
+    markBox.replaceChildren(...buttons);
+  }
+
+  function showTip(text, cx, cy) {
+    tip.hidden = false;
+    setText(tip, text);
+    const tw = tip.offsetWidth;
+    const left = Math.min(width - tw - 4, Math.max(4, cx - tw / 2));
+    tip.style.transform = `translate(${left}px, ${Math.max(0, cy - 38)}px)`;
+  }
+  function hideTip() {
+    if (hovering === null) tip.hidden = true;
   }
 
   // Hover (or touch) to read a point: the nearest drawn step to the pointer.
   let hovering = null;
   function showHover(px) {
     if (!scale || !pts.length) return hideHover();
-    const k = ((px - M.left) / (width - M.left - M.right)) * scale.xMax;
+    const cxOf = (p) => scale.x(p[0]);
     let lo = 0;
     let hi = pts.length - 1;
     while (hi - lo > 1) {
       const mid = (lo + hi) >> 1;
-      if (pts[mid][0] < k) lo = mid;
+      if (cxOf(pts[mid]) < px) lo = mid;
       else hi = mid;
     }
-    const p = Math.abs(pts[lo][0] - k) <= Math.abs(pts[hi][0] - k) ? pts[lo] : pts[hi];
+    const p = Math.abs(cxOf(pts[lo]) - px) <= Math.abs(cxOf(pts[hi]) - px) ? pts[lo] : pts[hi];
     const cx = scale.x(p[0]);
     const cy = scale.y(p[1]);
     setAttr(hoverLine, 'x1', cx);
     setAttr(hoverLine, 'x2', cx);
     setAttr(hoverLine, 'y1', M.top);
     setAttr(hoverLine, 'y2', height - M.bottom);
+    setAttr(stripHover, 'x1', cx);
+    setAttr(stripHover, 'x2', cx);
+    setAttr(stripHover, 'y1', 0);
+    setAttr(stripHover, 'y2', stripHeight || 64);
     setAttr(hoverDot, 'cx', cx);
     setAttr(hoverDot, 'cy', cy);
     hover.setAttribute('visibility', 'visible');
-    tip.hidden = false;
-    setText(tip, `step ${count(p[0])}  \u00b7  J = ${fixed(p[1], 4)}`);
-    const tw = tip.offsetWidth;
-    const left = Math.min(width - tw - 4, Math.max(4, cx - tw / 2));
-    tip.style.transform = `translate(${left}px, ${Math.max(0, cy - 38)}px)`;
+    stripHover.setAttribute('visibility', 'visible');
+    const al = typeof p[2] === 'number' ? `  \u00b7  alignment ${fixed(p[2], 2)}` : '';
+    showTip(`step ${count(p[0])}  \u00b7  J = ${fixed(p[1], 4)}${al}`, cx, cy);
   }
   function hideHover() {
     hovering = null;
     hover.setAttribute('visibility', 'hidden');
+    stripHover.setAttribute('visibility', 'hidden');
     tip.hidden = true;
   }
-  hit.addEventListener('pointermove', (e) => {
-    const r = svg.getBoundingClientRect();
-    hovering = e.clientX - r.left;
-    showHover(hovering);
-  });
-  hit.addEventListener('pointerleave', hideHover);
+  for (const [target, box] of [
+    [hit, svg],
+    [stripHit, strip],
+  ]) {
+    target.addEventListener('pointermove', (e) => {
+      hovering = e.clientX - box.getBoundingClientRect().left;
+      showHover(hovering);
+    });
+    target.addEventListener('pointerleave', hideHover);
+  }
 
   return {
     el,
     update,
+    /** The SVGs drawn (the curve, then the alignment strip), for an image of them. */
+    svgs: () => [svg, strip],
+    /** The marks drawn: `[{step, text}]`, oldest first. */
+    marks: () => markButtons.slice(),
     destroy() {
       ro?.disconnect();
     },

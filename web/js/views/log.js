@@ -1,4 +1,7 @@
-// The event log: newest first, appended from the events each snapshot has not shown yet.
+// The event log: newest first, appended from the events each snapshot has not shown yet. An
+// event the core marks `merges` (the same setting changed again at the same step: one slider
+// drag or key-repeat) replaces the line it follows, so one drag is one line, as it is one
+// change of the run's description and its link.
 
 import { h } from '../dom.js';
 import { count } from '../format.js';
@@ -18,10 +21,16 @@ export function createLog() {
     empty,
   );
 
-  function add({ step, kind, message }) {
+  function add({ step, kind, message, setting = null, merges = false }) {
+    const key = kind === 'changed' && setting ? `${step}|${setting}` : null;
+    const top = list.firstElementChild;
+    if (merges && key && top?.dataset.merge === key) {
+      top.querySelector('.pg-ev-msg').textContent = message;
+      return;
+    }
     const li = h(
       'li',
-      { class: `pg-ev pg-ev-${kind}`, 'data-kind': kind },
+      { class: `pg-ev pg-ev-${kind}`, 'data-kind': kind, 'data-merge': key },
       h('span', { class: 'pg-ev-icon', 'aria-hidden': 'true' }, ICON[kind] ?? '\u2022'),
       h('span', { class: 'pg-ev-step' }, `step ${count(step)}`),
       h('span', { class: 'pg-ev-msg' }, message),
