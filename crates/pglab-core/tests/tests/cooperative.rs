@@ -276,7 +276,7 @@ fn a_refused_sliced_step_leaves_everything_as_before_it() {
     // The generator too: with a small step, both draw the same episodes from here on.
     let (mut a, mut b) = (sim, before);
     for s in [&mut a, &mut b] {
-        s.set(Change::Alpha(1e-6)).unwrap();
+        s.set(Change::Alpha(0.1)).unwrap();
     }
     assert_eq!(a.step().unwrap().estimate, b.step().unwrap().estimate);
 }

@@ -383,7 +383,7 @@ fn a_refused_step_leaves_theta_return_generator_and_log_as_they_were() {
     // The generator too: with a small step, both draw the same episodes from here on.
     let (mut a, mut b) = (sim, before);
     for s in [&mut a, &mut b] {
-        s.set(Change::Alpha(1e-6)).unwrap();
+        s.set(Change::Alpha(0.1)).unwrap();
     }
     let (ra, rb) = (a.step().unwrap(), b.step().unwrap());
     assert_eq!(ra.estimate, rb.estimate);
