@@ -304,8 +304,12 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   }
 
   /** The preset's option, its title followed by "(modified)" when the run departs from it. */
+  let presetKey = '';
   function showPreset(view) {
     const want = view.preset ?? '';
+    const key = `${want}|${view.world}|${view.features}|${JSON.stringify(view.settings)}`;
+    if (key === presetKey) return;
+    presetKey = key;
     if (preset.value !== want) preset.value = want;
     const p = view.preset ? core.preset(view.preset) : null;
     const modified = p !== null && departs(p, view);
@@ -323,10 +327,9 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     const full = String(view.settings[IN_TOOLBAR] ?? '');
     setText(seed, shortSeed(full));
     setAttr(seed, 'title', full);
-    seed.dataset.seed = full;
     const seedIdle = seedKnob ? idleNote(seedKnob, view) : null;
     // New sample draws a new seed for the episodes: only where episodes are sampled.
-    if (!minimal) sample.hidden = seedIdle !== null;
+    if (!minimal && sample.hidden !== (seedIdle !== null)) sample.hidden = seedIdle !== null;
     if (seedNote) {
       seedNote.classList.toggle('pg-idle', seedIdle !== null);
       setAttr(seedNote, 'title', seedIdle ? `${seedKnob.help} ${seedIdle}` : seedKnob.help);
@@ -339,10 +342,14 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       const note = idleNote(c.knob, view);
       // A knob that does nothing now is disabled, its reason beside it (and in its title,
       // shown on hover even though a disabled control takes no focus).
-      c.idle = note !== null;
-      c.el.disabled = busy || c.idle;
-      setAttr(c.wrap, 'title', note ? `${c.knob.help} ${note}` : c.knob.help);
-      c.wrap.dataset.reason = note ?? '';
+      // Written only when it changes: render runs every frame.
+      if (c.note !== note) {
+        c.note = note;
+        c.idle = note !== null;
+        setAttr(c.wrap, 'title', note ? `${c.knob.help} ${note}` : c.knob.help);
+        setAttr(c.wrap, 'data-reason', note ?? '');
+      }
+      if (c.el.disabled !== (busy || c.idle)) c.el.disabled = busy || c.idle;
       // A box of several knobs is idle when any of them is (they matter together).
       if (!idleBoxes.has(c.box) || note !== null) idleBoxes.set(c.box, note);
       if (c.box === c.wrap) setText(c.helpText, note ?? c.knob.help);

@@ -84,12 +84,14 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   // The alignment strip: -1 to 1, the zero line, the area below zero shaded.
   const strip = s('svg', { class: 'pg-strip-svg', role: 'img', 'aria-label': 'Alignment per step; below zero the step went downhill' });
   const stripAxis = s('g', { class: 'pg-axis pg-axis-y' });
+  // Below zero, tinted: a step there went downhill.
+  const belowBand = s('rect', { class: 'pg-below-band' });
   const stripTitle = s('text', { class: 'pg-axis-title', 'text-anchor': 'middle' }, 'alignment');
   const below = s('path', { class: 'pg-downhill' });
   const stripLine = s('path', { class: 'pg-align-line' });
   const stripHover = s('line', { class: 'pg-hover-line', visibility: 'hidden' });
   const stripHit = s('rect', { class: 'pg-hit' });
-  strip.append(stripAxis, stripTitle, below, stripLine, stripHover, stripHit);
+  strip.append(belowBand, stripAxis, stripTitle, below, stripLine, stripHover, stripHit);
 
   const tip = h('div', { class: 'pg-tip', hidden: true, 'aria-hidden': 'true' });
   const markBox = h('div', { class: 'pg-marks' });
@@ -203,25 +205,48 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
     }
 
     if (pts.length) {
+      // One pass over pixel columns: more points than columns draw nothing more, so each
+      // column gets the curve's last J there and the alignment's range (its lowest value
+      // shades the area below zero), which keeps a frame's work bounded by the width.
       let d = '';
       let a = '';
       let b = '';
       const zero = sy(0).toFixed(1);
+      let col = null; // {x, j, lo, hi} of the column being gathered
       let open = false;
-      for (let i = 0; i < pts.length; i++) {
-        const px = x(pts[i][0]).toFixed(1);
-        d += `${i ? 'L' : 'M'}${px} ${y(pts[i][1]).toFixed(1)}`;
-        const al = pts[i][2];
-        if (typeof al === 'number') {
-          a += `${open ? 'L' : 'M'}${px} ${sy(al).toFixed(1)}`;
-          b += `${open ? 'L' : `M${px} ${zero}L`}${px} ${sy(Math.min(al, 0)).toFixed(1)}`;
+      let lastX = '';
+      const flush = () => {
+        const px = col.x.toFixed(1);
+        d += `${d ? 'L' : 'M'}${px} ${y(col.j).toFixed(1)}`;
+        if (col.lo !== null) {
+          const top = sy(col.hi).toFixed(1);
+          a += `${open ? 'L' : 'M'}${px} ${top}`;
+          if (col.lo !== col.hi) a += `L${px} ${sy(col.lo).toFixed(1)}`;
+          b += col.lo < 0 ? `${open ? 'L' : `M${px} ${zero}L`}${px} ${sy(col.lo).toFixed(1)}` : `${open ? 'L' : 'M'}${px} ${zero}`;
           open = true;
+          lastX = px;
         } else if (open) {
-          b += `L${x(pts[i - 1][0]).toFixed(1)} ${zero}Z`;
+          b += `L${lastX} ${zero}Z`;
           open = false;
         }
+      };
+      for (let i = 0; i < pts.length; i++) {
+        const p = pts[i];
+        const px = x(p[0]);
+        const al = typeof p[2] === 'number' ? p[2] : null;
+        if (col && Math.round(px) === Math.round(col.x) && i < pts.length - 1) {
+          col.j = p[1];
+          if (al !== null) {
+            col.lo = col.lo === null ? al : Math.min(col.lo, al);
+            col.hi = col.hi === null ? al : Math.max(col.hi, al);
+          }
+          continue;
+        }
+        if (col) flush();
+        col = { x: px, j: p[1], lo: al, hi: al };
       }
-      if (open) b += `L${x(lastAligned(pts)).toFixed(1)} ${zero}Z`;
+      flush();
+      if (open) b += `L${lastX} ${zero}Z`;
       line.setAttribute('d', d);
       stripLine.setAttribute('d', a);
       below.setAttribute('d', b);
@@ -240,11 +265,6 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
     }
     drawMarks(view, opts.extraMarks ?? []);
     if (hovering !== null) showHover(hovering);
-  }
-
-  function lastAligned(list) {
-    for (let i = list.length - 1; i >= 0; i--) if (typeof list[i][2] === 'number') return list[i][0];
-    return list[0][0];
   }
 
   function drawAxes(axis, y, yLo, yHi, optimal, sh) {
@@ -288,6 +308,10 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
         s('text', { x: M.left - 7, y: scale.sy(v) + 4, 'text-anchor': 'end' }, fixed(v, 0)),
       );
     }
+    setAttr(belowBand, 'x', M.left);
+    setAttr(belowBand, 'width', width - M.left - M.right);
+    setAttr(belowBand, 'y', scale.sy(0));
+    setAttr(belowBand, 'height', scale.sy(-1) - scale.sy(0));
     setAttr(stripTitle, 'transform', `translate(13 ${(sh / 2).toFixed(1)}) rotate(-90)`);
     setText(stripTitle, sh >= 70 ? 'alignment' : 'cos');
   }
