@@ -277,7 +277,7 @@ describe('controls that tell the truth', () => {
     const after = await story.textContent();
     assert.notEqual(after, before);
     assert.match(after, /natural gradient/);
-    assert.match(after, /departs from \u201cSampled returns \(REINFORCE\)\u201d: Critic: Natural gradient/);
+    assert.match(after, /departs from the preset: Critic: Natural gradient/);
     const play = sim.locator('.pg-play');
     const w0 = (await play.boundingBox()).width;
     await play.click();

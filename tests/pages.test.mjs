@@ -310,7 +310,7 @@ describe('permalinks', () => {
     const text = await notice.textContent();
     for (const bit of [
       'ignored preset=no-such',
-      'ignored alpha=abc: alpha must be a number greater than 0',
+      'ignored alpha=abc: alpha must be a number from 0.1 to 1000',
       'ignored k=0',
       'ignored seed=-4',
       'ignored baseline=maybe: baseline must be on or off',

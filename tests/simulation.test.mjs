@@ -309,7 +309,7 @@ describe('the simulation page', () => {
     await page.locator('.pg-hit').scrollIntoViewIfNeeded();
     const plot = await page.locator('.pg-hit').boundingBox();
     await page.mouse.move(plot.x + plot.width * 0.3, plot.y + plot.height / 2);
-    assert.match(await page.locator('.pg-tip').textContent(), /^step \d+ {2}\u00b7 {2}J = \u2212?\d\.\d{4}$/);
+    assert.match(await page.locator('.pg-tip').textContent(), /^step \d+ {2}\u00b7 {2}J = \u2212?\d\.\d{4} {2}\u00b7 {2}alignment \u2212?\d\.\d{2}$/);
     assert.equal(await page.locator('.pg-opt-label').textContent(), 'optimal J* = 0.478');
     assert.match(await page.locator('.pg-readouts .pg-sub').first().textContent(), /^\d+\.\d% of optimal$/);
     // The compatible critic moves identically (Theorem 2).

@@ -541,7 +541,7 @@ export class SimulationWidget {
     const critic = view.settings.critic !== p.settings.critic;
     if (critic) changed.unshift(`${c.label('critic')}: ${c.choiceLabel('critic', view.settings.critic)}`);
     const lead = critic ? describe : p.story;
-    return changed.length ? `${lead} This run departs from \u201c${p.title}\u201d: ${changed.join('; ')}.` : lead;
+    return changed.length ? `${lead} This run departs from the preset: ${changed.join('; ')}.` : lead;
   }
 
   /**

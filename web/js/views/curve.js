@@ -90,7 +90,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   const below = s('path', { class: 'pg-downhill' });
   const stripLine = s('path', { class: 'pg-align-line' });
   const stripHover = s('line', { class: 'pg-hover-line', visibility: 'hidden' });
-  const stripHit = s('rect', { class: 'pg-hit' });
+  const stripHit = s('rect', { class: 'pg-strip-hit' });
   strip.append(belowBand, stripAxis, stripTitle, below, stripLine, stripHover, stripHit);
 
   const tip = h('div', { class: 'pg-tip', hidden: true, 'aria-hidden': 'true' });
