@@ -74,6 +74,8 @@ impl Critic {
             Critic::Unweighted => "The compatible features fit with weights d(s) / 4 instead of d(s) \u{3c0}(a|s). The step is biased: the weighting is part of Theorem 2.",
             Critic::Natural => "The compatible critic's weights w = F\u{207a} g* taken as the step: the natural gradient. It climbs, though its alignment with g* is below 1.",
             Critic::Sampled => "REINFORCE: K sampled episodes per step, with or without the value baseline. Unbiased but noisy; the baseline removes most of the noise, and some steps go downhill.",
+            Critic::SampledCompatible => "An actor-critic: a compatible critic regressed on K sampled episodes' returns, then the policy gradient with its values over every action of the visited states. Noisy like REINFORCE, with the critic's error beside it.",
+            Critic::SampledNatural => "An actor-critic whose step is the sampled compatible critic's weights w: a natural gradient from samples alone, noisy, its alignment with g* below 1.",
         }
     }
 

@@ -408,13 +408,13 @@ fn a_replay_in_slices_mixes_with_whole_step_chunks_and_edits_due_at_the_start() 
 
 #[test]
 fn a_refused_step_in_a_sliced_replay_keeps_the_steps_before_it() {
-    // The corridor at alpha 1e6 (as above): some step of a 50-step replay is refused.
+    // The corridor at alpha 1000 (as above): some step of a 50-step replay is refused.
     let mut recipe = Recipe::fresh(None);
     recipe.world = World::corridor().spec().clone();
     recipe.features = FeatureSet::Aliased;
     recipe.start = Settings {
         critic: Critic::Sampled,
-        alpha: 1e6,
+        alpha: 1e3,
         episodes: 3,
         seed: 5,
         ..Settings::default()
