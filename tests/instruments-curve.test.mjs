@@ -240,7 +240,7 @@ describe('the curve and the alignment history', () => {
 describe('controls that tell the truth', () => {
   test('knobs that do nothing are disabled with their reason; New sample only where sampling happens', async () => {
     const sim = await open('/');
-    const reason = /Used only when Critic is \u201cSampled returns \(REINFORCE\)\u201d\./;
+    const reason = /Used only when Critic is \u201cSampled returns \(REINFORCE\)\u201d/;
     for (const name of ['Value baseline', 'Episodes', 'Episode cut']) {
       const c = control(sim, name);
       assert.equal(await c.isDisabled(), true, name);

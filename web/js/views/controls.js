@@ -352,7 +352,9 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       if (c.el.disabled !== (busy || c.idle)) c.el.disabled = busy || c.idle;
       // A box of several knobs is idle when any of them is (they matter together).
       if (!idleBoxes.has(c.box) || note !== null) idleBoxes.set(c.box, note);
-      if (c.box === c.wrap) setText(c.helpText, note ?? c.knob.help);
+      // Its own help says its own reason (for a knob in a box, the hidden part of its
+      // description, beside the box's note).
+      setText(c.helpText, note ?? c.knob.help);
     }
     for (const [box, note] of idleBoxes) {
       box.classList.toggle('pg-idle', note !== null);
