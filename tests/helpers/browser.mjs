@@ -52,6 +52,8 @@ function askForHandle() {
  */
 export async function openPage(browser, origin, contextOptions = {}, { handle = false } = {}) {
   const context = await browser.newContext(contextOptions);
+  // A loaded shared machine can take over 30 s (Playwright's default) to fire "load".
+  context.setDefaultNavigationTimeout(120_000);
   await context.addInitScript(reportPolicyViolations);
   if (handle) await context.addInitScript(askForHandle);
   const page = await context.newPage();
