@@ -7,14 +7,7 @@ use pglab_core as core;
 use core::json::Value as J;
 use core::Edit;
 
-fn obj(fields: Vec<(&str, J)>) -> J {
-    J::Object(
-        fields
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), v))
-            .collect(),
-    )
-}
+use crate::view::obj;
 
 /// `downhill` (steps since the last reset whose alignment was below 0), `recorded` (steps
 /// since the last reset, every one, though the curve keeps a decimated few) and `marks`

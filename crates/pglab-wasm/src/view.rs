@@ -14,7 +14,8 @@ pub(crate) fn to_js(value: &J) -> Result<JsValue, JsError> {
         .map_err(|_| JsError::new("could not build the view model"))
 }
 
-fn obj(fields: Vec<(&str, J)>) -> J {
+/// A JSON object from (key, value) pairs.
+pub(crate) fn obj(fields: Vec<(&str, J)>) -> J {
     J::Object(
         fields
             .into_iter()
