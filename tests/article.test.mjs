@@ -474,6 +474,40 @@ test('the figures the article cites are what the core computes', () => {
   near((al[49] + al[50]) / 2, 0.28, 0.005, 'actor-critic median alignment, steps 0-99');
   assert.equal(firstAt(ac, 0.99), 78);
   assert.equal(firstAt(cli('--preset', 'actor-critic-natural', '--steps', '300'), 0.99), 30);
+
+  // The motivation: SARSA on the aliased corridor holds -84.3 (mostly right), its policy
+  // changes 156 times in 3,000 episodes among J = -84.3, -162.2 and -240, while the class
+  // optimum (closed form: right with 2 - sqrt 2) is -11.66.
+  cites('after 3,000 episodes its $J$ is $-84.3$');
+  cites('its policy changes 156 times, and $J$ jumps between $-84.3$, $-162.2$ and $-240$');
+  cites('Going mostly right gives $J = -84.3$ and going mostly left gives $-240$');
+  const vm = cli('--preset', 'value-methods', '--steps', '3000');
+  assert.equal(vm.length, 3000);
+  assert.equal(vm.at(-1).return.toFixed(1), '-84.3');
+  assert.equal(vm.filter((r, k) => k > 0 && r.return !== vm[k - 1].return).length, 156);
+  const held = [...new Set(vm.slice(1).map((r) => r.return.toFixed(1)))].sort();
+  assert.deepEqual(held, ['-162.2', '-240.0', '-84.3']);
+  // Closed form of the corridor (right goes left in the second cell): mostly right and mostly
+  // left at epsilon = 0.1, and the class optimum.
+  const corridorJ = (pr, pl) => {
+    const st = 1 - pr - pl;
+    // V0 = -1 + pr V1 + (pl + st) V0;  V1 = -1 + pr V0 + pl V2 + st V1;  V2 = -1 + pl V1 + st V2
+    const a = [[pr, -pr, 0], [-pr, 1 - st, -pl], [0, -pl, 1 - st]];
+    const b = [-1, -1, -1];
+    for (let i = 0; i < 3; i++) for (let j = i + 1; j < 3; j++) {
+      const f = a[j][i] / a[i][i];
+      for (let k = i; k < 3; k++) a[j][k] -= f * a[i][k];
+      b[j] -= f * b[i];
+    }
+    const v = [0, 0, 0];
+    for (let i = 2; i >= 0; i--) v[i] = (b[i] - a[i].slice(i + 1).reduce((s, x, k) => s + x * v[i + 1 + k], 0)) / a[i][i];
+    return v[0];
+  };
+  assert.equal(corridorJ(0.925, 0.025).toFixed(1), '-84.3');
+  assert.equal(corridorJ(0.025, 0.925).toFixed(1), '-240.0');
+  const pOpt = 2 - Math.SQRT2;
+  assert.equal(corridorJ(pOpt, 1 - pOpt).toFixed(2), '-11.66');
+  cites('has $J = -11.66$');
 });
 
 test('assets are copied and linked, and a second run changes nothing', () => {

@@ -26,6 +26,7 @@ const PRESETS = [
   'unweighted-critic',
   'actor-critic',
   'actor-critic-natural',
+  'value-methods',
 ];
 
 /** theta_N and J(theta_N) from the native binary: `--trace` prints theta_k at step k. */

@@ -26,6 +26,7 @@ const TITLES = {
   'unweighted-critic': 'Compatible features, wrong weights',
   'actor-critic': 'Actor-critic from samples',
   'actor-critic-natural': 'Natural actor-critic from samples',
+  'value-methods': 'Value methods chase a deterministic policy',
 };
 
 const suite = browserSuite();
@@ -110,6 +111,13 @@ describe('the simulation page', () => {
       'sampled',
       'sampled-compatible',
       'sampled-natural',
+      'sarsa',
+      'q-learning',
+    ]);
+    // The value-based learners sit apart from the policy-gradient estimators.
+    assert.deepEqual(await control(page, 'Critic').locator('optgroup').evaluateAll((gs) => gs.map((g) => [g.label, g.children.length])), [
+      ['Policy-gradient estimators', 8],
+      ['Value-based learners (no policy gradient)', 2],
     ]);
     assert.deepEqual(await control(page, 'Step sizes').locator('option').evaluateAll((os) => os.map((o) => o.value)), ['constant', 'shrinking']);
     // Before any step: J of the uniform policy (SPEC 1), no alignment or critic error yet.

@@ -13,7 +13,7 @@ const STORE_KEY = 'pglab.article.level';
 const PRESETS = [
   'true-gradient', 'compatible-critic', 'incompatible-critic', 'reinforce',
   'few-features', 'natural-gradient', 'stochastic-optimum', 'shrinking-steps', 'unweighted-critic',
-  'actor-critic', 'actor-critic-natural',
+  'actor-critic', 'actor-critic-natural', 'value-methods',
 ];
 const CRITICS = ['true', 'compatible', 'incompatible', 'sampled'];
 

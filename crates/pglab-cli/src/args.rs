@@ -177,17 +177,12 @@ pub struct RunArgs {
     #[arg(long, value_name = "on|off", help = knob_help(Knob::DiscountScore), allow_hyphen_values = true)]
     pub discount_score: Option<String>,
     /// Instead of a policy gradient, a value-based learner: sarsa or q-learning (epsilon-greedy
-    /// in linear action values w . phi(s, a)); --alpha is its TD step size (default 0.1), a
-    /// step one episode, and each line's return the exact J of its epsilon-greedy policy.
-    #[arg(long, value_name = "L", conflicts_with_all = ["recipe", "link", "preset", "critic", "critic_features", "baseline", "schedule", "tau", "episodes", "discount_score"], allow_hyphen_values = true)]
+    /// in linear action values w . phi(s, a)); the same as --critic sarsa|q-learning with the
+    /// learner's step size 0.1 unless --alpha says. A step is one episode of TD updates, and
+    /// each line's return the exact J of the epsilon-greedy policy it was drawn from.
+    #[arg(long, value_name = "L", conflicts_with_all = ["critic"], allow_hyphen_values = true)]
     pub learner: Option<String>,
-    /// The learner's exploration rate, 0 to 1 (default 0.1).
-    #[arg(
-        long,
-        value_name = "E",
-        requires = "learner",
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "E", help = knob_help(Knob::Epsilon), allow_hyphen_values = true)]
     pub epsilon: Option<String>,
     /// Also print theta, grad (g*), estimate (g_hat) and policy (pi) per step.
     #[arg(long)]

@@ -6,10 +6,12 @@ use std::io::Write;
 use pglab_core::critic::Basis;
 use pglab_core::estimators::estimate;
 use pglab_core::export::{csv_row, CSV_HEADER};
-use pglab_core::learners::{epsilon_greedy, learn_episode, Learner, LearnerOptions};
+use pglab_core::learners::Learner;
 use pglab_core::recipe::MAX_REPLAY_STEPS;
 use pglab_core::rng::{generator, normal_theta};
+use pglab_core::settings::Change;
 use pglab_core::settings::LIVE_KNOBS;
+use pglab_core::Critic;
 use pglab_core::{
     evaluate, optimal_return, policy_gradient, preset, CriticBasis, Features, Knob, Oracle, Policy,
     Recipe, Settings, Simulation, World, WorldSpec,
@@ -57,11 +59,12 @@ fn flag_of(knob: Knob) -> &'static str {
         Knob::Horizon => "--horizon",
         Knob::Seed => "--seed",
         Knob::DiscountScore => "--discount-score",
+        Knob::Epsilon => "--epsilon",
     }
 }
 
 /// The knob flags of `run` with what was given, in the knob table's order.
-fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 10] {
+fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 11] {
     [
         (Knob::Critic, args.critic.as_deref()),
         (Knob::CriticFeatures, args.critic_features.as_deref()),
@@ -73,6 +76,7 @@ fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 10] {
         (Knob::Horizon, args.horizon.as_deref()),
         (Knob::Seed, args.seed.as_deref()),
         (Knob::DiscountScore, args.discount_score.as_deref()),
+        (Knob::Epsilon, args.epsilon.as_deref()),
     ]
 }
 
@@ -100,6 +104,14 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
     }
     if let Some(f) = input::features("--features", args.features.as_deref())? {
         recipe.features = f;
+    }
+    if let Some(name) = args.learner.as_deref() {
+        // `--learner L` is `--critic L` for the value-based learners, with their own default
+        // step size (the gradient's 20 makes TD diverge).
+        let learner = Learner::from_name(name).map_err(|e| usage("--learner", e))?;
+        let critic = Critic::from_name(learner.name()).map_err(|e| usage("--learner", e))?;
+        recipe.start.apply(Change::Critic(critic));
+        recipe.start.apply(Change::Alpha(LEARNER_ALPHA));
     }
     for (knob, text) in knob_flags(args) {
         if let Some(change) = input::knob(flag_of(knob), knob, text)? {
@@ -139,10 +151,6 @@ fn read_link(link: &str) -> Result<Recipe, Failure> {
 /// Replay `recipe` step by step from its start, its timed edits applied at their steps, one
 /// line per step; then `extra` more steps.
 fn run_steps(args: RunArgs, out: Out<'_>) -> Result<(), Failure> {
-    if let Some(name) = args.learner.as_deref() {
-        let learner = Learner::from_name(name).map_err(|e| usage("--learner", e))?;
-        return run_learner(learner, &args, out);
-    }
     let (recipe, extra) = run_recipe(&args)?;
     let flag = if args.recipe.is_some() {
         "--recipe"
@@ -266,74 +274,5 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `run --learner`: episodes of SARSA or Q-learning from w = 0, one line per episode with the
-/// exact J of the epsilon-greedy policy the episode was drawn from.
-fn run_learner(learner: Learner, args: &RunArgs, out: Out<'_>) -> Result<(), Failure> {
-    let spec = input::world("--world", args.world.as_deref())?.unwrap_or_else(WorldSpec::classic);
-    let world = World::new(spec).map_err(|e| usage("--world", e))?;
-    let set = input::features("--features", args.features.as_deref())?
-        .unwrap_or(pglab_core::FeatureSet::Tabular);
-    let features = Features::new(set, &world);
-    let mut settings = Settings {
-        alpha: LEARNER_ALPHA,
-        ..Settings::default()
-    };
-    for (knob, text) in [
-        (Knob::Alpha, args.alpha.as_deref()),
-        (Knob::Horizon, args.horizon.as_deref()),
-        (Knob::Seed, args.seed.as_deref()),
-    ] {
-        if let Some(change) = input::knob(flag_of(knob), knob, text)? {
-            settings.apply(change);
-        }
-    }
-    let epsilon = match args.epsilon.as_deref() {
-        None => LEARNER_EPSILON,
-        Some(t) => pglab_core::settings::parse_decimal(t)
-            .filter(|e| (0.0..=1.0).contains(e))
-            .ok_or_else(|| {
-                usage(
-                    "--epsilon",
-                    format!(
-                        "expected a number from 0 to 1, got '{}'",
-                        pglab_core::json::clip(t)
-                    ),
-                )
-            })?,
-    };
-    let steps = match args.steps.as_deref() {
-        Some(t) => input::whole("--steps", t, 0)?,
-        None => DEFAULT_STEPS,
-    };
-    let opts = LearnerOptions {
-        alpha: settings.alpha,
-        epsilon,
-        horizon: settings.horizon,
-    };
-    let mut w = vec![0.0; features.dim()];
-    let mut rng = pglab_core::rng::generator(settings.seed);
-    for k in 0..steps {
-        let policy = epsilon_greedy(&world, &features, &w, epsilon);
-        let eval = evaluate(&world, &policy)
-            .map_err(|e| Failure::Stopped(format!("step {k}: the policy's solve failed: {e}")))?;
-        let theta = w.clone();
-        let transitions = learn_episode(learner, &world, &features, &mut w, opts, &mut rng)
-            .map_err(|e| Failure::Stopped(format!("step {k} was refused: {e}")))?;
-        let line_text = json::learner_line(
-            k,
-            eval.j,
-            learner,
-            epsilon,
-            opts.alpha,
-            transitions,
-            args.trace.then_some((&theta, policy.probs(), &world, set)),
-        );
-        line(out, &line_text)?;
-    }
-    Ok(())
-}
-
 /// The learner's TD step size unless --alpha says (the gradient's default, 20, diverges).
 const LEARNER_ALPHA: f64 = 0.1;
-/// The learner's exploration rate unless --epsilon says.
-const LEARNER_EPSILON: f64 = 0.1;

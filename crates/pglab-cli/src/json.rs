@@ -53,7 +53,11 @@ pub fn step_line(report: &StepReport, world: &World, set: FeatureSet, trace: boo
         ("step".to_string(), Value::Number(r.step as f64)),
         ("return".to_string(), num(r.ret)),
         ("alignment".to_string(), opt(r.alignment)),
-        ("grad_norm".to_string(), num(r.grad_norm)),
+        // A learner's epsilon-greedy policy has no gradient in theta: g* is undefined.
+        (
+            "grad_norm".to_string(),
+            opt(r.critic.learner().is_none().then_some(r.grad_norm)),
+        ),
         ("critic".to_string(), Value::String(r.critic.name().into())),
         ("critic_error".to_string(), opt(r.critic_error)),
         ("step_size".to_string(), num(r.step_size)),
@@ -63,37 +67,6 @@ pub fn step_line(report: &StepReport, world: &World, set: FeatureSet, trace: boo
         fields.push(("grad".into(), layout(&report.grad, set)));
         fields.push(("estimate".into(), layout(&report.estimate, set)));
         fields.push(("policy".into(), policy(&report.policy, world)));
-    }
-    pglab_core::json::write(&Value::Object(fields))
-}
-
-/// One line of `run --learner`: the run-line fields that mean something for a value-based
-/// learner (no gradient: alignment, grad_norm and critic_error are null), with `--trace` its
-/// weights w (as theta) and epsilon-greedy policy.
-pub fn learner_line(
-    step: u64,
-    ret: f64,
-    learner: pglab_core::learners::Learner,
-    epsilon: f64,
-    alpha: f64,
-    transitions: usize,
-    trace: Option<(&[f64], &[f64], &World, FeatureSet)>,
-) -> String {
-    let mut fields = vec![
-        ("step".to_string(), Value::Number(step as f64)),
-        ("return".to_string(), num(ret)),
-        ("alignment".to_string(), Value::Null),
-        ("grad_norm".to_string(), Value::Null),
-        ("critic".to_string(), Value::Null),
-        ("critic_error".to_string(), Value::Null),
-        ("step_size".to_string(), num(alpha)),
-        ("learner".to_string(), Value::String(learner.name().into())),
-        ("epsilon".to_string(), num(epsilon)),
-        ("transitions".to_string(), Value::Number(transitions as f64)),
-    ];
-    if let Some((w, probs, world, set)) = trace {
-        fields.push(("theta".into(), layout(w, set)));
-        fields.push(("policy".into(), policy(probs, world)));
     }
     pglab_core::json::write(&Value::Object(fields))
 }

@@ -293,9 +293,10 @@ fn a_learner_run_prints_the_exact_return_of_its_epsilon_greedy_policy() {
         assert!((f(&rows[0]["return"]) - UNIFORM_CLASSIC).abs() < 5e-8);
         for (k, r) in rows.iter().enumerate() {
             assert_eq!(r["step"], k);
-            assert_eq!(r["learner"], learner);
-            assert_eq!(r["epsilon"], 0.1);
-            assert!(r["alignment"].is_null() && r["critic"].is_null());
+            assert_eq!(r["critic"], learner);
+            assert_eq!(r["step_size"], 0.1, "the learner's own default step size");
+            // No gradient: an epsilon-greedy policy is not a differentiable function of w.
+            assert!(r["alignment"].is_null() && r["grad_norm"].is_null());
             // Each live cell's row is epsilon-greedy: 0.025 or above on every move, summing
             // to 1 (the goal and the trap print zeros).
             let pi = grid(&r["policy"], 25);

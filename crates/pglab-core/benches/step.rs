@@ -5,6 +5,10 @@
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use pglab_core::{evaluate, Change, Critic, FeatureSet, Features, Policy, Simulation, World};
 
+#[path = "../examples/bench_worlds/mod.rs"]
+#[allow(dead_code)]
+mod bench_worlds;
+
 /// A mid-run state (20 steps of the true gradient), so every estimator sees a typical policy.
 fn mid_run(preset: &str, features: FeatureSet, critic: Critic) -> Simulation {
     let mut r = pglab_core::Recipe::fresh(Some(pglab_core::preset(preset).unwrap()));
@@ -15,7 +19,40 @@ fn mid_run(preset: &str, features: FeatureSet, critic: Critic) -> Simulation {
     sim.run(20).unwrap();
     sim.set(Change::Critic(critic)).unwrap();
     sim.set(Change::Episodes(1)).unwrap();
+    if critic.learner().is_some() {
+        // A TD step size (alpha = 5 makes the action values diverge).
+        sim.set(Change::Alpha(0.1)).unwrap();
+    }
     sim
+}
+
+/// The paper's motivation at size: a learner's step (one epsilon-greedy TD episode and the
+/// exact solve of its new policy) and the sampled actor-critic's (K = 16 episodes), on the
+/// classic world and a 20 x 20 maze, tabular features, after 20 steps of their own.
+fn learners(c: &mut Criterion) {
+    for (name, world) in [
+        ("classic", World::classic()),
+        ("maze 20x20", bench_worlds::maze(20, 20)),
+    ] {
+        for (critic, alpha, k) in [
+            (Critic::Sarsa, 0.1, 1),
+            (Critic::QLearning, 0.1, 1),
+            (Critic::SampledCompatible, 5.0, 16),
+        ] {
+            let settings = pglab_core::Settings {
+                critic,
+                alpha,
+                episodes: k,
+                horizon: 1000,
+                ..pglab_core::Settings::default()
+            };
+            let mut sim = Simulation::new(world.clone(), FeatureSet::Tabular, settings).unwrap();
+            sim.run(20).unwrap();
+            c.bench_function(&format!("learner step {name} {}", critic.name()), |b| {
+                b.iter_batched_ref(|| sim.clone(), |s| s.step().unwrap(), BatchSize::SmallInput)
+            });
+        }
+    }
 }
 
 fn benches(c: &mut Criterion) {
@@ -63,5 +100,5 @@ fn benches(c: &mut Criterion) {
     }
 }
 
-criterion_group!(name = step; config = Criterion::default().sample_size(60); targets = benches);
+criterion_group!(name = step; config = Criterion::default().sample_size(60); targets = benches, learners);
 criterion_main!(step);

@@ -35,11 +35,30 @@ pub enum Critic {
     SampledCompatible,
     /// Actor-critic along the sampled compatible critic's weights w (a natural gradient).
     SampledNatural,
+    /// Not a gradient estimator: epsilon-greedy SARSA on linear action values w . phi, the
+    /// value-based learner the paper sets against the policy gradient (see [`crate::learners`]).
+    Sarsa,
+    /// Not a gradient estimator: epsilon-greedy Q-learning on linear action values.
+    QLearning,
 }
 
 impl Critic {
     /// Every critic, in menu order.
-    pub const ALL: [Critic; 8] = [
+    pub const ALL: [Critic; 10] = [
+        Critic::True,
+        Critic::Compatible,
+        Critic::Incompatible,
+        Critic::Unweighted,
+        Critic::Natural,
+        Critic::Sampled,
+        Critic::SampledCompatible,
+        Critic::SampledNatural,
+        Critic::Sarsa,
+        Critic::QLearning,
+    ];
+
+    /// The policy-gradient estimators (everything but the value-based learners).
+    pub const GRADIENTS: [Critic; 8] = [
         Critic::True,
         Critic::Compatible,
         Critic::Incompatible,
@@ -61,6 +80,8 @@ impl Critic {
             Critic::Sampled => "sampled",
             Critic::SampledCompatible => "sampled-compatible",
             Critic::SampledNatural => "sampled-natural",
+            Critic::Sarsa => "sarsa",
+            Critic::QLearning => "q-learning",
         }
     }
 
@@ -76,6 +97,8 @@ impl Critic {
             Critic::Sampled => "REINFORCE: K sampled episodes per step, with or without the value baseline. Unbiased but noisy; the baseline removes most of the noise, and some steps go downhill.",
             Critic::SampledCompatible => "An actor-critic: a compatible critic regressed on K sampled episodes' returns, then the policy gradient with its values over every action of the visited states. Noisy like REINFORCE, with the critic's error beside it.",
             Critic::SampledNatural => "An actor-critic whose step is the sampled compatible critic's weights w: a natural gradient from samples alone, noisy, its alignment with g* below 1.",
+            Critic::Sarsa => "A value-based learner, not a policy gradient: SARSA updates action values w \u{b7} \u{3c6}(s, a) from one \u{3b5}-greedy episode per step and acts greedily in them. Its policy is nearly deterministic, so where the best policy is stochastic it cannot reach it, and a small change of w flips an action.",
+            Critic::QLearning => "A value-based learner, not a policy gradient: Q-learning bootstraps on max_b w \u{b7} \u{3c6}(s', b) from one \u{3b5}-greedy episode per step. Like SARSA it can only aim at a deterministic policy.",
         }
     }
 
@@ -90,6 +113,16 @@ impl Critic {
             self,
             Critic::Sampled | Critic::SampledCompatible | Critic::SampledNatural
         )
+    }
+
+    /// The value-based learner this is, if it is one (its "step" is one episode of TD
+    /// updates of the action values, not theta + alpha g_hat).
+    pub fn learner(self) -> Option<crate::learners::Learner> {
+        match self {
+            Critic::Sarsa => Some(crate::learners::Learner::Sarsa),
+            Critic::QLearning => Some(crate::learners::Learner::QLearning),
+            _ => None,
+        }
     }
 
     /// True for the sampled estimators that fit a critic (an actor-critic).
@@ -200,6 +233,12 @@ pub fn estimate(
             acc.run(sampler, u64::MAX, rng);
             acc.estimate(sampler)
         }
+        // A value-based learner estimates no gradient (its step is a TD episode, taken by the
+        // simulation); asked anyway, it proposes no move.
+        Critic::Sarsa | Critic::QLearning => Estimate {
+            g_hat: vec![0.0; oracle.features.dim()],
+            fit: None,
+        },
     }
 }
 

@@ -25,7 +25,7 @@ pub struct Preset {
 }
 
 /// Preset keys in menu order.
-pub const PRESET_NAMES: [&str; 11] = [
+pub const PRESET_NAMES: [&str; 12] = [
     "true-gradient",
     "compatible-critic",
     "incompatible-critic",
@@ -37,6 +37,7 @@ pub const PRESET_NAMES: [&str; 11] = [
     "unweighted-critic",
     "actor-critic",
     "actor-critic-natural",
+    "value-methods",
 ];
 
 const fn settings(critic: Critic, alpha: f64, episodes: usize, seed: u64) -> Settings {
@@ -51,6 +52,7 @@ const fn settings(critic: Critic, alpha: f64, episodes: usize, seed: u64) -> Set
         horizon: DEFAULT_HORIZON,
         seed,
         discount_score: true,
+        epsilon: crate::settings::DEFAULT_EPSILON,
     }
 }
 
@@ -78,7 +80,7 @@ const fn classic(
 }
 
 /// All presets, in menu order.
-pub static PRESETS: [Preset; 11] = [
+pub static PRESETS: [Preset; 12] = [
     classic(
         "true-gradient",
         "Follow the true gradient",
@@ -157,6 +159,14 @@ pub static PRESETS: [Preset; 11] = [
         FeatureSet::Tabular,
         settings(Critic::SampledNatural, SAMPLED_NATURAL_ALPHA, 8, 3),
     ),
+    Preset {
+        name: "value-methods",
+        title: "Value methods chase a deterministic policy",
+        story: "SARSA on the aliased corridor, acting epsilon-greedily in action values over the same features: it can only aim at a deterministic policy, so J stays far below the best mix the gradient finds, and its greedy move flips back and forth as the values drift. Open the side-by-side view to step it beside the gradient.",
+        world: "corridor",
+        features: FeatureSet::Aliased,
+        settings: settings(Critic::Sarsa, LEARNER_ALPHA, 1, 1),
+    },
 ];
 
 /// The classic presets' step size (`true-gradient` reaches 0.99 J* in the SPEC's window).
@@ -168,6 +178,9 @@ const SAMPLED_NATURAL_ALPHA: f64 = 0.5;
 /// alpha = 20 and K = 4 most lock into a loop that never finishes: the critic's error then).
 const ACTOR_CRITIC_ALPHA: f64 = 5.0;
 const CORRIDOR_ALPHA: f64 = 0.1;
+/// SARSA's TD step size on the corridor: at epsilon = 0.1 its greedy move flips about once
+/// every 20 episodes for thousands of episodes (155 flips in 3000 with seed 1).
+const LEARNER_ALPHA: f64 = 0.1;
 const SHRINK_ALPHA: f64 = 40.0;
 const SHRINK_TAU: f64 = 100.0;
 

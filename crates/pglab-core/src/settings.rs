@@ -21,6 +21,8 @@ pub const MAX_EPISODES: usize = 10_000;
 pub const MAX_HORIZON: usize = 10_000;
 /// The default episode cut H: gamma^200 = 7e-10 for gamma = 0.9, far below sampling noise.
 pub const DEFAULT_HORIZON: usize = 200;
+/// The learners' default exploration rate.
+pub const DEFAULT_EPSILON: f64 = 0.1;
 /// Largest seed: every whole number below 2^53 is exact in a JavaScript number.
 pub const MAX_SEED: u64 = (1 << 53) - 1;
 
@@ -67,6 +69,9 @@ pub struct Settings {
     /// REINFORCE weighs step t by gamma^t (Theorem 1 with samples); off is the paper's line
     /// and most practitioners' code, whose expected direction is not g*.
     pub discount_score: bool,
+    /// The value-based learners' exploration: each action gets epsilon / 4, the greedy ones
+    /// share the rest.
+    pub epsilon: f64,
 }
 
 impl Default for Settings {
@@ -82,6 +87,7 @@ impl Default for Settings {
             horizon: DEFAULT_HORIZON,
             seed: 1,
             discount_score: true,
+            epsilon: DEFAULT_EPSILON,
         }
     }
 }
@@ -126,6 +132,7 @@ impl Settings {
             Knob::Horizon => Value::Number(self.horizon as f64),
             Knob::Seed => Value::Number(self.seed as f64),
             Knob::DiscountScore => Value::Switch(self.discount_score),
+            Knob::Epsilon => Value::Number(self.epsilon),
         }
     }
 
@@ -143,6 +150,7 @@ impl Settings {
             Change::Horizon(h) => self.horizon = h,
             Change::Seed(s) => self.seed = s,
             Change::DiscountScore(b) => self.discount_score = b,
+            Change::Epsilon(e) => self.epsilon = e,
         }
         *self != before
     }
@@ -171,10 +179,12 @@ pub enum Knob {
     Seed,
     /// gamma^t in REINFORCE's sum.
     DiscountScore,
+    /// epsilon of the value-based learners.
+    Epsilon,
 }
 
 /// Every live knob, in the order links write them.
-pub const LIVE_KNOBS: [Knob; 10] = [
+pub const LIVE_KNOBS: [Knob; 11] = [
     Knob::Critic,
     Knob::CriticFeatures,
     Knob::Baseline,
@@ -185,6 +195,7 @@ pub const LIVE_KNOBS: [Knob; 10] = [
     Knob::Horizon,
     Knob::Seed,
     Knob::DiscountScore,
+    Knob::Epsilon,
 ];
 
 /// A knob's value, as the table and the codecs see it.
@@ -258,10 +269,37 @@ pub static CRITIC_CHOICES: &[(&str, &str)] = &[
         "sampled-natural",
         "Actor-critic: natural gradient from samples",
     ),
+    ("sarsa", "Learner: SARSA (value-based, \u{3b5}-greedy)"),
+    (
+        "q-learning",
+        "Learner: Q-learning (value-based, \u{3b5}-greedy)",
+    ),
 ];
 
-/// The estimators that sample episodes (where K, H and the seed matter).
+/// The value-based learners among [`CRITIC_CHOICES`] (the page groups them apart).
+pub const LEARNERS: &[&str] = &["sarsa", "q-learning"];
+
+/// The menu group of a choice of `knob` (by its run-description name), if its menu has
+/// groups: the critic's estimators apart from the value-based learners, which are no policy
+/// gradient at all.
+pub fn choice_group(knob: &str, value: &str) -> Option<&'static str> {
+    match knob {
+        "critic" if LEARNERS.contains(&value) => Some("Value-based learners (no policy gradient)"),
+        "critic" => Some("Policy-gradient estimators"),
+        _ => None,
+    }
+}
+
+/// The gradient estimators that sample K episodes per step (where K matters).
 const SAMPLING: &[&str] = &["sampled", "sampled-compatible", "sampled-natural"];
+/// Everything that draws episodes (where H and the seed matter): the samplers and learners.
+const EPISODIC: &[&str] = &[
+    "sampled",
+    "sampled-compatible",
+    "sampled-natural",
+    "sarsa",
+    "q-learning",
+];
 /// The policy feature sets, for menus.
 pub static FEATURE_CHOICES: &[(&str, &str)] = &[
     ("tabular", "Tabular"),
@@ -288,7 +326,7 @@ pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
 
 /// The whole table: the run-level settings (world, features) first, then the live knobs in
 /// [`LIVE_KNOBS`] order.
-pub static KNOBS: [KnobSpec; 12] = [
+pub static KNOBS: [KnobSpec; 13] = [
     KnobSpec {
         name: "world",
         key: "world",
@@ -411,7 +449,7 @@ pub static KNOBS: [KnobSpec; 12] = [
         },
         default: Value::Number(DEFAULT_HORIZON as f64),
         live: true,
-        relevant: Some(("critic", SAMPLING)),
+        relevant: Some(("critic", EPISODIC)),
     },
     KnobSpec {
         name: "seed",
@@ -427,7 +465,7 @@ pub static KNOBS: [KnobSpec; 12] = [
         },
         default: Value::Number(1.0),
         live: true,
-        relevant: Some(("critic", SAMPLING)),
+        relevant: Some(("critic", EPISODIC)),
     },
     KnobSpec {
         name: "discount_score",
@@ -438,6 +476,22 @@ pub static KNOBS: [KnobSpec; 12] = [
         default: Value::Switch(true),
         live: true,
         relevant: Some(("critic", &["sampled"])),
+    },
+    KnobSpec {
+        name: "epsilon",
+        key: "eps",
+        label: "Exploration (\u{3b5})",
+        help: "The learners: each move gets epsilon / 4, the greedy ones share the rest.",
+        accepts: Accepts::Number {
+            min: 0.0,
+            max: 1.0,
+            open_min: false,
+            whole: false,
+            slider: Some((0.0, 1.0, 0.01)),
+        },
+        default: Value::Number(DEFAULT_EPSILON),
+        live: true,
+        relevant: Some(("critic", LEARNERS)),
     },
 ];
 
@@ -618,6 +672,8 @@ pub enum Change {
     Seed(u64),
     /// gamma^t in REINFORCE on or off.
     DiscountScore(bool),
+    /// The learners' epsilon.
+    Epsilon(f64),
 }
 
 impl Change {
@@ -650,6 +706,7 @@ impl Change {
             Knob::Horizon => Change::Horizon(num(v) as usize),
             Knob::Seed => Change::Seed(num(v) as u64),
             Knob::DiscountScore => Change::DiscountScore(v == Value::Switch(true)),
+            Knob::Epsilon => Change::Epsilon(num(v)),
         })
     }
 
@@ -671,6 +728,7 @@ impl Change {
             Change::Horizon(_) => Knob::Horizon,
             Change::Seed(_) => Knob::Seed,
             Change::DiscountScore(_) => Knob::DiscountScore,
+            Change::Epsilon(_) => Knob::Epsilon,
         }
     }
 

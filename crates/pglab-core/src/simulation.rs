@@ -12,6 +12,7 @@ use crate::estimators::{
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
 use crate::features::{FeatureSet, Features};
 use crate::history::{History, Point};
+use crate::learners::{epsilon_greedy, learn_episode, LearnerOptions};
 use crate::policy::Policy;
 use crate::preset::{preset, Preset};
 use crate::recipe::{Edit, Recipe};
@@ -235,9 +236,9 @@ impl Simulation {
         settings.validate()?;
         let features = Features::new(features, &world);
         let theta = vec![0.0; features.dim()];
-        let policy = Policy::new(&world, &features, &theta)?;
+        let policy = policy_of(&world, &features, &settings, &theta)?;
         let eval = evaluate(&world, &policy)?;
-        let grad = policy_gradient(&world, &features, &policy, &eval);
+        let grad = gradient_of(&world, &features, &settings, &policy, &eval);
         let optimal = optimal_return(&world);
         let critic_phi = critic_phi(settings.critic_features, &world);
         Ok(Simulation {
@@ -303,6 +304,26 @@ impl Simulation {
     /// replay) discards it first. On error nothing changes and the step under way is dropped.
     pub fn step_partial(&mut self, max_transitions: u64) -> Result<Progress> {
         let s = self.settings;
+        if let Some(learner) = s.critic.learner() {
+            // One episode of TD updates (at most H transitions): cheap enough to take whole.
+            self.pending = None;
+            let mut rng = self.rng.clone();
+            let mut w = self.theta.clone();
+            let alpha = s.step_size(self.step);
+            let opts = LearnerOptions {
+                alpha,
+                epsilon: s.epsilon,
+                horizon: s.horizon,
+            };
+            let transitions =
+                learn_episode(learner, &self.world, &self.features, &mut w, opts, &mut rng)?;
+            let update = w.iter().zip(&self.theta).map(|(a, b)| a - b).collect();
+            let report = self.commit(w, update, None, alpha, rng, Episodes::default())?;
+            return Ok(Progress::Done {
+                report: Box::new(report),
+                transitions: transitions as u64,
+            });
+        }
         if !s.critic.is_sampled() {
             self.pending = None;
             let mut rng = self.rng.clone();
@@ -366,6 +387,17 @@ impl Simulation {
         self.pending.take().is_some()
     }
 
+    /// Solve the policy theta stands for under the current settings again (after a change
+    /// of how theta is read); on error nothing changes.
+    fn resolve(&mut self) -> Result<()> {
+        let policy = policy_of(&self.world, &self.features, &self.settings, &self.theta)?;
+        let eval = evaluate(&self.world, &policy)?;
+        self.grad = gradient_of(&self.world, &self.features, &self.settings, &policy, &eval);
+        self.policy = policy;
+        self.eval = eval;
+        Ok(())
+    }
+
     /// What the sampling estimator sees now (the value baseline when it is on).
     fn sampler(&self) -> Sampler<'_> {
         Sampler {
@@ -387,34 +419,50 @@ impl Simulation {
         rng: Generator,
         episodes: Episodes,
     ) -> Result<StepReport> {
-        let s = self.settings;
         if est.g_hat.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite("the gradient estimate"));
         }
-        let alpha = s.step_size(self.step);
+        let alpha = self.settings.step_size(self.step);
         let theta: Vec<f64> = self
             .theta
             .iter()
             .zip(&est.g_hat)
             .map(|(t, g)| t + alpha * g)
             .collect();
-        let policy = Policy::new(&self.world, &self.features, &theta)?;
+        let critic_error = est.fit.as_ref().and_then(|f| f.error);
+        self.commit(theta, est.g_hat, critic_error, alpha, rng, episodes)
+    }
+
+    /// Move to `theta` (a step of size `alpha` whose direction was `g_hat`), solving its
+    /// policy exactly, and record the step; `rng` becomes the run's generator. On error
+    /// nothing changes.
+    fn commit(
+        &mut self,
+        theta: Vec<f64>,
+        g_hat: Vec<f64>,
+        critic_error: Option<f64>,
+        alpha: f64,
+        rng: Generator,
+        episodes: Episodes,
+    ) -> Result<StepReport> {
+        let s = self.settings;
+        let policy = policy_of(&self.world, &self.features, &s, &theta)?;
         let eval = evaluate(&self.world, &policy)?;
         let record = StepRecord {
             step: self.step,
             ret: self.eval.j,
-            alignment: cosine(&est.g_hat, &self.grad),
+            alignment: cosine(&g_hat, &self.grad),
             grad_norm: norm(&self.grad),
             critic: s.critic,
-            critic_error: est.fit.as_ref().and_then(|f| f.error),
+            critic_error,
             step_size: alpha,
         };
-        let grad = policy_gradient(&self.world, &self.features, &policy, &eval);
+        let grad = gradient_of(&self.world, &self.features, &s, &policy, &eval);
         let old_theta = std::mem::replace(&mut self.theta, theta);
         let old_grad = std::mem::replace(&mut self.grad, grad);
         let old_policy = std::mem::replace(&mut self.policy, policy);
         self.last_grad.clone_from(&old_grad);
-        self.last_estimate.clone_from(&est.g_hat);
+        self.last_estimate.clone_from(&g_hat);
         self.last_episodes = episodes;
         self.eval = eval;
         self.rng = rng;
@@ -437,7 +485,7 @@ impl Simulation {
             record,
             theta: old_theta,
             grad: old_grad,
-            estimate: est.g_hat,
+            estimate: g_hat,
             policy: old_policy.probs().to_vec(),
         })
     }
@@ -458,7 +506,7 @@ impl Simulation {
     /// `None` for estimators without a critic.
     pub fn critic_basis(&self) -> Option<Basis<'_>> {
         match self.settings.critic {
-            Critic::True | Critic::Sampled => None,
+            Critic::True | Critic::Sampled | Critic::Sarsa | Critic::QLearning => None,
             Critic::Compatible
             | Critic::Natural
             | Critic::Unweighted
@@ -482,9 +530,12 @@ impl Simulation {
         let o = self.oracle();
         let (basis, weighting) = match self.settings.critic {
             // A sample-based critic exists only after its episodes: none to show beforehand.
-            Critic::True | Critic::Sampled | Critic::SampledCompatible | Critic::SampledNatural => {
-                return None
-            }
+            Critic::True
+            | Critic::Sampled
+            | Critic::SampledCompatible
+            | Critic::SampledNatural
+            | Critic::Sarsa
+            | Critic::QLearning => return None,
             Critic::Compatible | Critic::Natural => (Basis::Score(o.features), Weighting::OnPolicy),
             Critic::Incompatible => (self.basis(), Weighting::OnPolicy),
             Critic::Unweighted => (Basis::Score(o.features), Weighting::Uniform),
@@ -508,9 +559,10 @@ impl Simulation {
         let theta = vec![0.0; self.features.dim()];
         // theta = 0 is finite and the world is valid, so these cannot fail; keep the old
         // state if they somehow do.
-        if let Ok(policy) = Policy::new(&self.world, &self.features, &theta) {
+        if let Ok(policy) = policy_of(&self.world, &self.features, &self.settings, &theta) {
             if let Ok(eval) = evaluate(&self.world, &policy) {
-                self.grad = policy_gradient(&self.world, &self.features, &policy, &eval);
+                self.grad =
+                    gradient_of(&self.world, &self.features, &self.settings, &policy, &eval);
                 self.policy = policy;
                 self.eval = eval;
                 self.theta = theta;
@@ -552,8 +604,18 @@ impl Simulation {
             return self.new_sample(seed);
         }
         let from = self.settings.get(knob);
+        let before = self.settings;
         if !self.settings.apply(change) {
             return Ok(());
+        }
+        // A learner reads theta as action values and acts epsilon-greedily in them; a
+        // gradient run reads it as the softmax's logits: re-solve when the reading changes.
+        let reads = |s: &Settings| s.critic.learner().map(|_| s.epsilon.to_bits());
+        if reads(&before) != reads(&self.settings) {
+            if let Err(e) = self.resolve() {
+                self.settings = before;
+                return Err(e);
+            }
         }
         if let Change::CriticFeatures(b) = change {
             self.critic_phi = critic_phi(b, &self.world);
@@ -838,6 +900,35 @@ impl Simulation {
 }
 
 /// The features an incompatible critic on `basis` needs built (none for the axes).
+/// The policy theta stands for: softmax(theta . phi) for the gradient's estimators, the
+/// epsilon-greedy policy of the action values theta . phi for a value-based learner.
+fn policy_of(
+    world: &World,
+    features: &Features,
+    settings: &Settings,
+    theta: &[f64],
+) -> Result<Policy> {
+    match settings.critic.learner() {
+        Some(_) => Ok(epsilon_greedy(world, features, theta, settings.epsilon)),
+        None => Policy::new(world, features, theta),
+    }
+}
+
+/// g*(theta) (Theorem 1) for a softmax policy; for a learner's epsilon-greedy policy, which
+/// is no differentiable function of theta, zero (so no step of it has an alignment).
+fn gradient_of(
+    world: &World,
+    features: &Features,
+    settings: &Settings,
+    policy: &Policy,
+    eval: &Evaluation,
+) -> Vec<f64> {
+    match settings.critic.learner() {
+        Some(_) => vec![0.0; features.dim()],
+        None => policy_gradient(world, features, policy, eval),
+    }
+}
+
 fn critic_phi(basis: CriticBasis, world: &World) -> Option<Features> {
     match basis {
         CriticBasis::Axes => None,

@@ -142,7 +142,12 @@ pub fn knobs() -> J {
             Accepts::Choice(c) => (
                 "choice",
                 list(c, |&(v, l)| {
-                    obj(vec![("value", text(v)), ("label", text(l))])
+                    let group = core::settings::choice_group(k.name, v);
+                    obj(vec![
+                        ("value", text(v)),
+                        ("label", text(l)),
+                        ("group", group.map_or(J::Null, text)),
+                    ])
                 }),
                 None,
             ),

@@ -53,6 +53,19 @@ export function departs(p, view) {
   return Object.keys(p.settings).some((k) => p.settings[k] !== view.settings[k]);
 }
 
+/** A menu's options, in `<optgroup>`s where the core groups its choices (the critic's
+ * estimators apart from the value-based learners). */
+function choiceOptions(choices) {
+  const option = (c) => h('option', { value: c.value }, c.label);
+  if (!choices.some((c) => c.group)) return choices.map(option);
+  const groups = [];
+  for (const c of choices) {
+    if (!groups.length || groups[groups.length - 1].label !== c.group) groups.push({ label: c.group, items: [] });
+    groups[groups.length - 1].items.push(c);
+  }
+  return groups.map((g) => h('optgroup', { label: g.label }, g.items.map(option)));
+}
+
 /** One knob's control: `{ el, wrap, set(value), note }`, sending `{type: 'set', name, value}`. */
 function knobControl(knob, send, { placeholder } = {}) {
   const id = uniqueId('pg-f');
@@ -68,7 +81,7 @@ function knobControl(knob, send, { placeholder } = {}) {
       'select',
       { class: 'pg-select', id, 'aria-describedby': helpId, onchange: () => emit(control.value) },
       placeholder ? h('option', { value: '', disabled: true, hidden: true }, placeholder) : null,
-      knob.choices.map((c) => h('option', { value: c.value }, c.label)),
+      choiceOptions(knob.choices),
     );
     set = (v) => {
       const want = typeof v === 'string' && knob.choices.some((c) => c.value === v) ? v : '';

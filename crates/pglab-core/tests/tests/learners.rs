@@ -204,3 +204,66 @@ fn learner_runs_replay_bit_for_bit_from_their_seed() {
     assert_eq!(run(4), run(4));
     assert_ne!(run(4), run(5), "the seed matters");
 }
+
+/// A learner run through [`Simulation`] (the page's and the link's path) against the plain
+/// loop of TD episodes and exact solves, with an epsilon change and a switch to the gradient
+/// mid-run: the same bits, and after the switch theta is read as the softmax's logits.
+#[test]
+fn a_learner_in_the_simulation_is_the_plain_loop_of_td_episodes() {
+    use pglab_core::settings::{Change, Settings};
+    use pglab_core::{policy_gradient, Critic, Policy};
+    let world = World::corridor();
+    let set = FeatureSet::Aliased;
+    let features = Features::new(set, &world);
+    for (critic, learner) in [
+        (Critic::Sarsa, Learner::Sarsa),
+        (Critic::QLearning, Learner::QLearning),
+    ] {
+        let settings = Settings {
+            critic,
+            alpha: 0.1,
+            epsilon: 0.2,
+            horizon: 500,
+            seed: 9,
+            ..Settings::default()
+        };
+        let mut sim = Simulation::new(World::corridor(), set, settings).unwrap();
+        let mut w = vec![0.0; features.dim()];
+        let mut rng = generator(9);
+        let mut epsilon = 0.2;
+        for k in 0..60 {
+            if k == 30 {
+                sim.set(Change::Epsilon(0.05)).unwrap();
+                epsilon = 0.05;
+            }
+            let policy = epsilon_greedy(&world, &features, &w, epsilon);
+            let j = evaluate(&world, &policy).unwrap().j;
+            let report = sim.step().unwrap();
+            assert_eq!(
+                report.record.ret.to_bits(),
+                j.to_bits(),
+                "{} step {k}",
+                learner.name()
+            );
+            assert_eq!(report.record.alignment, None);
+            let opts = LearnerOptions {
+                alpha: 0.1,
+                epsilon,
+                horizon: 500,
+            };
+            learn_episode(learner, &world, &features, &mut w, opts, &mut rng).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(sim.theta()), bits(&w), "{} step {k}", learner.name());
+        }
+        // The switch: the same theta, now the softmax's logits, with its exact gradient.
+        sim.set(Change::Critic(Critic::True)).unwrap();
+        let policy = Policy::new(&world, &features, &w).unwrap();
+        let eval = evaluate(&world, &policy).unwrap();
+        assert_eq!(sim.policy().probs(), policy.probs());
+        assert_eq!(
+            sim.gradient(),
+            policy_gradient(&world, &features, &policy, &eval).as_slice()
+        );
+        assert!(sim.gradient().iter().any(|&g| g != 0.0));
+    }
+}
