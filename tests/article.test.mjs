@@ -508,6 +508,7 @@ test('the figures the article cites are what the core computes', () => {
   const pOpt = 2 - Math.SQRT2;
   assert.equal(corridorJ(pOpt, 1 - pOpt).toFixed(2), '-11.66');
   cites('has $J = -11.66$');
+  cites('it reaches 99% of $J^*$ on the classic grid by step 78');
 });
 
 test('assets are copied and linked, and a second run changes nothing', () => {

@@ -15,7 +15,13 @@ fn mid_run(preset: &str, features: FeatureSet, critic: Critic) -> Simulation {
     r.features = features;
     let mut sim = Simulation::from_recipe(&r).unwrap();
     sim.set(Change::Critic(Critic::True)).unwrap();
-    sim.set(Change::Alpha(5.0)).unwrap();
+    // The corridor's aliased policy overshoots into a policy that never finishes at 5.
+    let alpha = if preset == "stochastic-optimum" {
+        0.1
+    } else {
+        5.0
+    };
+    sim.set(Change::Alpha(alpha)).unwrap();
     sim.run(20).unwrap();
     sim.set(Change::Critic(critic)).unwrap();
     sim.set(Change::Episodes(1)).unwrap();

@@ -351,7 +351,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "critic",
         key: "critic",
         label: "Critic",
-        help: "What estimates the gradient for each step.",
+        help: "What makes each step: an estimate of the gradient, or a value-based learner's episode of TD updates.",
         accepts: Accepts::Choice(CRITIC_CHOICES),
         default: Value::Name("true"),
         live: true,
