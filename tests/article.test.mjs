@@ -480,15 +480,15 @@ test('the figures the article cites are what the core computes', () => {
   // optimum (closed form: right with 2 - sqrt 2) is -11.66.
   cites('after 3,000 episodes its $J$ is $-84.3$');
   cites('its policy changes 156 times, and $J$ jumps between $-84.3$, $-162.2$ and $-240$');
-  cites('Going mostly right gives $J = -84.3$ and going mostly left gives $-240$');
+  cites('Going mostly right gives $J = -84.3$, mostly left $-162.2$, and mostly into a wall $-240$');
   const vm = cli('--preset', 'value-methods', '--steps', '3000');
   assert.equal(vm.length, 3000);
   assert.equal(vm.at(-1).return.toFixed(1), '-84.3');
   assert.equal(vm.filter((r, k) => k > 0 && r.return !== vm[k - 1].return).length, 156);
   const held = [...new Set(vm.slice(1).map((r) => r.return.toFixed(1)))].sort();
   assert.deepEqual(held, ['-162.2', '-240.0', '-84.3']);
-  // Closed form of the corridor (right goes left in the second cell): mostly right and mostly
-  // left at epsilon = 0.1, and the class optimum.
+  // Closed form of the corridor (right goes left in the second cell): mostly right, mostly
+  // left and mostly up (a wall: stay) at epsilon = 0.1, and the class optimum.
   const corridorJ = (pr, pl) => {
     const st = 1 - pr - pl;
     // V0 = -1 + pr V1 + (pl + st) V0;  V1 = -1 + pr V0 + pl V2 + st V1;  V2 = -1 + pl V1 + st V2
@@ -504,7 +504,8 @@ test('the figures the article cites are what the core computes', () => {
     return v[0];
   };
   assert.equal(corridorJ(0.925, 0.025).toFixed(1), '-84.3');
-  assert.equal(corridorJ(0.025, 0.925).toFixed(1), '-240.0');
+  assert.equal(corridorJ(0.025, 0.925).toFixed(1), '-162.2');
+  assert.equal(corridorJ(0.025, 0.025).toFixed(1), '-240.0');
   const pOpt = 2 - Math.SQRT2;
   assert.equal(corridorJ(pOpt, 1 - pOpt).toFixed(2), '-11.66');
   cites('has $J = -11.66$');

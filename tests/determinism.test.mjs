@@ -87,13 +87,29 @@ for (const [preset, seed] of [...PRESETS.map((p) => [p, undefined]), ['reinforce
 // Links that switch through every estimator (sampled with K = 3 and an episode cut, with and
 // without the baseline), an incompatible critic on another basis, both schedules and a reset.
 const LINKS = {
-  'the classic world, coordinate features':
-    'features=coords&alpha=5&k=3&h=40&steps=70&changes=10:critic=unweighted;15:critic=compatible;20:critic=incompatible;25:cf=rowcol;28:critic=natural;35:schedule=shrinking;35:tau=5;45:reset;50:critic=sampled;60:baseline=off',
-  'the corridor, coordinate features':
-    'world=corridor&features=coords&alpha=0.1&k=3&h=40&steps=60&changes=10:critic=compatible;20:critic=incompatible;24:cf=aliased;27:critic=natural;32:schedule=shrinking;32:tau=5;40:reset;45:critic=sampled;52:baseline=off',
+  'the classic world, coordinate features': {
+    query:
+      'features=coords&alpha=5&k=3&h=40&steps=70&changes=10:critic=unweighted;15:critic=compatible;20:critic=incompatible;25:cf=rowcol;28:critic=natural;35:schedule=shrinking;35:tau=5;45:reset;50:critic=sampled;60:baseline=off',
+    critics: ['compatible', 'incompatible', 'natural', 'sampled', 'true', 'unweighted'],
+    k: 12,
+  },
+  'the corridor, coordinate features': {
+    query:
+      'world=corridor&features=coords&alpha=0.1&k=3&h=40&steps=60&changes=10:critic=compatible;20:critic=incompatible;24:cf=aliased;27:critic=natural;32:schedule=shrinking;32:tau=5;40:reset;45:critic=sampled;52:baseline=off',
+    critics: ['compatible', 'incompatible', 'natural', 'sampled', 'true'],
+    k: 12,
+  },
+  // The value-based learners, with an epsilon change, a reset, the gradient, and a learner
+  // again taking the gradient's theta as its action values.
+  'the aliased corridor, learners and the gradient': {
+    query:
+      'world=corridor&features=aliased&alpha=0.1&eps=0.2&h=300&steps=80&changes=15:critic=q-learning;30:eps=0.05;40:critic=sarsa;60:reset;60:critic=true;70:critic=sarsa',
+    critics: ['q-learning', 'sarsa', 'true'],
+    k: 4,
+  },
 };
 
-for (const [what, query] of Object.entries(LINKS)) {
+for (const [what, { query, critics, k }] of Object.entries(LINKS)) {
   test(`${what}, through every estimator, both schedules and a reset: wasm and native agree to the bit`, async () => {
     const b = await (await page()).evaluate(async (q) => {
       const mod = await import('/pkg/pglab_wasm.js');
@@ -107,8 +123,8 @@ for (const [what, query] of Object.entries(LINKS)) {
     assert.deepEqual(b.notices, []);
     const n = cliLink(query);
     assert.equal(b.clock, n.lines.length - 1, 'one native line per replayed step, then one');
-    assert.deepEqual(n.lines.map((l) => l.critic).filter((c, i, all) => c !== all[i - 1]).sort(), ['compatible', 'incompatible', 'natural', 'sampled', 'true', ...(query.includes('unweighted') ? ['unweighted'] : [])].sort());
-    assert.equal(b.theta.length, 12);
+    assert.deepEqual([...new Set(n.lines.map((l) => l.critic))].sort(), critics);
+    assert.equal(b.theta.length, k);
     assert.deepEqual(bitDiff(b.theta, n.theta), []);
     assert.ok(Object.is(b.ret, n.ret));
     assert.ok(n.theta.some((x) => Math.abs(x) > 1e-3));

@@ -173,6 +173,25 @@ describe('the side-by-side view', () => {
     assert.ok(Number(await diff.getAttribute('data-value')) > 1e-3, 'alpha 40 shrinking against alpha 20 constant');
     assert.match(await cmp.locator('.cmp-diff-sub').textContent(), /^panels 1 and 2 at step 5/);
   });
+
+  test('SARSA beside the gradient on the corridor: each panel is its native run, the learner far below the mix', async () => {
+    const page = await open('/');
+    await button(page, 'SARSA beside the gradient, on the corridor').click();
+    const cmp = page.locator('.cmp');
+    await cmp.locator('.cmp-panel .pg-grid').nth(1).waitFor();
+    const panels = cmp.locator('.cmp-panel');
+    assert.equal(await panels.count(), 2);
+    assert.equal(await panels.nth(0).getByLabel('Preset', { exact: true }).inputValue(), 'value-methods');
+    assert.equal(await panels.nth(1).getByLabel('Preset', { exact: true }).inputValue(), 'stochastic-optimum');
+    for (let i = 0; i < 60; i++) await button(cmp, 'Step together').click();
+    const sarsa = cli('--preset', 'value-methods', '--steps', '61');
+    const gradient = cli('--preset', 'stochastic-optimum', '--steps', '61');
+    assert.equal(await readout(panels.nth(0), 'Return'), fix(sarsa[60].return, 4));
+    assert.equal(await readout(panels.nth(1), 'Return'), fix(gradient[60].return, 4));
+    assert.equal(await readout(panels.nth(0), 'Alignment'), '\u2014', 'a learner has no gradient to align with');
+    // The class optimum is -11.66 (right with 2 - sqrt 2); the learner stays below -80.
+    assert.ok(sarsa[60].return < -80 && gradient[60].return > -12.5, `${sarsa[60].return} vs ${gradient[60].return}`);
+  });
 });
 
 /** Copy the link and return it (and check the button and the address bar hold it too). */

@@ -8,7 +8,7 @@ const host = document.querySelector('[data-pglab-sim]');
 const section = host.closest('section') ?? host;
 const compareSection = document.getElementById('compare');
 const compareHost = document.querySelector('[data-pglab-compare]');
-const compareOpen = document.querySelector('[data-compare-open]');
+const compareOpens = document.querySelector('[data-compare-opens]');
 
 /** Address-bar updates at most this often (browsers throttle replaceState themselves). */
 const URL_EVERY_MS = 500;
@@ -20,7 +20,7 @@ const scrollTo = (el) => el.scrollIntoView({ behavior: still() ? 'auto' : 'smoot
 let compare = null;
 function openCompare(presets) {
   if (!compare) {
-    compareOpen.hidden = true;
+    if (compareOpens) compareOpens.hidden = true;
     compareHost.hidden = false;
     compare = import('./compare.js').then((m) => m.mountCompare(compareHost, presets ? { presets } : {}));
     compare.catch((e) => {
@@ -34,7 +34,11 @@ function openCompare(presets) {
     return view;
   });
 }
-compareOpen?.addEventListener('click', () => openCompare());
+// Each opener names its panels' presets (data-compare-open="a,b"), or none for the default.
+for (const button of document.querySelectorAll('[data-compare-open]')) {
+  const keys = button.dataset.compareOpen;
+  button.addEventListener('click', () => openCompare(keys ? keys.split(',') : undefined));
+}
 
 /**
  * Keep the address bar on the widget's permalink, throttled, keeping any #fragment. Not while

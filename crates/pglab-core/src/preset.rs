@@ -162,7 +162,7 @@ pub static PRESETS: [Preset; 12] = [
     Preset {
         name: "value-methods",
         title: "Value methods chase a deterministic policy",
-        story: "SARSA on the aliased corridor, acting epsilon-greedily in action values over the same features: it can only aim at a deterministic policy, so J stays far below the best mix the gradient finds, and its greedy move flips back and forth as the values drift. Open the side-by-side view to step it beside the gradient.",
+        story: "SARSA on the aliased corridor, acting epsilon-greedily in action values over the same features: it can only aim at a deterministic policy, so J stays far below the best mix the gradient finds, and its greedy move flips back and forth as the values drift. \u{201c}SARSA beside the gradient\u{201d} under Side by side steps the two together.",
         world: "corridor",
         features: FeatureSet::Aliased,
         settings: settings(Critic::Sarsa, LEARNER_ALPHA, 1, 1),
