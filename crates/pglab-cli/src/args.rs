@@ -89,6 +89,7 @@ line of `pglab run --trace`). --theta-seed T draws theta ~ N(0, 1) and prints it
 
 Examples:
   pglab estimate --critic sampled --baseline off --episodes 1 --samples 1000 --theta-seed 4
+  pglab estimate --critic sampled --episodes 4 --seed 7 --samples 200 --theta theta.json --summary
   pglab estimate --critic compatible --features rowcol --samples 1 --theta theta.json
   pglab estimate --critic incompatible --critic-features coords --world corridor --samples 1 --theta-seed 2"
     )]
@@ -234,6 +235,11 @@ pub struct EstimateArgs {
     /// Draw theta ~ N(0, 1) from this seed (printed first as {"theta": ...}).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub theta_seed: Option<String>,
+    /// After the estimates, one line {"summary": {samples, mean_alignment,
+    /// undefined_alignments, total_variance}}: the mean of cos(g_hat, g*) over the estimates
+    /// that have one (norm 0 has none; those are counted) and (1/M) sum |g_hat - mean|^2.
+    #[arg(long)]
+    pub summary: bool,
 }
 
 pub enum ParseOutcome {

@@ -245,6 +245,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
         line(out, &json::theta_line(&theta, set))?;
     }
     let mut rng = generator(settings.seed);
+    let mut kept = Vec::new();
     for i in 0..samples {
         let est = estimate(
             settings.critic,
@@ -262,6 +263,13 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
             out,
             &pglab_core::json::write(&json::layout(&est.g_hat, set)),
         )?;
+        if args.summary {
+            kept.push(est.g_hat);
+        }
+    }
+    if args.summary {
+        let summary = pglab_core::spread::summarize(&kept, &grad);
+        line(out, &json::summary_line(&summary))?;
     }
     Ok(())
 }

@@ -43,6 +43,7 @@ pub mod rng;
 pub mod settings;
 pub mod simulation;
 pub mod sparse;
+pub mod spread;
 pub mod world;
 
 pub use critic::{CriticBasis, CriticFit};

@@ -15,5 +15,6 @@ mod tests {
     mod properties;
     mod simulation;
     mod sparse;
+    mod spread;
     mod theorems;
 }
