@@ -95,6 +95,7 @@ mountSimulation(host, {
   preset: host.dataset.preset || 'true-gradient',
   query: location.search,
   copyLink: true,
+  spread: true,
 })
   .then((widget) => {
     // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting

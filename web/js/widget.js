@@ -32,6 +32,7 @@ import { createInspector } from './views/inspector.js';
 import { createLog } from './views/log.js';
 import { createProgress } from './views/progress.js';
 import { createReadouts } from './views/readouts.js';
+import { createSpreadPanel } from './views/spread.js';
 
 /** At full speed, stepping stops after this long in a frame, leaving room to draw at 60 fps. */
 const FULL_SPEED_BUDGET_MS = 5;
@@ -127,6 +128,13 @@ export class SimulationWidget {
       h('p', { class: 'pg-hint' }, 'While the focus is in the simulation and not in a field. Escape closes this list.'),
     );
     this.readouts = createReadouts({ core });
+    // The spread of estimates (options.spread: the page's widget, not an embed's).
+    this.spread = options.spread
+      ? createSpreadPanel({
+          getRun: () => (this.model.sim && this.lastView ? { recipe: this.model.recipe(), theta: this.model.theta(), view: this.lastView, generation: this.model.generation } : null),
+          onBand: () => this.render(),
+        })
+      : null;
     this.inspector = createInspector();
     this.log = createLog();
     this.story = h('p', { class: 'pg-story' });
@@ -166,6 +174,7 @@ export class SimulationWidget {
             h('figcaption', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h' }, 'Return per step'), h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell')),
             this.curve.el,
           ),
+          this.spread?.el ?? null,
           this.controls.settings,
         ),
         minimal ? null : this.inspector.el,
@@ -821,7 +830,8 @@ export class SimulationWidget {
     this.grid.update(view);
     this.readouts.update(view);
     const mark = this.runMark?.generation === this.model.generation ? this.runMark : null;
-    this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [] });
+    const band = this.spread?.bandFor(view, this.model.generation) ?? null;
+    this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [], band });
     this.inspector.update(view);
     this.log.update(view);
     if (mark && !mark.logged) {
@@ -865,6 +875,7 @@ export class SimulationWidget {
     this.replayAnimator.destroy();
     this.replay = null;
     this.curve.destroy();
+    this.spread?.destroy();
     this.model.destroy();
     this.root.remove();
     this.listeners.clear();

@@ -13,9 +13,8 @@
 //!   linear interpolation between order statistics (position p (n - 1) in the sorted values,
 //!   as numpy's default and R's type 7).
 
-use crate::critic::Basis;
 use crate::error::{Error, Result};
-use crate::estimators::{cosine, estimate, Critic, Oracle};
+use crate::estimators::{cosine, reinforce, Critic, Sampler};
 use crate::exact::{evaluate, policy_gradient, Evaluation};
 use crate::features::Features;
 use crate::policy::Policy;
@@ -97,8 +96,9 @@ pub fn settings_at_end(recipe: &Recipe) -> Settings {
     s
 }
 
-/// Independent estimates of one estimator at one theta, drawn a few at a time from one
-/// generator seeded with the settings' seed, exactly as `pglab estimate` draws them.
+/// Independent REINFORCE estimates (`sampled`) at one theta, drawn a few at a time from one
+/// generator seeded with the settings' seed, exactly as `pglab estimate --critic sampled`
+/// draws them.
 #[derive(Debug, Clone)]
 pub struct Sampling {
     world: World,
@@ -153,27 +153,21 @@ impl Sampling {
     }
 
     /// Draw up to `n` more estimates; returns how many there are. An estimate that is not
-    /// finite is refused (and not kept).
+    /// finite is refused (and not kept). Each is [`reinforce`] with all K episodes, the
+    /// operations [`estimate`](crate::estimators::estimate) does for `sampled`.
     pub fn sample(&mut self, n: usize) -> Result<usize> {
-        let oracle = Oracle {
+        let sampler = Sampler {
             world: &self.world,
             features: &self.features,
             policy: &self.policy,
-            eval: &self.eval,
-            grad: &self.grad,
+            baseline: self.settings.baseline.then_some(self.eval.v.as_slice()),
         };
         for _ in 0..n {
-            let est = estimate(
-                self.settings.critic,
-                oracle,
-                Basis::Axes,
-                self.settings.sample_options(),
-                &mut self.rng,
-            );
-            if est.g_hat.iter().any(|x| !x.is_finite()) {
+            let g_hat = reinforce(sampler, self.settings.sample_options(), &mut self.rng);
+            if g_hat.iter().any(|x| !x.is_finite()) {
                 return Err(Error::NonFinite("an estimate is not finite at this theta"));
             }
-            self.estimates.push(est.g_hat);
+            self.estimates.push(g_hat);
         }
         Ok(self.estimates.len())
     }
@@ -295,7 +289,7 @@ impl SeedRuns {
         for k in 0..n {
             column.clear();
             column.extend(self.returns.iter().map(|r| r[k]));
-            column.sort_by(f64::total_cmp);
+            insertion_sort(&mut column);
             band.lower.push(quantile(&column, 0.25));
             band.median.push(quantile(&column, 0.5));
             band.upper.push(quantile(&column, 0.75));
@@ -326,4 +320,16 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
     let lo = pos.floor() as usize;
     let hi = (lo + 1).min(n - 1);
     sorted[lo] + (pos - lo as f64) * (sorted[hi] - sorted[lo])
+}
+
+/// Sort a few values (one per seed) in place, by `f64::total_cmp`. An insertion sort: the
+/// standard library's sorts would add kilobytes to the page's wasm for ten numbers.
+fn insertion_sort(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v[j - 1].total_cmp(&v[j]).is_gt() {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
 }

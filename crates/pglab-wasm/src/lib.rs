@@ -13,6 +13,7 @@ use wasm_bindgen::prelude::*;
 
 mod input;
 mod instruments;
+mod spread;
 mod view;
 
 use input::{number, text, whole};
@@ -31,7 +32,7 @@ fn js_err(e: core::Error) -> JsError {
 /// cannot freeze the page.
 pub const MAX_STEPS_PER_CALL: f64 = 1_000_000.0;
 /// Longest run description or link read (the core caps them again).
-const MAX_TEXT: u32 = 4 << 20;
+pub(crate) const MAX_TEXT: u32 = 4 << 20;
 /// Longest name (preset, knob, value) read.
 const MAX_NAME: u32 = 64;
 /// The largest whole number a JavaScript number holds exactly, 2^53 - 1.

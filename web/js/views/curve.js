@@ -11,6 +11,7 @@
 
 import { h, s, setAttr, setText, uniqueId } from '../dom.js';
 import { count, fixed } from '../format.js';
+import { createBandLayer } from './band.js';
 
 const M = { top: 16, right: 14, bottom: 40, left: 52 };
 /** The alignment strip's own height and margins (its left and right are the curve's). */
@@ -79,7 +80,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   const hoverDot = s('circle', { class: 'pg-hover-dot', r: 4 });
   const hover = s('g', { class: 'pg-hover', visibility: 'hidden' }, hoverLine, hoverDot);
   const hit = s('rect', { class: 'pg-hit' });
-  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, line, head, empty, hover, hit);
+  const band = createBandLayer();
+  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, band.el, line, head, empty, hover, hit);
 
   // The alignment strip: -1 to 1, the zero line, the area below zero shaded.
   const strip = s('svg', { class: 'pg-strip-svg', role: 'img', 'aria-label': 'Alignment per step; below zero the step went downhill' });
@@ -143,8 +145,9 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   ro?.observe(strip);
 
   /**
-   * Draw `view`; `opts`: `logSteps` (a log-scale step axis) and `extraMarks` (marks the page
-   * knows and the run cannot: the change of world or features that started it).
+   * Draw `view`; `opts`: `logSteps` (a log-scale step axis), `extraMarks` (marks the page
+   * knows and the run cannot: the change of world or features that started it) and `band`
+   * (a seed band, views/band.js).
    */
   function update(view, opts = {}) {
     last = view;
@@ -175,6 +178,10 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
     for (const p of pts) {
       if (p[1] < lo) lo = p[1];
       if (p[1] > hi) hi = p[1];
+    }
+    if (opts.band) {
+      lo = Math.min(lo, opts.band.min);
+      hi = Math.max(hi, opts.band.max);
     }
     if (lo > 0 || (hi >= 0 && lo > -0.1 * (hi - lo))) lo = Math.min(lo, -0.1 * Math.max(hi, 0.5));
     const span = Math.max(hi - lo, 1e-9);
@@ -263,6 +270,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
       setAttr(head, 'visibility', 'hidden');
       setAttr(empty, 'visibility', 'visible');
     }
+    band.draw(opts.band ?? null, scale, key, view.step);
     drawMarks(view, opts.extraMarks ?? []);
     if (hovering !== null) showHover(hovering);
   }
