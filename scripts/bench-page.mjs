@@ -5,11 +5,14 @@
 //   - steps per second of each estimator inside the page (through web/js/model.js, the facade)
 //   - the time to draw one frame (render(): snapshot + DOM/SVG updates), median and p95
 //   - frames per second while playing at full speed
+//   - the spread of estimates: 200 estimates (with and without the baseline) sampled in the
+//     worker, click to histograms, and the frames dropped meanwhile; ten seeds of a run
 //
 //   bash scripts/build.sh && node scripts/bench-page.mjs [--json]
 //
 // Targets (issue 3): under 150 KB gzipped in total, first grid under 300 ms, a frame under
-// 4 ms at p95, 60 fps while playing at full speed.
+// 4 ms at p95, 60 fps while playing at full speed; issue 8: 200 estimates in under 1 s
+// without a dropped frame.
 
 import { existsSync, readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
@@ -190,6 +193,48 @@ try {
     renderP95Ms: quantile(play.render, 0.95),
     stepsPerSecond: play.steps / play.seconds,
   };
+
+  // The spread of estimates: "Sample the estimator" (M = 200, default) clicked at step 20 of
+  // REINFORCE, timed from the click to the histograms' result, with requestAnimationFrame's
+  // gaps meanwhile (a dropped frame: a gap above 1.5 frames of 60 Hz, 25 ms). The first
+  // click starts the worker and its wasm; the others reuse it. Then "Several seeds" over a
+  // 300-step run.
+  results.spread = await page.evaluate(async () => {
+    const w = window.pglab.widget;
+    if (!w.spread) return null; // a build without the panel (--root)
+    w.dispatch({ type: 'preset', value: 'reinforce' });
+    w.model.step(20);
+    w.render();
+    const panel = w.spread.el;
+    const click = (name) => [...panel.querySelectorAll('button')].find((b) => b.textContent === name).click();
+    const runs = [];
+    for (let i = 0; i < 8; i++) {
+      const before = w.spread.result;
+      const stamps = [];
+      const t0 = performance.now();
+      click('Sample the estimator');
+      const t1 = await new Promise((done) => {
+        const tick = (t) => {
+          stamps.push(t);
+          if (w.spread.result !== before) done(performance.now());
+          else requestAnimationFrame(tick);
+        };
+        requestAnimationFrame(tick);
+      });
+      const gaps = stamps.slice(1).map((t, k) => t - stamps[k]);
+      runs.push({ ms: t1 - t0, workerMs: w.spread.result.ms, frames: stamps.length, maxGap: Math.max(0, ...gaps), dropped: gaps.filter((g) => g > 25).length });
+    }
+    w.dispatch({ type: 'preset', value: 'reinforce' });
+    w.model.step(300);
+    w.render();
+    const s0 = performance.now();
+    click('Several seeds');
+    await new Promise((done) => {
+      const tick = () => (w.spread.band ? done() : requestAnimationFrame(tick));
+      requestAnimationFrame(tick);
+    });
+    return { runs, seedsMs: performance.now() - s0 };
+  });
   await context.close();
 } finally {
   await browser.close();
@@ -228,4 +273,12 @@ if (asJson) {
   console.log(
     `  playing at full speed     ${p.fps.toFixed(1)} fps, frame gap ${p.frameGapMedianMs.toFixed(1)} ms median / ${p.frameGapP95Ms.toFixed(1)} ms p95, render ${p.renderMedianMs.toFixed(3)} / ${p.renderP95Ms.toFixed(3)} ms, ${Math.round(p.stepsPerSecond).toLocaleString('en-US')} steps/s   [target 60 fps]`,
   );
+  if (r.spread) {
+    const [cold, ...warm] = r.spread.runs;
+    const ms = warm.map((x) => x.ms);
+    console.log(
+      `  sample 200 estimates x 2  ${median(ms).toFixed(0)} ms median click to histograms (${Math.min(...ms).toFixed(0)}-${Math.max(...ms).toFixed(0)}, ${warm.length} runs), first ${cold.ms.toFixed(0)} ms with the worker's start; dropped frames ${r.spread.runs.map((x) => x.dropped).join(' ')}, longest frame gap ${Math.max(...r.spread.runs.map((x) => x.maxGap)).toFixed(1)} ms   [target < 1 s, no dropped frame]`,
+    );
+    console.log(`  several seeds (10 x 300)  ${r.spread.seedsMs.toFixed(0)} ms, REINFORCE K = 4`);
+  }
 }

@@ -79,3 +79,15 @@ for (const colorScheme of ['light', 'dark']) {
     await page.locator('.pg-replay[data-state="stopped"]').waitFor();
   });
 }
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`the spread of estimates, sampled and with the seed band (${colorScheme})`, async () => {
+    const page = await open('/?preset=reinforce&steps=20', '.pg-grid .pg-cell', { colorScheme });
+    const panel = page.locator('.pg-spread');
+    await panel.getByRole('button', { name: 'Sample the estimator', exact: true }).click();
+    await panel.locator('.pg-hists:not([hidden])').waitFor({ timeout: 60_000 });
+    await panel.getByRole('button', { name: 'Several seeds', exact: true }).click();
+    await page.locator('.pg-curve-svg .pg-band[visibility="visible"]').waitFor({ timeout: 60_000 });
+    assert.deepEqual(await audit(page), []);
+  });
+}

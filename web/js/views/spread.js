@@ -106,7 +106,16 @@ export function createSpreadPanel({ getRun, onBand }) {
   const samplesInput = h('input', { id: mId, class: 'pg-spread-m', type: 'number', min: 1, max: MAX_SAMPLES, step: 1, value: DEFAULT_SAMPLES, inputmode: 'numeric' });
   const sampleBtn = h('button', { type: 'button', class: 'pg-btn pg-spread-go', onclick: () => sample() }, 'Sample the estimator');
   const seedsBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => seeds() }, 'Several seeds');
-  const clearBtn = h('button', { type: 'button', class: 'pg-btn', hidden: true, onclick: () => clearBand() }, 'Hide seeds band');
+  const clearBtn = h('button', { type: 'button', class: 'pg-btn', hidden: true, onclick: () => clearBand() }, 'Hide band');
+  const bandKey = h(
+    'span',
+    { class: 'pg-band-key', hidden: true },
+    h('span', { class: 'pg-key-median', 'aria-hidden': 'true' }),
+    'median of J over seeds',
+    h('span', { class: 'pg-key-iqr', 'aria-hidden': 'true' }),
+    'quartiles',
+  );
+  const bandNote = h('p', { class: 'pg-note pg-band-note', role: 'status' });
   const cancelBtn = h('button', { type: 'button', class: 'pg-btn', hidden: true, onclick: () => cancel() }, 'Cancel');
   const bar = h('progress', { class: 'pg-spread-bar', max: 1, value: 0, 'aria-label': 'Sampling progress' });
   const progressText = h('span', { class: 'pg-spread-progress-text' });
@@ -120,8 +129,10 @@ export function createSpreadPanel({ getRun, onBand }) {
   const el = h(
     'section',
     { class: 'pg-panel pg-spread', 'aria-labelledby': headId },
-    h('div', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h', id: headId }, 'The spread of estimates'), h('span', { class: 'pg-where' }, 'measured in a worker')),
-    h('div', { class: 'pg-spread-controls' }, h('label', { class: 'pg-spread-mlabel', for: mId }, 'Estimates M'), samplesInput, sampleBtn, seedsBtn, clearBtn),
+    h('div', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h', id: headId }, 'The spread of estimates'), h('span', { class: 'pg-where' }, 'in a worker')),
+    h('div', { class: 'pg-spread-controls' }, h('label', { class: 'pg-spread-mlabel', for: mId }, 'Estimates M'), samplesInput, sampleBtn),
+    h('div', { class: 'pg-spread-controls' }, seedsBtn, clearBtn, bandKey),
+    bandNote,
     what,
     progress,
     hists,
@@ -228,7 +239,8 @@ export function createSpreadPanel({ getRun, onBand }) {
       const seed = run.view.settings.seed;
       band = { id: ++bandSerial, generation: run.generation, start, lower, median, upper, min, max, seeds: r.count, firstSeed: seed };
       clearBtn.hidden = false;
-      setText(status, `On the return curve: the median of J over ${r.count} seeds (this run's and the next ${r.count - 1}) and the band from the first to the third quartile, to step ${count(run.view.step)}.`);
+      bandKey.hidden = false;
+      setText(bandNote, `On the return curve: the median of J over ${r.count} seeds (this run's and the next ${r.count - 1}) and the band from the first to the third quartile, to step ${count(run.view.step)}.`);
       onBand?.();
     } catch (e) {
       failed(e);
@@ -238,7 +250,8 @@ export function createSpreadPanel({ getRun, onBand }) {
   function clearBand() {
     band = null;
     clearBtn.hidden = true;
-    setText(status, '');
+    bandKey.hidden = true;
+    setText(bandNote, '');
     onBand?.();
   }
 
