@@ -838,6 +838,66 @@ fn estimate_reads_back_what_it_prints_and_theorem_2_holds_with_features() {
 // ---- bad input ----
 
 #[test]
+fn estimate_summary_is_the_mean_alignment_and_total_variance_of_the_lines_above_it() {
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "estimate",
+            "--critic",
+            "sampled",
+            "--baseline",
+            "off",
+            "--episodes",
+            "1",
+            "--samples",
+            "100",
+            "--theta-seed",
+            "4",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let with = pglab(&args(&["--summary"]));
+    let plain = pglab(&args(&[]));
+    let rows = lines(&with);
+    assert_eq!(rows.len(), 102, "theta, 100 estimates, the summary");
+    // The same lines as without --summary, then one more.
+    assert!(stdout_text(&with).starts_with(&stdout_text(&plain)));
+    let truth = grid(
+        &lines(&pglab(&[
+            "estimate",
+            "--critic",
+            "true",
+            "--samples",
+            "1",
+            "--theta-seed",
+            "4",
+        ]))[1],
+        25,
+    );
+    let ests: Vec<Vec<f64>> = rows[1..101].iter().map(|r| grid(r, 25)).collect();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let cosines: Vec<f64> = ests
+        .iter()
+        .filter(|g| dot(g, g) > 0.0)
+        .map(|g| dot(g, &truth) / (dot(g, g).sqrt() * dot(&truth, &truth).sqrt()))
+        .collect();
+    let m = ests.len() as f64;
+    let mean: Vec<f64> = (0..100)
+        .map(|j| ests.iter().map(|g| g[j]).sum::<f64>() / m)
+        .collect();
+    let variance = ests.iter().map(|g| dot(g, g)).sum::<f64>() / m - dot(&mean, &mean);
+    let s = &rows[101]["summary"];
+    assert_eq!(f(&s["samples"]), 100.0);
+    assert_eq!(f(&s["undefined_alignments"]), 100.0 - cosines.len() as f64);
+    let want = cosines.iter().sum::<f64>() / cosines.len() as f64;
+    assert!((f(&s["mean_alignment"]) - want).abs() < 1e-12, "{s}");
+    assert!(
+        (f(&s["total_variance"]) - variance).abs() < 1e-12 * (1.0 + variance),
+        "{s}"
+    );
+}
+
+#[test]
 fn bad_input_is_one_short_line_exit_2_and_no_stdout() {
     let scratch = Scratch::new("bad");
     let world = |name: &str, text: &str| scratch.file(name, text);
