@@ -95,7 +95,13 @@ describe('the simulation page', () => {
     assert.equal(await page.getByLabel('Cell inspector', { exact: true }).count(), 1);
     assert.equal(await page.getByLabel('Event log', { exact: true }).count(), 1);
     assert.deepEqual(await control(page, 'Preset').locator('option:not([hidden])').allTextContents(), Object.values(TITLES));
-    assert.deepEqual(await control(page, 'World').locator('option:not([hidden])').allTextContents(), ['Classic 5 x 5', 'Short corridor']);
+    assert.deepEqual(await control(page, 'World').locator('option:not([hidden])').allTextContents(), [
+      'Classic 5 x 5',
+      'Short corridor',
+      'Cliff walk 4 x 12',
+      'Four rooms 11 x 11',
+      'Maze 20 x 20',
+    ]);
     assert.deepEqual(await control(page, 'Policy features').locator('option').allTextContents(), [
       'Tabular',
       'Rows and columns',
@@ -499,7 +505,10 @@ describe('the simulation page', () => {
     assert.equal(await page.locator('.pg-grid .pg-cell').count(), 25);
     assert.equal(await readout(page, 'Step count'), '4', 'a refused world keeps the run');
     // The message (and the log) may quote the bad value; the readouts never show it.
-    for (const part of ['.pg-stage', '.pg-readouts', '.pg-curve', '.pg-inspector', '.pg-settings']) assert.ok(!/NaN/.test(await page.locator(part).textContent()), part);
+    for (const part of ['.pg-stage', '.pg-readouts', '.pg-curve', '.pg-inspector', '.pg-settings']) {
+      const text = await page.locator(part).textContent();
+      assert.ok(!/NaN/.test(text), `${part}: ${text.slice(Math.max(0, text.indexOf('NaN') - 120), text.indexOf('NaN') + 30)}`);
+    }
   });
 
   // What a visitor sees: the classic tabular run, the few-features preset and the corridor,

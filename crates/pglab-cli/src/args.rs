@@ -103,7 +103,7 @@ fn knob_help(knob: Knob) -> String {
 }
 
 fn world_help() -> String {
-    "The world: classic (default), corridor, or a world file (JSON, at most 4 MB); \
+    "The world: classic (default), corridor, cliff, four-rooms, maze (20 x 20), field (100 x 100), or a world file (JSON, at most 4 MB); \
 write ./classic for a file named classic."
         .to_string()
 }

@@ -130,16 +130,20 @@ pub fn whole(flag: &str, text: &str, min: u64) -> Result<u64, Failure> {
     }
 }
 
-/// `--world classic|corridor|FILE`, validated as a world (a file named like a built-in world
+/// `--world NAME|FILE` (a built-in world's name or a world file), validated as a world (a file named like a built-in world
 /// is reached as ./NAME).
 pub fn world(flag: &str, given: Option<&Path>) -> Result<Option<WorldSpec>, Failure> {
     let Some(path) = given else {
         return Ok(None);
     };
-    let spec = match path.to_str() {
-        Some(name @ ("classic" | "corridor")) => {
-            WorldSpec::builtin(name).map_err(|e| usage(flag, e))?
-        }
+    let builtin = path.to_str().filter(|t| {
+        pglab_core::world::BUILTIN_WORLDS
+            .iter()
+            .any(|(n, _)| n == t)
+    });
+    let spec = match builtin {
+        // A built-in name wins over a file of that name in the working directory.
+        Some(name) => WorldSpec::builtin(name).map_err(|e| usage(flag, e))?,
         _ => {
             let text = read_file(path, flag)?;
             WorldSpec::from_json(&text).map_err(|e| usage(flag, format!("{}: {e}", shown(path))))?

@@ -162,6 +162,26 @@ const UNIFORM_CLASSIC: f64 = -0.051_183_9; // J of the uniform policy (SPEC 1)
 // ---- world ----
 
 #[test]
+fn the_gallery_worlds_run_by_name_and_by_their_link_codes() {
+    for name in ["maze", "field"] {
+        let v = &lines(&pglab(&["world", "--world", name]))[0];
+        assert!(v["rows"].as_u64().unwrap() >= 20, "{name}: {v}");
+    }
+    // A world's code in a link is the same world as its file: the same run, line for line.
+    let scratch = Scratch::new("gallery");
+    let maze = &lines(&pglab(&["world", "--world", "maze"]))[0];
+    let mut file = maze.as_object().unwrap().clone();
+    file.remove("optimal_return");
+    let path = scratch.file("maze.json", &serde_json::to_string(&file).unwrap());
+    let spec = WorldSpec::from_json(&serde_json::to_string(&file).unwrap()).unwrap();
+    let link = format!("world={}&steps=0", pglab_core::world_code::encode(&spec));
+    let by_file = pglab(&["run", "--world", &path, "--steps", "3"]);
+    let by_link = pglab(&["run", "--link", &link, "--steps", "3"]);
+    assert_eq!(lines(&by_file), lines(&by_link));
+    assert_eq!(lines(&by_file).len(), 3);
+}
+
+#[test]
 fn world_prints_the_file_format_and_the_optimal_return() {
     let scratch = Scratch::new("world");
     // 1 x 5, gamma 0.5, +8 at the far end: four moves right, paid on the fourth: 0.5^3 * 8 = 1.
@@ -185,6 +205,9 @@ fn world_prints_the_file_format_and_the_optimal_return() {
         (&["world", "--world", "corridor"], -3.0, 1, 4),
         (&["world", "--world", &line], 1.0, 1, 5),
         (&["world", "--world", &walled], 0.729, 3, 3),
+        // The cliff walk: 13 moves at -1 along the edge; four rooms: 20 moves, 0.99^19.
+        (&["world", "--world", "cliff"], -13.0, 4, 12),
+        (&["world", "--world", "four-rooms"], 0.99f64.powi(19), 11, 11),
     ];
     for (args, optimum, rows, cols) in cases {
         let out = pglab(args);

@@ -32,6 +32,7 @@ pub mod estimators;
 pub mod exact;
 pub mod export;
 pub mod features;
+pub mod gallery;
 pub mod history;
 pub mod json;
 pub mod learners;
@@ -45,6 +46,7 @@ pub mod simulation;
 pub mod sparse;
 pub mod spread;
 pub mod world;
+pub mod world_code;
 
 pub use critic::{CriticBasis, CriticFit};
 pub use error::{Error, Result};

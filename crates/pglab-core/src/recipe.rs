@@ -6,7 +6,8 @@
 //! - JSON: `{"preset", "world", "features", "start": {knob: value}, "changes": [{"step", knob: value}
 //!   or {"step", "reset": true}], "steps"}`; `world` is a built-in name or a world object.
 //! - the link query: `preset=..&world=..&features=..&critic=..&alpha=..&steps=N&changes=12:baseline=off;20:reset`.
-//!   Settings equal to the preset's (or, without one, the defaults) are left out.
+//!   Settings equal to the preset's (or, without one, the defaults) are left out. `world` is a
+//!   built-in name or a [`crate::world_code`] (JSON is read too).
 
 use crate::error::{Error, Result};
 use crate::features::FeatureSet;
@@ -309,9 +310,11 @@ impl Recipe {
             parts.push(format!("preset={p}"));
         }
         if self.world != base.world {
+            // A built-in world by name, any other by its compact code (a 100 x 100 maze
+            // stays under 2,000 characters; as JSON it would be 40 KB).
             let w = match self.world.builtin_name() {
                 Some(name) => name.to_string(),
-                None => self.world.to_json(),
+                None => crate::world_code::encode(&self.world),
             };
             parts.push(format!("world={}", encode(&w)));
         }
@@ -413,6 +416,8 @@ impl Recipe {
         if let Some(w) = get("world") {
             let spec = if w.starts_with('{') {
                 WorldSpec::from_json(w)
+            } else if w.starts_with(crate::world_code::PREFIX) {
+                crate::world_code::decode(w)
             } else {
                 WorldSpec::builtin(w)
             };

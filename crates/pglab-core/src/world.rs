@@ -96,8 +96,24 @@ pub struct WorldSpec {
 }
 
 /// The built-in worlds, by the name the command line, links and the page use.
-pub const BUILTIN_WORLDS: [(&str, &str); 2] =
-    [("classic", "Classic 5 x 5"), ("corridor", "Short corridor")];
+pub const BUILTIN_WORLDS: [(&str, &str); 6] = [
+    ("classic", "Classic 5 x 5"),
+    ("corridor", "Short corridor"),
+    ("cliff", "Cliff walk 4 x 12"),
+    ("four-rooms", "Four rooms 11 x 11"),
+    ("maze", "Maze 20 x 20"),
+    ("field", "Open field 100 x 100"),
+];
+
+/// Each built-in world's (rows, cols), to rule most out without building them.
+const BUILTIN_SIZES: [(&str, (usize, usize)); 6] = [
+    ("classic", (5, 5)),
+    ("corridor", (1, 4)),
+    ("cliff", (4, 12)),
+    ("four-rooms", (11, 11)),
+    ("maze", (20, 20)),
+    ("field", (100, 100)),
+];
 
 impl WorldSpec {
     /// The classic 5 x 5 world: start bottom-left, goal (+1) top-right, trap (-1) at (1, 3).
@@ -130,14 +146,18 @@ impl WorldSpec {
         }
     }
 
-    /// A built-in world by name (`classic`, `corridor`).
+    /// A built-in world by name (see [`BUILTIN_WORLDS`]).
     pub fn builtin(name: &str) -> Result<Self> {
         match name {
             "classic" => Ok(WorldSpec::classic()),
             "corridor" => Ok(WorldSpec::corridor()),
+            "cliff" => Ok(crate::gallery::cliff()),
+            "four-rooms" => Ok(crate::gallery::four_rooms()),
+            "maze" => Ok(crate::gallery::gallery_maze()),
+            "field" => Ok(crate::gallery::field()),
             _ => Err(Error::InvalidSetting {
                 name: "world",
-                expected: "classic, corridor, or a world file",
+                expected: "classic, corridor, cliff, four-rooms, maze, field, or a world file",
                 got: format!("'{}'", json::clip(name)),
             }),
         }
@@ -145,10 +165,11 @@ impl WorldSpec {
 
     /// The name of the built-in world this is, if it is one.
     pub fn builtin_name(&self) -> Option<&'static str> {
-        BUILTIN_WORLDS
-            .iter()
-            .map(|&(n, _)| n)
-            .find(|n| WorldSpec::builtin(n).as_ref() == Ok(self))
+        BUILTIN_WORLDS.iter().map(|&(n, _)| n).find(|n| {
+            // Most worlds differ in size: skip building those.
+            let size = BUILTIN_SIZES.iter().find(|(m, _)| m == n).map(|&(_, s)| s);
+            size == Some((self.rows, self.cols)) && WorldSpec::builtin(n).as_ref() == Ok(self)
+        })
     }
 
     /// Read the file format: one JSON object with `rows`, `cols`, `start`, `gamma`,

@@ -17,4 +17,5 @@ mod tests {
     mod sparse;
     mod spread;
     mod theorems;
+    mod worlds;
 }

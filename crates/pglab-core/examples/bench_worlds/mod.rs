@@ -1,7 +1,7 @@
 //! The benchmark worlds shared by `bench_solve` and `dump_system`: open fields and perfect
 //! mazes of k x k with gamma = 0.99, and a seeded tabular policy on each.
 
-use pglab_core::rng::{generator, normal_theta, uniform01};
+use pglab_core::rng::normal_theta;
 use pglab_core::{Cell, FeatureSet, Features, Policy, Terminal, World, WorldSpec};
 
 /// The sides benchmarked.
@@ -39,59 +39,7 @@ pub fn open_field(k: usize) -> World {
 /// columns, walls elsewhere except the carved passages; start top-left, goal at the far
 /// room, a trap at a middle room.
 pub fn maze(k: usize, seed: u64) -> World {
-    let rooms = k.div_ceil(2);
-    let mut open = vec![false; k * k];
-    let mut seen = vec![false; rooms * rooms];
-    let mut rng = generator(seed);
-    let mut stack = vec![(0usize, 0usize)];
-    seen[0] = true;
-    open[0] = true;
-    while let Some(&(r, c)) = stack.last() {
-        let mut nbrs = Vec::new();
-        if r > 0 && !seen[(r - 1) * rooms + c] {
-            nbrs.push((r - 1, c));
-        }
-        if r + 1 < rooms && !seen[(r + 1) * rooms + c] {
-            nbrs.push((r + 1, c));
-        }
-        if c > 0 && !seen[r * rooms + c - 1] {
-            nbrs.push((r, c - 1));
-        }
-        if c + 1 < rooms && !seen[r * rooms + c + 1] {
-            nbrs.push((r, c + 1));
-        }
-        if nbrs.is_empty() {
-            stack.pop();
-            continue;
-        }
-        let i = ((uniform01(&mut rng) * nbrs.len() as f64) as usize).min(nbrs.len() - 1);
-        let (nr, nc) = nbrs[i];
-        seen[nr * rooms + nc] = true;
-        open[(2 * nr) * k + 2 * nc] = true;
-        open[(r + nr) * k + (c + nc)] = true; // the passage between (2r, 2c) and (2nr, 2nc)
-        stack.push((nr, nc));
-    }
-    let far = 2 * (rooms - 1);
-    let mid = 2 * (rooms / 2);
-    let walls = (0..k * k)
-        .filter(|&s| !open[s])
-        .map(|s| Cell::new(s / k, s % k))
-        .filter(|c| (c.row, c.col) != (far, far) && (c.row, c.col) != (mid, mid))
-        .collect();
-    World::new(WorldSpec {
-        rows: k,
-        cols: k,
-        start: Cell::new(0, 0),
-        gamma: 0.99,
-        step_reward: -0.01,
-        terminals: vec![
-            terminal(far, far, 1.0, "goal"),
-            terminal(mid, mid, -1.0, "trap"),
-        ],
-        walls,
-        swapped: vec![],
-    })
-    .expect("the maze is valid")
+    World::new(pglab_core::gallery::maze(k, seed)).expect("the maze is valid")
 }
 
 /// Every benchmark world with its name.
