@@ -7,7 +7,8 @@ import { mkdtempSync, writeFileSync, readFileSync, cpSync, existsSync, rmSync } 
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { buildCli, cli } from './helpers/reference.mjs';
+import { execFileSync } from 'node:child_process';
+import { buildCli, cli, PGLAB } from './helpers/reference.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const RENDER = path.join(ROOT, 'scripts', 'render-article.mjs');
@@ -348,6 +349,45 @@ test('the figures the article cites are what the core computes', () => {
   near(inc[20000 - 1].return, 0.06798, 1e-5, 'J near step 20,000');
   assert.ok(inc.every((r) => r.return < tied + 1e-12), 'never above the best tied policy');
   assert.ok(tied - inc.at(-1).return < 5e-5, 'climbs to the best tied policy');
+  // Before it sinks, the alignment rises: its largest value, 0.64, is at step 6, and from
+  // there it falls at every step; below 0.06 by step 100.
+  cites('The alignment starts near 0.47 and rises to 0.64 at step 6 before it sinks: it is below 0.06 by step 100');
+  cites('It starts at 0.47, rises to 0.64 at step 6 and then decays toward zero');
+  cites('after rising to 0.64, decays toward zero');
+  const peak = inc.slice(0, 2000).reduce((m, r) => (r.alignment > m.alignment ? r : m));
+  assert.equal(peak.step, 6, 'the incompatible alignment peaks at step 6');
+  near(peak.alignment, 0.64, 0.005, 'the largest incompatible alignment');
+  for (let k = 7; k < 2000; k++) assert.ok(inc[k].alignment < inc[k - 1].alignment, `alignment falls at step ${k}`);
+  assert.ok(inc[100].alignment < 0.06, `alignment at step 100: ${inc[100].alignment}`);
+  // The tied policy is not stuck: from the start it reaches the goal 999 times in 1,000, in
+  // about 40 moves (the shortest path has 8), computed from the policy the run holds at step
+  // 2,000 (absorption probabilities and expected moves, by iteration).
+  cites('A mixed-up robot still finds the cookie almost every time, 999 times out of 1,000, but it zig-zags so much on the way, about 40 steps instead of 8');
+  {
+    const pol = cli('--preset', 'incompatible-critic', '--steps', '2001', '--trace').at(-1).policy;
+    const moves = [[-1, 0], [0, 1], [1, 0], [0, -1]];
+    const end = (r, c) => (r === 0 && c === 4 ? 1 : r === 1 && c === 3 ? 0 : null);
+    let [goal, len] = [Array(25).fill(0), Array(25).fill(0)];
+    for (let it = 0; it < 100000; it++) {
+      const [g2, l2] = [Array(25).fill(0), Array(25).fill(0)];
+      for (let r = 0; r < 5; r++) for (let c = 0; c < 5; c++) {
+        if (end(r, c) !== null) continue;
+        moves.forEach(([dr, dc], a) => {
+          let [nr, nc] = [r + dr, c + dc];
+          if (nr < 0 || nr > 4 || nc < 0 || nc > 4) [nr, nc] = [r, c];
+          const p = pol[r * 5 + c][a];
+          const e = end(nr, nc);
+          g2[r * 5 + c] += p * (e ?? goal[nr * 5 + nc]);
+          l2[r * 5 + c] += p * (1 + (e === null ? len[nr * 5 + nc] : 0));
+        });
+      }
+      const diff = Math.max(...g2.map((x, i) => Math.abs(x - goal[i])), ...l2.map((x, i) => Math.abs(x - len[i])));
+      [goal, len] = [g2, l2];
+      if (diff < 1e-12) break;
+    }
+    assert.equal(Math.round(goal[20] * 1000), 999, `P(goal) from the start under the tied policy: ${goal[20]}`);
+    near(len[20], 40, 0.5, 'expected moves from the start under the tied policy');
+  }
   // ... because its step is the projection of g* onto the tied directions: up and down get
   // the same step, and their sum is g*'s sum (likewise left and right); |g_hat| at step 400.
   cites('to rounding, $10^{-16}$ or less');
@@ -364,14 +404,32 @@ test('the figures the article cites are what the core computes', () => {
   near(Math.hypot(...incTrace[400].estimate.flat()), 4e-4, 0.5e-4, '|g_hat| at step 400');
   near(Math.hypot(...incTrace[400].grad.flat()), 0.046, 0.0005, '|g*| at step 400');
 
-  // Repair in flight: 0.44 within 20 to 27 steps of the switch, 99% within 110 to 165.
-  cites('passes 0.44 some 20 to 27 steps after the switch, and reaches 99% of the optimum 110 to 165 steps after it');
-  for (const at of [20, 50, 100, 400]) {
+  // Repair in flight: for every switch in the first 100 steps, 0.44 comes 23 to 32 steps after
+  // it (25 or fewer exactly from a switch at step 32 on) and 99% 144 to 166 steps after it;
+  // 124 steps after a switch at step 200, 107 after one at step 10,000.
+  cites('passes 0.44 some 23 to 32 steps after a switch in the first 100 steps (within 25 steps only for a switch at step 32 or later), and reaches 99% of the optimum 144 to 166 steps after it');
+  cites('99% comes 124 steps after a switch at step 200, and 107 steps after one at step 10,000');
+  const repair = (at) => {
     const run = cli('--link', `preset=incompatible-critic&steps=${at + 200}&changes=${at}:critic=compatible`);
-    const a = run.find((r) => r.step >= at && r.return >= 0.44).step - at;
-    const b = run.find((r) => r.step >= at && r.return >= 0.99 * J_STAR).step - at;
-    assert.ok(a >= 20 && a <= 27 && b >= 110 && b <= 165, `switch at ${at}: 0.44 after ${a}, 99% after ${b}`);
-  }
+    return [0.44, 0.99 * J_STAR].map((level) => run.find((r) => r.step >= at && r.return >= level).step - at);
+  };
+  const early = Array.from({ length: 100 }, (_, i) => [i + 1, ...repair(i + 1)]);
+  const span = (j) => [Math.min(...early.map((r) => r[j])), Math.max(...early.map((r) => r[j]))];
+  assert.deepEqual(span(1), [23, 32], 'steps to 0.44 after a switch at steps 1-100');
+  assert.deepEqual(span(2), [144, 166], 'steps to 99% after a switch at steps 1-100');
+  assert.deepEqual(early.filter((r) => r[1] <= 25).map((r) => r[0]), early.map((r) => r[0]).filter((at) => at >= 32), 'within 25 steps from a switch at step 32 on');
+  assert.equal(repair(200)[1], 124);
+  assert.equal(repair(10000)[1], 107);
+
+  // The global-convergence theorems for the tabular softmax need steps of at most
+  // (1 - gamma)^3 / 8; the presets step with alpha = 20 from one start cell.
+  cites('step sizes of at most $(1-\\gamma)^3/8$, which is $1.25\\times10^{-4}$ at $\\gamma = 0.9$. This simulation starts every episode in one cell and steps with $\\alpha = 20$, so the convergence it shows is observed, not guaranteed');
+  cites('The climbs this lab shows, from one start cell with $\\alpha = 20$, are observed, not guaranteed');
+  const world = JSON.parse(execFileSync(PGLAB, ['world', '--world', 'classic'], { encoding: 'utf8' }));
+  assert.equal(world.gamma, 0.9);
+  near((1 - world.gamma) ** 3 / 8, 1.25e-4, 1e-12, '(1 - gamma)^3 / 8');
+  assert.deepEqual([world.start, world.terminals.length], [[4, 0], 2], 'one start cell');
+  for (const k of ['true-gradient', 'compatible-critic', 'incompatible-critic']) assert.equal(cli('--preset', k, '--steps', '1')[0].step_size, 20, `${k}: alpha`);
 
   // Few features: critic error 0.76 at theta = 0, 0.78 to 0.79 from step 50; step exact to
   // 1e-11; near 0 for ~30 steps, 0.45 by step 40, 99% at step 66.
@@ -510,6 +568,19 @@ test('the figures the article cites are what the core computes', () => {
   assert.equal(corridorJ(pOpt, 1 - pOpt).toFixed(2), '-11.66');
   cites('has $J = -11.66$');
   cites('it reaches 99% of $J^*$ on the classic grid by step 78');
+});
+
+test('the README\'s compatible-critic row gives its horizon, and the core agrees', () => {
+  buildCli();
+  const readme = readFileSync(path.join(ROOT, 'README.md'), 'utf8');
+  assert.ok(readme.includes('| theta within 1e-9 of `true-gradient` for 698 steps (1e-8 for 2,000) |'), 'the README states the horizon');
+  // Line k of a trace holds theta_k, the parameters after k steps.
+  const theta = (k) => cli('--preset', k, '--steps', '2001', '--trace').map((r) => r.theta.flat());
+  const [tg, cc] = [theta('true-gradient'), theta('compatible-critic')];
+  const gap = tg.map((t, k) => Math.max(...t.map((x, i) => Math.abs(x - cc[k][i]))));
+  assert.ok(gap.slice(0, 699).every((d) => d <= 1e-9), `within 1e-9 through theta_698: ${Math.max(...gap.slice(0, 699))}`);
+  assert.ok(gap[699] > 1e-9, `theta_699 differs by more than 1e-9: ${gap[699]}`);
+  assert.ok(gap.every((d) => d <= 1e-8), `within 1e-8 through theta_2000: ${Math.max(...gap)}`);
 });
 
 test('assets are copied and linked, and a second run changes nothing', () => {
