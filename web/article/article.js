@@ -59,7 +59,10 @@ export function enhanceLevels(container) {
     tab.id = `tab-${panel.id}`;
     tab.setAttribute('role', 'tab');
     tab.setAttribute('aria-controls', panel.id);
-    tab.textContent = panel.dataset.levelLabel || (heading ? heading.textContent.replace(/#\s*$/, '').trim() : `Level ${i + 1}`);
+    const label = panel.dataset.levelLabel || (heading ? heading.textContent.replace(/#\s*$/, '').trim() : `Level ${i + 1}`);
+    // Non-breaking hyphens: on a phone the six tabs share one row, and a label may wrap only
+    // at a space ("High school"), never as "5-year-" over "old".
+    tab.textContent = label.replace(/-/g, '\u2011');
     panel.setAttribute('role', 'tabpanel');
     panel.setAttribute('aria-labelledby', tab.id);
     panel.tabIndex = 0;

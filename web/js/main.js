@@ -95,6 +95,26 @@ function runTour(widget, detail) {
   return true;
 }
 
+/**
+ * Lay the whole article out at its real size (see .pg-laid-out in styles/pglab.css): once the
+ * first grid is drawn and the browser is idle, or at once when the reader starts to move (the
+ * handlers run before the key's or the wheel's scroll, so End reaches the real end).
+ */
+function layOutArticle() {
+  const root = document.documentElement;
+  const events = ['keydown', 'wheel', 'touchstart', 'scroll', 'pointerdown'];
+  const done = () => {
+    root.classList.add('pg-laid-out');
+    for (const e of events) removeEventListener(e, done, true);
+  };
+  for (const e of events) addEventListener(e, done, { capture: true, passive: true });
+  return () => {
+    const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
+    requestAnimationFrame(() => requestAnimationFrame(() => idle(done, { timeout: 1000 })));
+  };
+}
+const afterFirstGrid = layOutArticle();
+
 mountSimulation(host, {
   preset: host.dataset.preset || 'true-gradient',
   query: location.search,
@@ -105,6 +125,7 @@ mountSimulation(host, {
     // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
     // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
     if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget, compare: () => compare });
+    afterFirstGrid();
     keepAddress(widget);
     // A shared link is about the simulation: show it (unless the link points elsewhere).
     if (widget.fromLink && !location.hash) section.scrollIntoView({ block: 'start' });
@@ -113,6 +134,7 @@ mountSimulation(host, {
     });
   })
   .catch((e) => {
+    afterFirstGrid();
     host.classList.add('pg-failed');
     host.textContent = `The simulation could not start: ${e instanceof Error ? e.message : e}`;
     throw e;
