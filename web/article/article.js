@@ -60,9 +60,9 @@ export function enhanceLevels(container) {
     tab.setAttribute('role', 'tab');
     tab.setAttribute('aria-controls', panel.id);
     const label = panel.dataset.levelLabel || (heading ? heading.textContent.replace(/#\s*$/, '').trim() : `Level ${i + 1}`);
-    // Non-breaking hyphens: on a phone the six tabs share one row, and a label may wrap only
-    // at a space ("High school"), never as "5-year-" over "old".
-    tab.textContent = label.replace(/-/g, '\u2011');
+    // A digit keeps its hyphen (a non-breaking one): on a phone, where the six tabs share one
+    // row, "5-year-old" may wrap as "5-year-" over "old", never with "5-" alone on a line.
+    tab.textContent = label.replace(/(\d)-/g, '$1\u2011');
     panel.setAttribute('role', 'tabpanel');
     panel.setAttribute('aria-labelledby', tab.id);
     panel.tabIndex = 0;

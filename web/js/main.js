@@ -98,19 +98,36 @@ function runTour(widget, detail) {
 /**
  * Lay the whole article out at its real size (see .pg-laid-out in styles/pglab.css): once the
  * first grid is drawn and the browser is idle, or at once when the reader starts to move (the
- * handlers run before the key's or the wheel's scroll, so End reaches the real end).
+ * handlers run before the key's or the wheel's scroll, so End reaches the real end). A link to
+ * a #fragment is laid out at once, so the browser scrolls to where the target really is, and
+ * is put back on its target if the reader has not moved yet.
  */
 function layOutArticle() {
   const root = document.documentElement;
-  const events = ['keydown', 'wheel', 'touchstart', 'scroll', 'pointerdown'];
-  const done = () => {
+  const events = ['keydown', 'wheel', 'touchstart', 'pointerdown'];
+  let moved = false;
+  const done = (e) => {
+    if (e) moved = true;
+    for (const name of events) removeEventListener(name, done, true);
+    if (root.classList.contains('pg-laid-out')) return;
     root.classList.add('pg-laid-out');
-    for (const e of events) removeEventListener(e, done, true);
   };
-  for (const e of events) addEventListener(e, done, { capture: true, passive: true });
+  for (const name of events) addEventListener(name, done, { capture: true, passive: true });
+  const target = () => {
+    try {
+      return location.hash.length > 1 ? document.getElementById(decodeURIComponent(location.hash.slice(1))) : null;
+    } catch {
+      return null;
+    }
+  };
+  if (target()) done();
   return () => {
     const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
-    requestAnimationFrame(() => requestAnimationFrame(() => idle(done, { timeout: 1000 })));
+    requestAnimationFrame(() => requestAnimationFrame(() => idle(() => {
+      done();
+      const el = target();
+      if (el && !moved) el.scrollIntoView({ block: 'start' });
+    }, { timeout: 1000 })));
   };
 }
 const afterFirstGrid = layOutArticle();
