@@ -513,6 +513,11 @@ test('the figures the article cites are what the core computes', () => {
   near(sh[0].step_size, 40, 0, 'alpha_0');
   near(sh[100].step_size, 20, 1e-12, 'alpha_100');
   near(sh.at(-1).return, 0.4779, 0.0001, 'shrinking J at step 3,000');
+  // The theorem's conclusion (the gradient vanishes) against what is only observed (the climb).
+  cites('Its gradient goes to zero, as the theorem says. That it also climbs to the optimum, with alignment 1.00 throughout and $J = 0.4779$ at step 3,000, is observed rather than promised');
+  cites('Its climb to the optimum (observed: the theorem promises only that the gradient vanishes)');
+  assert.ok(sh.at(-1).grad_norm < sh[0].grad_norm / 100, `|g*| from ${sh[0].grad_norm} to ${sh.at(-1).grad_norm}`);
+  for (let k = 1000; k < sh.length; k += 500) assert.ok(sh[k].grad_norm < sh[k - 500].grad_norm, `|g*| falls by step ${k}`);
   assert.ok(sh.every((r) => 1 - r.alignment < 1e-12));
   assert.equal(firstAt(cli('--preset', 'few-features', '--alpha', '40', '--steps', '300'), 0.99), 184);
 

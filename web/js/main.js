@@ -97,10 +97,11 @@ function runTour(widget, detail) {
 
 /**
  * Lay the whole article out at its real size (see .pg-laid-out in styles/pglab.css): once the
- * first grid is drawn and the browser is idle, or at once when the reader starts to move (the
- * handlers run before the key's or the wheel's scroll, so End reaches the real end). A link to
- * a #fragment is laid out at once, so the browser scrolls to where the target really is, and
- * is put back on its target if the reader has not moved yet.
+ * first grid is drawn, one section per idle frame so no frame pays for all of its MathML, or
+ * all at once when the reader starts to move (these handlers run before the key's or the
+ * wheel's scroll, so End reaches the real end). A link to a #fragment is laid out at once, so
+ * the browser scrolls to where the target really is, and is put back on its target if the
+ * reader has not moved yet.
  */
 function layOutArticle() {
   const root = document.documentElement;
@@ -109,7 +110,6 @@ function layOutArticle() {
   const done = (e) => {
     if (e) moved = true;
     for (const name of events) removeEventListener(name, done, true);
-    if (root.classList.contains('pg-laid-out')) return;
     root.classList.add('pg-laid-out');
   };
   for (const name of events) addEventListener(name, done, { capture: true, passive: true });
@@ -122,12 +122,21 @@ function layOutArticle() {
   };
   if (target()) done();
   return () => {
-    const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
-    requestAnimationFrame(() => requestAnimationFrame(() => idle(() => {
+    const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 50));
+    const pending = [...document.querySelectorAll('.article-tour > *, .cmp-section, .article-after > *')];
+    const next = () => {
+      if (root.classList.contains('pg-laid-out')) return;
+      const el = pending.shift();
+      if (el) {
+        el.classList.add('pg-sized');
+        requestAnimationFrame(() => idle(next, { timeout: 500 }));
+        return;
+      }
       done();
-      const el = target();
-      if (el && !moved) el.scrollIntoView({ block: 'start' });
-    }, { timeout: 1000 })));
+      const t = target();
+      if (t && !moved) t.scrollIntoView({ block: 'start' });
+    };
+    requestAnimationFrame(() => requestAnimationFrame(() => idle(next, { timeout: 1000 })));
   };
 }
 const afterFirstGrid = layOutArticle();
