@@ -59,7 +59,10 @@ export function enhanceLevels(container) {
     tab.id = `tab-${panel.id}`;
     tab.setAttribute('role', 'tab');
     tab.setAttribute('aria-controls', panel.id);
-    tab.textContent = panel.dataset.levelLabel || (heading ? heading.textContent.replace(/#\s*$/, '').trim() : `Level ${i + 1}`);
+    const label = panel.dataset.levelLabel || (heading ? heading.textContent.replace(/#\s*$/, '').trim() : `Level ${i + 1}`);
+    // A digit keeps its hyphen (a non-breaking one): on a phone, where the six tabs share one
+    // row, "5-year-old" may wrap as "5-year-" over "old", never with "5-" alone on a line.
+    tab.textContent = label.replace(/(\d)-/g, '$1\u2011');
     panel.setAttribute('role', 'tabpanel');
     panel.setAttribute('aria-labelledby', tab.id);
     panel.tabIndex = 0;

@@ -95,6 +95,52 @@ function runTour(widget, detail) {
   return true;
 }
 
+/**
+ * Lay the whole article out at its real size (see .pg-laid-out in styles/pglab.css): once the
+ * first grid is drawn, one section per idle frame so no frame pays for all of its MathML, or
+ * all at once when the reader starts to move (these handlers run before the key's or the
+ * wheel's scroll, so End reaches the real end). A link to a #fragment is laid out at once, so
+ * the browser scrolls to where the target really is, and is put back on its target if the
+ * reader has not moved yet.
+ */
+function layOutArticle() {
+  const root = document.documentElement;
+  const events = ['keydown', 'wheel', 'touchstart', 'pointerdown'];
+  let moved = false;
+  const done = (e) => {
+    if (e) moved = true;
+    for (const name of events) removeEventListener(name, done, true);
+    root.classList.add('pg-laid-out');
+  };
+  for (const name of events) addEventListener(name, done, { capture: true, passive: true });
+  const target = () => {
+    try {
+      return location.hash.length > 1 ? document.getElementById(decodeURIComponent(location.hash.slice(1))) : null;
+    } catch {
+      return null;
+    }
+  };
+  if (target()) done();
+  return () => {
+    const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 50));
+    const pending = [...document.querySelectorAll('.article-tour > *, .cmp-section, .article-after > *')];
+    const next = () => {
+      if (root.classList.contains('pg-laid-out')) return;
+      const el = pending.shift();
+      if (el) {
+        el.classList.add('pg-sized');
+        requestAnimationFrame(() => idle(next, { timeout: 500 }));
+        return;
+      }
+      done();
+      const t = target();
+      if (t && !moved) t.scrollIntoView({ block: 'start' });
+    };
+    requestAnimationFrame(() => requestAnimationFrame(() => idle(next, { timeout: 1000 })));
+  };
+}
+const afterFirstGrid = layOutArticle();
+
 mountSimulation(host, {
   preset: host.dataset.preset || 'true-gradient',
   query: location.search,
@@ -105,6 +151,7 @@ mountSimulation(host, {
     // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
     // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
     if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget, compare: () => compare });
+    afterFirstGrid();
     keepAddress(widget);
     // A shared link is about the simulation: show it (unless the link points elsewhere).
     if (widget.fromLink && !location.hash) section.scrollIntoView({ block: 'start' });
@@ -113,6 +160,7 @@ mountSimulation(host, {
     });
   })
   .catch((e) => {
+    afterFirstGrid();
     host.classList.add('pg-failed');
     host.textContent = `The simulation could not start: ${e instanceof Error ? e.message : e}`;
     throw e;
