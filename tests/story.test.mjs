@@ -24,8 +24,11 @@ const atBottom = (page) => page.evaluate(() => {
   return { y: scrollY, inner: innerHeight, height: el.scrollHeight, bottom: scrollY + innerHeight >= el.scrollHeight - 2 };
 });
 
-/** Wait until the scroll position has not changed for 300 ms (a smooth scroll has ended). */
+/** Wait until the scroll position has not changed for 300 ms (a smooth scroll has ended).
+ * On a loaded machine a key's smooth scroll can start late, so first give it up to 10 s to
+ * reach the bottom (one press still: nothing presses again). */
 async function settled(page) {
+  await waitFor(async () => (await atBottom(page)).bottom, 'the scroll to reach the bottom', 10_000).catch(() => {});
   let last = -1;
   let since = Date.now();
   await waitFor(async () => {
