@@ -81,7 +81,7 @@ proptest! {
     }
 
     #[test]
-    fn recipes_round_trip_through_both_codecs(seed in 0u64..1_000_000, critic in 0usize..6, set in feature_set(), alpha in 0.001..100.0f64, tau in 0.5..1e4f64, shrink: bool, steps in 0u64..50) {
+    fn recipes_round_trip_through_both_codecs(seed in 0u64..1_000_000, critic in 0usize..6, set in feature_set(), alpha in pglab_core::settings::MIN_ALPHA..pglab_core::settings::MAX_ALPHA, tau in 0.5..1e4f64, shrink: bool, steps in 0u64..50) {
         let mut r = Recipe::fresh(None);
         r.features = set;
         r.start = Settings { critic: Critic::ALL[critic], alpha, tau, seed, schedule: if shrink { Schedule::Shrinking } else { Schedule::Constant }, critic_features: CriticBasis::Set(FeatureSet::Coords), ..Settings::default() };
