@@ -123,6 +123,10 @@ export class Simulation {
   recipe() {
     return Simulation.#live(this).recipe();
   }
+  /** The run's world as the file format's JSON text (`pglab world --world FILE` reads it). */
+  worldJson() {
+    return Simulation.#live(this).worldJson();
+  }
   /** The run as CSV text, one row per step, replayed in the core (at most 100,000 steps). */
   csv() {
     return Simulation.#live(this).csv();
@@ -202,6 +206,20 @@ export class Core {
       return this.#mod.readLink(query, knownKeys, maxSteps);
     } catch (e) {
       return { recipe: null, notices: [message(e)] };
+    }
+  }
+
+  /**
+   * Check a world file's text without starting a run: `{ok, message, cell, world}`, `world`
+   * the core's text of a world that can run, else `message` (why not) and `cell` (the
+   * `[row, col]` it is about, or null). Never throws.
+   */
+  checkWorld(json) {
+    if (typeof json !== 'string') return { ok: false, message: 'a world file is text', cell: null, world: null };
+    try {
+      return this.#mod.checkWorld(json);
+    } catch (e) {
+      return { ok: false, message: message(e), cell: null, world: null };
     }
   }
 
@@ -390,6 +408,11 @@ export class SimModel {
   /** The permalink query of the run (no '?'), or "" when nothing is loaded. */
   link() {
     return this.#sim ? this.#sim.link() : '';
+  }
+
+  /** The run's world as the file format's JSON text, or null. */
+  worldJson() {
+    return this.#sim ? this.#sim.worldJson() : null;
   }
 
   /** The run description as the core's JSON text, or null. */

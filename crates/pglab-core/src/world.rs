@@ -308,6 +308,16 @@ impl WorldSpec {
     pub fn to_json(&self) -> String {
         json::write(&self.to_value())
     }
+
+    /// Why this world cannot be built (the message [`World::new`] gives), with the cell it is
+    /// about when it is one cell of the grid (a stranded cell at gamma = 1, a start on a wall,
+    /// a cell with two roles, a bad terminal); `None` for a valid world. The page's editor
+    /// highlights that cell.
+    pub fn problem(&self) -> Option<(String, Option<Cell>)> {
+        World::build(self.clone())
+            .err()
+            .map(|(e, cell)| (e.to_string(), cell))
+    }
 }
 
 fn terminal(row: usize, col: usize, reward: f64, name: &str) -> Terminal {
@@ -438,17 +448,24 @@ impl World {
 
     /// Validate a description and build the transition table.
     pub fn new(spec: WorldSpec) -> Result<Self> {
+        World::build(spec).map_err(|(e, _)| e)
+    }
+
+    /// [`World::new`], and with an error the cell it is about, when it is about one cell
+    /// inside the grid (what [`WorldSpec::problem`] reports).
+    fn build(spec: WorldSpec) -> std::result::Result<Self, (Error, Option<Cell>)> {
+        let whole = |e: Error| (e, None);
         let (rows, cols) = (spec.rows, spec.cols);
         if rows == 0 || cols == 0 || rows > MAX_SIDE || cols > MAX_SIDE {
-            return Err(world_err(format!(
+            return Err(whole(world_err(format!(
                 "rows and cols must each be from 1 to {MAX_SIDE}; the grid is {rows} x {cols}"
-            )));
+            ))));
         }
         let gamma = spec.gamma;
         if !(gamma.is_finite() && gamma > 0.0 && gamma <= 1.0) {
-            return Err(world_err(format!(
+            return Err(whole(world_err(format!(
                 "gamma must be greater than 0 and at most 1, got {gamma}"
-            )));
+            ))));
         }
         let finite_reward = |x: f64, what: &str| -> Result<()> {
             if x.is_finite() && x.abs() <= MAX_REWARD {
@@ -459,35 +476,41 @@ impl World {
                 )))
             }
         };
-        finite_reward(spec.step_reward, "step_reward")?;
+        finite_reward(spec.step_reward, "step_reward").map_err(whole)?;
         if gamma == 1.0 && spec.step_reward > 0.0 {
-            return Err(world_err(
+            return Err(whole(world_err(
                 "with gamma = 1 the step_reward must be 0 or negative: a policy that never ends would earn an unbounded return".into(),
-            ));
+            )));
         }
         if spec.terminals.is_empty() {
-            return Err(world_err(
+            return Err(whole(world_err(
                 "terminals is empty; a world needs at least one terminal cell".into(),
-            ));
+            )));
         }
-        let inside = |c: Cell, what: &str| -> Result<usize> {
+        let inside = |c: Cell, what: &str| -> std::result::Result<usize, (Error, Option<Cell>)> {
             if c.row < rows && c.col < cols {
                 Ok(c.row * cols + c.col)
             } else {
-                Err(world_err(format!(
+                Err(whole(world_err(format!(
                     "{what} ({}, {}) is outside the {rows} x {cols} grid",
                     c.row, c.col
-                )))
+                ))))
             }
         };
         // Fill the grid, refusing any cell named twice (by whatever role).
         let mut kinds = vec![CellKind::Open; rows * cols];
         let mut owner: Vec<Option<String>> = vec![None; rows * cols];
-        let mut claim = |s: usize, kind: CellKind, what: String| -> Result<()> {
+        let mut claim = |s: usize,
+                         kind: CellKind,
+                         what: String|
+         -> std::result::Result<(), (Error, Option<Cell>)> {
             if let Some(first) = &owner[s] {
-                return Err(world_err(format!(
-                    "{what} is the same cell as {first}; every cell has one role"
-                )));
+                return Err((
+                    world_err(format!(
+                        "{what} is the same cell as {first}; every cell has one role"
+                    )),
+                    Some(Cell::new(s / cols, s % cols)),
+                ));
             }
             owner[s] = Some(what);
             kinds[s] = kind;
@@ -499,11 +522,12 @@ impl World {
         }
         for (i, t) in spec.terminals.iter().enumerate() {
             let what = format!("terminals[{i}] (\"{}\")", json::clip(&t.name));
-            finite_reward(t.reward, &format!("terminals[{i}].reward"))?;
+            let here = |e: Error| (e, (t.at.row < rows && t.at.col < cols).then_some(t.at));
+            finite_reward(t.reward, &format!("terminals[{i}].reward")).map_err(here)?;
             if t.name.chars().count() > MAX_NAME || t.name.chars().any(char::is_control) {
-                return Err(world_err(format!(
+                return Err(here(world_err(format!(
                     "terminals[{i}].name must be at most {MAX_NAME} printable characters"
-                )));
+                ))));
             }
             claim(
                 inside(t.at, &format!("terminals[{i}]"))?,
@@ -519,12 +543,15 @@ impl World {
         match kinds[start] {
             CellKind::Open | CellKind::Swapped => {}
             _ => {
-                return Err(world_err(format!(
-                    "the start ({}, {}) is on {}; it must be a live cell",
-                    spec.start.row,
-                    spec.start.col,
-                    owner[start].as_deref().unwrap_or("another cell")
-                )))
+                return Err((
+                    world_err(format!(
+                        "the start ({}, {}) is on {}; it must be a live cell",
+                        spec.start.row,
+                        spec.start.col,
+                        owner[start].as_deref().unwrap_or("another cell")
+                    )),
+                    Some(spec.start),
+                ))
             }
         }
 
@@ -573,10 +600,13 @@ impl World {
         if gamma == 1.0 {
             if let Some(s) = world.stranded_cell() {
                 let c = world.cell(s);
-                return Err(world_err(format!(
-                    "with gamma = 1 every live cell must be able to reach a terminal, and ({}, {}) cannot (J would be undefined); wall it in, add a terminal, or use gamma below 1",
-                    c.row, c.col
-                )));
+                return Err((
+                    world_err(format!(
+                        "with gamma = 1 every live cell must be able to reach a terminal, and ({}, {}) cannot (J would be undefined); wall it in, add a terminal, or use gamma below 1",
+                        c.row, c.col
+                    )),
+                    Some(c),
+                ));
             }
         }
         Ok(world)
@@ -720,6 +750,36 @@ mod tests {
         assert_eq!(w.reward(2, Action::Right as usize), -1.0);
         assert_eq!(w.kind(3), CellKind::Terminal(0));
         assert_eq!(WorldSpec::corridor().builtin_name(), Some("corridor"));
+    }
+
+    #[test]
+    fn a_problem_names_its_cell() {
+        assert_eq!(WorldSpec::classic().problem(), None);
+        // gamma 1 and a cell walled off from every terminal.
+        let mut w = WorldSpec::classic();
+        w.gamma = 1.0;
+        w.walls = vec![Cell::new(0, 1), Cell::new(1, 0)];
+        let (why, cell) = w.problem().unwrap();
+        assert_eq!(cell, Some(Cell::new(0, 0)));
+        assert!(why.contains("(0, 0) cannot"), "{why}");
+        // A start on a wall.
+        let mut w = WorldSpec::classic();
+        w.walls = vec![Cell::new(4, 0)];
+        assert_eq!(w.problem().unwrap().1, Some(Cell::new(4, 0)));
+        // Two roles on one cell.
+        let mut w = WorldSpec::classic();
+        w.swapped = vec![Cell::new(1, 3)];
+        assert_eq!(w.problem().unwrap().1, Some(Cell::new(1, 3)));
+        // No terminal: no cell to point at.
+        let mut w = WorldSpec::classic();
+        w.terminals.clear();
+        let (why, cell) = w.problem().unwrap();
+        assert_eq!(cell, None);
+        assert!(why.contains("terminals is empty"), "{why}");
+        // Outside the grid: no cell of the grid.
+        let mut w = WorldSpec::classic();
+        w.walls = vec![Cell::new(9, 9)];
+        assert_eq!(w.problem().unwrap().1, None);
     }
 
     #[test]

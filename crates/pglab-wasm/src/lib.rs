@@ -95,6 +95,17 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
     view::to_js(&view::link(read.recipe.map(|r| r.to_json()), &read.notices))
 }
 
+/// Check a world file's text (the JSON of `pglab world --world FILE`) without starting a
+/// run: `{ok, message, cell, world}` (see the page's editor): `ok` and `world`, the file text
+/// as the core writes it, for a world that can run; else `message`, why not, and `cell`, the
+/// `[row, col]` it is about or null. Never throws on a bad world, only on an argument that is
+/// not a string (or is longer than 4 MiB).
+#[wasm_bindgen(js_name = checkWorld)]
+pub fn check_world(json: JsValue) -> Result<JsValue, JsError> {
+    let json = text("the world", &json, MAX_TEXT)?;
+    view::to_js(&view::world_check(core::WorldSpec::from_json(&json)))
+}
+
 /// A simulation handle.
 #[wasm_bindgen]
 pub struct Simulation {
@@ -231,6 +242,13 @@ impl Simulation {
             }
         }
         core::Simulation::from_recipe(&r).map(wrap).map_err(js_err)
+    }
+
+    /// This run's world as the file format's JSON text (what `pglab world --world FILE`
+    /// reads).
+    #[wasm_bindgen(js_name = worldJson)]
+    pub fn world_json(&self) -> String {
+        self.inner.world().spec().to_json()
     }
 
     /// What fixes this run's state, as the core's JSON text (for a file or `fromRecipe`).

@@ -47,6 +47,30 @@ pub fn link(recipe: Option<String>, notices: &[String]) -> J {
     ])
 }
 
+/// What `checkWorld` returns: `{ok, message, cell, world}`. `ok` for a world that can be
+/// run, and then `world` is its file text as the core writes it; otherwise `message` says why
+/// not and `cell` is the `[row, col]` it is about, or null when it is about no one cell.
+pub fn world_check(read: core::Result<core::WorldSpec>) -> J {
+    let (ok, message, cell, world) = match read {
+        Err(e) => (false, J::String(e.to_string()), J::Null, J::Null),
+        Ok(spec) => match spec.problem() {
+            Some((why, cell)) => (
+                false,
+                J::String(why),
+                cell.map_or(J::Null, |c| nums(&[c.row as f64, c.col as f64])),
+                J::Null,
+            ),
+            None => (true, J::Null, J::Null, J::String(spec.to_json())),
+        },
+    };
+    obj(vec![
+        ("ok", J::Bool(ok)),
+        ("message", message),
+        ("cell", cell),
+        ("world", world),
+    ])
+}
+
 /// What `stepPartial` returns: `{done, episodes, of, transitions}`. A step that is done has
 /// sampled all of its episodes (none for an exact estimator: 0 of 0).
 pub fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> J {
