@@ -27,6 +27,7 @@ import { Stepper } from './stepping.js';
 import { createState, PAGE_REPLAY_CAP, setSpeed, SPEEDS } from './state.js';
 import { createControls } from './views/controls.js';
 import { createCurve } from './views/curve.js';
+import { createEditor } from './views/editor.js';
 import { createGrid } from './views/grid.js';
 import { createInspector } from './views/inspector.js';
 import { createLog } from './views/log.js';
@@ -135,6 +136,17 @@ export class SimulationWidget {
           onBand: () => this.render(),
         })
       : null;
+    // The world editor (the page's widget: an embed has no toolbar room for it).
+    this.editor =
+      options.copyLink && !minimal
+        ? createEditor({
+            core,
+            onWorld: (json) => send({ type: 'set', name: 'world', value: json }),
+            onFail: (message) => this.log.add({ step: this.model.stepCount, kind: 'error', message }),
+            onSave: (blob) => this.save(blob, 'json', 'pglab-world.json'),
+          })
+        : null;
+    this.editorGeneration = -1;
     this.inspector = createInspector();
     this.log = createLog();
     this.story = h('p', { class: 'pg-story' });
@@ -163,7 +175,7 @@ export class SimulationWidget {
       h(
         'div',
         { class: 'pg-main' },
-        h('div', { class: 'pg-stage' }, this.grid.el, this.grid.legend),
+        h('div', { class: 'pg-stage' }, this.editor?.el ?? null, this.grid.el, this.grid.legend),
         h(
           'div',
           { class: 'pg-side' },
@@ -182,6 +194,17 @@ export class SimulationWidget {
       ),
       this.status,
     );
+    if (this.editor) {
+      const stage = this.root.querySelector('.pg-stage');
+      this.controls.bar.querySelector('.pg-transport').after(h('span', { class: 'pg-edit' }, this.editor.toggle));
+      this.editor.connect({
+        onToggle: (open) => {
+          stage.classList.toggle('pg-editing', open);
+          this.editorGeneration = this.model.generation;
+        },
+        readRun: () => this.model.worldJson(),
+      });
+    }
     container.replaceChildren(this.root);
     // Focus anywhere in the widget (a click on the curve, the grid, a panel) keeps the keys
     // here; -1 so it is not an extra tab stop.
@@ -470,9 +493,9 @@ export class SimulationWidget {
   }
 
   /** Hand `blob` to the browser as a download named after the run. */
-  save(blob, ext) {
+  save(blob, ext, name = `pglab-${this.preset ?? 'run'}-step-${this.model.sim?.clock() ?? 0}.${ext}`) {
     const url = URL.createObjectURL(blob);
-    const a = h('a', { href: url, download: `pglab-${this.preset ?? 'run'}-step-${this.model.sim?.clock() ?? 0}.${ext}`, hidden: true });
+    const a = h('a', { href: url, download: name, hidden: true });
     this.root.append(a);
     a.click();
     a.remove();
@@ -834,6 +857,12 @@ export class SimulationWidget {
     this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [], band });
     this.inspector.update(view);
     this.log.update(view);
+    // A new run while the editor is open (a preset, the World menu, a run file): the draft
+    // follows its world, unless it is the editor's own.
+    if (this.editor?.open && this.editorGeneration !== this.model.generation) {
+      this.editorGeneration = this.model.generation;
+      this.editor.sync();
+    }
     if (mark && !mark.logged) {
       mark.logged = true;
       this.log.add({ step: 0, kind: 'changed', message: mark.label });

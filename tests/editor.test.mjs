@@ -1,0 +1,234 @@
+// The world editor on the page: painting with the mouse, one stroke one edit, Undo and Redo,
+// the permalink of an edited world, a world that cannot run (its cell highlighted, the run
+// kept), and world files out (checked by the native `pglab world`) and in (a broken one
+// refused with a notice).
+//
+//   node --test --test-concurrency=1 tests/editor.test.mjs      (after building dist/)
+
+import assert from 'node:assert/strict';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { test } from 'node:test';
+
+import { button, pageOpener, waitFor } from './helpers/page.mjs';
+import { bitDiff, cli, cliLink, cliWorld } from './helpers/reference.mjs';
+import { browserSuite } from './helpers/suite.mjs';
+
+const suite = browserSuite();
+const open = pageOpener(suite, { handle: true });
+
+const tmp = () => mkdtempSync(join(tmpdir(), 'pglab-editor-'));
+const key = (cells) => cells.map(([r, c]) => `${r},${c}`).sort();
+
+/** The run's world on the page (the core's file text, parsed) and its generation. */
+const runWorld = (page) => page.evaluate(() => ({ world: JSON.parse(window.pglab.widget.model.worldJson()), generation: window.pglab.widget.model.generation, step: window.pglab.widget.model.stepCount }));
+
+/** Open the page with the editor on. */
+async function editing(path = '/') {
+  const page = await open(path);
+  const toggle = button(page, 'Edit world');
+  await toggle.click();
+  assert.equal(await toggle.getAttribute('aria-pressed'), 'true');
+  await page.locator('.pg-ed-grid .pg-ed-cell').first().waitFor();
+  return page;
+}
+
+/** The centre of an editor cell, on screen. */
+async function centre(page, row, col) {
+  const cell = page.locator(`.pg-ed-grid [data-row="${row}"][data-col="${col}"]`);
+  await cell.scrollIntoViewIfNeeded();
+  const box = await cell.boundingBox();
+  assert.ok(box, `cell (${row}, ${col}) is drawn`);
+  return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+}
+
+async function clickCell(page, row, col) {
+  const p = await centre(page, row, col);
+  await page.mouse.click(p.x, p.y);
+}
+
+async function download(page) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), button(page, 'Download world').click()]);
+  const file = join(tmp(), dl.suggestedFilename());
+  await dl.saveAs(file);
+  return file;
+}
+
+test('a wall drawn with the mouse is in the downloaded world file, as the native binary reads it', async () => {
+  const page = await editing();
+  const before = await runWorld(page);
+  assert.deepEqual(before.world.walls, []);
+  await clickCell(page, 2, 2);
+  await waitFor(async () => (await runWorld(page)).generation > before.generation, 'a new run on the edited world');
+  const after = await runWorld(page);
+  assert.deepEqual(after.world.walls, [[2, 2]]);
+  assert.equal(after.step, 0, 'the run restarts at step 0');
+  assert.equal(await page.locator('.pg').getAttribute('data-world'), 'custom');
+
+  const file = await download(page);
+  assert.match(file, /\.json$/);
+  const native = cliWorld('--world', file);
+  assert.deepEqual(native.walls, [[2, 2]]);
+  assert.deepEqual(key(native.terminals.map((t) => t.at)), ['0,4', '1,3']);
+  // And the page's J* is the native one for that file.
+  const optimal = await page.evaluate(() => window.pglab.widget.model.sim.snapshot().optimal);
+  assert.ok(Object.is(optimal, native.optimal_return), `J* ${optimal} vs ${native.optimal_return}`);
+});
+
+test('a drag over three cells paints three walls in one edit; Undo and Redo restore the worlds', async () => {
+  const page = await editing();
+  const start = await runWorld(page);
+  const a = await centre(page, 3, 1);
+  const b = await centre(page, 3, 2);
+  const c = await centre(page, 3, 3);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  await page.mouse.move(b.x, b.y, { steps: 4 });
+  await page.mouse.move(c.x, c.y, { steps: 4 });
+  await page.mouse.up();
+  await waitFor(async () => (await runWorld(page)).world.walls.length === 3, 'three walls');
+  const dragged = await runWorld(page);
+  assert.deepEqual(key(dragged.world.walls), ['3,1', '3,2', '3,3']);
+  assert.equal(dragged.generation, start.generation + 1, 'one stroke is one edit: one new run');
+
+  // A second edit: a terminal, with its reward and name.
+  await button(page, 'Terminal').click();
+  assert.equal(await button(page, 'Terminal').getAttribute('aria-pressed'), 'true');
+  assert.equal(await button(page, 'Wall').getAttribute('aria-pressed'), 'false');
+  await page.getByLabel('Terminal reward').fill('0.5');
+  await page.getByLabel('Terminal name').fill('exit');
+  await clickCell(page, 4, 4);
+  await waitFor(async () => (await runWorld(page)).world.terminals.length === 3, 'a third terminal');
+  const two = (await runWorld(page)).world;
+  assert.ok(two.terminals.some((t) => t.name === 'exit' && t.reward === 0.5 && key([t.at])[0] === '4,4'));
+
+  await button(page, 'Undo').click();
+  await waitFor(async () => (await runWorld(page)).world.terminals.length === 2, 'Undo: the terminal goes');
+  assert.deepEqual((await runWorld(page)).world, dragged.world, 'Undo restores the world before the edit');
+  // Ctrl+Z with the focus in the editor: back to the classic world itself.
+  await page.locator('.pg-ed-grid').focus();
+  await page.keyboard.press('Control+z');
+  await waitFor(async () => (await runWorld(page)).world.walls.length === 0, 'Ctrl+Z: the walls go');
+  assert.deepEqual((await runWorld(page)).world, start.world);
+  assert.equal(await page.locator('.pg').getAttribute('data-world'), 'classic');
+  await button(page, 'Redo').click();
+  await waitFor(async () => (await runWorld(page)).world.walls.length === 3, 'Redo: the walls again');
+  assert.deepEqual((await runWorld(page)).world, dragged.world);
+  await page.locator('.pg-ed-grid').focus();
+  await page.keyboard.press('Control+Shift+z');
+  await waitFor(async () => (await runWorld(page)).world.terminals.length === 3, 'Ctrl+Shift+Z: the terminal again');
+  assert.deepEqual((await runWorld(page)).world, two);
+});
+
+test('the keyboard paints: arrows move the cursor, Space paints with the tool', async () => {
+  const page = await editing();
+  const grid = page.locator('.pg-ed-grid');
+  await grid.focus();
+  // The cursor starts at (0, 0): two right, one down, Space.
+  for (const k of ['ArrowRight', 'ArrowRight', 'ArrowDown']) await page.keyboard.press(k);
+  await page.keyboard.press(' ');
+  await waitFor(async () => (await runWorld(page)).world.walls.length === 1, 'a wall by the keyboard');
+  assert.deepEqual((await runWorld(page)).world.walls, [[1, 2]]);
+  assert.equal(await page.locator('.pg-play').getAttribute('data-playing'), 'false', 'Space painted; it did not press Play');
+  assert.match(await page.locator('.pg-ed-where').textContent(), /cell \(1, 2\), wall/);
+});
+
+test('the permalink of an edited world reopens the same world, and the native replay agrees', async () => {
+  const page = await editing();
+  await clickCell(page, 2, 1);
+  await clickCell(page, 2, 3);
+  await button(page, 'Swapped cell').click();
+  await clickCell(page, 3, 0);
+  await waitFor(async () => (await runWorld(page)).world.swapped.length === 1, 'a swapped cell');
+  const edited = await runWorld(page);
+  // The address bar follows the run (at most every half second).
+  await waitFor(() => page.evaluate(() => location.search.includes('world=W1') && location.search.slice(1) === window.pglab.widget.query()), 'the edited world in the address');
+  const query = (await page.evaluate(() => location.search)).slice(1);
+  const file = await download(page);
+
+  const again = await open(`/?${query}`, { replay: true });
+  const reopened = await runWorld(again);
+  assert.deepEqual(reopened.world, edited.world);
+
+  // Natively: the link replays the same run as the preset on the downloaded world file.
+  const viaLink = cli('--link', query, '--steps', '4').map((l) => l.return);
+  assert.equal(viaLink.length, 4);
+  assert.ok(Object.is(cliLink(query).ret, viaLink[0]));
+  const viaFile = cli('--preset', 'true-gradient', '--world', file, '--steps', '4').map((l) => l.return);
+  assert.deepEqual(bitDiff(viaLink, viaFile), []);
+  const ret = await again.evaluate(() => window.pglab.widget.model.sim.snapshot().ret);
+  assert.ok(Object.is(ret, viaLink[0]), `J ${ret} vs ${viaLink[0]}`);
+  assert.deepEqual(key(cliWorld('--world', file).walls), ['2,1', '2,3']);
+});
+
+test('a world that cannot run shows its cell and why, and the run keeps its last valid world', async () => {
+  const page = await editing();
+  // Wall off the corner (0, 0): fine at gamma 0.9...
+  await clickCell(page, 0, 1);
+  await clickCell(page, 1, 0);
+  await waitFor(async () => (await runWorld(page)).world.walls.length === 2, 'two walls');
+  const valid = await runWorld(page);
+  // ...but at gamma 1 the corner can reach no terminal.
+  await page.getByLabel('Gamma', { exact: true }).fill('1');
+  await page.getByLabel('Gamma', { exact: true }).press('Enter');
+  await page.locator('.pg-ed-grid').focus();
+  const say = page.locator('.pg-ed-problem');
+  await say.waitFor({ state: 'visible' });
+  assert.match(await say.textContent(), /\(0, 0\) cannot/);
+  assert.match(await say.textContent(), /keeps its last valid world/);
+  assert.equal(await page.locator('.pg-ed-problem-cell').count(), 1);
+  assert.equal(await page.locator('.pg-ed-problem-cell').getAttribute('data-row'), '0');
+  assert.equal(await page.locator('.pg-ed-problem-cell').getAttribute('data-col'), '0');
+  assert.equal(await page.locator('.pg-ed-bad').getAttribute('visibility'), 'visible');
+  const kept = await runWorld(page);
+  assert.equal(kept.generation, valid.generation, 'no new run');
+  assert.equal(kept.world.gamma, 0.9);
+  // A start on a wall is named too, at the start.
+  await clickCell(page, 4, 0);
+  assert.match(await say.textContent(), /start \(4, 0\)/);
+  assert.equal(await page.locator('.pg-ed-problem-cell').getAttribute('data-row'), '4');
+  assert.equal((await runWorld(page)).generation, valid.generation);
+  // Fixing the draft starts a run on it: erase the start's wall and free the corner.
+  await button(page, 'Eraser').click();
+  await clickCell(page, 4, 0);
+  await clickCell(page, 0, 1);
+  await waitFor(async () => (await runWorld(page)).world.gamma === 1, 'a run at gamma 1');
+  assert.equal(await say.isVisible(), false);
+  assert.deepEqual((await runWorld(page)).world.walls, [[1, 0]]);
+});
+
+test('a broken world file gives a notice and the world stays; a good one opens', async () => {
+  const page = await editing();
+  await clickCell(page, 2, 2);
+  await waitFor(async () => (await runWorld(page)).world.walls.length === 1, 'a wall');
+  const before = await runWorld(page);
+  const input = page.locator('.pg-world-file');
+  const note = page.locator('.pg-ed-note');
+  const bad = [
+    ['{"rows": 5, "cols": 5, "start": [4, 0], "gamma": 0.9}', /terminals.*missing/],
+    ['{"rows": 5,', /world/i],
+    [JSON.stringify({ ...before.world, walls: [[4, 0]] }), /start \(4, 0\)/],
+  ];
+  for (const [text, why] of bad) {
+    await input.setInputFiles({ name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+    await note.waitFor({ state: 'visible' });
+    assert.match(await note.textContent(), why);
+    assert.match(await note.textContent(), /stays as it was/);
+    const now = await runWorld(page);
+    assert.deepEqual(now.world, before.world);
+    assert.equal(now.generation, before.generation);
+  }
+  // A good file opens (and Undo goes back to the drawn world).
+  const dir = tmp();
+  const corridor = join(dir, 'corridor.json');
+  writeFileSync(corridor, JSON.stringify({ rows: 1, cols: 4, start: [0, 0], gamma: 1, step_reward: -1, terminals: [{ at: [0, 3], reward: 0, name: 'goal' }], walls: [], swapped: [[0, 1]] }));
+  await input.setInputFiles(corridor);
+  await waitFor(async () => (await runWorld(page)).world.cols === 4 && (await runWorld(page)).world.rows === 1, 'the corridor opens');
+  assert.equal(await note.isVisible(), false);
+  assert.equal(await page.locator('.pg').getAttribute('data-world'), 'corridor');
+  assert.equal(readFileSync(corridor, 'utf8').length > 0, true);
+  await button(page, 'Undo').click();
+  await waitFor(async () => (await runWorld(page)).world.rows === 5, 'Undo: the drawn world again');
+  assert.deepEqual((await runWorld(page)).world, before.world);
+});
