@@ -1,7 +1,8 @@
 // Accessibility audit with axe-core (injected from node_modules, so nothing leaves the origin):
 // the main page in light and dark schemes, with the side-by-side view open, the corridor and
 // the few-features run with a cell inspected, the embedding example and the iframe page must
-// have no serious or critical violation; so must a heavy link's replay box, stopped and running.
+// have no serious or critical violation; so must a heavy link's replay box, stopped and running,
+// and the world editor showing a world that cannot run.
 //
 //   node --test tests/accessibility.test.mjs      (after scripts/build.sh)
 
@@ -88,6 +89,24 @@ for (const colorScheme of ['light', 'dark']) {
     await panel.locator('.pg-hists:not([hidden])').waitFor({ timeout: 60_000 });
     await panel.getByRole('button', { name: 'Several seeds', exact: true }).click();
     await page.locator('.pg-curve-svg .pg-band[visibility="visible"]').waitFor({ timeout: 60_000 });
+    assert.deepEqual(await audit(page), []);
+  });
+}
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`the world editor, with a world that cannot run (${colorScheme})`, async () => {
+    const page = await open('/', '.pg-grid .pg-cell', { colorScheme });
+    await page.getByRole('button', { name: 'Edit world', exact: true }).click();
+    const gamma = page.getByLabel('Gamma', { exact: true });
+    await gamma.fill('1');
+    await gamma.press('Enter');
+    for (const [row, col] of [[0, 1], [1, 0]]) {
+      const cell = page.locator(`.pg-ed-grid [data-row="${row}"][data-col="${col}"]`);
+      await cell.scrollIntoViewIfNeeded();
+      const box = await cell.boundingBox();
+      await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    }
+    await page.locator('.pg-ed-problem').waitFor({ state: 'visible' });
     assert.deepEqual(await audit(page), []);
   });
 }
