@@ -443,3 +443,33 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
     fields.extend(crate::instruments::curve_fields(sim));
     obj(fields)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field<'a>(v: &'a J, k: &str) -> &'a J {
+        v.get(k).unwrap_or_else(|| panic!("no {k}"))
+    }
+
+    #[test]
+    fn world_check_names_the_cell_or_gives_the_world() {
+        let ok = world_check(Ok(core::WorldSpec::classic()));
+        assert_eq!(field(&ok, "ok"), &J::Bool(true));
+        assert_eq!(
+            field(&ok, "world"),
+            &J::String(core::WorldSpec::classic().to_json())
+        );
+        let mut stranded = core::WorldSpec::classic();
+        stranded.gamma = 1.0;
+        stranded.walls = vec![core::Cell::new(0, 1), core::Cell::new(1, 0)];
+        let bad = world_check(Ok(stranded));
+        assert_eq!(field(&bad, "ok"), &J::Bool(false));
+        assert_eq!(field(&bad, "cell"), &nums(&[0.0, 0.0]));
+        assert_eq!(field(&bad, "world"), &J::Null);
+        let unreadable = world_check(core::WorldSpec::from_json("{\"rows\": 5,"));
+        assert_eq!(field(&unreadable, "ok"), &J::Bool(false));
+        assert_eq!(field(&unreadable, "cell"), &J::Null);
+        assert!(matches!(field(&unreadable, "message"), J::String(m) if !m.is_empty()));
+    }
+}
