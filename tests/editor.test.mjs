@@ -6,14 +6,14 @@
 //   node --test --test-concurrency=1 tests/editor.test.mjs      (after building dist/)
 
 import assert from 'node:assert/strict';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { test } from 'node:test';
 
 import { button, pageOpener, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliWorld } from './helpers/reference.mjs';
-import { browserSuite } from './helpers/suite.mjs';
+import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
 const open = pageOpener(suite, { handle: true });
@@ -25,8 +25,8 @@ const key = (cells) => cells.map(([r, c]) => `${r},${c}`).sort();
 const runWorld = (page) => page.evaluate(() => ({ world: JSON.parse(window.pglab.widget.model.worldJson()), generation: window.pglab.widget.model.generation, step: window.pglab.widget.model.stepCount }));
 
 /** Open the page with the editor on. */
-async function editing(path = '/') {
-  const page = await open(path);
+async function editing(path = '/', options = {}) {
+  const page = await open(path, options);
   const toggle = button(page, 'Edit world');
   await toggle.click();
   assert.equal(await toggle.getAttribute('aria-pressed'), 'true');
@@ -227,8 +227,31 @@ test('a broken world file gives a notice and the world stays; a good one opens',
   await waitFor(async () => (await runWorld(page)).world.cols === 4 && (await runWorld(page)).world.rows === 1, 'the corridor opens');
   assert.equal(await note.isVisible(), false);
   assert.equal(await page.locator('.pg').getAttribute('data-world'), 'corridor');
-  assert.equal(readFileSync(corridor, 'utf8').length > 0, true);
   await button(page, 'Undo').click();
   await waitFor(async () => (await runWorld(page)).world.rows === 5, 'Undo: the drawn world again');
   assert.deepEqual((await runWorld(page)).world, before.world);
 });
+
+for (const [width, height] of [
+  [1280, 800],
+  [390, 844],
+]) {
+  test(`the editor fits at ${width}x${height} (screenshot in tests/artifacts)`, async () => {
+    const page = await editing('/', { viewport: { width, height }, deviceScaleFactor: 1 });
+    await button(page, 'Terminal').click();
+    await clickCell(page, 4, 4);
+    await button(page, 'Wall').click();
+    await clickCell(page, 0, 1);
+    await clickCell(page, 1, 0);
+    const gamma = page.getByLabel('Gamma', { exact: true });
+    await gamma.fill('1');
+    await gamma.press('Enter');
+    await page.locator('.pg-ed-problem').waitFor({ state: 'visible' });
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
+    assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
+    // Every cell of the editor is on the page and a usable target (at least 24 px).
+    const box = await page.locator('.pg-ed-grid [data-row="0"][data-col="0"]').boundingBox();
+    assert.ok(box.width >= 24, `cells are ${box.width}px wide`);
+    await page.locator('.pg-editor').screenshot({ path: `${ARTIFACTS}editor-${width}x${height}.png` });
+  });
+}

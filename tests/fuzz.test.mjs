@@ -300,6 +300,7 @@ async function fuzzRound({ seed, calls, round }) {
     theta: () => [],
     stepCount: () => [],
     clock: () => [],
+    worldJson: () => [],
     maxThetaDiff: () => [pick([value(), anyRaw(), bystanders[0]])],
     free: () => [],
   };
@@ -319,6 +320,7 @@ async function fuzzRound({ seed, calls, round }) {
     select: () => [pick([value(), [1, 2], [9, 9], [-1, 0], trap([1, 1])])],
     link: () => [],
     recipe: () => [],
+    worldJson: () => [],
     theta: () => [],
     maxThetaDiff: () => [pick([value(), anyModel(), by.m])],
     view: () => [],
@@ -385,9 +387,10 @@ async function fuzzRound({ seed, calls, round }) {
   for (let i = 0; i < calls; i++) {
     const r = rnd();
     if (r < 0.06) {
-      const k = Math.floor(rnd() * 6);
+      const k = Math.floor(rnd() * 7);
       const a = [value(), value(), value()];
       const f = [
+        ['raw.checkWorld', () => raw.checkWorld(...a)],
         ['raw.presets', () => raw.presets(...a)],
         ['raw.knobs', () => raw.knobs(...a)],
         ['raw.readLink', () => raw.readLink(...a)],
@@ -397,9 +400,10 @@ async function fuzzRound({ seed, calls, round }) {
       ][k];
       call(f[0], f[1]);
     } else if (r < 0.12) {
-      const k = Math.floor(rnd() * 9);
+      const k = Math.floor(rnd() * 10);
       const a = [value(), value(), value()];
       const f = [
+        ['core.checkWorld', () => core.checkWorld(a[0])],
         ['core.readLink', () => core.readLink(...a)],
         ['core.simulation', () => sims.push(core.simulation(a[0], a[1]))],
         ['core.fromRecipe', () => sims.push(core.fromRecipe(a[0]))],

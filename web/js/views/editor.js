@@ -97,7 +97,8 @@ export function createEditor({ core, onWorld, onFail, onSave }) {
   });
   const cellsLayer = s('g', { class: 'pg-ed-cells' });
   const textLayer = s('g', { class: 'pg-ed-texts', 'aria-hidden': 'true' });
-  const mark = s('rect', { class: 'pg-ed-bad', width: CELL, height: CELL, visibility: 'hidden' });
+  // Inside its cell (its stroke too), so the grid's edge never clips it.
+  const mark = s('rect', { class: 'pg-ed-bad', width: CELL - 5, height: CELL - 5, rx: 3, visibility: 'hidden' });
   const cursorRect = s('rect', { class: 'pg-ed-cursor', width: CELL - 4, height: CELL - 4, x: 2, y: 2, rx: 4 });
   svg.append(cellsLayer, textLayer, mark, cursorRect);
   let rects = [];
@@ -258,8 +259,8 @@ export function createEditor({ core, onWorld, onFail, onSave }) {
     textLayer.replaceChildren(...texts);
     const bad = problem?.cell;
     if (bad && bad[0] < spec.rows && bad[1] < spec.cols) {
-      mark.setAttribute('x', bad[1] * CELL);
-      mark.setAttribute('y', bad[0] * CELL);
+      mark.setAttribute('x', bad[1] * CELL + 2.5);
+      mark.setAttribute('y', bad[0] * CELL + 2.5);
       mark.setAttribute('visibility', 'visible');
       rects[bad[0] * spec.cols + bad[1]].classList.add('pg-ed-problem-cell');
     } else mark.setAttribute('visibility', 'hidden');
