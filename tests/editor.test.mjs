@@ -196,6 +196,16 @@ test('a world that cannot run shows its cell and why, and the run keeps its last
   await waitFor(async () => (await runWorld(page)).world.gamma === 1, 'a run at gamma 1');
   assert.equal(await say.isVisible(), false);
   assert.deepEqual((await runWorld(page)).world.walls, [[1, 0]]);
+  // No terminal at all: the reason, and no cell to point at.
+  const fixed = await runWorld(page);
+  await clickCell(page, 0, 4);
+  await clickCell(page, 1, 3);
+  await say.waitFor({ state: 'visible' });
+  assert.match(await say.textContent(), /terminals is empty/);
+  assert.equal(await page.locator('.pg-ed-problem-cell').count(), 0);
+  assert.equal(await page.locator('.pg-ed-bad').getAttribute('visibility'), 'hidden');
+  assert.equal((await runWorld(page)).generation, fixed.generation + 1, 'the first erase ran; the second could not');
+  assert.equal((await runWorld(page)).world.terminals.length, 1);
 });
 
 test('a broken world file gives a notice and the world stays; a good one opens', async () => {
