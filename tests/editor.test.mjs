@@ -74,6 +74,14 @@ test('a wall drawn with the mouse is in the downloaded world file, as the native
   // And the page's J* is the native one for that file.
   const optimal = await page.evaluate(() => window.pglab.widget.model.sim.snapshot().optimal);
   assert.ok(Object.is(optimal, native.optimal_return), `J* ${optimal} vs ${native.optimal_return}`);
+
+  // Leaving the editor shows the run's grid, on the edited world.
+  await button(page, 'Edit world').click();
+  assert.equal(await button(page, 'Edit world').getAttribute('aria-pressed'), 'false');
+  assert.equal(await page.locator('.pg-editor').isVisible(), false);
+  const wall = page.getByRole('group', { name: 'Gridworld' }).locator('[data-row="2"][data-col="2"]');
+  assert.equal(await wall.isVisible(), true);
+  assert.equal(await wall.getAttribute('aria-label'), 'Cell (2, 2), wall');
 });
 
 test('a drag over three cells paints three walls in one edit; Undo and Redo restore the worlds', async () => {
