@@ -273,3 +273,25 @@ for (const [width, height] of [
     await page.locator('.pg-editor').screenshot({ path: `${ARTIFACTS}editor-${width}x${height}.png` });
   });
 }
+
+test('rows and columns resize the draft, keeping what fits and moving the start inside', async () => {
+  const page = await editing();
+  const before = await runWorld(page);
+  const rows = page.getByLabel('Rows', { exact: true });
+  await rows.fill('3');
+  await rows.press('Enter');
+  await waitFor(async () => (await runWorld(page)).world.rows === 3, 'a 3 x 5 world');
+  const w = (await runWorld(page)).world;
+  assert.deepEqual([w.rows, w.cols, w.start], [3, 5, [2, 0]]);
+  assert.deepEqual(key(w.terminals.map((t) => t.at)), ['0,4', '1,3']);
+  assert.equal(await page.locator('.pg-ed-grid .pg-ed-cell').count(), 15);
+  // 101 columns is refused by the field, and nothing changes.
+  const cols = page.getByLabel('Columns', { exact: true });
+  await cols.fill('101');
+  await cols.press('Enter');
+  assert.match(await page.locator('.pg-ed-problem').textContent(), /from 1 to 100/);
+  assert.equal((await runWorld(page)).world.cols, 5);
+  await button(page, 'Undo').click();
+  await waitFor(async () => (await runWorld(page)).world.rows === 5, 'Undo: 5 x 5 again');
+  assert.deepEqual((await runWorld(page)).world, before.world);
+});
