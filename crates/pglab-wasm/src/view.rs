@@ -47,6 +47,30 @@ pub fn link(recipe: Option<String>, notices: &[String]) -> J {
     ])
 }
 
+/// What `checkWorld` returns: `{ok, message, cell, world}`. `ok` for a world that can be
+/// run, and then `world` is its file text as the core writes it; otherwise `message` says why
+/// not and `cell` is the `[row, col]` it is about, or null when it is about no one cell.
+pub fn world_check(read: core::Result<core::WorldSpec>) -> J {
+    let (ok, message, cell, world) = match read {
+        Err(e) => (false, J::String(e.to_string()), J::Null, J::Null),
+        Ok(spec) => match spec.problem() {
+            Some((why, cell)) => (
+                false,
+                J::String(why),
+                cell.map_or(J::Null, |c| nums(&[c.row as f64, c.col as f64])),
+                J::Null,
+            ),
+            None => (true, J::Null, J::Null, J::String(spec.to_json())),
+        },
+    };
+    obj(vec![
+        ("ok", J::Bool(ok)),
+        ("message", message),
+        ("cell", cell),
+        ("world", world),
+    ])
+}
+
 /// What `stepPartial` returns: `{done, episodes, of, transitions}`. A step that is done has
 /// sampled all of its episodes (none for an exact estimator: 0 of 0).
 pub fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> J {
@@ -418,4 +442,34 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
     ];
     fields.extend(crate::instruments::curve_fields(sim));
     obj(fields)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field<'a>(v: &'a J, k: &str) -> &'a J {
+        v.get(k).unwrap_or_else(|| panic!("no {k}"))
+    }
+
+    #[test]
+    fn world_check_names_the_cell_or_gives_the_world() {
+        let ok = world_check(Ok(core::WorldSpec::classic()));
+        assert_eq!(field(&ok, "ok"), &J::Bool(true));
+        assert_eq!(
+            field(&ok, "world"),
+            &J::String(core::WorldSpec::classic().to_json())
+        );
+        let mut stranded = core::WorldSpec::classic();
+        stranded.gamma = 1.0;
+        stranded.walls = vec![core::Cell::new(0, 1), core::Cell::new(1, 0)];
+        let bad = world_check(Ok(stranded));
+        assert_eq!(field(&bad, "ok"), &J::Bool(false));
+        assert_eq!(field(&bad, "cell"), &nums(&[0.0, 0.0]));
+        assert_eq!(field(&bad, "world"), &J::Null);
+        let unreadable = world_check(core::WorldSpec::from_json("{\"rows\": 5,"));
+        assert_eq!(field(&unreadable, "ok"), &J::Bool(false));
+        assert_eq!(field(&unreadable, "cell"), &J::Null);
+        assert!(matches!(field(&unreadable, "message"), J::String(m) if !m.is_empty()));
+    }
 }
