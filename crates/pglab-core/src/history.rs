@@ -108,6 +108,24 @@ impl History {
         self.downhill
     }
 
+    /// The latest point recorded, kept or not.
+    pub fn latest(&self) -> Option<Point> {
+        self.latest
+    }
+
+    /// Cut the record back to its first `steps` steps (a run taken back to an earlier step).
+    /// The counts and the latest point are the caller's, from when the run was there: the
+    /// thinned-out points cannot be recounted. The kept points stay on the current stride,
+    /// so the curve may be coarser than a fresh run's of as many steps, never different.
+    pub fn truncate(&mut self, steps: u64, downhill: u64, latest: Option<Point>) {
+        self.points.retain(|q| q.step < steps);
+        let stride = self.stride;
+        self.even = self.points.iter().filter(|q| q.step % stride == 0).count();
+        self.steps = steps;
+        self.downhill = downhill;
+        self.latest = latest.filter(|p| p.step < steps);
+    }
+
     /// Forget everything.
     pub fn clear(&mut self) {
         *self = History::new(self.cap);

@@ -54,5 +54,7 @@ pub use policy::Policy;
 pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};
 pub use recipe::{Edit, LinkRead, Recipe};
 pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
-pub use simulation::{Event, EventKind, LastStep, Replay, Simulation, StepRecord, StepReport};
+pub use simulation::{
+    Event, EventKind, LastStep, Replay, Simulation, StepRecord, StepReport, CHECKPOINT_EVERY,
+};
 pub use world::{Action, Cell, CellKind, Terminal, World, WorldSpec, ACTIONS, N_ACTIONS};

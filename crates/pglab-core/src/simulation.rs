@@ -19,6 +19,10 @@ use crate::rng::{generator, Generator};
 use crate::settings::{value_text, Change, Settings};
 use crate::world::{World, WorldSpec};
 
+mod timeline;
+use timeline::Checkpoint;
+pub use timeline::{CHECKPOINT_EVERY, CHECKPOINT_FLOATS};
+
 /// Points kept on the return curve, however long the run.
 pub const HISTORY_POINTS: usize = 1024;
 /// Events kept in the log (older ones are dropped; the count of all is kept).
@@ -111,6 +115,22 @@ pub enum EventKind {
         /// The seed.
         seed: u64,
     },
+    /// "Continue from here": the run went back to an earlier clock and the rest was dropped.
+    Branched {
+        /// The clock it went back to.
+        at: u64,
+        /// Steps dropped.
+        steps: u64,
+        /// Recorded changes dropped (those timed after `at`).
+        changes: usize,
+    },
+    /// "Undo": the last recorded change was removed and the run replayed without it.
+    Undone {
+        /// The clock the change was at.
+        at: u64,
+        /// What it was: a setting's label and value, or the reset.
+        what: String,
+    },
 }
 
 /// One log line: at which step, and what.
@@ -139,6 +159,10 @@ impl Event {
             EventKind::Changed { setting, from, to } => format!("{setting}: {from} \u{2192} {to}"),
             EventKind::Reset => "Reset: theta back to 0 (uniform policy)".to_string(),
             EventKind::NewSample { seed } => format!("New sample: seed {seed}"),
+            EventKind::Branched { at, steps, changes } => format!(
+                "Continued from step {at}: the {steps} later steps and {changes} later changes were dropped"
+            ),
+            EventKind::Undone { at, what } => format!("Undo: {what} (at step {at}) reverted"),
         }
     }
 }
@@ -227,6 +251,11 @@ pub struct Simulation {
     changes: Vec<(u64, Edit)>,
     /// A sampled step begun by [`Simulation::step_partial`] and not yet done.
     pending: Option<Pending>,
+    /// The timeline's checkpoints, in clock order, every `checkpoint_every` clock ticks.
+    checkpoints: Vec<Checkpoint>,
+    checkpoint_every: u64,
+    /// The starting settings before each edit folded into them (for undo before a step).
+    start_undo: Vec<Settings>,
 }
 
 impl Simulation {
@@ -265,6 +294,9 @@ impl Simulation {
             start: settings,
             changes: Vec::new(),
             pending: None,
+            checkpoints: Vec::new(),
+            checkpoint_every: CHECKPOINT_EVERY,
+            start_undo: Vec::new(),
         })
     }
 
@@ -433,6 +465,7 @@ impl Simulation {
                 optimal: self.optimal,
             });
         }
+        self.checkpoint();
         Ok(StepReport {
             record,
             theta: old_theta,
@@ -568,7 +601,21 @@ impl Simulation {
     fn record(&mut self, edit: Edit) {
         if self.clock == 0 {
             if let Edit::Set(c) = edit {
-                self.start.apply(c);
+                let before = self.start;
+                // A second change of one knob before the first step is one change, as in the
+                // recipe: undo goes back past both.
+                let merges = self.start_undo.last().is_some_and(|prev| {
+                    let mut p = *prev;
+                    p.apply(c);
+                    p == {
+                        let mut now = before;
+                        now.apply(c);
+                        now
+                    }
+                });
+                if self.start.apply(c) && !merges {
+                    self.start_undo.push(before);
+                }
             }
             return;
         }

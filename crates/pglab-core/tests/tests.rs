@@ -16,4 +16,5 @@ mod tests {
     mod simulation;
     mod sparse;
     mod theorems;
+    mod timeline;
 }

@@ -344,6 +344,8 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
             core::EventKind::Changed { .. } => "changed",
             core::EventKind::Reset => "reset",
             core::EventKind::NewSample { .. } => "new-sample",
+            core::EventKind::Branched { .. } => "branched",
+            core::EventKind::Undone { .. } => "undone",
         };
         let setting = match &e.kind {
             core::EventKind::Changed { setting, .. } => text(setting),

@@ -1,0 +1,270 @@
+//! The timeline of a run: checkpoints, going back to any step ([`Simulation::at`]),
+//! "Continue from here" ([`Simulation::branch`]) and "Undo" ([`Simulation::undo`]).
+//!
+//! A checkpoint is what a step cannot be recomputed from cheaply: theta, the generator, the
+//! counters, the settings and the curve's counts, taken after every `checkpoint_every`-th
+//! step and before the edits timed at that clock. The rest (policy, V, Q, A, d, g*) is one
+//! exact solve from theta, and the same solve, so a restored run goes on bit for bit. Going
+//! to step k restores the last checkpoint before k and replays the recipe from there: at
+//! most `checkpoint_every` steps, not k. The return curve is not copied per checkpoint:
+//! the live run's curve is cut back instead (see [`History::truncate`]).
+
+use super::*;
+
+/// Clock ticks between checkpoints (doubled while the checkpoints would exceed
+/// [`CHECKPOINT_FLOATS`]): a jump replays at most this many steps.
+pub const CHECKPOINT_EVERY: u64 = 32;
+/// Most parameters all checkpoints of a run hold together (16 MB of theta): on a world
+/// with many parameters the checkpoints thin out instead of filling the memory.
+pub const CHECKPOINT_FLOATS: usize = 1 << 21;
+
+/// The state after a step that the next steps depend on, beside the world and features.
+#[derive(Debug, Clone)]
+pub(super) struct Checkpoint {
+    clock: u64,
+    step: u64,
+    theta: Vec<f64>,
+    rng: Generator,
+    settings: Settings,
+    reached: bool,
+    /// The curve's count of downhill steps and its latest point (the kept points are the
+    /// live curve's, cut back: [`History::truncate`]).
+    downhill: u64,
+    latest: Option<Point>,
+}
+
+impl Simulation {
+    /// Record a checkpoint if the clock is on the checkpoint grid (called after each step,
+    /// before the edits timed at the new clock are applied).
+    pub(super) fn checkpoint(&mut self) {
+        if self.clock % self.checkpoint_every != 0 {
+            return;
+        }
+        self.checkpoints.push(Checkpoint {
+            clock: self.clock,
+            step: self.step,
+            theta: self.theta.clone(),
+            rng: self.rng.clone(),
+            settings: self.settings,
+            reached: self.reached,
+            downhill: self.history.downhill(),
+            latest: self.history.latest(),
+        });
+        let per = self.theta.len().max(1);
+        while self.checkpoints.len() * per > CHECKPOINT_FLOATS && self.checkpoints.len() > 1 {
+            self.checkpoint_every *= 2;
+            let every = self.checkpoint_every;
+            self.checkpoints.retain(|c| c.clock % every == 0);
+        }
+    }
+
+    /// Clock ticks between checkpoints now.
+    pub fn checkpoint_every(&self) -> u64 {
+        self.checkpoint_every
+    }
+
+    /// The run as it stood at clock `k` (0 to [`Simulation::clock`]): theta, the settings,
+    /// the last step and the readouts of that step, bit for bit those of a fresh replay of
+    /// the recipe's first `k` steps (edits timed at `k` applied). Its curve has the counts
+    /// but not the points (the caller draws the live run's); its log is empty. `self` is
+    /// untouched.
+    pub fn at(&self, k: u64) -> Result<Simulation> {
+        self.check_clock(k)?;
+        let upto = self.changes.iter().filter(|(at, _)| *at <= k);
+        self.rebuild(upto.copied().collect(), k, k, false)
+    }
+
+    /// "Continue from here": go back to clock `k` and drop everything after it, the steps,
+    /// the curve beyond it and the changes timed after it (those at `k` stay: they are part
+    /// of the state at `k`). The log keeps its lines and says what was dropped. Returns
+    /// false (and does nothing) when `k` is the current clock.
+    pub fn branch(&mut self, k: u64) -> Result<bool> {
+        self.check_clock(k)?;
+        if k == self.clock {
+            return Ok(false);
+        }
+        let kept: Vec<_> = self
+            .changes
+            .iter()
+            .copied()
+            .filter(|(at, _)| *at <= k)
+            .collect();
+        let dropped = self.changes.len() - kept.len();
+        let mut next = self.rebuild(kept, k, k, true)?;
+        next.continue_log(self);
+        next.log(EventKind::Branched {
+            at: k,
+            steps: self.clock - k,
+            changes: dropped,
+        });
+        *self = next;
+        Ok(true)
+    }
+
+    /// True when there is a change to undo.
+    pub fn can_undo(&self) -> bool {
+        !self.changes.is_empty() || !self.start_undo.is_empty()
+    }
+
+    /// "Undo": remove the last recorded change (a setting, a reset, a new sample) and replay
+    /// the run without it to the same clock; before the first step, put back the starting
+    /// setting the last edit changed. Returns false when there is nothing to undo.
+    ///
+    /// Undoing a starting setting after steps were taken replays the whole run (every
+    /// checkpoint depends on it); any other undo replays from the checkpoint before the change.
+    pub fn undo(&mut self) -> Result<bool> {
+        let clock = self.clock;
+        let (mut next, at, what) = if let Some(&(at, edit)) = self.changes.last() {
+            let mut changes = self.changes.clone();
+            changes.pop();
+            let next = self.rebuild(changes, clock, at, true)?;
+            (next, at, edit_text(edit))
+        } else if let Some(&before) = self.start_undo.last() {
+            let what = crate::settings::LIVE_KNOBS
+                .iter()
+                .find(|&&k| before.get(k) != self.start.get(k))
+                .map_or_else(String::new, |&k| {
+                    let v = value_text(self.start.get(k));
+                    let mut s = String::from(k.spec().label);
+                    s.push_str(" = ");
+                    s.push_str(&v);
+                    s
+                });
+            let mut recipe = self.recipe();
+            recipe.start = before;
+            let mut next = Simulation::from_recipe(&recipe)?;
+            next.start_undo = self.start_undo[..self.start_undo.len() - 1].to_vec();
+            (next, 0, what)
+        } else {
+            return Ok(false);
+        };
+        next.continue_log(self);
+        next.log(EventKind::Undone { at, what });
+        *self = next;
+        Ok(true)
+    }
+
+    fn check_clock(&self, k: u64) -> Result<()> {
+        if k > self.clock {
+            return Err(Error::InvalidSetting {
+                name: "step",
+                expected: "a step from 0 to the run's step count",
+                got: k.to_string(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Take over `old`'s log (the lines replayed into this run are not news).
+    fn continue_log(&mut self, old: &Simulation) {
+        self.events = old.events.clone();
+        self.events_total = old.events_total;
+    }
+
+    /// This run's recipe with `changes`, replayed to clock `steps`, from the last checkpoint
+    /// at or before `valid` (the changes agree with this run's up to there) and before
+    /// `steps` (so the last step is replayed and can be drawn). With `curve`, the return
+    /// curve is this run's cut back, or rebuilt by a whole replay when a reset after the
+    /// target took it away.
+    fn rebuild(
+        &self,
+        changes: Vec<(u64, Edit)>,
+        steps: u64,
+        valid: u64,
+        curve: bool,
+    ) -> Result<Simulation> {
+        let recipe = Recipe {
+            changes,
+            steps,
+            ..self.recipe()
+        };
+        let cp = self
+            .checkpoints
+            .iter()
+            .rev()
+            .find(|c| c.clock <= valid && c.clock < steps);
+        let Some(cp) = cp else {
+            let mut sim = Simulation::from_recipe(&recipe)?;
+            sim.start_undo.clone_from(&self.start_undo);
+            return Ok(sim);
+        };
+        let policy = Policy::new(&self.world, &self.features, &cp.theta)?;
+        let eval = evaluate(&self.world, &policy)?;
+        let grad = policy_gradient(&self.world, &self.features, &policy, &eval);
+        // The live curve began at `begun`; the checkpoint's segment at its own.
+        let begun = self.clock - self.step;
+        let same_curve = cp.clock - cp.step == begun;
+        let mut history = match curve && same_curve {
+            true => self.history.clone(),
+            false => History::new(HISTORY_POINTS),
+        };
+        history.truncate(cp.step, cp.downhill, cp.latest);
+        let (before, after): (Vec<_>, Vec<_>) =
+            recipe.changes.iter().partition(|(at, _)| *at < cp.clock);
+        let mut sim = Simulation {
+            world: self.world.clone(),
+            features: self.features.clone(),
+            critic_phi: critic_phi(cp.settings.critic_features, &self.world),
+            optimal: self.optimal,
+            preset: self.preset,
+            settings: cp.settings,
+            theta: cp.theta.clone(),
+            policy,
+            eval,
+            grad,
+            rng: cp.rng.clone(),
+            step: cp.step,
+            clock: cp.clock,
+            reached: cp.reached,
+            last: None,
+            last_grad: Vec::new(),
+            last_estimate: Vec::new(),
+            last_episodes: Episodes::default(),
+            history,
+            events: VecDeque::new(),
+            events_total: 0,
+            start: self.start,
+            changes: before,
+            pending: None,
+            checkpoints: match curve {
+                true => self
+                    .checkpoints
+                    .iter()
+                    .filter(|c| c.clock <= cp.clock)
+                    .cloned()
+                    .collect(),
+                false => Vec::new(),
+            },
+            checkpoint_every: self.checkpoint_every,
+            start_undo: self.start_undo.clone(),
+        };
+        let mut replay = Replay {
+            changes: after,
+            next: 0,
+            steps,
+        };
+        sim.apply_due(&mut replay)?;
+        sim.replay(&mut replay, u64::MAX)?;
+        // No reset between the checkpoint and the target, and the live curve is another
+        // segment's: only a whole replay has the target's curve.
+        if curve && !same_curve && sim.clock - sim.step < cp.clock {
+            let mut whole = Simulation::from_recipe(&recipe)?;
+            whole.start_undo.clone_from(&self.start_undo);
+            return Ok(whole);
+        }
+        Ok(sim)
+    }
+}
+
+/// An edit in words for the log: "Step size = 30", "the reset".
+fn edit_text(edit: Edit) -> String {
+    match edit {
+        Edit::Set(c) => {
+            let mut s = String::from(c.knob().spec().label);
+            s.push_str(" = ");
+            s.push_str(&c.text());
+            s
+        }
+        Edit::Reset => String::from("the reset"),
+    }
+}

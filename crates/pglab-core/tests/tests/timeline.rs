@@ -1,0 +1,212 @@
+//! The timeline: going back to step k equals a plain loop of k steps with the same edits;
+//! "Continue from here" then stepping equals a fresh run of the truncated plan; "Undo"
+//! equals the run never having had the change. The expectations come from driving a fresh
+//! run by hand (`step`, `set`, `reset`), never from the timeline's own replay.
+
+use pglab_core::settings::Knob;
+use pglab_core::{Change, Edit, EventKind, Simulation, CHECKPOINT_EVERY};
+
+/// Timed edits: (clock, edit), applied when the run's clock reaches it, before the step.
+type Plan = Vec<(u64, Edit)>;
+
+/// A fresh run of `preset` driven by hand for `n` steps, applying `plan` on the way.
+fn drive(preset: &str, plan: &[(u64, Edit)], n: u64) -> Simulation {
+    let mut sim = Simulation::from_preset(preset, None).unwrap();
+    for k in 0..=n {
+        for &(at, e) in plan.iter().filter(|(at, _)| *at == k) {
+            assert_eq!(at, sim.clock());
+            match e {
+                Edit::Set(c) => sim.set(c).unwrap(),
+                Edit::Reset => sim.reset(),
+            }
+        }
+        if k < n {
+            sim.step().unwrap();
+        }
+    }
+    sim
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// Same theta, settings, counters and last step, and the next step the same, bit for bit
+/// (which also checks the generator).
+fn assert_same(mut a: Simulation, mut b: Simulation, what: &str) {
+    assert_eq!(a.clock(), b.clock(), "{what}: clock");
+    assert_eq!(a.step_count(), b.step_count(), "{what}: step");
+    assert_eq!(bits(a.theta()), bits(b.theta()), "{what}: theta");
+    assert_eq!(a.ret().to_bits(), b.ret().to_bits(), "{what}: return");
+    assert_eq!(a.settings(), b.settings(), "{what}: settings");
+    assert_eq!(a.last_record(), b.last_record(), "{what}: last record");
+    assert_eq!(a.reached_optimal(), b.reached_optimal(), "{what}: reached");
+    assert_eq!(
+        a.history().downhill(),
+        b.history().downhill(),
+        "{what}: downhill"
+    );
+    assert_eq!(a.history().steps(), b.history().steps(), "{what}: steps");
+    let (ra, rb) = (a.step().unwrap(), b.step().unwrap());
+    assert_eq!(ra, rb, "{what}: the next step");
+    assert_eq!(
+        bits(a.theta()),
+        bits(b.theta()),
+        "{what}: theta after a step"
+    );
+}
+
+fn set(knob: Knob, v: f64) -> Edit {
+    Edit::Set(Change::new(knob, pglab_core::settings::Value::Number(v)).unwrap())
+}
+
+/// Edits of several kinds, a reset among them, for REINFORCE (the generator matters).
+fn plan() -> Plan {
+    vec![
+        (17, set(Knob::Alpha, 3.0)),
+        (40, Edit::Set(Change::Baseline(false))),
+        (40, set(Knob::Episodes, 2.0)),
+        (70, Edit::Reset),
+        (101, Edit::Set(Change::Seed(99))),
+        (130, set(Knob::Alpha, 8.0)),
+    ]
+}
+
+#[test]
+fn going_back_to_any_step_equals_a_plain_loop() {
+    for preset in ["true-gradient", "reinforce", "few-features"] {
+        let live = drive(preset, &[], 150);
+        for k in [0, 1, 2, 31, 32, 33, 64, 65, 100, 149, 150] {
+            let at = live.at(k).unwrap();
+            assert_same(at, drive(preset, &[], k), &format!("{preset} at {k}"));
+        }
+        assert!(live.at(151).is_err(), "no step beyond the run");
+    }
+}
+
+#[test]
+fn going_back_replays_the_edits_timed_before_and_at_the_step() {
+    let plan = plan();
+    let live = drive("reinforce", &plan, 160);
+    for k in [
+        0, 16, 17, 18, 40, 41, 63, 64, 69, 70, 71, 96, 101, 128, 130, 159, 160,
+    ] {
+        let at = live.at(k).unwrap();
+        assert_same(at, drive("reinforce", &plan, k), &format!("at {k}"));
+    }
+    // The live run is untouched.
+    assert_same(live.clone(), drive("reinforce", &plan, 160), "live");
+}
+
+#[test]
+fn continue_from_here_then_stepping_equals_a_fresh_run_of_the_truncated_plan() {
+    let plan = plan();
+    for k in [5, 40, 66, 70, 90, 101, 140] {
+        let mut sim = drive("reinforce", &plan, 160);
+        assert!(sim.branch(k).unwrap());
+        let kept: Plan = plan.iter().copied().filter(|(at, _)| *at <= k).collect();
+        let dropped = plan.len() - kept.len();
+        // The recipe is the truncated one, and the log says what was dropped.
+        let mut expect = drive("reinforce", &kept, k).recipe();
+        assert_eq!(sim.recipe(), expect, "recipe after branching at {k}");
+        let last = sim.events().last().unwrap();
+        assert_eq!(
+            last.kind,
+            EventKind::Branched {
+                at: k,
+                steps: 160 - k,
+                changes: dropped
+            }
+        );
+        assert!(last.message().contains("dropped"), "{}", last.message());
+        // A change after branching, then more steps: the same as the plan done fresh.
+        sim.run(7).unwrap();
+        sim.set(Change::Alpha(2.5)).unwrap();
+        sim.run(25).unwrap();
+        let mut fresh_plan = kept.clone();
+        fresh_plan.push((k + 7, Edit::Set(Change::Alpha(2.5))));
+        let fresh = drive("reinforce", &fresh_plan, k + 32);
+        expect = fresh.recipe();
+        assert_eq!(sim.recipe(), expect);
+        // 192 steps at most: the curve keeps every point, so it is the fresh one exactly.
+        assert_eq!(
+            sim.history().points(),
+            fresh.history().points(),
+            "curve at {k}"
+        );
+        assert_eq!(
+            sim.marks().collect::<Vec<_>>(),
+            fresh.marks().collect::<Vec<_>>()
+        );
+        assert_same(sim, fresh, &format!("branched at {k}"));
+    }
+}
+
+#[test]
+fn continue_from_the_current_step_does_nothing() {
+    let mut sim = drive("true-gradient", &[], 10);
+    let events = sim.events_total();
+    assert!(!sim.branch(10).unwrap());
+    assert_eq!(sim.events_total(), events);
+    assert!(sim.branch(11).is_err());
+}
+
+#[test]
+fn undo_equals_the_run_without_its_last_change() {
+    let mut plan = plan();
+    let mut sim = drive("reinforce", &plan, 160);
+    while let Some((at, edit)) = plan.pop() {
+        assert!(sim.can_undo());
+        assert!(sim.undo().unwrap());
+        let expect = drive("reinforce", &plan, 160);
+        assert_eq!(
+            sim.recipe(),
+            expect.recipe(),
+            "after undoing {edit:?} at {at}"
+        );
+        assert!(matches!(
+            sim.events().last().unwrap().kind,
+            EventKind::Undone { at: a, .. } if a == at
+        ));
+        assert_same(
+            sim.clone(),
+            expect,
+            &format!("after undoing {edit:?} at {at}"),
+        );
+    }
+    assert!(!sim.can_undo());
+    assert!(!sim.undo().unwrap());
+}
+
+#[test]
+fn undo_before_the_first_step_puts_the_starting_setting_back() {
+    let mut sim = Simulation::from_preset("true-gradient", None).unwrap();
+    let start = *sim.settings();
+    assert!(!sim.can_undo());
+    sim.set(Change::Alpha(5.0)).unwrap();
+    // A second change of one knob before a step is one change (a slider drag).
+    sim.set(Change::Alpha(7.0)).unwrap();
+    sim.set(Change::Baseline(false)).unwrap();
+    sim.run(12).unwrap();
+    assert!(sim.undo().unwrap());
+    assert_eq!(sim.settings().baseline, start.baseline);
+    assert_eq!(sim.settings().alpha, 7.0);
+    let mut fresh = Simulation::from_preset("true-gradient", None).unwrap();
+    fresh.set(Change::Alpha(7.0)).unwrap();
+    fresh.run(12).unwrap();
+    assert_same(sim.clone(), fresh, "after undoing the baseline");
+    assert!(sim.undo().unwrap());
+    assert_eq!(*sim.settings(), start);
+    assert!(!sim.undo().unwrap());
+}
+
+#[test]
+fn a_jump_replays_at_most_one_checkpoint_interval() {
+    let live = drive("true-gradient", &[], 10_000);
+    assert_eq!(live.checkpoint_every(), CHECKPOINT_EVERY);
+    // Going back to 9,999 replays fewer than CHECKPOINT_EVERY steps: its curve counts are the
+    // checkpoint's plus the replayed ones, while its points are only the replayed ones.
+    let at = live.at(9_999).unwrap();
+    assert!((at.history().points().len() as u64) <= CHECKPOINT_EVERY);
+    assert_same(at, drive("true-gradient", &[], 9_999), "at 9,999");
+}
