@@ -117,6 +117,18 @@ export class Simulation {
   restartWith(name, value) {
     return new Simulation(MINT, Simulation.#live(this).restartWith(name, value));
   }
+  /** Show the run as it stood at clock `k` (the run's own clock: the run again); see the binding's `seek`. */
+  seek(k) {
+    return Simulation.#live(this).seek(k);
+  }
+  /** Make the step shown the run's end, dropping what came after; false at the end already. */
+  continueHere() {
+    return Simulation.#live(this).continueHere();
+  }
+  /** Take back the run's last change (replayed without it); false when there is none. */
+  undo() {
+    return Simulation.#live(this).undo();
+  }
   link() {
     return Simulation.#live(this).link();
   }
@@ -362,6 +374,18 @@ export class SimModel {
   }
   newSample() {
     return this.attempt((sim) => sim.newSample());
+  }
+  /** Show the run at clock `k` (the timeline); the message of why not, or null. */
+  seek(k) {
+    return this.attempt((sim) => sim.seek(k));
+  }
+  /** "Continue from here" (see `Simulation.continueHere`). */
+  continueHere() {
+    return this.attempt((sim) => sim.continueHere());
+  }
+  /** "Undo" (see `Simulation.undo`). */
+  undo() {
+    return this.attempt((sim) => sim.undo());
   }
 
   /** Take up to `n` steps of the replay under way (nothing when none is). */

@@ -32,6 +32,7 @@ import { createInspector } from './views/inspector.js';
 import { createLog } from './views/log.js';
 import { createProgress } from './views/progress.js';
 import { createReadouts } from './views/readouts.js';
+import { createTimeline } from './views/timeline.js';
 
 /** At full speed, stepping stops after this long in a frame, leaving room to draw at 60 fps. */
 const FULL_SPEED_BUDGET_MS = 5;
@@ -112,7 +113,13 @@ export class SimulationWidget {
       copyLink: Boolean(options.copyLink),
     });
     this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
-    this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m) });
+    this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m), onSeek: minimal ? null : (k) => send({ type: 'seek', value: k }) });
+    this.timeline = createTimeline({
+      onSeek: (k) => send({ type: 'seek', value: k }),
+      onContinue: () => send({ type: 'continueHere' }),
+      onLatest: () => send({ type: 'seek', value: this.lastView?.runClock ?? 0 }),
+      onUndo: () => send({ type: 'undo' }),
+    });
     /** The change of world or features that began this run (a new run: the core cannot know). */
     this.runMark = null;
     this.keysList = h(
@@ -165,6 +172,7 @@ export class SimulationWidget {
             { class: 'pg-panel pg-curve' },
             h('figcaption', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h' }, 'Return per step'), h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell')),
             this.curve.el,
+            minimal ? null : this.timeline.el,
           ),
           this.controls.settings,
         ),
@@ -602,6 +610,21 @@ export class SimulationWidget {
       case 'reset':
         err = this.model.reset();
         break;
+      case 'seek':
+        // Going back pauses Play: its next step would continue from the step shown.
+        if (st.playing) {
+          st.playing = false;
+          this.animator.pause();
+          this.controls.paced('');
+        }
+        if (!this.replaying) err = this.model.seek(v);
+        break;
+      case 'continueHere':
+        err = this.model.continueHere();
+        break;
+      case 'undo':
+        err = this.model.undo();
+        break;
       case 'newSample':
         err = this.model.newSample();
         break;
@@ -823,6 +846,7 @@ export class SimulationWidget {
     const mark = this.runMark?.generation === this.model.generation ? this.runMark : null;
     this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [] });
     this.inspector.update(view);
+    this.timeline.update(view, this.replaying);
     this.log.update(view);
     if (mark && !mark.logged) {
       mark.logged = true;

@@ -128,8 +128,8 @@ pub enum EventKind {
     Undone {
         /// The clock the change was at.
         at: u64,
-        /// What it was: a setting's label and value, or the reset.
-        what: String,
+        /// What it was: a setting's label, or "the reset".
+        what: &'static str,
     },
 }
 
@@ -538,17 +538,9 @@ impl Simulation {
     /// The run's description keeps everything before it (a link replays through the reset).
     pub fn reset(&mut self) {
         self.pending = None;
-        let theta = vec![0.0; self.features.dim()];
-        // theta = 0 is finite and the world is valid, so these cannot fail; keep the old
-        // state if they somehow do.
-        if let Ok(policy) = Policy::new(&self.world, &self.features, &theta) {
-            if let Ok(eval) = evaluate(&self.world, &policy) {
-                self.grad = policy_gradient(&self.world, &self.features, &policy, &eval);
-                self.policy = policy;
-                self.eval = eval;
-                self.theta = theta;
-            }
-        }
+        // theta = 0 is finite and the world is valid, so this cannot fail; the old state
+        // stays if it somehow does.
+        let _ = self.set_theta(vec![0.0; self.features.dim()]);
         self.rng = generator(self.settings.seed);
         self.step = 0;
         self.reached = false;
@@ -556,6 +548,17 @@ impl Simulation {
         self.history.clear();
         self.record(Edit::Reset);
         self.log(EventKind::Reset);
+    }
+
+    /// theta and what follows from it (pi, the exact solve, g*); on error nothing changes.
+    fn set_theta(&mut self, theta: Vec<f64>) -> Result<()> {
+        let policy = Policy::new(&self.world, &self.features, &theta)?;
+        let eval = evaluate(&self.world, &policy)?;
+        self.grad = policy_gradient(&self.world, &self.features, &policy, &eval);
+        self.policy = policy;
+        self.eval = eval;
+        self.theta = theta;
+        Ok(())
     }
 
     /// Reseed the episode stream (theta and the step count stay).

@@ -101,6 +101,8 @@ pub struct Simulation {
     selected: Option<usize>,
     /// A replay still under way (see [`Simulation::start_replay`]).
     replay: Option<core::Replay>,
+    /// The run as it stood at an earlier step, while the timeline shows one (`seek`).
+    view: Option<core::Simulation>,
 }
 
 fn wrap(inner: core::Simulation) -> Simulation {
@@ -108,6 +110,23 @@ fn wrap(inner: core::Simulation) -> Simulation {
         inner,
         selected: None,
         replay: None,
+        view: None,
+    }
+}
+
+impl Simulation {
+    /// The state shown: the earlier step the timeline is at, or the run.
+    fn shown(&self) -> &core::Simulation {
+        self.view.as_ref().unwrap_or(&self.inner)
+    }
+
+    /// The run, to change it: a change while an earlier step is shown continues from that
+    /// step first ("Continue from here"; the log says what was dropped).
+    fn live(&mut self) -> Result<&mut core::Simulation, JsError> {
+        if let Some(v) = self.view.take() {
+            self.inner.branch(v.clock()).map_err(js_err)?;
+        }
+        Ok(&mut self.inner)
     }
 }
 
@@ -150,6 +169,7 @@ impl Simulation {
             inner,
             selected: None,
             replay: Some(replay),
+            view: None,
         })
     }
 
@@ -209,7 +229,7 @@ impl Simulation {
         let name = text("the setting", &name, MAX_NAME)?;
         let value = text(&name, &value, MAX_TEXT)?;
         let mut r = self.inner.recipe();
-        r.start = *self.inner.settings();
+        r.start = *self.shown().settings();
         r.changes.clear();
         r.steps = 0;
         match name.as_str() {
@@ -258,8 +278,9 @@ impl Simulation {
     pub fn step(&mut self, n: JsValue) -> Result<f64, JsError> {
         let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
         self.replay = None;
+        let live = self.live()?;
         for taken in 0..n {
-            if let Err(e) = self.inner.step() {
+            if let Err(e) = live.step() {
                 return Err(JsError::new(&format!(
                     "stopped after {taken} of {n} steps: {e}"
                 )));
@@ -281,7 +302,7 @@ impl Simulation {
     pub fn step_partial(&mut self, max_transitions: JsValue) -> Result<JsValue, JsError> {
         let max = transitions(&max_transitions)?;
         self.replay = None;
-        let progress = self.inner.step_partial(max).map_err(js_err)?;
+        let progress = self.live()?.step_partial(max).map_err(js_err)?;
         view::to_js(&view::progress(&self.inner, &progress))
     }
 
@@ -323,13 +344,14 @@ impl Simulation {
         };
         let change = core::Change::new(knob, v).map_err(js_err)?;
         self.replay = None;
-        self.inner.set(change).map_err(js_err)
+        self.live()?.set(change).map_err(js_err)
     }
 
     /// theta back to 0, the step count to 0, the episode stream to the start of its seed.
-    pub fn reset(&mut self) {
+    pub fn reset(&mut self) -> Result<(), JsError> {
         self.replay = None;
-        self.inner.reset();
+        self.live()?.reset();
+        Ok(())
     }
 
     /// A fresh seed for the episode stream, from the browser's entropy; returns the seed.
@@ -340,7 +362,7 @@ impl Simulation {
             .map_err(|e| JsError::new(&format!("no entropy for a new sample: {e}")))?;
         let seed = u64::from(u32::from_le_bytes(bytes));
         self.replay = None;
-        self.inner.new_sample(seed).map_err(js_err)?;
+        self.live()?.new_sample(seed).map_err(js_err)?;
         Ok(seed as f64)
     }
 
@@ -371,13 +393,18 @@ impl Simulation {
             true => 0,
             false => whole("eventsAfter", &events_after, 0.0, MAX_SAFE_INTEGER)?,
         };
-        view::to_js(&view::snapshot(&self.inner, self.selected, after))
+        view::to_js(&view::snapshot(
+            self.shown(),
+            &self.inner,
+            self.selected,
+            after,
+        ))
     }
 
     /// The largest |theta_self - theta_other| over all entries (0 for identical runs).
     #[wasm_bindgen(js_name = maxThetaDiff)]
     pub fn max_theta_diff(&self, other: &Simulation) -> Result<f64, JsError> {
-        let (a, b) = (self.inner.theta(), other.inner.theta());
+        let (a, b) = (self.shown().theta(), other.shown().theta());
         if a.len() != b.len() {
             return Err(JsError::new(&format!(
                 "the two runs have different numbers of parameters ({} and {})",
@@ -393,17 +420,52 @@ impl Simulation {
 
     /// theta as a Float64Array of K entries, a copy.
     pub fn theta(&self) -> Vec<f64> {
-        self.inner.theta().to_vec()
+        self.shown().theta().to_vec()
     }
 
-    /// Steps taken since the start or the last reset.
+    /// Steps taken since the start or the last reset (at the step shown).
     #[wasm_bindgen(js_name = stepCount)]
     pub fn step_count(&self) -> f64 {
-        self.inner.step_count() as f64
+        self.shown().step_count() as f64
     }
 
-    /// Steps taken since the start, across resets (the length of the run's description).
+    /// Steps taken since the start, across resets (the length of the run's description), at
+    /// the step shown.
     pub fn clock(&self) -> f64 {
-        self.inner.clock() as f64
+        self.shown().clock() as f64
+    }
+
+    /// Show the run as it stood at clock `k` (a whole number from 0 to the run's clock; the
+    /// run's own clock shows the run again): theta, settings, grid and readouts of that
+    /// step, bit for bit a fresh replay of its first `k` steps, from the core's nearest
+    /// checkpoint. The run itself is unchanged until it is changed: a step, a setting, a
+    /// reset or a new sample then continues from step `k` (as `continueHere`). Ends a
+    /// replay under way.
+    pub fn seek(&mut self, k: JsValue) -> Result<(), JsError> {
+        let k = whole("the step", &k, 0.0, self.inner.clock() as f64)?;
+        self.replay = None;
+        self.view = match k == self.inner.clock() {
+            true => None,
+            false => Some(self.inner.at(k).map_err(js_err)?),
+        };
+        Ok(())
+    }
+
+    /// "Continue from here": make the step shown (`seek`) the end of the run, dropping the
+    /// later steps and the changes timed after it. Returns false when the run's end is shown.
+    #[wasm_bindgen(js_name = continueHere)]
+    pub fn continue_here(&mut self) -> Result<bool, JsError> {
+        let Some(v) = self.view.take() else {
+            return Ok(false);
+        };
+        self.inner.branch(v.clock()).map_err(js_err)
+    }
+
+    /// "Undo": remove the run's last change and replay it without, to the same step (the
+    /// run's end is shown afterwards). Returns false when there was nothing to undo.
+    pub fn undo(&mut self) -> Result<bool, JsError> {
+        self.replay = None;
+        self.view = None;
+        self.inner.undo().map_err(js_err)
     }
 }

@@ -277,7 +277,17 @@ fn critic_features(sim: &core::Simulation, s: usize) -> J {
 /// |f_w| over the grid, so bars of different cells compare.
 ///
 /// `events_after` of the events ever logged are left out (the caller has them already).
-pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_after: u64) -> J {
+///
+/// `sim` is the state shown, `run` the run itself (they differ while the timeline shows an
+/// earlier step): the curve, the log and the marks are the run's. `viewing` is the clock
+/// shown, or `null` at the run's end; `runClock`, `runStep` and `runRet` the run's clock, step and J;
+/// `undoable` whether the run has a change to undo.
+pub(crate) fn snapshot(
+    sim: &core::Simulation,
+    run: &core::Simulation,
+    selected: Option<usize>,
+    events_after: u64,
+) -> J {
     let world = sim.world();
     let eval = sim.evaluation();
     let policy = sim.policy();
@@ -326,18 +336,18 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
         ("q", num(live_max(world, &[&eval.q]))),
         ("adv", num(live_max(world, &[&eval.adv, fw]))),
     ]);
-    let points = sim.history().points();
+    let points = run.history().points();
     let history = obj(vec![
         ("steps", list(&points, |p| num(p.step as f64))),
         ("returns", list(&points, |p| num(p.ret))),
         ("alignments", list(&points, |p| opt(p.alignment))),
     ]);
-    let total = sim.events_total();
-    let kept = sim.events().count() as u64;
+    let total = run.events_total();
+    let kept = run.events().count() as u64;
     // The first kept event's ordinal among all events ever logged.
     let first = total.saturating_sub(kept);
     let skip = events_after.saturating_sub(first).min(kept) as usize;
-    let events = list(sim.events().skip(skip), |e| {
+    let events = list(run.events().skip(skip), |e| {
         let kind = match e.kind {
             core::EventKind::Loaded { .. } => "loaded",
             core::EventKind::ReachedOptimal { .. } => "optimal",
@@ -412,7 +422,18 @@ pub(crate) fn snapshot(sim: &core::Simulation, selected: Option<usize>, events_a
         ("history", history),
         ("events", events),
         ("eventsTotal", num(total as f64)),
+        (
+            "viewing",
+            match std::ptr::eq(sim, run) {
+                true => J::Null,
+                false => num(sim.clock() as f64),
+            },
+        ),
+        ("runClock", num(run.clock() as f64)),
+        ("runStep", num(run.step_count() as f64)),
+        ("runRet", num(run.ret())),
+        ("undoable", J::Bool(run.can_undo())),
     ];
-    fields.extend(crate::instruments::curve_fields(sim));
+    fields.extend(crate::instruments::curve_fields(run));
     obj(fields)
 }

@@ -55,7 +55,7 @@ export function stepAxis(lastStep, log, left, width) {
  * `onLogSteps(on)`: the log-axis box was toggled. `markLabel(mark)`: the words for a change
  * mark of the snapshot (`{step, kind, knob, value}`), in the knob table's labels.
  */
-export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
+export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = null } = {}) {
   const fillId = uniqueId('pg-fill');
   const svg = s('svg', { class: 'pg-curve-svg', role: 'img', 'aria-label': 'Return per step, with the optimal level and the control changes' });
   const gradient = s(
@@ -79,7 +79,11 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   const hoverDot = s('circle', { class: 'pg-hover-dot', r: 4 });
   const hover = s('g', { class: 'pg-hover', visibility: 'hidden' }, hoverLine, hoverDot);
   const hit = s('rect', { class: 'pg-hit' });
-  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, line, head, empty, hover, hit);
+  // The timeline's cursor: the step shown while it is an earlier one.
+  const cursorLine = s('line', { class: 'pg-cursor-line' });
+  const cursorDot = s('circle', { class: 'pg-cursor-dot', r: 4.5 });
+  const cursor = s('g', { class: 'pg-cursor', visibility: 'hidden' }, cursorLine, cursorDot);
+  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, line, head, empty, cursor, hover, hit);
 
   // The alignment strip: -1 to 1, the zero line, the area below zero shaded.
   const strip = s('svg', { class: 'pg-strip-svg', role: 'img', 'aria-label': 'Alignment per step; below zero the step went downhill' });
@@ -91,7 +95,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   const stripLine = s('path', { class: 'pg-align-line' });
   const stripHover = s('line', { class: 'pg-hover-line', visibility: 'hidden' });
   const stripHit = s('rect', { class: 'pg-strip-hit' });
-  strip.append(belowBand, stripAxis, stripTitle, below, stripLine, stripHover, stripHit);
+  const stripCursor = s('line', { class: 'pg-cursor-line', visibility: 'hidden' });
+  strip.append(belowBand, stripAxis, stripTitle, below, stripLine, stripCursor, stripHover, stripHit);
 
   const tip = h('div', { class: 'pg-tip', hidden: true, 'aria-hidden': 'true' });
   const markBox = h('div', { class: 'pg-marks' });
@@ -160,18 +165,22 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
     }
     if (!width) return;
     const hist = view.history;
+    // The curve is the run's, to its end, also while the timeline shows an earlier step.
+    const past = view.viewing !== null && view.viewing !== undefined;
+    const endStep = past ? view.runStep : view.step;
+    const endRet = past ? view.runRet : view.ret;
     pts = [];
     for (let i = 0; i < hist.steps.length; i++) if (Number.isFinite(hist.returns[i])) pts.push([hist.steps[i], hist.returns[i], hist.alignments[i]]);
     // The current state is the curve's newest point: J(theta_n) after n steps (no step from
     // it yet, so no alignment).
-    if (view.step > 0 && (!pts.length || pts[pts.length - 1][0] < view.step) && Number.isFinite(view.ret)) pts.push([view.step, view.ret, null]);
+    if (endStep > 0 && (!pts.length || pts[pts.length - 1][0] < endStep) && Number.isFinite(endRet)) pts.push([endStep, endRet, null]);
 
     const iw = width - M.left - M.right;
     const ih = height - M.top - M.bottom;
-    const axis = stepAxis(view.step, Boolean(opts.logSteps), M.left, iw);
+    const axis = stepAxis(endStep, Boolean(opts.logSteps), M.left, iw);
     // J*, the current J and everything drawn, with 0 when it is near; a little headroom.
-    let lo = Math.min(view.optimal, view.ret);
-    let hi = Math.max(view.optimal, view.ret);
+    let lo = Math.min(view.optimal, endRet);
+    let hi = Math.max(view.optimal, endRet);
     for (const p of pts) {
       if (p[1] < lo) lo = p[1];
       if (p[1] > hi) hi = p[1];
@@ -185,7 +194,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
     const y = (j) => M.top + (1 - (j - yLo) / (yHi - yLo)) * ih;
     const sh = stripHeight || 64;
     const sy = (a) => STRIP.top + ((1 - a) / 2) * (sh - STRIP.top - STRIP.bottom);
-    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max };
+    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max, end: endStep, begun: view.runClock - view.runStep };
 
     const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}`;
     if (key !== axesKey) {
@@ -263,8 +272,39 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
       setAttr(head, 'visibility', 'hidden');
       setAttr(empty, 'visibility', 'visible');
     }
-    drawMarks(view, opts.extraMarks ?? []);
+    drawMarks(view, opts.extraMarks ?? [], endStep);
+    drawCursor(view, past);
     if (hovering !== null) showHover(hovering);
+  }
+
+  /** The cursor at the step shown (on this curve: after the run's last reset), J there exactly. */
+  function drawCursor(view, past) {
+    const k = past ? view.viewing - scale.begun : -1;
+    const on = past && k >= 0 && Number.isFinite(view.ret);
+    setAttr(cursor, 'visibility', on ? 'visible' : 'hidden');
+    setAttr(stripCursor, 'visibility', on ? 'visible' : 'hidden');
+    setAttr(cursor, 'data-step', on ? k : '');
+    if (!on) return;
+    const cx = scale.x(k).toFixed(1);
+    for (const [l, y1, y2] of [
+      [cursorLine, M.top, height - M.bottom],
+      [stripCursor, 0, stripHeight || 64],
+    ]) {
+      setAttr(l, 'x1', cx);
+      setAttr(l, 'x2', cx);
+      setAttr(l, 'y1', y1);
+      setAttr(l, 'y2', y2);
+    }
+    setAttr(cursorDot, 'cx', cx);
+    setAttr(cursorDot, 'cy', scale.y(view.ret).toFixed(1));
+  }
+
+  /** The step of the curve under pixel `px` (the inverse of the step axis), clamped to the run. */
+  function stepAt(px) {
+    const iw = width - M.left - M.right;
+    const t = Math.max(0, Math.min(1, (px - M.left) / iw));
+    const k = scale.log ? 10 ** (t * Math.log10(1 + scale.max)) - 1 : t * scale.max;
+    return Math.max(0, Math.min(scale.end, Math.round(k)));
   }
 
   function drawAxes(axis, y, yLo, yHi, optimal, sh) {
@@ -317,8 +357,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
   }
 
   /** The change marks: a line each in the plot and a button above it (rebuilt when they change). */
-  function drawMarks(view, extra) {
-    const all = [...extra, ...(view.marks ?? [])].filter((m) => m.step <= Math.max(view.step, 0));
+  function drawMarks(view, extra, endStep) {
+    const all = [...extra, ...(view.marks ?? [])].filter((m) => m.step <= Math.max(endStep, 0));
     const shown = all.slice(-MAX_MARKS);
     const key = `${axesKey}|${all.length}|${shown.map((m) => `${m.step}:${m.knob}:${m.value}`).join(',')}`;
     if (key === marksKey) return;
@@ -406,6 +446,26 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind } = {}) {
       showHover(hovering);
     });
     target.addEventListener('pointerleave', hideHover);
+    // Click or drag to go back to a step (the timeline): one seek per frame while dragging.
+    let pending = null;
+    const seekAt = (e) => {
+      if (!scale || !onSeek) return;
+      pending = scale.begun + stepAt(e.clientX - box.getBoundingClientRect().left);
+      requestAnimationFrame(() => {
+        if (pending === null) return;
+        const k = pending;
+        pending = null;
+        onSeek(k);
+      });
+    };
+    target.addEventListener('pointerdown', (e) => {
+      if (!onSeek || e.button !== 0) return;
+      target.setPointerCapture?.(e.pointerId);
+      seekAt(e);
+    });
+    target.addEventListener('pointermove', (e) => {
+      if (target.hasPointerCapture?.(e.pointerId)) seekAt(e);
+    });
   }
 
   return {

@@ -118,18 +118,16 @@ impl Simulation {
             let mut changes = self.changes.clone();
             changes.pop();
             let next = self.rebuild(changes, clock, at, true)?;
-            (next, at, edit_text(edit))
+            let what = match edit {
+                Edit::Set(c) => c.knob().spec().label,
+                Edit::Reset => "the reset",
+            };
+            (next, at, what)
         } else if let Some(&before) = self.start_undo.last() {
             let what = crate::settings::LIVE_KNOBS
                 .iter()
                 .find(|&&k| before.get(k) != self.start.get(k))
-                .map_or_else(String::new, |&k| {
-                    let v = value_text(self.start.get(k));
-                    let mut s = String::from(k.spec().label);
-                    s.push_str(" = ");
-                    s.push_str(&v);
-                    s
-                });
+                .map_or("a starting setting", |k| k.spec().label);
             let mut recipe = self.recipe();
             recipe.start = before;
             let mut next = Simulation::from_recipe(&recipe)?;
@@ -155,9 +153,10 @@ impl Simulation {
         Ok(())
     }
 
-    /// Take over `old`'s log (the lines replayed into this run are not news).
-    fn continue_log(&mut self, old: &Simulation) {
-        self.events = old.events.clone();
+    /// Take over `old`'s log, which it no longer needs (the lines replayed into this run
+    /// are not news).
+    fn continue_log(&mut self, old: &mut Simulation) {
+        self.events = std::mem::take(&mut old.events);
         self.events_total = old.events_total;
     }
 
@@ -183,14 +182,22 @@ impl Simulation {
             .iter()
             .rev()
             .find(|c| c.clock <= valid && c.clock < steps);
-        let Some(cp) = cp else {
-            let mut sim = Simulation::from_recipe(&recipe)?;
-            sim.start_undo.clone_from(&self.start_undo);
-            return Ok(sim);
+        let restored = match cp {
+            Some(cp) => self.restore(cp, &recipe, curve)?,
+            None => None,
         };
-        let policy = Policy::new(&self.world, &self.features, &cp.theta)?;
-        let eval = evaluate(&self.world, &policy)?;
-        let grad = policy_gradient(&self.world, &self.features, &policy, &eval);
+        let mut sim = match restored {
+            Some(sim) => sim,
+            None => Simulation::from_recipe(&recipe)?,
+        };
+        sim.start_undo.clone_from(&self.start_undo);
+        Ok(sim)
+    }
+
+    /// `recipe` replayed from the checkpoint `cp`, or `None` when only a whole replay has
+    /// the target's curve (with `curve`: no reset between `cp` and the target, and the live
+    /// curve is another segment's).
+    fn restore(&self, cp: &Checkpoint, recipe: &Recipe, curve: bool) -> Result<Option<Simulation>> {
         // The live curve began at `begun`; the checkpoint's segment at its own.
         let begun = self.clock - self.step;
         let same_curve = cp.clock - cp.step == begun;
@@ -199,72 +206,33 @@ impl Simulation {
             false => History::new(HISTORY_POINTS),
         };
         history.truncate(cp.step, cp.downhill, cp.latest);
-        let (before, after): (Vec<_>, Vec<_>) =
-            recipe.changes.iter().partition(|(at, _)| *at < cp.clock);
-        let mut sim = Simulation {
-            world: self.world.clone(),
-            features: self.features.clone(),
-            critic_phi: critic_phi(cp.settings.critic_features, &self.world),
-            optimal: self.optimal,
-            preset: self.preset,
-            settings: cp.settings,
-            theta: cp.theta.clone(),
-            policy,
-            eval,
-            grad,
-            rng: cp.rng.clone(),
-            step: cp.step,
-            clock: cp.clock,
-            reached: cp.reached,
-            last: None,
-            last_grad: Vec::new(),
-            last_estimate: Vec::new(),
-            last_episodes: Episodes::default(),
-            history,
-            events: VecDeque::new(),
-            events_total: 0,
-            start: self.start,
-            changes: before,
-            pending: None,
-            checkpoints: match curve {
-                true => self
-                    .checkpoints
-                    .iter()
-                    .filter(|c| c.clock <= cp.clock)
-                    .cloned()
-                    .collect(),
-                false => Vec::new(),
-            },
-            checkpoint_every: self.checkpoint_every,
-            start_undo: self.start_undo.clone(),
-        };
+        // Changes are in clock order: those before the checkpoint are recorded already.
+        let split = recipe.changes.partition_point(|(at, _)| *at < cp.clock);
+        let mut sim = Simulation::new(self.world.clone(), self.features.set(), cp.settings)?;
+        sim.set_theta(cp.theta.clone())?;
+        sim.preset = self.preset;
+        sim.rng = cp.rng.clone();
+        sim.step = cp.step;
+        sim.clock = cp.clock;
+        sim.reached = cp.reached;
+        sim.history = history;
+        sim.start = self.start;
+        sim.changes = recipe.changes[..split].to_vec();
+        if curve {
+            let kept = self.checkpoints.iter().filter(|c| c.clock <= cp.clock);
+            sim.checkpoints = kept.cloned().collect();
+        }
+        sim.checkpoint_every = self.checkpoint_every;
         let mut replay = Replay {
-            changes: after,
+            changes: recipe.changes[split..].to_vec(),
             next: 0,
-            steps,
+            steps: recipe.steps,
         };
         sim.apply_due(&mut replay)?;
         sim.replay(&mut replay, u64::MAX)?;
-        // No reset between the checkpoint and the target, and the live curve is another
-        // segment's: only a whole replay has the target's curve.
         if curve && !same_curve && sim.clock - sim.step < cp.clock {
-            let mut whole = Simulation::from_recipe(&recipe)?;
-            whole.start_undo.clone_from(&self.start_undo);
-            return Ok(whole);
+            return Ok(None);
         }
-        Ok(sim)
-    }
-}
-
-/// An edit in words for the log: "Step size = 30", "the reset".
-fn edit_text(edit: Edit) -> String {
-    match edit {
-        Edit::Set(c) => {
-            let mut s = String::from(c.knob().spec().label);
-            s.push_str(" = ");
-            s.push_str(&c.text());
-            s
-        }
-        Edit::Reset => String::from("the reset"),
+        Ok(Some(sim))
     }
 }
