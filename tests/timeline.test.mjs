@@ -1,0 +1,191 @@
+// Browser tests of the timeline (issue 8, item 7): the scrub bar and the curve take the page
+// back to any step, whose return, alignment, theta and policy are those of the native
+// `pglab run --steps k+1`; "Continue from here" (or a step while an earlier step is shown)
+// then stepping equals the CLI replaying the link with the later changes dropped; "Undo"
+// equals the CLI replaying the link without the last change. Expected numbers come from the
+// `pglab` command line (a second build of the core, another process), never from the page.
+
+import assert from 'node:assert/strict';
+import { describe, test } from 'node:test';
+
+import { button, clickSteps, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
+import { bitDiff, cli, cliLink, fix, flat, num } from './helpers/reference.mjs';
+import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
+
+const suite = browserSuite();
+const open = pageOpener(suite, { handle: true, replay: true });
+
+/** A REINFORCE run (the generator matters) with edits of each kind, a reset among them. */
+const LINK = 'preset=reinforce&steps=100&changes=12:baseline=off;40:alpha=3;60:reset;80:seed=7';
+
+/** Move the scrub bar to clock `k` as a drag does (Playwright cannot `fill` a range). */
+async function scrubTo(page, k) {
+  await page.getByRole('slider', { name: 'Timeline', exact: true }).evaluate((el, v) => {
+    el.value = String(v);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  }, k);
+}
+
+const where = (page) => page.getByLabel('Timeline position', { exact: true }).textContent();
+const logText = (page) => page.getByRole('list', { name: 'Event log' }).textContent();
+
+/** The page's state (the step shown) against line `k` of a trace (and `k - 1` for the alignment). */
+async function assertShows(page, lines, k, what) {
+  const st = await runState(page);
+  const line = lines[k];
+  assert.equal(st.clock, k, `${what}: the clock shown`);
+  assert.ok(Object.is(st.ret, line.return), `${what}: J = ${st.ret}, the CLI says ${line.return}`);
+  const align = k === 0 ? null : lines[k - 1].alignment;
+  assert.ok(Object.is(st.alignment, align), `${what}: alignment ${st.alignment}, the CLI says ${align}`);
+  assert.deepEqual(bitDiff(st.theta, flat(line.theta)), [], `${what}: theta bit for bit`);
+  // The readouts, the grid and the inspector show that step too.
+  assert.equal(await readout(page, 'Return'), fix(line.return, 4), `${what}: the Return readout`);
+  assert.equal(await readout(page, 'Alignment'), align === null ? '\u2014' : fix(align, 2), `${what}: the Alignment readout`);
+  const probs = await page.evaluate(() => window.pglab.widget.model.sim.snapshot().cells.map((c) => c.probs));
+  const expect = line.policy.map((p, s) => (probs[s].length ? p : []));
+  assert.deepEqual(probs, expect, `${what}: the grid's policy`);
+  const shown = await page
+    .getByLabel('Cell inspector', { exact: true })
+    .locator('[data-field="prob"]')
+    .evaluateAll((els) => els.map((e) => Number(e.dataset.value)));
+  // The inspector shows the start cell (row 4, column 0 of the classic world: state 20).
+  assert.deepEqual(shown, line.policy[20], `${what}: the inspector's pi`);
+}
+
+describe('the timeline', () => {
+  test('going back to step k shows what pglab run --steps k+1 prints for step k', async () => {
+    const page = await open('/?preset=reinforce&steps=120');
+    const lines = cli('--preset', 'reinforce', '--steps', '121', '--trace');
+    assert.equal(await where(page), 'At the latest step, 120');
+    assert.ok(await button(page, 'Continue from here').isDisabled(), 'nothing to continue from at the end');
+    for (const k of [0, 1, 31, 32, 33, 77, 119]) {
+      await scrubTo(page, k);
+      await waitFor(async () => (await where(page)) === `Viewing step ${k} of 120`, `viewing step ${k}`);
+      await assertShows(page, lines, k, `scrubbed to ${k}`);
+    }
+    // The run itself did not move: the link and the latest step are the run's.
+    const link = await page.evaluate(() => window.pglab.widget.query());
+    assert.match(link, /steps=120/);
+    await button(page, 'Latest').click();
+    await waitFor(async () => (await where(page)) === 'At the latest step, 120', 'back at the end');
+    await assertShows(page, lines, 120, 'latest');
+
+    // The arrow keys move a focused scrub bar a step.
+    const scrub = page.getByRole('slider', { name: 'Timeline', exact: true });
+    await scrub.focus();
+    await page.keyboard.press('ArrowLeft');
+    await page.keyboard.press('ArrowLeft');
+    await waitFor(async () => (await where(page)) === 'Viewing step 118 of 120', 'two steps back by key');
+    await assertShows(page, lines, 118, 'two steps back by key');
+    await page.keyboard.press('Home');
+    await waitFor(async () => (await where(page)) === 'Viewing step 0 of 120', 'Home');
+  });
+
+  test('a click on the curve goes back to the step under it, and a drag follows the pointer', async () => {
+    const page = await open('/?preset=true-gradient&steps=200');
+    const lines = cli('--preset', 'true-gradient', '--steps', '201', '--trace');
+    const hit = page.locator('.pg-curve-svg .pg-hit');
+    const box = await hit.boundingBox();
+    // The step axis runs to a round 200 here: a quarter of the way is about step 50.
+    await hit.click({ position: { x: box.width / 4, y: box.height / 2 } });
+    const k = await waitFor(async () => {
+      const v = await page.locator('.pg-cursor').getAttribute('data-step');
+      return v ? Number(v) : null;
+    }, 'the cursor');
+    assert.ok(Math.abs(k - 50) <= 2, `a click a quarter of the way went to step ${k}`);
+    assert.equal(await where(page), `Viewing step ${k} of 200`);
+    await assertShows(page, lines, k, `clicked to ${k}`);
+    // Drag to three quarters.
+    await page.mouse.move(box.x + box.width / 4, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(box.x + (3 * box.width) / 4, box.y + box.height / 2, { steps: 5 });
+    await page.mouse.up();
+    const k2 = await waitFor(async () => {
+      const v = Number(await page.locator('.pg-cursor').getAttribute('data-step'));
+      return Math.abs(v - 150) <= 2 ? v : null;
+    }, 'the cursor after the drag');
+    await waitFor(async () => (await where(page)) === `Viewing step ${k2} of 200`, 'the indicator after the drag');
+    await assertShows(page, lines, k2, `dragged to ${k2}`);
+  });
+
+  test('Continue from here drops what came after, and stepping on equals the CLI replaying the truncated link', async () => {
+    const page = await open(`/?${LINK}`);
+    assert.equal(num(await readout(page, 'Step count')), 40, 'the link replayed: 40 steps since the reset at 60');
+    await scrubTo(page, 50);
+    await waitFor(async () => (await where(page)) === 'Viewing step 50 of 100', 'viewing step 50');
+    await button(page, 'Continue from here').click();
+    await waitFor(async () => (await where(page)) === 'At the latest step, 50', 'the run ends at 50');
+    assert.match(await logText(page), /Continued from step 50: the 50 later steps and 2 later changes were dropped/);
+    assert.ok(await button(page, 'Continue from here').isDisabled());
+    // Then 7 steps and a change of the step size, then 5 more.
+    await clickSteps(page, 'Step', 7);
+    await page.evaluate(() => window.pglab.widget.dispatch({ type: 'set', name: 'alpha', value: 2.5 }));
+    await clickSteps(page, 'Step', 5);
+    const expected = 'preset=reinforce&steps=62&changes=12:baseline=off;40:alpha=3;57:alpha=2.5';
+    const ref = cliLink(expected);
+    const st = await runState(page);
+    assert.equal(st.clock, 62);
+    assert.ok(Object.is(st.ret, ref.ret), `J ${st.ret}, the CLI says ${ref.ret}`);
+    assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta bit for bit');
+    const prev = ref.lines[ref.lines.length - 2];
+    assert.ok(Object.is(st.alignment, prev.alignment), `alignment ${st.alignment}, the CLI says ${prev.alignment}`);
+    // The run's link is that run's (the CLI replays the page's link to the same state).
+    const link = await page.evaluate(() => window.pglab.widget.query());
+    assert.deepEqual(bitDiff(cliLink(link).theta, ref.theta), [], "the page's link replays to the same theta");
+  });
+
+  test('a step while an earlier step is shown continues from it, and the note says so first', async () => {
+    const page = await open(`/?${LINK}`);
+    await scrubTo(page, 30);
+    await waitFor(async () => (await where(page)) === 'Viewing step 30 of 100', 'viewing step 30');
+    const note = await page.locator('.pg-tl-note').textContent();
+    assert.match(note, /continue from step 30/);
+    assert.match(note, /70 later steps/);
+    await button(page, 'Step').click();
+    await waitFor(async () => (await where(page)) === 'At the latest step, 31', 'stepped on from 30');
+    assert.match(await logText(page), /Continued from step 30: the 70 later steps and 3 later changes were dropped/);
+    const ref = cliLink('preset=reinforce&steps=31&changes=12:baseline=off');
+    const st = await runState(page);
+    assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta bit for bit');
+    assert.ok(Object.is(st.ret, ref.ret));
+  });
+
+  test('Undo takes back the last change: the run equals the CLI replaying the link without it', async () => {
+    const page = await open(`/?${LINK}`);
+    await button(page, 'Undo').click();
+    await waitFor(async () => /Undo: Episode seed \(at step 80\) reverted/.test(await logText(page)), 'the log says what was undone');
+    let ref = cliLink('preset=reinforce&steps=100&changes=12:baseline=off;40:alpha=3;60:reset');
+    let st = await runState(page);
+    assert.equal(st.clock, 100);
+    assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta after undoing the seed');
+    assert.ok(Object.is(st.ret, ref.ret));
+    await button(page, 'Undo').click();
+    await waitFor(async () => /Undo: the reset \(at step 60\) reverted/.test(await logText(page)), 'the reset undone');
+    ref = cliLink('preset=reinforce&steps=100&changes=12:baseline=off;40:alpha=3');
+    st = await runState(page);
+    assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta after undoing the reset');
+    assert.equal(num(await readout(page, 'Step count')), 100, 'no reset: 100 steps on the curve');
+    await button(page, 'Undo').click();
+    await button(page, 'Undo').click();
+    await waitFor(async () => button(page, 'Undo').isDisabled(), 'nothing left to undo');
+    ref = cli('--preset', 'reinforce', '--steps', '101', '--trace');
+    st = await runState(page);
+    assert.deepEqual(bitDiff(st.theta, flat(ref[100].theta)), [], 'theta of the plain preset');
+  });
+
+  test('screenshots with an earlier step shown, wide and narrow, light and dark', async () => {
+    for (const [w, hgt] of [
+      [1280, 800],
+      [390, 844],
+    ]) {
+      for (const scheme of ['light', 'dark']) {
+        const page = await open(`/?${LINK}`, { viewport: { width: w, height: hgt }, colorScheme: scheme });
+        await scrubTo(page, 70);
+        await waitFor(async () => (await where(page)) === 'Viewing step 70 of 100', 'viewing step 70');
+        await page.locator('.pg-curve').scrollIntoViewIfNeeded();
+        await page.screenshot({ path: `${ARTIFACTS}timeline-${w}x${hgt}-${scheme}.png` });
+        await open.close(page);
+      }
+    }
+  });
+});
