@@ -5,13 +5,16 @@
 //   - steps per second of each estimator inside the page (through web/js/model.js, the facade)
 //   - the time to draw one frame (render(): snapshot + DOM/SVG updates), median and p95
 //   - frames per second while playing at full speed
+//   - the timeline: a jump to a random step of a 10,000-step run (and of a 100,000-step one),
+//     seek in the core plus one render, median and max
 //
 //   bash scripts/build.sh && node scripts/bench-page.mjs [--json]
 //
 // Targets (issue 3): under 150 KB gzipped in total, first grid under 300 ms, a frame under
-// 4 ms at p95, 60 fps while playing at full speed.
+// 4 ms at p95, 60 fps while playing at full speed; (issue 8) a jump under 50 ms.
 
 import { existsSync, readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { gzipSync } from 'node:zlib';
 
 import { launch } from '../tests/helpers/browser.mjs';
@@ -190,6 +193,45 @@ try {
     renderP95Ms: quantile(play.render, 0.95),
     stepsPerSecond: play.steps / play.seconds,
   };
+  // The timeline: jumps to random steps (a fixed sequence) of a long run, each the core's
+  // seek (the last checkpoint before the step, then a replay to it) and one render, as a
+  // click on the curve or a move of the scrub bar does it. The first run's first 5 jumps warm
+  // the code up (as the step figures do) and are not counted.
+  results.jumps = await page.evaluate(() => {
+    const w = window.pglab.widget;
+    const out = [];
+    let seed = 12345;
+    const next = (n) => {
+      seed = (seed * 1103515245 + 12345) % 2147483648;
+      return seed % (n + 1);
+    };
+    let warm = 5;
+    for (const [preset, steps, jumps] of [
+      ['true-gradient', 10_000, 200],
+      ['reinforce', 10_000, 200],
+      ['few-features', 10_000, 200],
+      ['true-gradient', 100_000, 100],
+    ]) {
+      w.dispatch({ type: 'preset', value: preset });
+      w.model.step(steps);
+      w.render();
+      const times = [];
+      const seeks = [];
+      for (; warm > 0; warm--) w.dispatch({ type: 'seek', value: next(steps - 1) });
+      for (let i = 0; i < jumps; i++) {
+        const k = next(steps - 1);
+        const t0 = performance.now();
+        w.model.seek(k);
+        const t1 = performance.now();
+        w.dispatch({ type: 'seek', value: k });
+        times.push(performance.now() - t1);
+        seeks.push(t1 - t0);
+        if (w.lastView.viewing !== k) throw new Error(`the jump to ${k} shows ${w.lastView.viewing}`);
+      }
+      out.push({ preset, steps, times, seeks });
+    }
+    return out;
+  });
   await context.close();
 } finally {
   await browser.close();
@@ -199,7 +241,8 @@ try {
 const r = results;
 if (asJson) {
   const stats = (xs) => ({ median: median(xs), p95: quantile(xs, 0.95) });
-  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs) }, null, 2));
+  const jumps = r.jumps.map((j) => ({ preset: j.preset, steps: j.steps, jumps: j.times.length, median: median(j.times), p95: quantile(j.times, 0.95), max: Math.max(...j.times), seekMedian: median(j.seeks), seekMax: Math.max(...j.seeks) }));
+  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs), jumps }, null, 2));
 } else {
   const chromium = await (async () => {
     try {
@@ -228,4 +271,9 @@ if (asJson) {
   console.log(
     `  playing at full speed     ${p.fps.toFixed(1)} fps, frame gap ${p.frameGapMedianMs.toFixed(1)} ms median / ${p.frameGapP95Ms.toFixed(1)} ms p95, render ${p.renderMedianMs.toFixed(3)} / ${p.renderP95Ms.toFixed(3)} ms, ${Math.round(p.stepsPerSecond).toLocaleString('en-US')} steps/s   [target 60 fps]`,
   );
+  console.log(`  timeline: jump to a random step, seek + render (the seek alone)   [target < 50 ms]; load average ${loadavg().map((x) => x.toFixed(1)).join(' ')}`);
+  for (const j of r.jumps) {
+    const f = (xs) => `${median(xs).toFixed(1)} ms median, ${quantile(xs, 0.95).toFixed(1)} p95, ${Math.max(...xs).toFixed(1)} max`;
+    console.log(`      ${`${j.preset}, ${j.steps.toLocaleString('en-US')} steps`.padEnd(30)} ${f(j.times)} (${f(j.seeks)}), ${j.times.length} jumps`);
+  }
 }
