@@ -6,12 +6,15 @@
 // `pglab` command line (a second build of the core, another process), never from the page.
 
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import { describe, test } from 'node:test';
 
 import { button, clickSteps, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, fix, flat, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
+const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 const suite = browserSuite();
 const open = pageOpener(suite, { handle: true, replay: true });
 
@@ -24,6 +27,17 @@ async function scrubTo(page, k) {
     el.value = String(v);
     el.dispatchEvent(new Event('input', { bubbles: true }));
   }, k);
+}
+
+/** Serious and critical axe violations of the page as it stands (as tests/accessibility.test.mjs audits). */
+async function audit(page) {
+  await page.evaluate(`${AXE}\n;undefined`);
+  return page.evaluate(async () => {
+    const r = await globalThis.axe.run(document.querySelector('#simulation'), { resultTypes: ['violations'], preload: { assets: ['media'] } });
+    return r.violations
+      .filter((v) => v.impact === 'serious' || v.impact === 'critical')
+      .map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+  });
 }
 
 const where = (page) => page.getByLabel('Timeline position', { exact: true }).textContent();
@@ -173,7 +187,7 @@ describe('the timeline', () => {
     assert.deepEqual(bitDiff(st.theta, flat(ref[100].theta)), [], 'theta of the plain preset');
   });
 
-  test('screenshots with an earlier step shown, wide and narrow, light and dark', async () => {
+  test('screenshots with an earlier step shown, wide and narrow, light and dark; no serious axe violation', async () => {
     for (const [w, hgt] of [
       [1280, 800],
       [390, 844],
@@ -184,6 +198,7 @@ describe('the timeline', () => {
         await waitFor(async () => (await where(page)) === 'Viewing step 70 of 100', 'viewing step 70');
         await page.locator('.pg-curve').scrollIntoViewIfNeeded();
         await page.screenshot({ path: `${ARTIFACTS}timeline-${w}x${hgt}-${scheme}.png` });
+        assert.deepEqual(await audit(page), [], `axe at ${w}x${hgt}, ${scheme}`);
         await open.close(page);
       }
     }
