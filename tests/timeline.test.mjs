@@ -12,6 +12,7 @@ import { describe, test } from 'node:test';
 
 import { button, clickSteps, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, fix, flat, num } from './helpers/reference.mjs';
+import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
@@ -167,6 +168,7 @@ describe('the timeline', () => {
   test('Undo takes back the last change: the run equals the CLI replaying the link without it', async () => {
     const page = await open(`/?${LINK}`);
     await button(page, 'Undo').click();
+    await replayDone(page);
     await waitFor(async () => /Undo: Episode seed \(at step 80\) reverted/.test(await logText(page)), 'the log says what was undone');
     let ref = cliLink('preset=reinforce&steps=100&changes=12:baseline=off;40:alpha=3;60:reset');
     let st = await runState(page);
@@ -174,17 +176,41 @@ describe('the timeline', () => {
     assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta after undoing the seed');
     assert.ok(Object.is(st.ret, ref.ret));
     await button(page, 'Undo').click();
+    await replayDone(page);
     await waitFor(async () => /Undo: the reset \(at step 60\) reverted/.test(await logText(page)), 'the reset undone');
     ref = cliLink('preset=reinforce&steps=100&changes=12:baseline=off;40:alpha=3');
     st = await runState(page);
     assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta after undoing the reset');
     assert.equal(num(await readout(page, 'Step count')), 100, 'no reset: 100 steps on the curve');
     await button(page, 'Undo').click();
+    await replayDone(page);
     await button(page, 'Undo').click();
+    await replayDone(page);
     await waitFor(async () => button(page, 'Undo').isDisabled(), 'nothing left to undo');
     ref = cli('--preset', 'reinforce', '--steps', '101', '--trace');
     st = await runState(page);
     assert.deepEqual(bitDiff(st.theta, flat(ref[100].theta)), [], 'theta of the plain preset');
+  });
+
+  test('a long undo replays between frames, with its progress, to what the CLI replays', async () => {
+    const page = await open('/?preset=few-features&steps=3000&changes=10:alpha=5');
+    // Watch the widget's replay state from before the click.
+    await page.evaluate(() => {
+      const root = window.pglab.widget.root;
+      window.__replays = [];
+      new MutationObserver(() => window.__replays.push(root.dataset.replay ?? null)).observe(root, { attributes: true, attributeFilter: ['data-replay'] });
+    });
+    await button(page, 'Undo').click();
+    await replayDone(page);
+    await waitFor(async () => /Undo: Step size \(at step 10\) reverted/.test(await logText(page)), 'the log line');
+    const states = await page.evaluate(() => window.__replays);
+    assert.ok(states.includes('running'), `the undo's replay ran over frames (${states.join(', ')})`);
+    const ref = cli('--preset', 'few-features', '--steps', '3001', '--trace');
+    const st = await runState(page);
+    assert.equal(st.clock, 3000);
+    assert.deepEqual(bitDiff(st.theta, flat(ref[3000].theta)), [], 'theta of the run without the change');
+    assert.ok(Object.is(st.ret, ref[3000].return));
+    assert.ok(await button(page, 'Undo').isDisabled(), 'nothing left to undo');
   });
 
   test('screenshots with an earlier step shown, wide and narrow, light and dark; no serious axe violation', async () => {

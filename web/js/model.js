@@ -125,7 +125,7 @@ export class Simulation {
   continueHere() {
     return Simulation.#live(this).continueHere();
   }
-  /** Take back the run's last change (replayed without it); false when there is none. */
+  /** Take back the run's last change; the rest is a replay (`replay(n)`, `replayPartial`); false when there is none. */
   undo() {
     return Simulation.#live(this).undo();
   }

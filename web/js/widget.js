@@ -242,16 +242,21 @@ export class SimulationWidget {
     const err = this.model.startReplay(json);
     if (err) return err;
     this.afterLoad();
+    this.runReplay(json, { source, budget });
+    return null;
+  }
+
+  /** Replay what the model's handle has begun (a run description, or an undo's rest). */
+  runReplay(json, { source, budget }) {
     this.stepper.reset();
     const run = new ReplayRun(this.model, json);
     this.replay = { run, source, budgetMs: budget ? REPLAY_BUDGET_MS : Infinity, status: 'running', why: null, estimated: false };
     run.run(FRAME_MS);
     if (run.done) {
       this.finishReplay();
-      return null;
+      return;
     }
     this.showReplay();
-    return null;
   }
 
   /**
@@ -623,7 +628,9 @@ export class SimulationWidget {
         err = this.model.continueHere();
         break;
       case 'undo':
+        // The rest after the checkpoint is replayed like a link: in chunks, with Stop.
         err = this.model.undo();
+        if (!err && this.model.replayLeft > 0) this.runReplay(this.model.recipe(), { source: 'the run without its last change', budget: false });
         break;
       case 'newSample':
         err = this.model.newSample();

@@ -204,6 +204,8 @@ pub struct Replay {
     changes: Vec<(u64, Edit)>,
     next: usize,
     steps: u64,
+    /// Log nothing while replaying (a run rebuilt by the timeline keeps the log it had).
+    quiet: bool,
 }
 
 impl Replay {
@@ -256,6 +258,8 @@ pub struct Simulation {
     checkpoint_every: u64,
     /// The starting settings before each edit folded into them (for undo before a step).
     start_undo: Vec<Settings>,
+    /// True while a quiet replay runs: nothing is logged.
+    muted: bool,
 }
 
 impl Simulation {
@@ -297,6 +301,7 @@ impl Simulation {
             checkpoints: Vec::new(),
             checkpoint_every: CHECKPOINT_EVERY,
             start_undo: Vec::new(),
+            muted: false,
         })
     }
 
@@ -684,6 +689,7 @@ impl Simulation {
             changes: recipe.changes.clone(),
             next: 0,
             steps: recipe.steps,
+            quiet: false,
         };
         sim.apply_due(&mut replay)?;
         Ok((sim, replay))
@@ -693,13 +699,19 @@ impl Simulation {
     /// returns how many steps remain (0 when the replay is done).
     pub fn replay(&mut self, replay: &mut Replay, max_steps: u64) -> Result<u64> {
         self.pending = None;
+        self.muted = replay.quiet;
         let mut taken = 0;
-        while self.clock < replay.steps && taken < max_steps {
-            self.step()?;
-            taken += 1;
-            self.apply_due(replay)?;
-        }
-        Ok(replay.remaining(self.clock))
+        let mut run = || {
+            while self.clock < replay.steps && taken < max_steps {
+                self.step()?;
+                taken += 1;
+                self.apply_due(replay)?;
+            }
+            Ok(())
+        };
+        let done = run();
+        self.muted = false;
+        done.map(|()| replay.remaining(self.clock))
     }
 
     /// Work on a replay for about `max_transitions` simulated transitions, at most one step
@@ -715,6 +727,17 @@ impl Simulation {
     /// never fall inside a step under way, since the clock moves only when a step is done.
     /// On error nothing of the refused step stays (the steps before it do).
     pub fn replay_partial(
+        &mut self,
+        replay: &mut Replay,
+        max_transitions: u64,
+    ) -> Result<Option<Progress>> {
+        self.muted = replay.quiet;
+        let done = self.replay_slice(replay, max_transitions);
+        self.muted = false;
+        done
+    }
+
+    fn replay_slice(
         &mut self,
         replay: &mut Replay,
         max_transitions: u64,
@@ -759,6 +782,9 @@ impl Simulation {
     /// between, replaces the first (keeping its `from`) as a new event marked `merges`, so a
     /// reader of new events sees it and knows to replace its last line.
     fn changed(&mut self, setting: &'static str, from: String, to: String) {
+        if self.muted {
+            return;
+        }
         let step = self.step;
         let first_from = match self.events.back() {
             Some(Event {
@@ -783,6 +809,9 @@ impl Simulation {
     }
 
     fn log(&mut self, kind: EventKind) {
+        if self.muted {
+            return;
+        }
         if self.events.len() == EVENT_LOG_LEN {
             self.events.pop_front();
         }

@@ -461,11 +461,17 @@ impl Simulation {
         self.inner.branch(v.clock()).map_err(js_err)
     }
 
-    /// "Undo": remove the run's last change and replay it without, to the same step (the
-    /// run's end is shown afterwards). Returns false when there was nothing to undo.
+    /// "Undo": remove the run's last change; the run goes back to the core's checkpoint
+    /// before it, and the rest is a replay to the same step, taken like `startReplay`'s
+    /// (`replay(n)` or `replayPartial` until `replayRemaining()` is 0), so a long one can
+    /// run between frames. The log line is written at once; the replay logs nothing. The
+    /// run's end is shown afterwards. Returns false when there was nothing to undo.
     pub fn undo(&mut self) -> Result<bool, JsError> {
         self.replay = None;
         self.view = None;
-        self.inner.undo().map_err(js_err)
+        let replay = self.inner.undo_begin().map_err(js_err)?;
+        let undone = replay.is_some();
+        self.replay = replay.filter(|r| r.remaining(self.inner.clock()) > 0);
+        Ok(undone)
     }
 }

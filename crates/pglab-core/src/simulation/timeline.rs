@@ -71,7 +71,9 @@ impl Simulation {
     pub fn at(&self, k: u64) -> Result<Simulation> {
         self.check_clock(k)?;
         let upto = self.changes.iter().filter(|(at, _)| *at <= k);
-        self.rebuild(upto.copied().collect(), k, k, false)
+        let (mut sim, mut replay) = self.rebuild(upto.copied().collect(), k, k, false)?;
+        sim.replay(&mut replay, u64::MAX)?;
+        Ok(sim)
     }
 
     /// "Continue from here": go back to clock `k` and drop everything after it, the steps,
@@ -90,13 +92,18 @@ impl Simulation {
             .filter(|(at, _)| *at <= k)
             .collect();
         let dropped = self.changes.len() - kept.len();
-        let mut next = self.rebuild(kept, k, k, true)?;
+        let (mut next, mut replay) = self.rebuild(kept, k, k, true)?;
+        next.replay(&mut replay, u64::MAX)?;
+        let (step, steps) = (next.step, self.clock - k);
         next.continue_log(self);
-        next.log(EventKind::Branched {
-            at: k,
-            steps: self.clock - k,
-            changes: dropped,
-        });
+        next.log_at(
+            step,
+            EventKind::Branched {
+                at: k,
+                steps,
+                changes: dropped,
+            },
+        );
         *self = next;
         Ok(true)
     }
@@ -109,20 +116,31 @@ impl Simulation {
     /// "Undo": remove the last recorded change (a setting, a reset, a new sample) and replay
     /// the run without it to the same clock; before the first step, put back the starting
     /// setting the last edit changed. Returns false when there is nothing to undo.
-    ///
-    /// Undoing a starting setting after steps were taken replays the whole run (every
-    /// checkpoint depends on it); any other undo replays from the checkpoint before the change.
     pub fn undo(&mut self) -> Result<bool> {
-        let clock = self.clock;
-        let (mut next, at, what) = if let Some(&(at, edit)) = self.changes.last() {
+        let Some(mut replay) = self.undo_begin()? else {
+            return Ok(false);
+        };
+        self.replay(&mut replay, u64::MAX)?;
+        Ok(true)
+    }
+
+    /// [`Simulation::undo`] in two halves, so a page can replay a long rest in chunks: the
+    /// run goes back to the checkpoint before the change (to the start, when the change was
+    /// a starting setting: every checkpoint depends on it) with the log line written, and
+    /// the returned replay (pass it to [`Simulation::replay`] or
+    /// [`Simulation::replay_partial`]; it logs nothing) takes it to the same clock as before.
+    /// `None` when there is nothing to undo.
+    pub fn undo_begin(&mut self) -> Result<Option<Replay>> {
+        let (clock, step) = (self.clock, self.step);
+        let (mut next, replay, at, what) = if let Some(&(at, edit)) = self.changes.last() {
             let mut changes = self.changes.clone();
             changes.pop();
-            let next = self.rebuild(changes, clock, at, true)?;
+            let (next, replay) = self.rebuild(changes, clock, at, true)?;
             let what = match edit {
                 Edit::Set(c) => c.knob().spec().label,
                 Edit::Reset => "the reset",
             };
-            (next, at, what)
+            (next, replay, at, what)
         } else if let Some(&before) = self.start_undo.last() {
             let what = crate::settings::LIVE_KNOBS
                 .iter()
@@ -130,16 +148,17 @@ impl Simulation {
                 .map_or("a starting setting", |k| k.spec().label);
             let mut recipe = self.recipe();
             recipe.start = before;
-            let mut next = Simulation::from_recipe(&recipe)?;
+            let (mut next, mut replay) = Simulation::start_replay(&recipe)?;
+            replay.quiet = true;
             next.start_undo = self.start_undo[..self.start_undo.len() - 1].to_vec();
-            (next, 0, what)
+            (next, replay, 0, what)
         } else {
-            return Ok(false);
+            return Ok(None);
         };
         next.continue_log(self);
-        next.log(EventKind::Undone { at, what });
+        next.log_at(step, EventKind::Undone { at, what });
         *self = next;
-        Ok(true)
+        Ok(Some(replay))
     }
 
     fn check_clock(&self, k: u64) -> Result<()> {
@@ -160,18 +179,27 @@ impl Simulation {
         self.events_total = old.events_total;
     }
 
-    /// This run's recipe with `changes`, replayed to clock `steps`, from the last checkpoint
-    /// at or before `valid` (the changes agree with this run's up to there) and before
-    /// `steps` (so the last step is replayed and can be drawn). With `curve`, the return
-    /// curve is this run's cut back, or rebuilt by a whole replay when a reset after the
-    /// target took it away.
+    /// Log `kind` as of step `step` (the step the user saw, not the checkpoint's).
+    fn log_at(&mut self, step: u64, kind: EventKind) {
+        self.log(kind);
+        if let Some(e) = self.events.back_mut() {
+            e.step = step;
+        }
+    }
+
+    /// This run's recipe with `changes`, to be replayed (quietly) to clock `steps`: the run
+    /// at the last checkpoint at or before `valid` (the changes agree with this run's up to
+    /// there) and before `steps` (so the last step is replayed and can be drawn), and the
+    /// replay of the rest. With `curve`, the return curve is this run's cut back; when a
+    /// reset after the target took it away, and none before it comes back in the replay,
+    /// the run starts from the beginning instead.
     fn rebuild(
         &self,
         changes: Vec<(u64, Edit)>,
         steps: u64,
         valid: u64,
         curve: bool,
-    ) -> Result<Simulation> {
+    ) -> Result<(Simulation, Replay)> {
         let recipe = Recipe {
             changes,
             steps,
@@ -186,28 +214,37 @@ impl Simulation {
             Some(cp) => self.restore(cp, &recipe, curve)?,
             None => None,
         };
-        let mut sim = match restored {
-            Some(sim) => sim,
-            None => Simulation::from_recipe(&recipe)?,
+        let (mut sim, mut replay) = match restored {
+            Some(r) => r,
+            None => Simulation::start_replay(&recipe)?,
         };
+        replay.quiet = true;
         sim.start_undo.clone_from(&self.start_undo);
-        Ok(sim)
+        Ok((sim, replay))
     }
 
-    /// `recipe` replayed from the checkpoint `cp`, or `None` when only a whole replay has
-    /// the target's curve (with `curve`: no reset between `cp` and the target, and the live
-    /// curve is another segment's).
-    fn restore(&self, cp: &Checkpoint, recipe: &Recipe, curve: bool) -> Result<Option<Simulation>> {
+    /// The run at the checkpoint `cp` with `recipe`'s edits timed there applied, and the
+    /// replay of the rest; `None` when only a replay from the start has the target's curve
+    /// (with `curve`: the live curve is another segment's and no reset comes in the replay).
+    fn restore(
+        &self,
+        cp: &Checkpoint,
+        recipe: &Recipe,
+        curve: bool,
+    ) -> Result<Option<(Simulation, Replay)>> {
+        // Changes are in clock order: those before the checkpoint are recorded already.
+        let split = recipe.changes.partition_point(|(at, _)| *at < cp.clock);
+        let after = &recipe.changes[split..];
         // The live curve began at `begun`; the checkpoint's segment at its own.
-        let begun = self.clock - self.step;
-        let same_curve = cp.clock - cp.step == begun;
+        let same_curve = cp.clock - cp.step == self.clock - self.step;
+        if curve && !same_curve && !after.iter().any(|(_, e)| *e == Edit::Reset) {
+            return Ok(None);
+        }
         let mut history = match curve && same_curve {
             true => self.history.clone(),
             false => History::new(HISTORY_POINTS),
         };
         history.truncate(cp.step, cp.downhill, cp.latest);
-        // Changes are in clock order: those before the checkpoint are recorded already.
-        let split = recipe.changes.partition_point(|(at, _)| *at < cp.clock);
         let mut sim = Simulation::new(self.world.clone(), self.features.set(), cp.settings)?;
         sim.set_theta(cp.theta.clone())?;
         sim.preset = self.preset;
@@ -224,15 +261,15 @@ impl Simulation {
         }
         sim.checkpoint_every = self.checkpoint_every;
         let mut replay = Replay {
-            changes: recipe.changes[split..].to_vec(),
+            changes: after.to_vec(),
             next: 0,
             steps: recipe.steps,
+            quiet: true,
         };
-        sim.apply_due(&mut replay)?;
-        sim.replay(&mut replay, u64::MAX)?;
-        if curve && !same_curve && sim.clock - sim.step < cp.clock {
-            return Ok(None);
-        }
-        Ok(Some(sim))
+        sim.muted = true;
+        let due = sim.apply_due(&mut replay);
+        sim.muted = false;
+        due?;
+        Ok(Some((sim, replay)))
     }
 }

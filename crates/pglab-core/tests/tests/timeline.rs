@@ -157,7 +157,10 @@ fn undo_equals_the_run_without_its_last_change() {
     let mut sim = drive("reinforce", &plan, 160);
     while let Some((at, edit)) = plan.pop() {
         assert!(sim.can_undo());
+        let logged = sim.events_total();
         assert!(sim.undo().unwrap());
+        // One line for the undo; the replay behind it logs nothing.
+        assert_eq!(sim.events_total(), logged + 1);
         let expect = drive("reinforce", &plan, 160);
         assert_eq!(
             sim.recipe(),
@@ -209,4 +212,22 @@ fn a_jump_replays_at_most_one_checkpoint_interval() {
     let at = live.at(9_999).unwrap();
     assert!((at.history().points().len() as u64) <= CHECKPOINT_EVERY);
     assert_same(at, drive("true-gradient", &[], 9_999), "at 9,999");
+}
+
+#[test]
+fn undo_in_slices_equals_undo_whole() {
+    let plan = plan();
+    let mut whole = drive("reinforce", &plan, 160);
+    whole.undo().unwrap();
+    let mut sliced = drive("reinforce", &plan, 160);
+    let mut replay = sliced.undo_begin().unwrap().expect("a change to undo");
+    assert!(
+        sliced.clock() < 160,
+        "back at a checkpoint, the rest to replay"
+    );
+    while sliced.replay_partial(&mut replay, 3).unwrap().is_some() {}
+    assert_eq!(sliced.recipe(), whole.recipe());
+    assert_eq!(sliced.events_total(), whole.events_total());
+    assert_eq!(sliced.history().points(), whole.history().points());
+    assert_same(sliced, whole, "undo in slices");
 }
