@@ -15,6 +15,7 @@ mod tests {
     mod properties;
     mod simulation;
     mod sparse;
+    mod spread;
     mod theorems;
     mod timeline;
 }

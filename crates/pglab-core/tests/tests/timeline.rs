@@ -74,7 +74,13 @@ fn plan() -> Plan {
 
 #[test]
 fn going_back_to_any_step_equals_a_plain_loop() {
-    for preset in ["true-gradient", "reinforce", "few-features"] {
+    for preset in [
+        "true-gradient",
+        "reinforce",
+        "few-features",
+        "value-methods",
+        "actor-critic",
+    ] {
         let live = drive(preset, &[], 150);
         for k in [0, 1, 2, 31, 32, 33, 64, 65, 100, 149, 150] {
             let at = live.at(k).unwrap();
