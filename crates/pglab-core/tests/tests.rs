@@ -18,4 +18,5 @@ mod tests {
     mod spread;
     mod theorems;
     mod timeline;
+    mod worlds;
 }
