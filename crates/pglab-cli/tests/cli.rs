@@ -207,7 +207,12 @@ fn world_prints_the_file_format_and_the_optimal_return() {
         (&["world", "--world", &walled], 0.729, 3, 3),
         // The cliff walk: 13 moves at -1 along the edge; four rooms: 20 moves, 0.99^19.
         (&["world", "--world", "cliff"], -13.0, 4, 12),
-        (&["world", "--world", "four-rooms"], 0.99f64.powi(19), 11, 11),
+        (
+            &["world", "--world", "four-rooms"],
+            0.99f64.powi(19),
+            11,
+            11,
+        ),
     ];
     for (args, optimum, rows, cols) in cases {
         let out = pglab(args);

@@ -126,7 +126,11 @@ fn a_link_to_a_100_by_100_maze_stays_under_2000_characters_and_replays_its_run()
     recipe.steps = 2;
     let query = recipe.to_query();
     // The README says "1,800": the bitmap alone is 1,667 characters.
-    assert!((1667..1800).contains(&query.len()), "{} characters", query.len());
+    assert!(
+        (1667..1800).contains(&query.len()),
+        "{} characters",
+        query.len()
+    );
     let read = Recipe::from_query(&query, &[], 10);
     assert_eq!(read.notices, Vec::<String>::new());
     let back = read.recipe.unwrap();
