@@ -34,6 +34,7 @@ import { createLog } from './views/log.js';
 import { createProgress } from './views/progress.js';
 import { createReadouts } from './views/readouts.js';
 import { createSpreadPanel } from './views/spread.js';
+import { createTimeline } from './views/timeline.js';
 
 /** At full speed, stepping stops after this long in a frame, leaving room to draw at 60 fps. */
 const FULL_SPEED_BUDGET_MS = 5;
@@ -114,7 +115,13 @@ export class SimulationWidget {
       copyLink: Boolean(options.copyLink),
     });
     this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
-    this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m) });
+    this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m), onSeek: minimal ? null : (k) => send({ type: 'seek', value: k }) });
+    this.timeline = createTimeline({
+      onSeek: (k) => send({ type: 'seek', value: k }),
+      onContinue: () => send({ type: 'continueHere' }),
+      onLatest: () => send({ type: 'seek', value: this.lastView?.runClock ?? 0 }),
+      onUndo: () => send({ type: 'undo' }),
+    });
     /** The change of world or features that began this run (a new run: the core cannot know). */
     this.runMark = null;
     this.keysList = h(
@@ -185,6 +192,7 @@ export class SimulationWidget {
             { class: 'pg-panel pg-curve' },
             h('figcaption', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h' }, 'Return per step'), h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell')),
             this.curve.el,
+            minimal ? null : this.timeline.el,
           ),
           this.spread?.el ?? null,
           this.controls.settings,
@@ -266,16 +274,21 @@ export class SimulationWidget {
     const err = this.model.startReplay(json);
     if (err) return err;
     this.afterLoad();
+    this.runReplay(json, { source, budget });
+    return null;
+  }
+
+  /** Replay what the model's handle has begun (a run description, or an undo's rest). */
+  runReplay(json, { source, budget }) {
     this.stepper.reset();
     const run = new ReplayRun(this.model, json);
     this.replay = { run, source, budgetMs: budget ? REPLAY_BUDGET_MS : Infinity, status: 'running', why: null, estimated: false };
     run.run(FRAME_MS);
     if (run.done) {
       this.finishReplay();
-      return null;
+      return;
     }
     this.showReplay();
-    return null;
   }
 
   /**
@@ -634,6 +647,23 @@ export class SimulationWidget {
       case 'reset':
         err = this.model.reset();
         break;
+      case 'seek':
+        // Going back pauses Play: its next step would continue from the step shown.
+        if (st.playing) {
+          st.playing = false;
+          this.animator.pause();
+          this.controls.paced('');
+        }
+        if (!this.replaying) err = this.model.seek(v);
+        break;
+      case 'continueHere':
+        err = this.model.continueHere();
+        break;
+      case 'undo':
+        // The rest after the checkpoint is replayed like a link: in chunks, with Stop.
+        err = this.model.undo();
+        if (!err && this.model.replayLeft > 0) this.runReplay(this.model.recipe(), { source: 'the run without its last change', budget: false });
+        break;
       case 'newSample':
         err = this.model.newSample();
         break;
@@ -856,6 +886,7 @@ export class SimulationWidget {
     const band = this.spread?.bandFor(view, this.model.generation) ?? null;
     this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [], band });
     this.inspector.update(view);
+    this.timeline.update(view, this.replaying);
     this.log.update(view);
     // A new run while the editor is open (a preset, the World menu, a run file): the draft
     // follows its world, unless it is the editor's own.

@@ -20,6 +20,10 @@ use crate::rng::{generator, Generator};
 use crate::settings::{value_text, Change, Settings};
 use crate::world::{World, WorldSpec};
 
+mod timeline;
+use timeline::Checkpoint;
+pub use timeline::{CHECKPOINT_EVERY, CHECKPOINT_FLOATS};
+
 /// Points kept on the return curve, however long the run.
 pub const HISTORY_POINTS: usize = 1024;
 /// Events kept in the log (older ones are dropped; the count of all is kept).
@@ -112,6 +116,22 @@ pub enum EventKind {
         /// The seed.
         seed: u64,
     },
+    /// "Continue from here": the run went back to an earlier clock and the rest was dropped.
+    Branched {
+        /// The clock it went back to.
+        at: u64,
+        /// Steps dropped.
+        steps: u64,
+        /// Recorded changes dropped (those timed after `at`).
+        changes: usize,
+    },
+    /// "Undo": the last recorded change was removed and the run replayed without it.
+    Undone {
+        /// The clock the change was at.
+        at: u64,
+        /// What it was: a setting's label, or "the reset".
+        what: &'static str,
+    },
 }
 
 /// One log line: at which step, and what.
@@ -140,6 +160,10 @@ impl Event {
             EventKind::Changed { setting, from, to } => format!("{setting}: {from} \u{2192} {to}"),
             EventKind::Reset => "Reset: theta back to 0 (uniform policy)".to_string(),
             EventKind::NewSample { seed } => format!("New sample: seed {seed}"),
+            EventKind::Branched { at, steps, changes } => format!(
+                "Continued from step {at}: the {steps} later steps and {changes} later changes were dropped"
+            ),
+            EventKind::Undone { at, what } => format!("Undo: {what} (at step {at}) reverted"),
         }
     }
 }
@@ -181,6 +205,8 @@ pub struct Replay {
     changes: Vec<(u64, Edit)>,
     next: usize,
     steps: u64,
+    /// Log nothing while replaying (a run rebuilt by the timeline keeps the log it had).
+    quiet: bool,
 }
 
 impl Replay {
@@ -228,6 +254,13 @@ pub struct Simulation {
     changes: Vec<(u64, Edit)>,
     /// A sampled step begun by [`Simulation::step_partial`] and not yet done.
     pending: Option<Pending>,
+    /// The timeline's checkpoints, in clock order, every `checkpoint_every` clock ticks.
+    checkpoints: Vec<Checkpoint>,
+    checkpoint_every: u64,
+    /// The starting settings before each edit folded into them (for undo before a step).
+    start_undo: Vec<Settings>,
+    /// True while a quiet replay runs: nothing is logged.
+    muted: bool,
 }
 
 impl Simulation {
@@ -266,6 +299,10 @@ impl Simulation {
             start: settings,
             changes: Vec::new(),
             pending: None,
+            checkpoints: Vec::new(),
+            checkpoint_every: CHECKPOINT_EVERY,
+            start_undo: Vec::new(),
+            muted: false,
         })
     }
 
@@ -481,6 +518,7 @@ impl Simulation {
                 optimal: self.optimal,
             });
         }
+        self.checkpoint();
         Ok(StepReport {
             record,
             theta: old_theta,
@@ -556,18 +594,9 @@ impl Simulation {
     /// The run's description keeps everything before it (a link replays through the reset).
     pub fn reset(&mut self) {
         self.pending = None;
-        let theta = vec![0.0; self.features.dim()];
-        // theta = 0 is finite and the world is valid, so these cannot fail; keep the old
-        // state if they somehow do.
-        if let Ok(policy) = policy_of(&self.world, &self.features, &self.settings, &theta) {
-            if let Ok(eval) = evaluate(&self.world, &policy) {
-                self.grad =
-                    gradient_of(&self.world, &self.features, &self.settings, &policy, &eval);
-                self.policy = policy;
-                self.eval = eval;
-                self.theta = theta;
-            }
-        }
+        // theta = 0 is finite and the world is valid, so this cannot fail; the old state
+        // stays if it somehow does.
+        let _ = self.set_theta(vec![0.0; self.features.dim()]);
         self.rng = generator(self.settings.seed);
         self.step = 0;
         self.reached = false;
@@ -575,6 +604,17 @@ impl Simulation {
         self.history.clear();
         self.record(Edit::Reset);
         self.log(EventKind::Reset);
+    }
+
+    /// theta and what follows from it (pi, the exact solve, g*); on error nothing changes.
+    fn set_theta(&mut self, theta: Vec<f64>) -> Result<()> {
+        let policy = policy_of(&self.world, &self.features, &self.settings, &theta)?;
+        let eval = evaluate(&self.world, &policy)?;
+        self.grad = gradient_of(&self.world, &self.features, &self.settings, &policy, &eval);
+        self.policy = policy;
+        self.eval = eval;
+        self.theta = theta;
+        Ok(())
     }
 
     /// Reseed the episode stream (theta and the step count stay).
@@ -630,7 +670,21 @@ impl Simulation {
     fn record(&mut self, edit: Edit) {
         if self.clock == 0 {
             if let Edit::Set(c) = edit {
-                self.start.apply(c);
+                let before = self.start;
+                // A second change of one knob before the first step is one change, as in the
+                // recipe: undo goes back past both.
+                let merges = self.start_undo.last().is_some_and(|prev| {
+                    let mut p = *prev;
+                    p.apply(c);
+                    p == {
+                        let mut now = before;
+                        now.apply(c);
+                        now
+                    }
+                });
+                if self.start.apply(c) && !merges {
+                    self.start_undo.push(before);
+                }
             }
             return;
         }
@@ -696,6 +750,7 @@ impl Simulation {
             changes: recipe.changes.clone(),
             next: 0,
             steps: recipe.steps,
+            quiet: false,
         };
         sim.apply_due(&mut replay)?;
         Ok((sim, replay))
@@ -705,13 +760,19 @@ impl Simulation {
     /// returns how many steps remain (0 when the replay is done).
     pub fn replay(&mut self, replay: &mut Replay, max_steps: u64) -> Result<u64> {
         self.pending = None;
+        self.muted = replay.quiet;
         let mut taken = 0;
-        while self.clock < replay.steps && taken < max_steps {
-            self.step()?;
-            taken += 1;
-            self.apply_due(replay)?;
-        }
-        Ok(replay.remaining(self.clock))
+        let mut run = || {
+            while self.clock < replay.steps && taken < max_steps {
+                self.step()?;
+                taken += 1;
+                self.apply_due(replay)?;
+            }
+            Ok(())
+        };
+        let done = run();
+        self.muted = false;
+        done.map(|()| replay.remaining(self.clock))
     }
 
     /// Work on a replay for about `max_transitions` simulated transitions, at most one step
@@ -727,6 +788,17 @@ impl Simulation {
     /// never fall inside a step under way, since the clock moves only when a step is done.
     /// On error nothing of the refused step stays (the steps before it do).
     pub fn replay_partial(
+        &mut self,
+        replay: &mut Replay,
+        max_transitions: u64,
+    ) -> Result<Option<Progress>> {
+        self.muted = replay.quiet;
+        let done = self.replay_slice(replay, max_transitions);
+        self.muted = false;
+        done
+    }
+
+    fn replay_slice(
         &mut self,
         replay: &mut Replay,
         max_transitions: u64,
@@ -771,6 +843,9 @@ impl Simulation {
     /// between, replaces the first (keeping its `from`) as a new event marked `merges`, so a
     /// reader of new events sees it and knows to replace its last line.
     fn changed(&mut self, setting: &'static str, from: String, to: String) {
+        if self.muted {
+            return;
+        }
         let step = self.step;
         let first_from = match self.events.back() {
             Some(Event {
@@ -795,6 +870,9 @@ impl Simulation {
     }
 
     fn log(&mut self, kind: EventKind) {
+        if self.muted {
+            return;
+        }
         if self.events.len() == EVENT_LOG_LEN {
             self.events.pop_front();
         }

@@ -17,5 +17,6 @@ mod tests {
     mod sparse;
     mod spread;
     mod theorems;
+    mod timeline;
     mod worlds;
 }
