@@ -75,7 +75,10 @@ pub enum CellKind {
 }
 
 /// The description of a world before validation: the fields of the file format.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Two specs are equal when they describe the same world: walls and swapped cells are sets,
+/// so their order does not count (a link's world code lists them row by row; a file may not).
+#[derive(Debug, Clone)]
 pub struct WorldSpec {
     /// Grid rows (1..=100).
     pub rows: usize,
@@ -104,6 +107,24 @@ pub const BUILTIN_WORLDS: [(&str, &str); 6] = [
     ("maze", "Maze 20 x 20"),
     ("field", "Open field 100 x 100"),
 ];
+
+impl PartialEq for WorldSpec {
+    fn eq(&self, other: &Self) -> bool {
+        let sorted = |cells: &[Cell]| {
+            let mut v = cells.to_vec();
+            v.sort_unstable();
+            v
+        };
+        self.rows == other.rows
+            && self.cols == other.cols
+            && self.start == other.start
+            && self.gamma == other.gamma
+            && self.step_reward == other.step_reward
+            && self.terminals == other.terminals
+            && sorted(&self.walls) == sorted(&other.walls)
+            && sorted(&self.swapped) == sorted(&other.swapped)
+    }
+}
 
 /// Each built-in world's (rows, cols), to rule most out without building them.
 const BUILTIN_SIZES: [(&str, (usize, usize)); 6] = [
