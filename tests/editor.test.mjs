@@ -111,7 +111,7 @@ test('a drag over three cells paints three walls in one edit; Undo and Redo rest
   const two = (await runWorld(page)).world;
   assert.ok(two.terminals.some((t) => t.name === 'exit' && t.reward === 0.5 && key([t.at])[0] === '4,4'));
 
-  await button(page, 'Undo').click();
+  await button(page, 'Undo edit').click();
   await waitFor(async () => (await runWorld(page)).world.terminals.length === 2, 'Undo: the terminal goes');
   assert.deepEqual((await runWorld(page)).world, dragged.world, 'Undo restores the world before the edit');
   // Ctrl+Z with the focus in the editor: back to the classic world itself.
@@ -120,7 +120,7 @@ test('a drag over three cells paints three walls in one edit; Undo and Redo rest
   await waitFor(async () => (await runWorld(page)).world.walls.length === 0, 'Ctrl+Z: the walls go');
   assert.deepEqual((await runWorld(page)).world, start.world);
   assert.equal(await page.locator('.pg').getAttribute('data-world'), 'classic');
-  await button(page, 'Redo').click();
+  await button(page, 'Redo edit').click();
   await waitFor(async () => (await runWorld(page)).world.walls.length === 3, 'Redo: the walls again');
   assert.deepEqual((await runWorld(page)).world, dragged.world);
   await page.locator('.pg-ed-grid').focus();
@@ -245,7 +245,7 @@ test('a broken world file gives a notice and the world stays; a good one opens',
   await waitFor(async () => (await runWorld(page)).world.cols === 4 && (await runWorld(page)).world.rows === 1, 'the corridor opens');
   assert.equal(await note.isVisible(), false);
   assert.equal(await page.locator('.pg').getAttribute('data-world'), 'corridor');
-  await button(page, 'Undo').click();
+  await button(page, 'Undo edit').click();
   await waitFor(async () => (await runWorld(page)).world.rows === 5, 'Undo: the drawn world again');
   assert.deepEqual((await runWorld(page)).world, before.world);
 });
@@ -291,7 +291,7 @@ test('rows and columns resize the draft, keeping what fits and moving the start 
   await cols.press('Enter');
   assert.match(await page.locator('.pg-ed-problem').textContent(), /from 1 to 100/);
   assert.equal((await runWorld(page)).world.cols, 5);
-  await button(page, 'Undo').click();
+  await button(page, 'Undo edit').click();
   await waitFor(async () => (await runWorld(page)).world.rows === 5, 'Undo: 5 x 5 again');
   assert.deepEqual((await runWorld(page)).world, before.world);
 });

@@ -62,8 +62,8 @@ export function createEditor({ core, onWorld, onFail, onSave }) {
   const stepIn = num('pg-ed-step', { step: 'any' });
   const terminalBox = h('div', { class: 'pg-ed-terminal' }, field('Terminal reward', rewardIn), field('Terminal name', nameIn));
 
-  const undoBtn = h('button', { type: 'button', class: 'pg-btn pg-ed-undo', onclick: () => history(-1) }, 'Undo');
-  const redoBtn = h('button', { type: 'button', class: 'pg-btn pg-ed-redo', onclick: () => history(1) }, 'Redo');
+  const undoBtn = h('button', { type: 'button', class: 'pg-btn pg-ed-undo', onclick: () => history(-1) }, 'Undo edit');
+  const redoBtn = h('button', { type: 'button', class: 'pg-btn pg-ed-redo', onclick: () => history(1) }, 'Redo edit');
   const fileIn = h('input', {
     type: 'file',
     class: 'pg-world-file',
