@@ -89,7 +89,7 @@ export function createEditor({ core, onWorld, onFail, onSave }) {
   const where = h('p', { class: 'pg-ed-where pg-hint', 'aria-live': 'polite' });
   const hintId = uniqueId('pg-ed-hint');
   const svg = s('svg', {
-    class: 'pg-grid pg-ed-grid',
+    class: 'pg-ed-grid',
     role: 'application',
     tabindex: 0,
     'aria-label': 'World editor grid',
