@@ -15,7 +15,7 @@ import { DIST } from './helpers/server.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
 const POLICY =
-  "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'";
+  "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; style-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'";
 
 const suite = browserSuite();
 
