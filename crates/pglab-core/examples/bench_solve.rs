@@ -12,7 +12,7 @@ mod bench_worlds;
 use std::hint::black_box;
 use std::time::Instant;
 
-use pglab_core::sparse::{Numeric, Symbolic};
+use pglab_core::sparse::{Numeric, Ordering, Symbolic};
 use pglab_core::{evaluate, evaluate_with, Method, World};
 
 /// Median milliseconds of `f` over at least 7 runs and about `budget` seconds.
@@ -49,6 +49,38 @@ fn main() {
         }
         return;
     }
+    if std::env::args().any(|a| a == "--orderings") {
+        // Both fill-reducing orders on every world: the factorisation and both solves.
+        for (name, w) in bench_worlds::worlds() {
+            let p = bench_worlds::policy(&w);
+            let n = w.n_states();
+            let (r, e) = (vec![0.5; n], vec![1.0; n]);
+            let (mut v, mut d) = (vec![0.0; n], vec![0.0; n]);
+            let mut line = format!(
+                "{{\"world\": \"{name}\", \"chosen\": \"{:?}\"",
+                Symbolic::new(&w).ordering()
+            );
+            for ordering in [Ordering::NestedDissection, Ordering::MinimumDegree] {
+                let t = Instant::now();
+                let sym = Symbolic::with_ordering(&w, ordering);
+                let analyse = t.elapsed().as_secs_f64() * 1e3;
+                let mut num = Numeric::new(&sym);
+                let ms = median_ms(0.5, || {
+                    num.factor(&sym, w.gamma(), &p).unwrap();
+                    num.solve(&sym, &r, &mut v);
+                    num.solve_transposed(&sym, &e, &mut d);
+                });
+                line += &format!(
+                    ", \"{ordering:?}\": {{\"ms\": {ms:.4}, \"analyse_ms\": {analyse:.2}, \"fronts\": {}, \"entries\": {}, \"flops\": {:.0}}}",
+                    sym.fronts(),
+                    sym.factor_entries(),
+                    sym.factor_flops()
+                );
+            }
+            println!("{line}}}");
+        }
+        return;
+    }
     for (name, w) in bench_worlds::worlds() {
         let p = bench_worlds::policy(&w);
         let auto = median_ms(1.0, || {
@@ -69,12 +101,13 @@ fn main() {
         });
         let sym = Symbolic::new(&w);
         println!(
-            "{{\"world\": \"{name}\", \"live\": {}, \"method\": \"{:?}\", \"evaluate_ms\": {auto:.5}, \"sparse_ms\": {sparse:.5}, \"banded_ms\": {banded:.5}, \"setup_ms\": {:.5}, \"factor_entries\": {}, \"gflops\": {:.2}}}",
+            "{{\"world\": \"{name}\", \"live\": {}, \"method\": \"{:?}\", \"evaluate_ms\": {auto:.5}, \"sparse_ms\": {sparse:.5}, \"banded_ms\": {banded:.5}, \"setup_ms\": {:.5}, \"factor_entries\": {}, \"gflops\": {:.2}, \"ordering\": \"{:?}\"}}",
             w.live_states().len(),
             Method::for_world(&w),
             setup,
             sym.factor_entries(),
-            sym.factor_flops() / sparse / 1e6
+            sym.factor_flops() / sparse / 1e6,
+            sym.ordering()
         );
     }
 }

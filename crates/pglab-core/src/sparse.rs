@@ -4,9 +4,10 @@
 //! pattern is fixed by the world and only its values change with the policy. The work is
 //! split accordingly:
 //!
-//! - [`Symbolic::new`] (once per world): a fill-reducing order by nested dissection on the
-//!   grid, the supernodes (each separator, and each small leaf block, is eliminated as one
-//!   dense block), every front's row list (the pattern of L and U including fill), the
+//! - [`Symbolic::new`] (once per world): a fill-reducing order (nested dissection on the
+//!   grid, or minimum degree where the live cells form nearly a tree, as in a maze), the
+//!   supernodes (each separator, each small leaf block, each chain of nested columns is
+//!   eliminated as one dense block), every front's row list (the pattern of L and U including fill), the
 //!   child-to-parent index maps and the offsets of every buffer;
 //! - [`Numeric::factor`] (once per policy): a multifrontal LU, M = L U with L unit lower,
 //!   into buffers allocated once;
@@ -30,7 +31,10 @@
 //! costs O(k^4) = O(n^2); eliminating the two halves of the grid before the row (or column)
 //! that separates them, recursively, costs O(n^1.5) with O(n log n) fill (George, 1973).
 //! Separators are whole grid lines, so walls, terminals and swapped cells only remove
-//! unknowns and never break the separation.
+//! unknowns and never break the separation. But a maze is a tree with a few cells on every
+//! line: its separators are mostly unconnected cells, eliminated as dense blocks of explicit
+//! zeros, while minimum degree eliminates it leaf first with no fill at all (the 100 x 100
+//! maze: 20 thousand stored entries instead of 117 thousand, 0.9 ms a solve instead of 1.9).
 
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -68,6 +72,8 @@ struct Node {
 /// The per-world part of the solve: order, supernodes, fronts and buffer sizes.
 #[derive(Debug, Clone)]
 pub struct Symbolic {
+    /// How `cells` was ordered.
+    ordering: Ordering,
     /// `cells[k]`: the cell of unknown k in elimination order.
     cells: Vec<usize>,
     /// Supernodes in elimination (post)order: every child comes before its parent.
@@ -92,18 +98,81 @@ pub struct Symbolic {
     factor_len: usize,
 }
 
-impl Symbolic {
-    /// Order the live cells of `world` by nested dissection and lay out the factorisation.
-    pub fn new(world: &World) -> Symbolic {
-        let (rows, cols) = (world.rows(), world.cols());
-        let mut b = Builder {
-            world,
-            cells: Vec::new(),
-            groups: Vec::new(),
-        };
-        b.dissect(0, rows, 0, cols);
-        let Builder { cells, groups, .. } = b;
+/// The fill-reducing orders a [`Symbolic`] can use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ordering {
+    /// Nested dissection by grid lines: best where the live cells fill the grid (open
+    /// fields, rooms), whose separators are short and whose fronts are dense anyway.
+    NestedDissection,
+    /// Minimum degree on the graph of live cells: best where that graph is nearly a tree
+    /// (mazes, corridors), which it eliminates leaf first with almost no fill, where a grid
+    /// line would be a separator of many unconnected cells eliminated as one dense block.
+    MinimumDegree,
+}
 
+impl Symbolic {
+    /// Lay out the factorisation of `world` in the cheaper of the two orders. Nested
+    /// dissection always; minimum degree as well where the live cells' graph is nearly a
+    /// tree (cycle rank at most n / 16), since on a graph with many cycles its explicit
+    /// elimination graph grows dense and the analysis alone costs several solves (172 ms on
+    /// the 100 x 100 open field, for no faster a step); it is abandoned once its fill passes
+    /// nested dissection's.
+    pub fn new(world: &World) -> Symbolic {
+        let nd = Symbolic::with_ordering(world, Ordering::NestedDissection);
+        if cycle_rank(world) * 16 > nd.len() {
+            return nd;
+        }
+        match minimum_degree(world, nd.factor_len) {
+            Some((cells, groups)) => {
+                let md = Symbolic::layout(world, cells, groups, Ordering::MinimumDegree);
+                if md.cost() < nd.cost() {
+                    md
+                } else {
+                    nd
+                }
+            }
+            None => nd,
+        }
+    }
+
+    /// Lay out the factorisation of `world` in the given order (for tests and benchmarks
+    /// that compare the two; [`Symbolic::new`] picks).
+    pub fn with_ordering(world: &World, ordering: Ordering) -> Symbolic {
+        let (cells, groups) = match ordering {
+            Ordering::NestedDissection => {
+                let mut b = Builder {
+                    world,
+                    cells: Vec::new(),
+                    groups: Vec::new(),
+                };
+                b.dissect(0, world.rows(), 0, world.cols());
+                (b.cells, b.groups)
+            }
+            Ordering::MinimumDegree => minimum_degree(world, usize::MAX).unwrap_or_default(),
+        };
+        Symbolic::layout(world, cells, groups, ordering)
+    }
+
+    /// The order this analysis uses.
+    pub fn ordering(&self) -> Ordering {
+        self.ordering
+    }
+
+    /// A model of one step's time in multiply-adds: the factorisation, both solves (two
+    /// passes over the factors each) and a fixed cost per front (assembly and bookkeeping,
+    /// about that of 40 multiply-adds, from `examples/bench_solve.rs` on mazes and fields).
+    fn cost(&self) -> f64 {
+        self.factor_flops() + 2.0 * self.factor_entries() as f64 + 40.0 * self.nodes.len() as f64
+    }
+
+    /// The fronts, their row lists and buffer offsets for unknowns `cells` (in elimination
+    /// order) grouped into supernodes `groups` (in postorder, each group's children first).
+    fn layout(
+        world: &World,
+        cells: Vec<usize>,
+        groups: Vec<Group>,
+        ordering: Ordering,
+    ) -> Symbolic {
         let n_cells = world.n_states();
         let mut pos = vec![usize::MAX; n_cells];
         for (k, &s) in cells.iter().enumerate() {
@@ -111,6 +180,7 @@ impl Symbolic {
         }
 
         let mut sym = Symbolic {
+            ordering,
             cells,
             nodes: Vec::with_capacity(groups.len()),
             rows: Vec::new(),
@@ -249,6 +319,11 @@ impl Symbolic {
             .sum()
     }
 
+    /// Number of fronts (supernodes).
+    pub fn fronts(&self) -> usize {
+        self.nodes.len()
+    }
+
     /// Stored entries of L and U together (the dense blocks of every front), a measure of fill.
     pub fn factor_entries(&self) -> usize {
         2 * self.factor_len
@@ -329,6 +404,164 @@ impl Builder<'_> {
         });
         vec![self.groups.len() - 1]
     }
+}
+
+/// The cycle rank of the live cells' grid graph: edges - vertices + components (0 for a
+/// forest, about n for an open field).
+fn cycle_rank(world: &World) -> usize {
+    let n = world.n_states();
+    let mut root: Vec<usize> = (0..n).collect();
+    fn find(root: &mut [usize], mut x: usize) -> usize {
+        while root[x] != x {
+            root[x] = root[root[x]];
+            x = root[x];
+        }
+        x
+    }
+    let (mut edges, mut merges) = (0, 0);
+    for s in (0..n).filter(|&s| world.is_live(s)) {
+        for t in grid_neighbours(world, s).filter(|&t| t > s) {
+            edges += 1;
+            let (a, b) = (find(&mut root, s), find(&mut root, t));
+            if a != b {
+                root[a] = b;
+                merges += 1;
+            }
+        }
+    }
+    // components = vertices - merges, so edges - vertices + components = edges - merges.
+    edges - merges
+}
+
+/// A minimum-degree order of the live cells, postordered and grouped into fundamental
+/// supernodes; `None` once the factor's entries (sum of front sizes m) pass `budget`.
+///
+/// Exact minimum degree on the explicit elimination graph: eliminating v joins its
+/// remaining neighbours into a clique, whose edges are the fill. Ties go to the lower cell,
+/// so the order is a function of the world alone (the same natively and in wasm). The
+/// elimination tree (parent of v: the first of its neighbours at elimination to go) is
+/// then postordered, which keeps the fill and lets every front find its children's update
+/// matrices on top of the stack; a chain v -> parent whose patterns nest (|struct v| =
+/// |struct parent| + 1, parent with no other child) becomes one supernode.
+fn minimum_degree(world: &World, budget: usize) -> Option<(Vec<usize>, Vec<Group>)> {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+
+    let live: Vec<usize> = (0..world.n_states())
+        .filter(|&s| world.is_live(s))
+        .collect();
+    let n = live.len();
+    let mut id = vec![usize::MAX; world.n_states()];
+    for (i, &s) in live.iter().enumerate() {
+        id[s] = i;
+    }
+    let mut adj: Vec<Vec<usize>> = live
+        .iter()
+        .map(|&s| grid_neighbours(world, s).map(|t| id[t]).collect())
+        .collect();
+    let mut gone = vec![false; n];
+    let mut stamp = vec![usize::MAX; n];
+    let mut heap: BinaryHeap<Reverse<(usize, usize)>> =
+        (0..n).map(|v| Reverse((adj[v].len(), v))).collect();
+    // In elimination order: the vertex and its pattern (later neighbours) at that moment.
+    let mut order = Vec::with_capacity(n);
+    let mut pattern_at = Vec::with_capacity(n + 1);
+    let mut patterns: Vec<usize> = Vec::new();
+    let mut entries = 0usize;
+    while let Some(Reverse((deg, v))) = heap.pop() {
+        if gone[v] || deg != adj[v].len() {
+            continue; // a stale entry: v went, or its degree changed since
+        }
+        gone[v] = true;
+        let nb = std::mem::take(&mut adj[v]);
+        entries += nb.len() + 1;
+        if entries > budget {
+            return None;
+        }
+        order.push(v);
+        pattern_at.push(patterns.len());
+        patterns.extend_from_slice(&nb);
+        for &u in &nb {
+            let au = &mut adj[u];
+            au.retain(|&w| w != v);
+            for &w in au.iter() {
+                stamp[w] = u;
+            }
+            stamp[u] = u;
+            for &w in &nb {
+                if stamp[w] != u {
+                    stamp[w] = u;
+                    au.push(w);
+                }
+            }
+            heap.push(Reverse((au.len(), u)));
+        }
+    }
+    pattern_at.push(patterns.len());
+
+    // The elimination tree over positions in `order`.
+    let mut pos = vec![0usize; n];
+    for (k, &v) in order.iter().enumerate() {
+        pos[v] = k;
+    }
+    let count = |k: usize| pattern_at[k + 1] - pattern_at[k] + 1;
+    let parent: Vec<Option<usize>> = (0..n)
+        .map(|k| {
+            patterns[pattern_at[k]..pattern_at[k + 1]]
+                .iter()
+                .map(|&u| pos[u])
+                .min()
+        })
+        .collect();
+    let mut kids: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (k, up) in parent.iter().enumerate() {
+        if let Some(p) = *up {
+            kids[p].push(k); // ascending, since k ascends
+        }
+    }
+    // Postorder, roots and children in elimination order (iterative, no deep recursion).
+    let mut post = Vec::with_capacity(n);
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    for root in (0..n).filter(|&k| parent[k].is_none()) {
+        stack.push((root, 0));
+        while let Some(top) = stack.last_mut() {
+            let (k, next) = *top;
+            if next < kids[k].len() {
+                top.1 += 1;
+                stack.push((kids[k][next], 0));
+            } else {
+                post.push(k);
+                stack.pop();
+            }
+        }
+    }
+    // Fundamental supernodes over the postorder: k joins the group of the node just before
+    // it when that node is its only child and their patterns nest.
+    let mut cells = Vec::with_capacity(n);
+    let mut groups: Vec<Group> = Vec::new();
+    let mut group_of = vec![0usize; n];
+    for (j, &k) in post.iter().enumerate() {
+        cells.push(live[order[k]]);
+        let joins = j > 0 && {
+            let prev = post[j - 1];
+            kids[k].len() == 1 && kids[k][0] == prev && count(prev) == count(k) + 1
+        };
+        if joins {
+            let g = group_of[post[j - 1]];
+            groups[g].len += 1;
+            group_of[k] = g;
+        } else {
+            let mut children: Vec<usize> = kids[k].iter().map(|&c| group_of[c]).collect();
+            children.sort_unstable();
+            groups.push(Group {
+                first: j,
+                len: 1,
+                children,
+            });
+            group_of[k] = groups.len() - 1;
+        }
+    }
+    Some((cells, groups))
 }
 
 /// The live cells next to `s` on the grid (a superset of where its moves lead and of the

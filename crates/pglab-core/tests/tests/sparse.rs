@@ -3,7 +3,9 @@
 //! by finite differences through the sparse path; singular systems refused.
 
 use crate::util::*;
+use pglab_core::gallery::maze;
 use pglab_core::rng::{generator, uniform01};
+use pglab_core::sparse::{Numeric, Ordering, Symbolic};
 use pglab_core::{
     evaluate, evaluate_with, policy_gradient, Cell, Error, Evaluation, FeatureSet, Features,
     Method, Policy, Terminal, World, WorldSpec, N_ACTIONS,
@@ -410,4 +412,106 @@ fn a_policy_that_never_ends_is_refused_not_nan() {
     assert!(Error::Singular
         .to_string()
         .contains("try a smaller step size"));
+}
+
+/// Factor and solve with one chosen order, V and d by cell.
+fn solve_in(world: &World, policy: &Policy, ordering: Ordering) -> (Vec<f64>, Vec<f64>) {
+    let n = world.n_states();
+    let sym = Symbolic::with_ordering(world, ordering);
+    assert_eq!(sym.ordering(), ordering);
+    let mut num = Numeric::new(&sym);
+    num.factor(&sym, world.gamma(), policy).unwrap();
+    let mut r = vec![0.0; n];
+    for &s in world.live_states() {
+        for a in 0..N_ACTIONS {
+            r[s] += policy.prob(s, a) * world.reward(s, a);
+        }
+    }
+    let mut e = vec![0.0; n];
+    e[world.start_index()] = 1.0;
+    let (mut v, mut d) = (vec![0.0; n], vec![0.0; n]);
+    num.solve(&sym, &r, &mut v);
+    num.solve_transposed(&sym, &e, &mut d);
+    (v, d)
+}
+
+#[test]
+fn both_orders_equal_dense_elimination_on_random_worlds_and_mazes() {
+    // Random walled worlds (many cycles) and perfect mazes (trees, where minimum degree is the
+    // one the solver picks), each order forced, against dense partial pivoting.
+    let mut worlds: Vec<World> = Vec::new();
+    let mut seed = 900;
+    for &(rows, cols) in &[(1, 5), (5, 1), (7, 7), (12, 9), (18, 18)] {
+        for gamma in GAMMAS {
+            seed += 1;
+            worlds.push(random_grid(rows, cols, gamma, seed));
+        }
+    }
+    for (k, seed) in [(5, 1), (7, 2), (10, 3)] {
+        let mut spec = maze(k, seed);
+        for gamma in GAMMAS {
+            spec.gamma = gamma;
+            worlds.push(World::new(spec.clone()).unwrap());
+        }
+    }
+    for (i, w) in worlds.iter().enumerate() {
+        let f = Features::new(FeatureSet::Tabular, w);
+        let theta = random_vec(f.dim(), 40 + i as u64, 1.5);
+        let policy = Policy::new(w, &f, &theta).unwrap();
+        let (live, a, r, e) = dense_system(w, &policy);
+        let n = live.len();
+        let v = dense_solve(a.clone(), r);
+        let d = dense_solve(transpose(&a, n), e);
+        for ordering in [Ordering::NestedDissection, Ordering::MinimumDegree] {
+            let (sv, sd) = solve_in(w, &policy, ordering);
+            let tag = format!(
+                "world {i} ({} x {}, gamma {}), {ordering:?}",
+                w.rows(),
+                w.cols(),
+                w.gamma()
+            );
+            check_close(&format!("V, {tag}"), &on_live(w, &sv), &v, 1e-12);
+            check_close(&format!("d, {tag}"), &on_live(w, &sd), &d, 1e-12);
+        }
+    }
+}
+
+#[test]
+fn a_perfect_maze_factors_without_fill_and_an_open_field_by_dissection() {
+    // A perfect maze's cells form a tree; eliminated leaf first, every column of L has one
+    // entry below the diagonal (its parent), so the fronts hold at most 2 n entries of U and
+    // as many of L: no fill. Nested dissection on the same maze stores several times that.
+    let w = World::new(maze(25, 7)).unwrap();
+    let n = w.live_states().len();
+    let md = Symbolic::new(&w);
+    assert_eq!(md.ordering(), Ordering::MinimumDegree);
+    assert!(
+        md.factor_entries() <= 4 * n,
+        "{} entries for {n} cells",
+        md.factor_entries()
+    );
+    let nd = Symbolic::with_ordering(&w, Ordering::NestedDissection);
+    assert!(nd.factor_entries() > 2 * md.factor_entries());
+    // An open field has about n independent cycles: dissection, without trying the other.
+    let open = random_open(40, 40);
+    assert_eq!(Symbolic::new(&open).ordering(), Ordering::NestedDissection);
+}
+
+/// An open `rows x cols` field, one goal in a corner.
+fn random_open(rows: usize, cols: usize) -> World {
+    World::new(WorldSpec {
+        rows,
+        cols,
+        start: Cell::new(rows - 1, 0),
+        gamma: 0.99,
+        step_reward: 0.0,
+        terminals: vec![Terminal {
+            at: Cell::new(0, cols - 1),
+            reward: 1.0,
+            name: "goal".into(),
+        }],
+        walls: vec![],
+        swapped: vec![],
+    })
+    .unwrap()
 }
