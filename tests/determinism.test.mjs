@@ -131,6 +131,104 @@ for (const [what, { query, critics, k }] of Object.entries(LINKS)) {
   });
 }
 
+/**
+ * A k x k perfect maze carved here by a depth-first search with its own generator (a linear
+ * congruential one, not the core's): rooms at even rows and columns, the goal in the far
+ * room, a trap in the middle one, the start a dozen moves from the goal, gamma 0.99. Big
+ * enough for the sparse solve, and a tree, so the solver takes its minimum-degree order.
+ */
+function jsMaze(k, seed) {
+  let x = seed >>> 0;
+  const next = (n) => {
+    x = (Math.imul(x, 1664525) + 1013904223) >>> 0;
+    return x % n;
+  };
+  const rooms = Math.ceil(k / 2);
+  const open = new Array(k * k).fill(false);
+  const seen = new Array(rooms * rooms).fill(false);
+  const stack = [[0, 0]];
+  seen[0] = open[0] = true;
+  while (stack.length) {
+    const [r, c] = stack[stack.length - 1];
+    const nbrs = [[r - 1, c], [r + 1, c], [r, c - 1], [r, c + 1]].filter(([a, b]) => a >= 0 && b >= 0 && a < rooms && b < rooms && !seen[a * rooms + b]);
+    if (!nbrs.length) {
+      stack.pop();
+      continue;
+    }
+    const [a, b] = nbrs[next(nbrs.length)];
+    seen[a * rooms + b] = true;
+    open[2 * a * k + 2 * b] = true;
+    open[(r + a) * k + (c + b)] = true;
+    stack.push([a, b]);
+  }
+  const far = 2 * (rooms - 1);
+  const mid = 2 * Math.floor(rooms / 2);
+  // The start a dozen moves from the goal along the maze (breadth first from the goal), so
+  // a few steps of ascent already move J; from the far corner they would not.
+  const dist = new Array(k * k).fill(-1);
+  const queue = [far * k + far];
+  dist[far * k + far] = 0;
+  let start = 0;
+  while (queue.length) {
+    const s = queue.shift();
+    if (dist[s] === 12) start = start || s;
+    const [r, c] = [Math.floor(s / k), s % k];
+    for (const [a, b] of [[r - 1, c], [r + 1, c], [r, c - 1], [r, c + 1]]) {
+      const t = a * k + b;
+      if (a >= 0 && b >= 0 && a < k && b < k && open[t] && dist[t] < 0) {
+        dist[t] = dist[s] + 1;
+        queue.push(t);
+      }
+    }
+  }
+  const walls = [];
+  for (let s = 0; s < k * k; s++) {
+    const cell = [Math.floor(s / k), s % k];
+    const special = (cell[0] === far && cell[1] === far) || (cell[0] === mid && cell[1] === mid);
+    if (!open[s] && !special) walls.push(cell);
+  }
+  return {
+    rows: k,
+    cols: k,
+    start: [Math.floor(start / k), start % k],
+    gamma: 0.99,
+    step_reward: -0.01,
+    terminals: [
+      { at: [far, far], reward: 1, name: 'goal' },
+      { at: [mid, mid], reward: -1, name: 'trap' },
+    ],
+    walls,
+    swapped: [],
+  };
+}
+
+test('a 50 x 50 maze at gamma 0.99: wasm and native agree to the bit after 20 steps', async () => {
+  const maze = jsMaze(50, 2026);
+  assert.ok(maze.walls.length > 1000, 'a maze, mostly walls');
+  const query = `world=${encodeURIComponent(JSON.stringify(maze))}&alpha=20&steps=20`;
+  const b = await (await page()).evaluate(async (q) => {
+    const mod = await import('/pkg/pglab_wasm.js');
+    await mod.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
+    const { recipe, notices } = mod.readLink(q, [], 100000);
+    const sim = mod.Simulation.fromRecipe(recipe);
+    const snap = sim.snapshot();
+    const out = { theta: Array.from(sim.theta()), ret: snap.ret, notices, clock: sim.clock(), rows: snap.rows };
+    sim.free();
+    return out;
+  }, query);
+  assert.deepEqual(b.notices, []);
+  assert.equal(b.rows, 50);
+  assert.equal(b.clock, 20);
+  const n = cliLink(query);
+  assert.equal(n.lines.length, 21);
+  assert.equal(b.theta.length, 50 * 50 * 4);
+  assert.deepEqual(bitDiff(b.theta, n.theta), [], 'theta differs');
+  assert.ok(Object.is(b.ret, n.ret), `J ${b.ret} vs native ${n.ret}`);
+  // A real run: theta has moved and J has changed from its first value.
+  assert.ok(n.theta.some((x) => Math.abs(x) > 1e-3));
+  assert.notEqual(n.lines[0].return, n.lines[20].return);
+});
+
 test('no console error or off-origin request while doing so', () => {
   assert.deepEqual(session.problems, []);
 });
