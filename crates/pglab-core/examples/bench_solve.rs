@@ -4,6 +4,9 @@
 //! the banded solve, and of building the world with its symbolic analysis.
 //! `-- --crossover` instead times both solvers on open fields of 6 x 6 to 24 x 24, with the
 //! banded work n cols^2 that `Method::for_world` compares with its threshold.
+//! `-- --orderings` times the factorisation and both solves in each fill-reducing order.
+//! `-- --steps DIR` times one whole true-gradient step and writes each run's recipe to DIR
+//! (`scripts/bench-solve-page.mjs` times the same steps in the page).
 #![allow(missing_docs, clippy::unwrap_used)]
 
 #[path = "bench_worlds/mod.rs"]
@@ -13,7 +16,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use pglab_core::sparse::{Numeric, Ordering, Symbolic};
-use pglab_core::{evaluate, evaluate_with, Method, World};
+use pglab_core::simulation::Simulation;
+use pglab_core::{evaluate, evaluate_with, Method, Recipe, World};
 
 /// Median milliseconds of `f` over at least 7 runs and about `budget` seconds.
 fn median_ms(budget: f64, mut f: impl FnMut()) -> f64 {
@@ -45,6 +49,33 @@ fn main() {
                 "{{\"side\": {k}, \"band_work\": {}, \"banded_ms\": {banded:.5}, \"sparse_ms\": {sparse:.5}, \"chosen\": \"{:?}\"}}",
                 n * k * k,
                 Method::for_world(&w)
+            );
+        }
+        return;
+    }
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--steps") {
+        // One true-gradient step of the whole run (estimate, update, exact solve) on every
+        // world from 20 x 20, and the run's recipe written to DIR (for the page's benchmark,
+        // which times the same step in Chromium).
+        let dir = std::path::PathBuf::from(args.get(i + 1).expect("--steps DIR"));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, w) in bench_worlds::worlds() {
+            if w.rows() < 20 {
+                continue;
+            }
+            let mut recipe = Recipe::fresh(None);
+            recipe.world = w.spec().clone();
+            let file = dir.join(format!("{}.json", name.replace(' ', "-")));
+            std::fs::write(&file, recipe.to_json()).unwrap();
+            let mut sim = Simulation::from_recipe(&recipe).unwrap();
+            let ms = median_ms(1.0, || {
+                black_box(sim.step().unwrap());
+            });
+            println!(
+                "{{\"world\": \"{name}\", \"live\": {}, \"step_ms\": {ms:.4}, \"recipe\": \"{}\"}}",
+                w.live_states().len(),
+                file.display()
             );
         }
         return;
