@@ -6,6 +6,8 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 
 cargo build --quiet --release -p pglab-wasm --target wasm32-unknown-unknown
+# The article's figures are drawn from the native CLI's output (scripts/article-figures.mjs).
+cargo build --quiet --release -p pglab-cli
 rm -rf dist
 mkdir -p dist/pkg
 wasm-bindgen --target web --no-typescript --out-dir dist/pkg \
@@ -14,6 +16,11 @@ node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-t
   --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
   dist/pkg/pglab_wasm_bg.wasm -o dist/pkg/pglab_wasm_bg.wasm
 cp -r web/. dist/
+# The article's text face, straight from its npm package (web/fonts/README.md); the math face
+# is a committed subset, already in web/fonts/.
+for face in 400-normal 400-italic 700-normal; do
+  cp "node_modules/@fontsource/stix-two-text/files/stix-two-text-latin-$face.woff2" "dist/fonts/stix-two-text-$face.woff2"
+done
 if [ -f scripts/render-article.mjs ]; then
   node scripts/render-article.mjs dist
   # The article's source fragments are inputs, not pages: only the rendered page ships.

@@ -1,11 +1,14 @@
 #!/usr/bin/env node
 // Render the explainer article into a built page.
 //
-//   node scripts/render-article.mjs DIST [--src DIR] [--quiet]
+//   node scripts/render-article.mjs DIST [--src DIR] [--pglab CLI] [--quiet]
 //
 // Reads DIST/index.html and fills its article regions with the fragments in web/article/
 // (or --src DIR): TeX between $...$ (inline) and $$...$$ (display) becomes MathML via temml,
 // headings get ids and visible "#" anchor links, and HTML comments in the sources are dropped.
+// Figures, citations, glossary terms and the table of contents are scripts/article-aids.mjs's
+// (see there for their syntax); the figures are drawn from the native CLI (--pglab, else
+// $PGLAB_CLI, else target/release/pglab), so the numbers in them are the core's.
 //
 // Marker contract (each marker is an HTML comment on a line of its own in DIST/index.html):
 //   <!-- ARTICLE:BEFORE -->  required: title, one-line idea, executive summary, the six reading
@@ -32,9 +35,13 @@ import { readFileSync, writeFileSync, renameSync, mkdirSync, copyFileSync, exist
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import temml from 'temml';
+import { drawFigures } from './article-figures.mjs';
+import { AidError, expandFigures, linkCitations, linkGlossary, tableOfContents } from './article-aids.mjs';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const DEFAULT_SRC = path.resolve(HERE, '..', 'web', 'article');
+/** The native CLI the figures are drawn from (scripts/build.sh builds it first). */
+const DEFAULT_CLI = process.env.PGLAB_CLI || path.resolve(HERE, '..', 'target', 'release', 'pglab');
 
 /** Source fragments, in order, for each region. */
 export const FRAGMENTS = { BEFORE: ['before.html'], TOUR: ['tour.html'], AFTER: ['after.html'] };
@@ -182,7 +189,24 @@ export function renderMath(src, file) {
     }
     mathml = stylesToClasses(mathml, () => `${where(m.index)}: ${whole.replace(/\s+/g, ' ').slice(0, 80)}`);
     count++;
-    out += displayMode ? `<span class="math-display">${mathml}</span>` : mathml;
+    if (displayMode) {
+      out += `<span class="math-display">${mathml}</span>`;
+      continue;
+    }
+    // No orphaned punctuation: a line may break between an inline formula and the comma or
+    // bracket beside it, so those go into one unbreakable span with the formula.
+    const after = src.slice(last).match(/^[,.;:!?)\]\u2019\u201d]+/);
+    const before = out.match(/[(\[\u2018\u201c]+$/);
+    if (after || before) {
+      if (after) {
+        last += after[0].length;
+        token.lastIndex = last;
+      }
+      if (before) out = out.slice(0, -before[0].length);
+      out += `<span class="math-punct">${before ? before[0] : ''}${mathml}${after ? after[0] : ''}</span>`;
+    } else {
+      out += mathml;
+    }
   }
   out += src.slice(last);
   return { html: out, count };
@@ -217,16 +241,33 @@ function collectIds(html) {
 }
 
 /** Render every region from the source directory. Returns {BEFORE, TOUR, AFTER, formulas}. */
-export function renderRegions(srcDir, { withTour }) {
+export function renderRegions(srcDir, { withTour, cli = DEFAULT_CLI }) {
   const used = new Set();
   const regions = {};
   let formulas = 0;
+  // Figures are drawn once each, on first use, from the CLI's output (scripts/article-figures.mjs).
+  const drawn = new Map();
+  const draw = (name) => {
+    if (!drawn.has(name)) {
+      if (!existsSync(cli)) throw new Error(`the CLI ${cli} is not built (cargo build --release -p pglab-cli, or set PGLAB_CLI)`);
+      drawn.set(name, drawFigures(cli, [name])[name]);
+    }
+    return drawn.get(name);
+  };
+  const figureCount = { n: 0 };
   for (const [name, files] of Object.entries(FRAGMENTS)) {
     const parts = [];
     for (const f of files) {
       const file = path.join(srcDir, f);
       if (!existsSync(file)) throw new RenderError(`${file}: source fragment not found`);
-      const { html, count } = renderMath(readFileSync(file, 'utf8'), file);
+      let source;
+      try {
+        source = expandFigures(readFileSync(file, 'utf8'), file, draw, figureCount);
+      } catch (err) {
+        if (err instanceof AidError) throw new RenderError(err.message);
+        throw err;
+      }
+      const { html, count } = renderMath(source, file);
       assertNothingInline(html, file);
       formulas += count;
       const prior = new Set(used);
@@ -243,8 +284,15 @@ export function renderRegions(srcDir, { withTour }) {
     }
     regions[name] = parts.join('\n');
   }
+  try {
+    Object.assign(regions, linkCitations(regions, used).regions);
+    Object.assign(regions, linkGlossary(regions, used).regions);
+  } catch (err) {
+    if (err instanceof AidError) throw new RenderError(`${srcDir}: ${err.message}`);
+    throw err;
+  }
   const wrap = (name, body) => `<div class="article article-${name.toLowerCase()}">\n${body}\n</div>`;
-  const out = { formulas, ids: used };
+  const out = { formulas, ids: used, figures: figureCount.n };
   if (withTour) {
     out.BEFORE = wrap('BEFORE', regions.BEFORE);
     out.TOUR = wrap('TOUR', regions.TOUR);
@@ -290,7 +338,7 @@ function injectHead(page) {
 }
 
 /** Render into DIST. Returns a summary; throws RenderError on any problem. */
-export function render(dist, { src = DEFAULT_SRC } = {}) {
+export function render(dist, { src = DEFAULT_SRC, cli = DEFAULT_CLI } = {}) {
   const pagePath = path.join(dist, 'index.html');
   if (!existsSync(pagePath)) throw new RenderError(`${pagePath}: not found (run the build first)`);
   let page = readFileSync(pagePath, 'utf8');
@@ -299,7 +347,7 @@ export function render(dist, { src = DEFAULT_SRC } = {}) {
     if (!hasRegion(page, name)) fillRegion(page, name, '', pagePath); // throws the precise message
   }
   const withTour = hasRegion(page, 'TOUR');
-  const regions = renderRegions(src, { withTour });
+  const regions = renderRegions(src, { withTour, cli });
 
   // Ids in the article must not clash with ids elsewhere on the page.
   let rest = page;
@@ -312,6 +360,10 @@ export function render(dist, { src = DEFAULT_SRC } = {}) {
     if (name === 'TOUR' && !withTour) continue;
     page = fillRegion(page, name, regions[name], pagePath);
   }
+  // The contents come last, from the page as filled: they list the page's own sections too.
+  if (regions.ids.has('contents')) throw new RenderError(`${src}: id "contents" is the table of contents' own`);
+  const toc = tableOfContents(page);
+  page = page.replace('<div class="article article-after">\n', (t) => `${t}${toc.html}\n`);
   page = injectHead(page);
   // The shell and each fragment were checked; this holds the renderer itself to it.
   assertNothingInline(page, `${pagePath} (as rendered)`);
@@ -328,7 +380,7 @@ export function render(dist, { src = DEFAULT_SRC } = {}) {
   const tmp = `${pagePath}.tmp-${process.pid}`;
   writeFileSync(tmp, page);
   renameSync(tmp, pagePath);
-  return { page: pagePath, formulas: regions.formulas, headings: regions.ids.size, tour: withTour ? 'TOUR' : 'BEFORE' };
+  return { page: pagePath, formulas: regions.formulas, headings: regions.ids.size, figures: regions.figures, contents: toc.items.length, tour: withTour ? 'TOUR' : 'BEFORE' };
 }
 
 function main(argv) {
@@ -336,15 +388,17 @@ function main(argv) {
   let dist;
   let src = DEFAULT_SRC;
   let quiet = false;
+  let cli = DEFAULT_CLI;
   for (let i = 0; i < args.length; i++) {
     const a = args[i];
     if (a === '--src') src = path.resolve(args[++i] ?? '');
+    else if (a === '--pglab') cli = path.resolve(args[++i] ?? '');
     else if (a === '--quiet') quiet = true;
     else if (a === '-h' || a === '--help') {
-      console.log('usage: node scripts/render-article.mjs DIST [--src DIR] [--quiet]');
+      console.log('usage: node scripts/render-article.mjs DIST [--src DIR] [--pglab CLI] [--quiet]');
       return 0;
     } else if (a.startsWith('-')) {
-      console.error(`render-article: unknown option ${a} (accepts --src DIR, --quiet)`);
+      console.error(`render-article: unknown option ${a} (accepts --src DIR, --pglab CLI, --quiet)`);
       return 2;
     } else if (dist === undefined) dist = a;
     else {
@@ -353,15 +407,15 @@ function main(argv) {
     }
   }
   if (dist === undefined) {
-    console.error('usage: node scripts/render-article.mjs DIST [--src DIR] [--quiet]');
+    console.error('usage: node scripts/render-article.mjs DIST [--src DIR] [--pglab CLI] [--quiet]');
     return 2;
   }
   try {
     const t0 = process.hrtime.bigint();
-    const r = render(path.resolve(dist), { src });
+    const r = render(path.resolve(dist), { src, cli });
     const ms = Number(process.hrtime.bigint() - t0) / 1e6;
     if (!quiet) {
-      console.log(`render-article: ${r.page}: ${r.formulas} formulas, ${r.headings} ids, tour in ${r.tour} (${ms.toFixed(0)} ms)`);
+      console.log(`render-article: ${r.page}: ${r.formulas} formulas, ${r.figures} figures, ${r.headings} ids, ${r.contents} contents entries, tour in ${r.tour} (${ms.toFixed(0)} ms)`);
     }
     return 0;
   } catch (err) {

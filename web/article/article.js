@@ -6,6 +6,10 @@
 //        new CustomEvent('pglab-tour', { bubbles: true, cancelable: true, detail })
 //     from the button. The simulation page listens for it and calls preventDefault() once it
 //     has acted.
+//  3. The table of contents (render-article.mjs writes it closed) opens on wide screens, where
+//     it is a sticky sidebar, and marks the section being read with aria-current.
+//  4. Glossary tooltips: Escape hides the one shown (WCAG 1.4.13), and one that would overflow
+//     the right edge opens leftwards instead.
 
 const STORE_KEY = 'pglab.article.level';
 // The core's PRESET_NAMES (crates/pglab-core/src/preset.rs) and the critics a tour step may
@@ -185,10 +189,74 @@ export function wireTour(root = document) {
   });
 }
 
+/** Wide screens show the contents as a sidebar, open; narrow ones as a block, closed. */
+export function wireContents(root = document) {
+  const nav = root.querySelector('.article nav.toc');
+  const details = nav && nav.querySelector('details');
+  if (!details) return;
+  const wide = window.matchMedia('(min-width: 82em)');
+  const fit = () => {
+    details.open = wide.matches;
+  };
+  fit();
+  wide.addEventListener('change', fit);
+  // The sidebar cannot be closed (its summary is only a label there).
+  details.addEventListener('toggle', () => {
+    if (wide.matches && !details.open) details.open = true;
+  });
+  // Mark the entry of the last heading that has scrolled above the top third of the window.
+  const links = new Map([...nav.querySelectorAll('a[href^="#"]')].map((a) => [a.getAttribute('href').slice(1), a]));
+  const headings = [...links.keys()].map((id) => document.getElementById(id)).filter(Boolean);
+  if (!('IntersectionObserver' in window) || !headings.length) return;
+  let current = null;
+  const mark = () => {
+    const line = window.innerHeight / 3;
+    let best = null;
+    for (const h of headings) {
+      const box = h.getBoundingClientRect();
+      if (box.height === 0 && box.width === 0) continue; // a heading in a hidden level panel
+      if (box.top <= line) best = h;
+      else break;
+    }
+    const link = best ? links.get(best.id) : null;
+    if (link === current) return;
+    if (current) current.removeAttribute('aria-current');
+    if (link) link.setAttribute('aria-current', 'true');
+    current = link;
+  };
+  const io = new IntersectionObserver(mark, { rootMargin: '0px 0px -66% 0px' });
+  for (const h of headings) io.observe(h);
+}
+
+/** Glossary tooltips: Escape dismisses; a tooltip that would leave the window opens leftwards. */
+export function wireGlossary(root = document) {
+  const place = (term) => {
+    const tip = term.nextElementSibling;
+    if (!tip || !tip.classList.contains('gloss-tip')) return;
+    tip.classList.remove('is-flipped');
+    const box = tip.getBoundingClientRect();
+    if (box.right > document.documentElement.clientWidth - 8) tip.classList.add('is-flipped');
+  };
+  const show = (e) => {
+    const gloss = e.target.closest && e.target.closest('.article .gloss');
+    if (!gloss) return;
+    gloss.classList.remove('is-dismissed');
+    requestAnimationFrame(() => place(gloss.querySelector('.gloss-term')));
+  };
+  root.addEventListener('focusin', show);
+  root.addEventListener('mouseover', show);
+  root.addEventListener('keydown', (e) => {
+    if (e.key !== 'Escape') return;
+    for (const g of root.querySelectorAll('.article .gloss:hover, .article .gloss:focus-within')) g.classList.add('is-dismissed');
+  });
+}
+
 function init() {
   // The tour first: whatever happens to the levels, its buttons keep working.
   wireTour(document);
   for (const el of document.querySelectorAll('.article [data-levels]')) enhanceLevels(el);
+  wireContents(document);
+  wireGlossary(document);
 }
 
 if (typeof document !== 'undefined') {
