@@ -51,7 +51,7 @@ function text(x, y, s, cls = 'fig-label', anchor = 'middle') {
  * both scales go into data-* attributes of the <svg>, so a test can map each point back.
  * `yLog` plots log10(y).
  */
-function lineChart(id, title, { series, x0, x1, y0, y1, yLog = false, xLabel, yLabel, yTicks, xTicks, hlines = [] }) {
+function lineChart(id, title, { series, x0, x1, y0, y1, yLog = false, xLabel, yLabel, yTicks, xTicks, hlines = [], legend = [0, 0] }) {
   const W = 560;
   const H = 260;
   const box = { left: 62, right: W - 14, top: 14, bottom: H - 44 };
@@ -76,9 +76,11 @@ function lineChart(id, title, { series, x0, x1, y0, y1, yLog = false, xLabel, yL
     const pts = ser.points.map(([x, y]) => `${r2(X(x))},${r2(Y(y))}`).join(' ');
     s += `<polyline class="fig-line ${ser.cls}" data-series="${ser.key}" fill="none" points="${pts}"/>`;
     // The legend: a short stroke and the label, top left, one row per series.
-    const ly = box.top + 12 + i * 18;
-    s += `<line class="fig-line ${ser.cls}" x1="${box.left + 10}" x2="${box.left + 30}" y1="${ly - 4}" y2="${ly - 4}"/>`;
-    s += text(box.left + 36, ly, ser.label, 'fig-label', 'start');
+    // `legend` is where it goes, in px from the plot's top-left corner: somewhere the curves are not.
+    const lx = box.left + legend[0];
+    const ly = box.top + legend[1] + 12 + i * 20;
+    s += `<line class="fig-line ${ser.cls}" x1="${lx + 10}" x2="${lx + 30}" y1="${ly - 5}" y2="${ly - 5}"/>`;
+    s += text(lx + 36, ly, ser.label, 'fig-label', 'start');
   });
   return `${s}</svg>`;
 }
@@ -146,15 +148,14 @@ function gradientFigure(cli) {
 
 /** The score of a tabular softmax in one cell: psi(s, a) = e_a - pi(s, .), from the core's pi. */
 function scoreFigure(cli) {
-  const STEP = 20;
+  const STEP = 5;
   const CELL = 3; // (0, 3): left of the goal, above the trap
   const run = lines(cli, ['run', '--preset', 'true-gradient', '--steps', String(STEP + 1), '--trace']);
   const pi = run[STEP].policy[CELL];
   const W = 560;
   const H = 230;
-  const top = 34;
   const base = 150; // the zero line of the score bars
-  const scale = 100; // px per unit
+  const scale = 120; // px per unit
   let s = svgOpen('fig-score', W, H, `The policy and its score in cell (0, 3) after ${STEP} steps`);
   // Left: pi(s, .) as four bars; right: psi(s, right) = e_right - pi.
   s += text(130, 18, `\u03c0(s,\u2009\u00b7) after ${STEP} steps`, 'fig-label');
@@ -165,7 +166,7 @@ function scoreFigure(cli) {
     const h = scale * p;
     s += `<rect class="fig-bar fig-b" data-key="pi-${ACTIONS[a]}" data-value="${p}" x="${x}" y="${r2(base - h)}" width="${barW}" height="${r2(h)}"/>`;
     s += text(x + barW / 2, base - h - 5, fix(p, 3), 'fig-tick');
-    s += text(x + barW / 2, base + 18, ACTIONS[a], 'fig-tick');
+    s += text(x + barW / 2, base + 62, ACTIONS[a], 'fig-tick');
   });
   s += `<line class="fig-axis" x1="24" x2="236" y1="${base}" y2="${base}"/>`;
   const psi = pi.map((p, a) => (a === 1 ? 1 : 0) - p);
@@ -175,7 +176,7 @@ function scoreFigure(cli) {
     const y = v >= 0 ? base - h : base;
     s += `<rect class="fig-bar ${v >= 0 ? 'fig-a' : 'fig-neg-fill'}" data-key="psi-${ACTIONS[a]}" data-value="${v}" x="${x}" y="${r2(y)}" width="${barW}" height="${r2(h)}"/>`;
     s += text(x + barW / 2, v >= 0 ? y - 5 : y + h + 13, fix(v, 3), 'fig-tick');
-    s += text(x + barW / 2, top + 168 + 12, ACTIONS[a], 'fig-tick');
+    s += text(x + barW / 2, base + 62, ACTIONS[a], 'fig-tick');
   });
   s += `<line class="fig-axis" x1="304" x2="516" y1="${base}" y2="${base}"/>`;
   s += '</svg>';
@@ -201,7 +202,7 @@ function criticFigure(cli) {
   const aligns = run.map((l) => l.alignment);
   const svg = lineChart('fig-critic', 'Critic error and alignment over 500 steps of Few features, exact gradient', {
     series: [
-      { key: 'critic_error', cls: 'fig-a', label: 'critic error (share of the advantage missed)', points: run.map((l) => [l.step, l.critic_error]) },
+      { key: 'critic_error', cls: 'fig-a', label: 'critic error', points: run.map((l) => [l.step, l.critic_error]) },
       { key: 'alignment', cls: 'fig-b', label: 'alignment cos(\u011d, g*)', points: run.map((l) => [l.step, l.alignment]) },
     ],
     x0: 0,
@@ -212,6 +213,7 @@ function criticFigure(cli) {
     yLabel: 'error, alignment',
     yTicks: [0, 0.25, 0.5, 0.75, 1].map((v) => ({ v, label: fix(v, 2) })),
     xTicks: [0, 100, 200, 300, 400],
+    legend: [120, 100],
   });
   const mean = errs.reduce((a, b) => a + b, 0) / errs.length;
   return {
@@ -264,9 +266,9 @@ function baselineFigure(cli) {
     const on = side('on');
     const W = 560;
     const H = 250;
-    const lo = -6;
-    const hi = 8;
-    const bins = 56;
+    const lo = -16;
+    const hi = 20;
+    const bins = 72;
     const left = 96;
     const right = W - 14;
     const X = (v) => left + ((v - lo) / (hi - lo)) * (right - left);
@@ -301,7 +303,7 @@ function baselineFigure(cli) {
     const yBot = 20 + 2 * rowH + 18;
     s += `<line class="fig-ref fig-b" x1="${r2(X(1))}" x2="${r2(X(1))}" y1="${yTop}" y2="${yBot}"/>`;
     s += `<line class="fig-grid" x1="${r2(X(0))}" x2="${r2(X(0))}" y1="${yTop}" y2="${yBot}"/>`;
-    for (const t of [-6, -4, -2, 0, 2, 4, 6, 8]) s += text(X(t), yBot + 16, fix(t, 0), 'fig-tick');
+    for (const t of [-16, -12, -8, -4, 0, 4, 8, 12, 16, 20]) s += text(X(t), yBot + 16, fix(t, 0), 'fig-tick');
     s += text(X(1) + 4, yTop + 8, 'g*', 'fig-note', 'start');
     s += text((left + right) / 2, H - 4, 'each estimate \u011d projected on g*, in units of |g*|', 'fig-tick');
     s += '</svg>';
@@ -369,8 +371,8 @@ function stochasticFigure(cli) {
   }
   const lastK = marks[marks.length - 1];
   s += text(X(pts[0][0]) + 7, Y(pts[0][1]) + 4, 'step 0', 'fig-tick', 'start');
-  s += text(box.left + 8, box.top + 14, 'J(p), up and down at 0 (closed form)', 'fig-label', 'start');
-  s += text(box.left + 8, box.top + 30, `the gradient's policies at steps ${marks.join(', ')}`, 'fig-label fig-a-text', 'start');
+  s += text(X(0.14), Y(-40), 'J(p), closed form', 'fig-label', 'start');
+  s += text(X(0.14), Y(-40) + 18, `the gradient, steps 0 to ${whole(N)}`, 'fig-label fig-a-text', 'start');
   s += text((box.left + box.right) / 2, H - 8, 'p = share of right among right and left', 'fig-tick');
   s += `<text class="fig-tick" transform="translate(14 ${r2((box.top + box.bottom) / 2)}) rotate(-90)" text-anchor="middle">return J</text>`;
   s += '</svg>';
@@ -411,6 +413,7 @@ function naturalFigure(cli) {
     yLabel: '(J* \u2212 J) / J*',
     yTicks: [1, 1e-2, 1e-4, 1e-6, 1e-8].map((v) => ({ v, label: v === 1 ? '1' : `10\u207b${sup(String(-Math.log10(v)))}` })),
     xTicks: [0, 100, 200, 300, 400, 500],
+    legend: [250, 90],
   });
   const at = 152;
   return {
