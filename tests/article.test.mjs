@@ -153,11 +153,19 @@ test('every formula is rendered to MathML: no $ delimiters or raw TeX left', () 
   assert.equal(tex, null, `raw TeX outside math: ${tex && tex[0]}`);
   // the number of formulas matches the sources
   let expected = 0;
-  for (const f of ['before.html', 'tour.html', 'after.html']) {
-    const src = readFileSync(path.join(SRC, f), 'utf8').replace(/<!--[\s\S]*?-->/g, '');
+  const count = (src) => {
     const display = src.match(/\$\$[\s\S]*?\$\$/g) || [];
     const inline = src.replace(/\$\$[\s\S]*?\$\$/g, '').replace(/\\\$/g, '').match(/\$[^$]+\$/g) || [];
-    expected += display.length + inline.length;
+    return display.length + inline.length;
+  };
+  const sources = ['before.html', 'tour.html', 'after.html'].map((f) => readFileSync(path.join(SRC, f), 'utf8').replace(/<!--[\s\S]*?-->/g, ''));
+  for (const src of sources) expected += count(src);
+  // Each glossary term used in the text, [[term]] or [[term|text]], carries a copy of its
+  // definition (the tooltip), formulas and all.
+  const all = sources.join('\n');
+  for (const m of all.matchAll(/<dt id="term-([a-z-]+)">[\s\S]*?<\/dt>\s*<dd>([\s\S]*?)<\/dd>/g)) {
+    const uses = all.split(`[[${m[1]}`).length - 1;
+    expected += uses * count(m[2]);
   }
   assert.equal(maths.length, expected);
   // display math is wrapped so it can scroll sideways on a phone
