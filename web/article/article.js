@@ -6,6 +6,9 @@
 //        new CustomEvent('pglab-tour', { bubbles: true, cancelable: true, detail })
 //     from the button. The simulation page listens for it and calls preventDefault() once it
 //     has acted.
+//  3. The tour's list becomes a stepper: one step at a time, with Back and Next (each runs
+//     the step it goes to) and "Step k of n"; Leave the tour dispatches 'pglab-tour-leave'.
+//     Nothing scrolls: the page keeps the simulation beside the step (see web/styles/lab.css).
 
 const STORE_KEY = 'pglab.article.level';
 // The core's PRESET_NAMES (crates/pglab-core/src/preset.rs) and the critics a tour step may
@@ -16,6 +19,12 @@ const PRESETS = [
   'actor-critic', 'actor-critic-natural', 'value-methods',
 ];
 const CRITICS = ['true', 'compatible', 'incompatible', 'sampled'];
+/** The data-tour-* attributes a button may carry (their dataset names). */
+const TOUR_KEYS = ['tourPreset', 'tourAdvance', 'tourCritic', 'tourBaseline', 'tourCompare', 'tourSelect', 'tourSpeed', 'tourUntil', 'tourPlay'];
+/** The page's playback speeds are positions 1 to 10 of its Speed slider (web/js/state.js). */
+const SPEED_POSITIONS = 10;
+/** Most steps a tour button may ask for (a step's run must stay short). */
+const MAX_TOUR_STEPS = 100_000;
 
 function remember(id) {
   try { localStorage.setItem(STORE_KEY, id); } catch { /* storage may be unavailable */ }
@@ -124,7 +133,7 @@ export function tourDetail(button) {
   const d = button.dataset;
   const detail = { label: button.textContent.trim() };
   for (const key of Object.keys(d)) {
-    if (key.startsWith('tour') && !['tourPreset', 'tourCritic', 'tourBaseline', 'tourCompare', 'tourPlay'].includes(key)) {
+    if (key.startsWith('tour') && !TOUR_KEYS.includes(key)) {
       throw new Error(`unknown tour attribute data-${key.replace(/[A-Z]/g, (c) => `-${c.toLowerCase()}`)}`);
     }
   }
@@ -151,10 +160,28 @@ export function tourDetail(button) {
     if (!['true', 'false'].includes(d.tourPlay)) throw new Error(`play must be true or false, not "${d.tourPlay}"`);
     detail.play = d.tourPlay === 'true';
   }
+  const whole = (name, text, min) => {
+    if (!/^\d+$/.test(text) || Number(text) < min || Number(text) > MAX_TOUR_STEPS) throw new Error(`${name} must be a whole number from ${min} to ${MAX_TOUR_STEPS}, not "${text}"`);
+    return Number(text);
+  };
+  if (d.tourAdvance !== undefined) detail.advance = whole('advance', d.tourAdvance, 1);
+  if (d.tourUntil !== undefined) {
+    detail.until = whole('until', d.tourUntil, 1);
+    if (detail.advance !== undefined && detail.until <= detail.advance) throw new Error(`until (${detail.until}) must come after advance (${detail.advance})`);
+  }
+  if (d.tourSpeed !== undefined) {
+    const v = Number(d.tourSpeed);
+    if (!/^\d+$/.test(d.tourSpeed) || v < 1 || v > SPEED_POSITIONS) throw new Error(`speed must be a position from 1 to ${SPEED_POSITIONS}, not "${d.tourSpeed}"`);
+    detail.speed = v;
+  }
+  if (d.tourSelect !== undefined) {
+    if (d.tourSelect !== 'start') throw new Error(`select must be "start", not "${d.tourSelect}"`);
+    detail.select = 'start';
+  }
   return detail;
 }
 
-const TOUR_SELECTOR = 'button[data-tour-preset], button[data-tour-critic], button[data-tour-baseline], button[data-tour-compare], button[data-tour-play]';
+const TOUR_SELECTOR = TOUR_KEYS.map((k) => `button[data-${k.replace(/[A-Z]/g, (c) => `-${c.toLowerCase()}`)}]`).join(', ');
 
 /** Make tour buttons dispatch 'pglab-tour' events. */
 export function wireTour(root = document) {
@@ -185,9 +212,62 @@ export function wireTour(root = document) {
   });
 }
 
+/**
+ * Turn a `.tour` into a stepper: one step shown at a time, a bar with Back, "Step k of n" and
+ * Next (each runs the step it moves to, through its button, so the page's answer and the
+ * status line are the button's), and Leave the tour. Returns {show(i)}.
+ */
+export function enhanceTour(tour) {
+  if (!tour || tour.classList.contains('is-enhanced')) return null;
+  const steps = [...tour.querySelectorAll('.tour-steps > .tour-step')];
+  if (steps.length < 2) return null;
+  const run = (i) => steps[i].querySelector(TOUR_SELECTOR)?.click();
+  const back = document.createElement('button');
+  back.type = 'button';
+  back.className = 'tour-back';
+  back.textContent = 'Back';
+  const next = document.createElement('button');
+  next.type = 'button';
+  next.className = 'tour-next';
+  next.textContent = 'Next';
+  const where = document.createElement('span');
+  where.className = 'tour-where';
+  const leave = document.createElement('button');
+  leave.type = 'button';
+  leave.className = 'tour-leave';
+  leave.textContent = 'Leave the tour';
+  const bar = document.createElement('div');
+  bar.className = 'tour-nav';
+  bar.setAttribute('role', 'group');
+  bar.setAttribute('aria-label', 'Tour steps');
+  bar.append(back, where, next, leave);
+  tour.querySelector('.tour-steps').before(bar);
+  tour.classList.add('is-enhanced');
+
+  let current = 0;
+  function show(i) {
+    current = Math.max(0, Math.min(steps.length - 1, i));
+    steps.forEach((step, j) => { step.hidden = j !== current; });
+    where.textContent = `Step ${current + 1} of ${steps.length}`;
+    back.disabled = current === 0;
+    next.disabled = current === steps.length - 1;
+  }
+  back.addEventListener('click', () => { show(current - 1); run(current); });
+  next.addEventListener('click', () => { show(current + 1); run(current); });
+  leave.addEventListener('click', () => tour.dispatchEvent(new CustomEvent('pglab-tour-leave', { bubbles: true })));
+  // A step's own button (or a click on its text) makes it the current one.
+  tour.addEventListener('click', (e) => {
+    const step = e.target.closest('.tour-step');
+    if (step && steps.includes(step)) show(steps.indexOf(step));
+  });
+  show(0);
+  return { show };
+}
+
 function init() {
   // The tour first: whatever happens to the levels, its buttons keep working.
   wireTour(document);
+  for (const el of document.querySelectorAll('.article .tour')) enhanceTour(el);
   for (const el of document.querySelectorAll('.article [data-levels]')) enhanceLevels(el);
 }
 

@@ -1,7 +1,9 @@
 // The page's entry point: mount one simulation widget into the simulation section, keep the
 // address bar holding its permalink, open the side-by-side view on demand, and let the
-// article's "Try it" buttons drive both (the 'pglab-tour' events of web/article/tour.html).
+// article's "Try it" steps drive the simulation or the lab's own side-by-side view (the
+// 'pglab-tour' events of web/article/tour.html, run by tour.js).
 
+import { createTour } from './tour.js';
 import { mountSimulation } from './widget.js';
 
 const host = document.querySelector('[data-pglab-sim]');
@@ -9,12 +11,11 @@ const section = host.closest('section') ?? host;
 const compareSection = document.getElementById('compare');
 const compareHost = document.querySelector('[data-pglab-compare]');
 const compareOpens = document.querySelector('[data-compare-opens]');
+const lab = document.querySelector('[data-lab]');
+const tourCompareHost = document.querySelector('[data-tour-compare-host]');
 
 /** Address-bar updates at most this often (browsers throttle replaceState themselves). */
 const URL_EVERY_MS = 500;
-
-const still = () => matchMedia('(prefers-reduced-motion: reduce)').matches;
-const scrollTo = (el) => el.scrollIntoView({ behavior: still() ? 'auto' : 'smooth', block: 'start' });
 
 // The compare view loads only when opened, so the first grid never waits for it.
 let compare = null;
@@ -72,29 +73,6 @@ function keepAddress(widget) {
   });
 }
 
-/** Apply one tour step; false when it asks for something this page lacks. */
-function runTour(widget, detail) {
-  if (detail.compare) {
-    scrollTo(compareSection);
-    openCompare(detail.compare).then((view) => {
-      if (detail.play === true) view.play();
-      if (detail.play === false) view.pause();
-      // Once built, the view is taller than its placeholder: settle the scroll on it.
-      scrollTo(compareSection);
-    });
-    return true;
-  }
-  if (detail.preset) widget.dispatch({ type: 'preset', value: detail.preset });
-  // Any knob of the core's table the step names (critic, baseline, features, ...).
-  for (const knob of widget.core.knobs) {
-    if (detail[knob.name] !== undefined) widget.dispatch({ type: 'set', name: knob.name, value: detail[knob.name] });
-  }
-  if (detail.play === true) widget.play();
-  if (detail.play === false) widget.pause();
-  scrollTo(section);
-  return true;
-}
-
 /**
  * Lay the whole article out at its real size (see .pg-laid-out in styles/pglab.css): once the
  * first grid is drawn, one section per idle frame so no frame pays for all of its MathML, or
@@ -123,7 +101,7 @@ function layOutArticle() {
   if (target()) done();
   return () => {
     const idle = window.requestIdleCallback ?? ((f) => setTimeout(f, 50));
-    const pending = [...document.querySelectorAll('.article-tour > *, .cmp-section, .article-after > *')];
+    const pending = [...document.querySelectorAll('.cmp-section, .article-after > *')];
     const next = () => {
       if (root.classList.contains('pg-laid-out')) return;
       const el = pending.shift();
@@ -155,9 +133,13 @@ mountSimulation(host, {
     keepAddress(widget);
     // A shared link is about the simulation: show it (unless the link points elsewhere).
     if (widget.fromLink && !location.hash) section.scrollIntoView({ block: 'start' });
+    // The article's tour runs in the lab, beside (or above) its steps: nothing scrolls.
+    const mountTourCompare = (el, options) => import('./compare.js').then((m) => m.mountCompare(el, options));
+    const tour = createTour({ widget, lab, compareHost: tourCompareHost, mountCompare: mountTourCompare });
     document.addEventListener('pglab-tour', (e) => {
-      if (e.detail && runTour(widget, e.detail)) e.preventDefault();
+      if (e.detail && tour.run(e.detail)) e.preventDefault();
     });
+    document.addEventListener('pglab-tour-leave', () => tour.leave());
   })
   .catch((e) => {
     afterFirstGrid();

@@ -1,4 +1,4 @@
-// What only the page knows (STYLE 13): playing or not, the playback speed, the inspected
+// What only the page knows (STYLE 13): playing or not (and the step Play stops at), the playback speed, the inspected
 // cell, whether the curve's step axis is logarithmic and whether the key list is open. Every setting of the run lives in the core and is read from its snapshot; links are
 // the core's too (model.js). Nothing here restates a knob.
 
@@ -18,6 +18,7 @@ const isSpeed = (v) => Number.isInteger(v) && v >= 1 && v <= SPEEDS.length;
 export function createState({ speed } = {}) {
   return {
     playing: false,
+    until: null, // the step at which Play stops by itself, or null
     speed: isSpeed(speed) ? speed : DEFAULT_SPEED,
     selected: null,
     logSteps: false,

@@ -614,6 +614,7 @@ export class SimulationWidget {
     if (!KEEPS_RUN.has(action.type)) {
       this.endReplay();
       this.stepper.reset();
+      st.until = null;
     }
     switch (action.type) {
       case 'preset':
@@ -622,12 +623,16 @@ export class SimulationWidget {
       case 'toggle':
         return this.apply({ type: st.playing ? 'pause' : 'play' });
       case 'play':
+        // `until`: Play stops by itself at that step (the article's tour pauses at the moment
+        // its text describes); a plain Play runs on.
         st.playing = true;
+        st.until = Number.isInteger(action.until) && action.until > this.model.stepCount ? action.until : null;
         this.stepCarry = 0;
         this.animator.start();
         break;
       case 'pause':
         st.playing = false;
+        st.until = null;
         this.controls.paced('');
         // Play's own step under way goes with it; steps asked for by Step go on.
         if (this.owed === 0) {
@@ -844,10 +849,16 @@ export class SimulationWidget {
         // Never more than a tenth of a second's worth at once (no bursts after a stall).
         playWant = Math.min(Math.floor(this.stepCarry), Math.ceil(rate / 10));
       }
+      if (st.until !== null) playWant = Math.max(0, Math.min(playWant, st.until - this.model.stepCount));
     }
     const fast = st.playing && rate === Infinity && this.owed === 0;
     const forPlay = this.stepFrame(fast ? FULL_SPEED_BUDGET_MS : FRAME_MS, playWant);
     if (st.playing && rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - forPlay, 1);
+    if (st.playing && st.until !== null && this.model.stepCount >= st.until && !this.stepper.pending) {
+      st.playing = false;
+      st.until = null;
+      this.animator.pause();
+    }
     const per = this.stepper.pacer.perStep;
     const dear = st.playing && per !== null && per > FRAME_MS;
     this.controls.paced(dear ? `A step takes about ${stepCost(per)} at these settings, longer than a frame: Play spreads each step over several frames.` : '');
