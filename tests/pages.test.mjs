@@ -21,7 +21,7 @@ const open = pageOpener(suite, { replay: true });
 describe('the tour', () => {
   test('every "Try it" button is answered, in the article\'s order', async () => {
     const page = await open();
-    const buttons = page.locator('.tour button');
+    const buttons = page.locator('.tour-step button');
     const n = await buttons.count();
     assert.ok(n > 0, 'the tour has steps');
     const status = page.locator('.tour-status');
@@ -29,33 +29,39 @@ describe('the tour', () => {
     for (let i = 0; i < n; i++) {
       const b = buttons.nth(i);
       const d = await b.evaluate((el) => ({ ...el.dataset }));
-      await b.click();
+      // One step is shown at a time: the first by its button, each later one by Next.
+      if (i === 0) await b.click();
+      else await button(page, 'Next').click();
       assert.match(await status.textContent(), /^Done: /, `button ${i + 1} was handled`);
       assert.equal(await b.evaluate((el) => el.closest('.tour-step').getAttribute('aria-current')), 'step');
       if (d.tourCompare) {
-        const cmp = page.locator('.cmp');
+        // The tour's own side-by-side view, in the lab beside the step: nothing scrolls to it.
+        const cmp = page.locator('.lab-compare .cmp');
         await cmp.waitFor();
         const keys = d.tourCompare.split(',');
         await waitFor(async () => (await cmp.locator('.cmp-panel').count()) === keys.length, 'the compare panels');
         for (let j = 0; j < keys.length; j++) {
           assert.equal(await cmp.locator('.cmp-panel').nth(j).getByLabel('Preset', { exact: true }).inputValue(), keys[j]);
         }
-        assert.equal(await button(cmp, 'Pause together').count(), 1, 'the compare view plays');
-        // Scrolled to the compare section.
-        await waitFor(() => page.evaluate(() => Math.abs(document.getElementById('compare').getBoundingClientRect().top) < 40), 'the scroll to the compare view', 60_000);
-        await button(cmp, 'Pause together').click();
-        const k = num(await cmp.locator('.cmp-panel').first().getByLabel('Step count', { exact: true }).textContent());
-        assert.ok(k > 0, 'the panels stepped while playing together');
+        assert.equal(await page.locator('#simulation').isVisible(), false, 'the panels take the simulation\'s place');
+        const at = Number(d.tourUntil);
+        const steps = async (j) => num(await cmp.locator('.cmp-panel').nth(j).getByLabel('Step count', { exact: true }).textContent());
+        await waitFor(async () => (await steps(0)) === at && (await steps(1)) === at, `the panels at step ${at}`, 60_000);
         if (keys.join() === 'true-gradient,compatible-critic') {
           const diff = Number(await cmp.getByLabel('Largest theta difference', { exact: true }).getAttribute('data-value'));
           assert.ok(diff <= 1e-9, `true against compatible: ${diff}`);
         }
         continue;
       }
+      assert.equal(await page.locator('#simulation').isVisible(), true, 'the simulation is back for a step of its own');
       if (d.tourPreset) assert.equal(await preset.inputValue(), d.tourPreset);
       if (d.tourCritic) assert.equal(await page.locator('#simulation').getByLabel('Critic', { exact: true }).inputValue(), d.tourCritic);
       if (d.tourBaseline) assert.equal(await page.locator('#simulation').getByLabel('Value baseline', { exact: true }).isChecked(), d.tourBaseline === 'on');
-      if (d.tourPlay === 'true') assert.equal(await button(page.locator('#simulation'), 'Pause').count(), 1, `button ${i + 1} plays`);
+      if (d.tourSpeed) assert.equal(await page.locator('#simulation').getByLabel('Speed', { exact: true }).inputValue(), d.tourSpeed);
+      // It plays, then pauses by itself at the step it names.
+      const sim = page.locator('#simulation');
+      await waitFor(async () => num(await sim.getByLabel('Step count', { exact: true }).textContent()) === Number(d.tourUntil), `step ${d.tourUntil}`, 60_000);
+      await waitFor(async () => (await button(sim, 'Play').count()) === 1, `button ${i + 1} pauses at step ${d.tourUntil}`);
     }
   });
 });
@@ -69,8 +75,8 @@ describe('the address fragment', () => {
       await tabs.waitFor({ state: 'attached' });
       assert.equal(await tabs.getByRole('tab', { selected: true }).count(), 1, 'one level selected');
       assert.equal(await page.locator('section.level:not([hidden])').count(), 1, 'one level shown');
-      const load = page.locator('.tour button[data-tour-preset="incompatible-critic"]').first();
-      await load.click();
+      // Step 2 loads the incompatible critic: Next reaches it (one step is shown at a time).
+      await button(page, 'Next').click();
       assert.match(await page.locator('.tour-status').textContent(), /^Done: /);
       assert.equal(await page.locator('#simulation').getByLabel('Preset', { exact: true }).inputValue(), 'incompatible-critic');
     });

@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 
 import { fullPageShot } from './helpers/browser.mjs';
-import { button, clickSteps, control, pageOpener, readout } from './helpers/page.mjs';
+import { button, clickSteps, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { CORRIDOR, cli, fix, num, pct } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -415,13 +415,17 @@ describe('the simulation page', () => {
     const page = await open();
     const load = page.locator('button[data-tour-preset="incompatible-critic"]').first();
     assert.ok((await load.count()) > 0, 'the article is rendered into dist/ (scripts/build.sh)');
-    await load.click();
+    // Step 2 of the tour (one step is shown at a time: Next reaches it) loads the preset and plays.
+    await button(page, 'Next').click();
     assert.equal(await control(page, 'Preset').inputValue(), 'incompatible-critic');
     assert.equal(await button(page, 'Pause').count(), 1, 'the tour step starts playback');
-    const k0 = await waitForStep(page, (k) => k >= 2);
-    await page.locator('button[data-tour-critic="compatible"]').first().click();
-    await waitForStep(page, (k) => k >= k0 + 3);
-    await button(page, 'Pause').click();
+    await waitForStep(page, (k) => k >= 2);
+    // Step 3 runs it to step 50, switches the critic there and plays on.
+    await button(page, 'Next').click();
+    await waitForStep(page, (k) => k >= 53);
+    // ... and pauses by itself at step 80, as its text says.
+    await waitForStep(page, (k) => k === 80);
+    await waitFor(async () => (await button(page, 'Play').count()) === 1, 'the tour step to pause at step 80');
     assert.equal(await control(page, 'Critic').inputValue(), 'compatible');
     assert.equal(await readout(page, 'Alignment'), '1.00');
     assert.match(await logText(page), /Critic: incompatible \u2192 compatible/);

@@ -81,7 +81,8 @@ export function createInspector() {
     ),
     h('tbody', null, rows.map((r) => r.tr)),
   );
-  const scroller = h('div', { class: 'pg-moves-scroll' }, table);
+  // A narrow column scrolls the table sideways: the keyboard can reach the scroller too.
+  const scroller = h('div', { class: 'pg-moves-scroll', tabindex: 0, role: 'region', 'aria-label': 'Moves of the inspected cell' }, table);
   const fwNote = h('p', { class: 'pg-note pg-fw-note' }, 'f_w is the critic\u2019s estimate of A (centred, as the step uses it); A and f_w share one bar scale.');
   const gNote = h('p', { class: 'pg-note pg-g-note' });
   // Which moves share a feature of the critic at this cell: the same colour, the same feature.
