@@ -356,7 +356,8 @@ describe('screenshots of the instruments', () => {
           assert.equal(await stepCount(page), 6);
           const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
           assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
-          await page.locator('.pg-main').screenshot({ path: `${ARTIFACTS}instruments-${preset}-${width}x${height}-${colorScheme}.png` });
+          // The widget, not .pg-main: on a phone the page orders the main area's parts itself (lab.css).
+          await page.locator('#simulation .pg').screenshot({ path: `${ARTIFACTS}instruments-${preset}-${width}x${height}-${colorScheme}.png` });
           await session.context.close();
           assert.deepEqual(session.problems, []);
           session = null;

@@ -236,7 +236,10 @@ for (const [width, height] of [
       await page.locator('.pg-curve-svg .pg-band[visibility="visible"]').waitFor({ timeout: 60_000 });
       // The two histograms side by side at desktop width, one above the other on a phone.
       const boxes = await page.locator('.pg-hist').evaluateAll((fs) => fs.map((f) => f.getBoundingClientRect().toJSON()));
-      if (width >= 1000) assert.ok(Math.abs(boxes[0].top - boxes[1].top) < 1 && boxes[1].left > boxes[0].right - 1, 'side by side');
+      // Side by side where the panel has room for two (two of 230 px and the 14 px gap, as
+      // pglab.css's .pg-hists asks; on the page the tour takes a column at desktop width).
+      const room = await page.locator('.pg-hists').evaluate((el) => el.clientWidth);
+      if (room >= 2 * 230 + 14) assert.ok(Math.abs(boxes[0].top - boxes[1].top) < 1 && boxes[1].left > boxes[0].right - 1, 'side by side');
       else assert.ok(boxes[1].top >= boxes[0].bottom - 1, 'stacked');
       // Nothing overflows the panel.
       const over = await panel.evaluate((el) => el.scrollWidth - el.clientWidth);

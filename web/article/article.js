@@ -222,26 +222,25 @@ export function enhanceTour(tour) {
   const steps = [...tour.querySelectorAll('.tour-steps > .tour-step')];
   if (steps.length < 2) return null;
   const run = (i) => steps[i].querySelector(TOUR_SELECTOR)?.click();
-  const back = document.createElement('button');
-  back.type = 'button';
-  back.className = 'tour-back';
-  back.textContent = 'Back';
-  const next = document.createElement('button');
-  next.type = 'button';
-  next.className = 'tour-next';
-  next.textContent = 'Next';
-  const where = document.createElement('span');
-  where.className = 'tour-where';
-  const leave = document.createElement('button');
-  leave.type = 'button';
-  leave.className = 'tour-leave';
-  leave.textContent = 'Leave the tour';
-  const bar = document.createElement('div');
-  bar.className = 'tour-nav';
-  bar.setAttribute('role', 'group');
-  bar.setAttribute('aria-label', 'Tour steps');
-  bar.append(back, where, next, leave);
-  tour.querySelector('.tour-steps').before(bar);
+  // The bar is in the page's markup (tour.html), so wiring it moves nothing; a page without
+  // it gets one.
+  let bar = tour.querySelector('.tour-nav');
+  if (!bar) {
+    bar = document.createElement('div');
+    bar.className = 'tour-nav';
+    bar.setAttribute('role', 'group');
+    bar.setAttribute('aria-label', 'Tour steps');
+    for (const [cls, text] of [['tour-back', 'Back'], ['tour-where', ''], ['tour-next', 'Next'], ['tour-leave', 'Leave the tour']]) {
+      const el = document.createElement(cls === 'tour-where' ? 'span' : 'button');
+      if (el.tagName === 'BUTTON') el.type = 'button';
+      el.className = cls;
+      el.textContent = text;
+      bar.append(el);
+    }
+    tour.querySelector('.tour-steps').before(bar);
+  }
+  const [back, where, next, leave] = ['.tour-back', '.tour-where', '.tour-next', '.tour-leave'].map((sel) => bar.querySelector(sel));
+  steps.forEach((step, j) => { step.dataset.step = String(j + 1); });
   tour.classList.add('is-enhanced');
 
   let current = 0;
