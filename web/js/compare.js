@@ -1,23 +1,44 @@
 // The side-by-side view: two to four simulations, each a minimal widget with its own preset
-// and transport, plus shared "Step together" / "Play together" controls and a live readout
+// and its Critic, Baseline and Policy features, stepped in lockstep by one clock ("Step
+// together", "Play together"; a panel's own Play button is that clock too, and shows it), on
+// one overlaid return chart and one alignment chart (compare-chart.js), with a live readout
 // of the largest difference between the panels' thetas (Theorem 2 made visible: the true
 // gradient and a compatible critic stay at rounding level for thousands of steps). Thetas
 // compare only when the panels are at one step and have the same number of parameters.
+//
+// The panels stay in step: a new run in one panel (its preset, its features) starts every
+// panel afresh at step 0, from its setup. A panel's setup is its preset and the settings that
+// depart from it; the setups are the `compare` part of the page's permalink (`setupsLink`,
+// `readSetups`), and each is rebuilt through the core's own link codec, which judges it as it
+// judges any link. While the panels play the page's own simulation pauses (`onPlay`), and
+// when the view is scrolled out of sight they stand still until it is back.
 
 import { createAnimator } from './animation.js';
+import { createOverlay } from './compare-chart.js';
 import { h, setAttr, setText } from './dom.js';
 import { loadCore } from './model.js';
+import { FRAME_MS } from './pacing.js';
 import { SimulationWidget } from './widget.js';
 
 export const MIN_PANELS = 2;
 export const MAX_PANELS = 4;
 /** Steps per second while playing together (pacing only). */
 const TOGETHER_RATE = 30;
+/** The settings each panel shows (the knob table's names; one it lacks is left out). */
+const PANEL_KNOBS = ['critic', 'baseline', 'features'];
+/** The permalink key of the setups. */
+export const LINK_KEY = 'compare';
+/** Frame times kept for `stats()`. */
+const STATS_KEEP = 600;
 
-/** Load the core (once per page) and mount a compare view into `container`. */
-export async function mountCompare(container, { presets = ['true-gradient', 'compatible-critic'] } = {}) {
+/**
+ * Load the core (once per page) and mount a compare view into `container`. `setups` (from
+ * `readSetups`, with its `notices`) wins over `presets` (preset names); `onPlay()` runs when the panels start to
+ * play, `onChange()` when the setups may have changed (the page rewrites its address).
+ */
+export async function mountCompare(container, { presets = ['true-gradient', 'compatible-critic'], setups = null, notices = [], onPlay = null, onChange = null } = {}) {
   const core = await loadCore();
-  return new CompareView(container, core, presets);
+  return new CompareView(container, core, { setups: setups ?? presets.map((preset) => ({ preset, knobs: [] })), notices, onPlay, onChange });
 }
 
 /** `x` for the difference readout: 0, 3.6e-15, 0.0123. */
@@ -27,41 +48,168 @@ export function diffText(x) {
   return x < 1e-3 ? x.toExponential(1).replace('-', '\u2212') : x.toPrecision(3);
 }
 
+/** A knob's value as link text: on/off for a switch, the number or choice as it is. */
+function valueText(knob, v) {
+  if (knob.kind === 'switch') return v ? 'on' : 'off';
+  return String(v);
+}
+
+/**
+ * The setup of a run in `view` (a snapshot): `{preset, knobs: [[key, text], ...]}`, its
+ * preset and, by their link keys, the settings that depart from the preset's (all of them
+ * that differ from the defaults for a run of its own is not a panel's: panels start from
+ * presets). A world of its own has no name to write and is left out.
+ */
+export function setupOf(core, view) {
+  const p = view.preset ? core.preset(view.preset) : null;
+  const knobs = [];
+  for (const knob of core.knobs) {
+    const now = knob.live === false ? view[knob.name] : view.settings[knob.name];
+    if (now === undefined || now === null) continue;
+    const base = !p ? undefined : knob.live === false ? p[knob.name] : p.settings[knob.name];
+    if (now === base) continue;
+    if (knob.name === 'world' && typeof now === 'string' && now.startsWith('{')) continue;
+    knobs.push([knob.key, valueText(knob, now)]);
+  }
+  return { preset: view.preset ?? '', knobs };
+}
+
+/** A setup as a permalink query for the core's codec: `preset=...&critic=...` (step 0). */
+export function setupQuery(setup) {
+  const parts = setup.preset ? [`preset=${encodeURIComponent(setup.preset)}`] : [];
+  for (const [k, v] of setup.knobs) parts.push(`${encodeURIComponent(k)}=${encodeURIComponent(v)}`);
+  return parts.join('&');
+}
+
+// In the link a setup is `PRESET~KEY:VALUE~KEY:VALUE`, the panels joined by commas:
+// compare=true-gradient,compatible-critic~critic:incompatible. Each part is percent-encoded,
+// and so are the separators inside one (encodeURIComponent leaves `~` alone: it is escaped
+// by hand).
+const part = (x) => encodeURIComponent(x).replace(/~/g, '%7E');
+
+/** The `compare=...` part of a permalink for these setups. */
+export function setupsLink(setups) {
+  return `${LINK_KEY}=${setups.map((st) => [part(st.preset), ...st.knobs.map(([k, v]) => `${part(k)}:${part(v)}`)].join('~')).join(',')}`;
+}
+
+/**
+ * The setups a query's `compare` part names (`search` with or without its `?`), or null when
+ * it has none. What is not well formed is named in `notices`; the core judges the values.
+ */
+export function readSetups(search) {
+  const raw = search
+    .replace(/^\?/, '')
+    .split('&')
+    .find((p) => p.startsWith(`${LINK_KEY}=`));
+  if (raw === undefined) return null;
+  const notices = [];
+  const decode = (x) => {
+    try {
+      return decodeURIComponent(x);
+    } catch {
+      notices.push(`ignored ${x.slice(0, 40)}: it is not valid percent-encoding`);
+      return null;
+    }
+  };
+  const setups = [];
+  for (const token of raw.slice(LINK_KEY.length + 1).split(',').filter(Boolean)) {
+    const [head, ...rest] = token.split('~');
+    const preset = decode(head);
+    if (preset === null) continue;
+    const knobs = [];
+    for (const item of rest) {
+      const at = item.indexOf(':');
+      const k = at < 0 ? null : decode(item.slice(0, at));
+      const v = at < 0 ? null : decode(item.slice(at + 1));
+      if (k === null || v === null) {
+        if (at < 0) notices.push(`ignored ${item.slice(0, 40)}: a panel's setting is KEY:VALUE`);
+        continue;
+      }
+      knobs.push([k, v]);
+    }
+    setups.push({ preset, knobs });
+  }
+  if (setups.length > MAX_PANELS) notices.push(`the link names ${setups.length} panels; the first ${MAX_PANELS} are shown`);
+  return { setups: setups.slice(0, MAX_PANELS), notices };
+}
+
 export class CompareView {
-  constructor(container, core, presets) {
+  constructor(container, core, { setups, notices = [], onPlay = null, onChange = null }) {
     this.core = core;
     this.panels = [];
     this.playing = false;
     this.carry = 0;
-    this.pendingDiff = 0;
+    this.pending = 0;
+    this.onPlay = onPlay;
+    this.onChangeFn = onChange;
+    this.restarting = false;
+    this.frameTimes = [];
+    /** Elements of the view in sight (the charts, the panels): none, and Play stands still. */
+    this.seen = new Set();
 
     this.stepBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.stepTogether(1) }, 'Step together');
     this.playBtn = h('button', { type: 'button', class: 'pg-btn pg-primary', onclick: () => (this.playing ? this.pause() : this.play()) }, 'Play together');
     this.resetBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.resetAll() }, 'Reset all');
-    this.addBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.add(this.nextPreset()) }, 'Add panel');
+    this.addBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.add({ preset: this.nextPreset(), knobs: [] }) }, 'Add panel');
     this.diff = h('output', { 'aria-label': 'Largest theta difference', 'aria-live': 'off' }, '\u2014');
     this.diffSub = h('span', { class: 'cmp-diff-sub' });
     this.diffBox = h('div', { class: 'cmp-diff' }, h('span', { class: 'cmp-diff-k', 'aria-hidden': 'true' }, 'Largest \u03b8 difference'), this.diff, this.diffSub);
+    this.notice = h('p', { class: 'pg-notice cmp-notice', role: 'status', hidden: true });
+    this.chart = createOverlay();
     this.grid = h('div', { class: 'cmp-panels' });
     this.root = h(
       'div',
       { class: 'cmp' },
       h('div', { class: 'cmp-bar', role: 'group', 'aria-label': 'Compare controls' }, this.stepBtn, this.playBtn, this.resetBtn, this.addBtn, this.diffBox),
+      this.notice,
+      this.chart.el,
       this.grid,
     );
     container.replaceChildren(this.root);
     this.animator = createAnimator((dt) => this.tick(dt));
-    this.setPresets(presets);
+    this.watch =
+      typeof IntersectionObserver === 'function'
+        ? new IntersectionObserver((entries) => {
+            for (const e of entries) {
+              if (e.isIntersecting) this.seen.add(e.target);
+              else this.seen.delete(e.target);
+            }
+            this.root.dataset.offscreen = String(!this.inView);
+            if (this.inView && this.playing) {
+              this.carry = 0;
+              this.animator.start();
+            }
+          })
+        : null;
+    this.watch?.observe(this.chart.el);
+    this.setSetups(setups, notices);
+  }
+
+  /** True while some part of the view is on screen (always, without an observer). */
+  get inView() {
+    return !this.watch || this.seen.size > 0;
   }
 
   /** Replace every panel with one per preset key (2 to 4), all at step 0. */
   setPresets(keys) {
+    this.setSetups(keys.map((preset) => ({ preset, knobs: [] })));
+  }
+
+  /**
+   * Replace every panel with one per setup (2 to 4, more are dropped, fewer are made up with
+   * presets not shown yet), all at step 0. What the core's codec could not use is shown.
+   */
+  setSetups(setups, notices = []) {
     this.pause();
-    for (const p of this.panels.splice(0)) p.widget.destroy();
+    for (const p of this.panels.splice(0)) this.drop(p);
     this.grid.replaceChildren();
-    for (const k of keys.slice(0, MAX_PANELS)) this.add(k);
-    while (this.panels.length < MIN_PANELS) this.add(this.nextPreset());
+    const told = [...notices];
+    for (const st of setups.slice(0, MAX_PANELS)) told.push(...this.add(st).notices.map((n) => `panel ${this.panels.length}: ${n}`));
+    while (this.panels.length < MIN_PANELS) this.add({ preset: this.nextPreset(), knobs: [] });
+    setText(this.notice, told.length ? `Some of the side-by-side link was not used: ${told.join('; ')}.` : '');
+    this.notice.hidden = told.length === 0;
     this.update();
+    this.changed();
   }
 
   nextPreset() {
@@ -69,19 +217,40 @@ export class CompareView {
     return names.find((n) => !this.panels.some((p) => p.widget.preset === n)) ?? names[0];
   }
 
-  add(preset) {
-    if (this.panels.length >= MAX_PANELS) return;
+  /** A panel for `setup`; `{panel, notices}` (a preset it could not show). */
+  add(setup) {
+    if (this.panels.length >= MAX_PANELS) return { panel: null, notices: [] };
+    // Panels start from presets: a name the core does not know gives way to one not shown yet.
+    const own = [];
+    if (!this.core.preset(setup.preset)) {
+      const instead = this.nextPreset();
+      own.push(`${setup.preset ? `\u201c${setup.preset.slice(0, 40)}\u201d is not a preset` : 'no preset named'}, so it shows \u201c${this.core.preset(instead).title}\u201d`);
+      setup = { ...setup, preset: instead };
+    }
     const title = h('h3', null);
     const remove = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.remove(panel) });
     const host = h('div');
-    const el = h('section', { class: 'cmp-panel' }, h('div', { class: 'cmp-panel-head' }, title, remove), host);
+    const el = h('section', { class: 'cmp-panel' }, h('div', { class: 'cmp-panel-head' }, h('span', { class: 'cmp-swatch', 'aria-hidden': 'true' }), title, remove), host);
     this.grid.append(el);
-    const widget = new SimulationWidget(host, this.core, { preset, controls: 'minimal', presetMenu: true });
-    const panel = { el, title, remove, widget };
-    widget.onChange(() => this.scheduleUpdate());
+    const widget = new SimulationWidget(host, this.core, {
+      controls: 'minimal',
+      presetMenu: true,
+      knobs: PANEL_KNOBS.filter((n) => this.core.knob(n)),
+      // One clock for all: a panel's Play is Play together, and says so.
+      transport: { playing: () => this.playing, play: () => this.play(), pause: () => this.pause() },
+      pauseOffscreen: false,
+      query: setupQuery(setup),
+      preset: setup.preset,
+      noticeLead: 'Some of this panel\u2019s setup was not used, so those settings keep their defaults',
+    });
+    const panel = { el, title, remove, widget, generation: widget.model.generation };
+    widget.onChange(() => this.panelChanged(panel));
     this.panels.push(panel);
+    this.watch?.observe(el);
     this.update();
-    return panel;
+    this.changed();
+    // What the codec did not use is the panel's own notice; a preset given up is said here.
+    return { panel, notices: own };
   }
 
   remove(panel) {
@@ -89,9 +258,59 @@ export class CompareView {
     const i = this.panels.indexOf(panel);
     if (i < 0) return;
     this.panels.splice(i, 1);
+    this.drop(panel);
+    this.update();
+    this.changed();
+  }
+
+  drop(panel) {
+    this.watch?.unobserve(panel.el);
+    this.seen.delete(panel.el);
     panel.widget.destroy();
     panel.el.remove();
+  }
+
+  /**
+   * A panel's run changed. A new run in it (a preset, its features: a new handle at step 0)
+   * starts every other panel afresh too, so all stand at step 0 together.
+   */
+  panelChanged(panel) {
+    if (!this.restarting && panel.widget.model.generation !== panel.generation) {
+      panel.generation = panel.widget.model.generation;
+      this.restartAll([panel]);
+    }
+    this.scheduleUpdate();
+  }
+
+  /** Every panel but those in `keep` afresh from its setup, at step 0. */
+  restartAll(keep = []) {
+    this.restarting = true;
+    try {
+      for (const p of this.panels) {
+        if (keep.includes(p) || !p.widget.lastView) continue;
+        p.widget.restart(setupQuery(setupOf(this.core, p.widget.lastView)));
+        p.generation = p.widget.model.generation;
+      }
+    } finally {
+      this.restarting = false;
+    }
     this.update();
+    this.changed();
+  }
+
+  /** The panels' setups, in order. */
+  setups() {
+    return this.panels.filter((p) => p.widget.lastView).map((p) => setupOf(this.core, p.widget.lastView));
+  }
+
+  /** The `compare=...` part of the page's permalink. */
+  link() {
+    return setupsLink(this.setups());
+  }
+
+  /** Tell the page the setups may have changed (it rewrites its address). */
+  changed() {
+    this.onChangeFn?.();
   }
 
   /**
@@ -100,9 +319,9 @@ export class CompareView {
    */
   stepTogether(n) {
     const all = Promise.all(this.panels.map((p) => p.widget.advance(n)));
-    this.update();
+    this.scheduleUpdate();
     return all.then((results) => {
-      this.update();
+      this.scheduleUpdate();
       return results;
     });
   }
@@ -112,28 +331,41 @@ export class CompareView {
     return this.panels.some((p) => p.widget.stepping);
   }
 
+  /** Every panel afresh from its setup at step 0 (the setups stay as they are). */
   resetAll() {
-    for (const p of this.panels) p.widget.dispatch({ type: 'reset' });
-    this.update();
+    this.restartAll();
   }
 
   play() {
-    // The panels' own loops stop, so one clock steps them all in lockstep.
-    for (const p of this.panels) if (p.widget.state.playing) p.widget.pause();
+    if (this.playing) return;
     this.playing = true;
     this.carry = 0;
     this.animator.start();
-    this.update();
+    this.onPlay?.();
+    this.showPlaying();
   }
 
   pause() {
     this.playing = false;
     this.animator.pause();
-    this.update();
+    this.showPlaying();
+  }
+
+  /** The shared play state on the bar's button and every panel's own. */
+  showPlaying() {
+    setText(this.playBtn, this.playing ? 'Pause together' : 'Play together');
+    setAttr(this.playBtn, 'data-playing', this.playing);
+    for (const p of this.panels) p.widget.render();
   }
 
   tick(dt) {
     if (!this.playing) return false;
+    // Out of sight: stand still (the observer starts the clock again).
+    if (!this.inView) {
+      this.carry = 0;
+      return false;
+    }
+    const t0 = performance.now();
     this.carry += (TOGETHER_RATE * dt) / 1000;
     // Lockstep: no new steps while a panel is still taking the last ones.
     if (this.stepping) {
@@ -142,14 +374,24 @@ export class CompareView {
     }
     const n = Math.min(Math.floor(this.carry), Math.ceil(TOGETHER_RATE / 10));
     this.carry = Math.min(this.carry - n, 1);
-    if (n > 0) this.stepTogether(n);
+    if (n > 0) {
+      this.stepTogether(n);
+      this.update();
+      this.frameTimes.push(performance.now() - t0);
+      if (this.frameTimes.length > STATS_KEEP) this.frameTimes.shift();
+    }
     return this.playing;
   }
 
+  /** The work of the frames that stepped while playing together (ms, newest last). */
+  stats() {
+    return { frameMs: this.frameTimes.slice(), budgetMs: FRAME_MS };
+  }
+
   scheduleUpdate() {
-    if (this.pendingDiff) return;
-    this.pendingDiff = requestAnimationFrame(() => {
-      this.pendingDiff = 0;
+    if (this.pending) return;
+    this.pending = requestAnimationFrame(() => {
+      this.pending = 0;
       this.update();
     });
   }
@@ -185,14 +427,20 @@ export class CompareView {
 
   update() {
     const n = this.panels.length;
+    const series = [];
     this.panels.forEach((p, i) => {
       const t = this.core.preset(p.widget.preset)?.title ?? 'a run of its own';
       setText(p.title, `Panel ${i + 1}`);
       setAttr(p.el, 'aria-label', `Panel ${i + 1}: ${t}`);
+      setAttr(p.el, 'data-panel', i + 1);
+      p.el.className = `cmp-panel cmp-c${i + 1}`;
       setText(p.remove, 'Remove');
       setAttr(p.remove, 'aria-label', `Remove panel ${i + 1}`);
       p.remove.disabled = n <= MIN_PANELS;
+      const v = p.widget.lastView;
+      if (v) series.push(seriesOf(v, i + 1, t));
     });
+    this.chart.update(series);
     this.addBtn.disabled = n >= MAX_PANELS;
     setText(this.playBtn, this.playing ? 'Pause together' : 'Play together');
     setAttr(this.playBtn, 'data-playing', this.playing);
@@ -201,7 +449,7 @@ export class CompareView {
       setText(this.diff, diffText(c.value));
       setAttr(this.diff, 'data-value', String(c.value));
       setAttr(this.diffBox, 'data-state', 'comparable');
-      setText(this.diffSub, c.pair ? `panels ${c.pair[0]} and ${c.pair[1]} at step ${c.steps[0]}; largest |\u03b8| ${c.scale === 0 ? "0" : c.scale.toPrecision(3)}` : '');
+      setText(this.diffSub, c.pair ? `panels ${c.pair[0]} and ${c.pair[1]} at step ${c.steps[0]}; largest |\u03b8| ${c.scale === 0 ? '0' : c.scale.toPrecision(3)}` : '');
     } else {
       setText(this.diff, 'not comparable');
       setAttr(this.diff, 'data-value', '');
@@ -212,8 +460,37 @@ export class CompareView {
 
   destroy() {
     this.pause();
-    if (this.pendingDiff) cancelAnimationFrame(this.pendingDiff);
+    this.watch?.disconnect();
+    if (this.pending) cancelAnimationFrame(this.pending);
     for (const p of this.panels.splice(0)) p.widget.destroy();
+    this.chart.destroy();
     this.root.remove();
   }
+}
+
+/**
+ * A panel's series for the charts: the run's kept steps with J and the alignment there, and
+ * its current state as the newest point (J after the last step; no step from it yet), as the
+ * panel's own curve draws them. While its timeline shows an earlier step, still the whole run.
+ */
+function seriesOf(view, panel, label) {
+  const hist = view.history;
+  const steps = [];
+  const returns = [];
+  const alignments = [];
+  for (let i = 0; i < hist.steps.length; i++) {
+    if (!Number.isFinite(hist.returns[i])) continue;
+    steps.push(hist.steps[i]);
+    returns.push(hist.returns[i]);
+    alignments.push(typeof hist.alignments[i] === 'number' ? hist.alignments[i] : null);
+  }
+  const past = view.viewing !== null && view.viewing !== undefined;
+  const end = past ? view.runStep : view.step;
+  const endRet = past ? view.runRet : view.ret;
+  if (end > 0 && (!steps.length || steps[steps.length - 1] < end) && Number.isFinite(endRet)) {
+    steps.push(end);
+    returns.push(endRet);
+    alignments.push(null);
+  }
+  return { panel, label, steps, returns, alignments, optimal: view.optimal };
 }

@@ -16,13 +16,35 @@ const URL_EVERY_MS = 500;
 const still = () => matchMedia('(prefers-reduced-motion: reduce)').matches;
 const scrollTo = (el) => el.scrollIntoView({ behavior: still() ? 'auto' : 'smooth', block: 'start' });
 
-// The compare view loads only when opened, so the first grid never waits for it.
+// The compare view loads only when opened (or named by the link), so the first grid never
+// waits for it. Its setups are the `compare` part of the permalink; while its panels play,
+// the page's simulation pauses, and the other way round.
 let compare = null;
-function openCompare(presets) {
+let compareView = null;
+let mainWidget = null;
+let addressChanged = () => {};
+/** Does the query name a side-by-side setup? (compare.js reads it.) */
+const COMPARE_IN_LINK = /(?:^\?|&)compare=/;
+function openCompare(presets, read = null) {
   if (!compare) {
     if (compareOpens) compareOpens.hidden = true;
     compareHost.hidden = false;
-    compare = import('./compare.js').then((m) => m.mountCompare(compareHost, presets ? { presets } : {}));
+    const options = {
+      ...(presets ? { presets } : {}),
+      ...(read ? { setups: read.setups, notices: read.notices } : {}),
+      onPlay: () => {
+        if (mainWidget?.state.playing) mainWidget.pause();
+      },
+      onChange: () => addressChanged(),
+    };
+    compare = import('./compare.js').then((m) => m.mountCompare(compareHost, options));
+    compare.then(
+      (view) => {
+        compareView = view;
+        addressChanged();
+      },
+      () => {},
+    );
     compare.catch((e) => {
       compareHost.textContent = `The side-by-side view could not start: ${e instanceof Error ? e.message : e}`;
       compareHost.classList.add('pg-failed');
@@ -45,7 +67,7 @@ for (const button of document.querySelectorAll('[data-compare-open]')) {
  * a replay runs (the address is the link being replayed), and not past the length a link may
  * have: then the address stops following, and the widget says so and offers the run as a file.
  */
-function keepAddress(widget) {
+function keepAddress(widget, extra) {
   let last = 0;
   let timer = 0;
   let written = location.search.slice(1);
@@ -62,14 +84,18 @@ function keepAddress(widget) {
     }
     if (stopped) widget.controls.shareNote('');
     stopped = false;
-    if (link.query === written) return;
-    written = link.query;
-    history.replaceState(history.state, '', `${location.pathname}?${link.query}${location.hash}`);
+    const more = extra();
+    const query = more ? `${link.query}&${more}` : link.query;
+    if (query === written) return;
+    written = query;
+    history.replaceState(history.state, '', `${location.pathname}?${query}${location.hash}`);
   };
-  widget.onChange(() => {
+  const schedule = () => {
     if (timer) return;
     timer = setTimeout(write, Math.max(0, URL_EVERY_MS - (performance.now() - last)));
-  });
+  };
+  widget.onChange(schedule);
+  return schedule;
 }
 
 /** Apply one tour step; false when it asks for something this page lacks. */
@@ -144,17 +170,34 @@ const afterFirstGrid = layOutArticle();
 mountSimulation(host, {
   preset: host.dataset.preset || 'true-gradient',
   query: location.search,
+  knownKeys: ['compare'],
+  linkExtra: () => compareView?.link() ?? '',
   copyLink: true,
   spread: true,
 })
   .then((widget) => {
+    mainWidget = widget;
     // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
     // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
     if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget, compare: () => compare });
     afterFirstGrid();
-    keepAddress(widget);
-    // A shared link is about the simulation: show it (unless the link points elsewhere).
-    if (widget.fromLink && !location.hash) section.scrollIntoView({ block: 'start' });
+    addressChanged = keepAddress(widget, () => compareView?.link() ?? '');
+    // Play here pauses the panels (one thing plays at a time).
+    widget.onChange(() => {
+      if (widget.state.playing && compareView?.playing) compareView.pause();
+    });
+    // A link with a side-by-side setup opens the view with those panels, and shows it.
+    if (COMPARE_IN_LINK.test(location.search)) {
+      import('./compare.js').then((m) => {
+        const read = m.readSetups(location.search);
+        openCompare(undefined, read).then(() => {
+          if (!location.hash) compareSection.scrollIntoView({ block: 'start' });
+        });
+      });
+    } else if (widget.fromLink && !location.hash) {
+      // A shared link is about the simulation: show it (unless the link points elsewhere).
+      section.scrollIntoView({ block: 'start' });
+    }
     document.addEventListener('pglab-tour', (e) => {
       if (e.detail && runTour(widget, e.detail)) e.preventDefault();
     });

@@ -80,8 +80,13 @@ export class SimulationWidget {
    * sentence before those notices), `speed`, `controls` ("full" or "minimal"), `presetMenu`
    * (show the Preset menu even when minimal), `copyLink` (a "Copy link" button, with
    * "Download run" for a run too long for a link and "Open run" for a file; `linkBase` is
-   * the address the link starts with, by default this page's), `source` (what the query
-   * is called in the replay's messages: "the link" by default).
+   * the address the link starts with, by default this page's; `linkExtra()` more of the
+   * query to append, e.g. the page's side-by-side setup), `source` (what the query is called
+   * in the replay's messages: "the link" by default), `knobs` (with minimal controls, the few
+   * settings to show anyway), `transport` (`{playing(), play(), pause()}`: Play, Pause and
+   * Space drive someone else's clock, the compare view's, and the Play button shows its
+   * state) and `pauseOffscreen` (true by default: Play takes no steps while the widget is
+   * scrolled out of view, and goes on when it is back).
    */
   constructor(container, core, options = {}) {
     this.container = container;
@@ -113,7 +118,10 @@ export class SimulationWidget {
       minimal,
       presetMenu: options.presetMenu ?? !minimal,
       copyLink: Boolean(options.copyLink),
+      knobs: options.knobs ?? [],
     });
+    this.transport = options.transport ?? null;
+    this.linkExtra = options.linkExtra ?? null;
     this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
     this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m), onSeek: minimal ? null : (k) => send({ type: 'seek', value: k }) });
     this.timeline = createTimeline({
@@ -221,6 +229,23 @@ export class SimulationWidget {
 
     this.animator = createAnimator((dt) => this.tick(dt));
     this.replayAnimator = createAnimator(() => this.replayTick());
+    // Out of view, Play stands still (the button still says Pause): nobody watches the steps,
+    // and the page's other work gets the frames. Steps asked for (Step, a link) go on.
+    this.inView = true;
+    this.viewWatch =
+      options.pauseOffscreen !== false && typeof IntersectionObserver === 'function'
+        ? new IntersectionObserver((entries) => {
+            const seen = entries[entries.length - 1].isIntersecting;
+            if (seen === this.inView) return;
+            this.inView = seen;
+            this.root.dataset.offscreen = String(!seen);
+            if (seen && this.state.playing) {
+              this.stepCarry = 0;
+              this.animator.start();
+            }
+          })
+        : null;
+    this.viewWatch?.observe(this.root);
     const link = options.query ? core.readLink(options.query, options.knownKeys ?? [], PAGE_REPLAY_CAP) : null;
     /** True when the run was rebuilt from a permalink query. */
     this.fromLink = Boolean(link?.recipe);
@@ -233,6 +258,24 @@ export class SimulationWidget {
       performance.mark('pglab:first-grid');
       requestAnimationFrame(() => requestAnimationFrame(() => performance.mark('pglab:first-grid-painted')));
     }
+  }
+
+  /**
+   * Start afresh from a permalink query (the compare view's panel setups): a new run at the
+   * step the query names (0 when none), replayed as a link is. Returns `{error, notices}`:
+   * what the core's codec could not use, and why nothing was loaded (then the run stays).
+   */
+  restart(query) {
+    if (this.destroyed) return { error: 'this simulation was removed', notices: [] };
+    const link = this.core.readLink(query, [], PAGE_REPLAY_CAP);
+    if (!link.recipe) return { error: 'the setup names no run', notices: link.notices };
+    this.endReplay();
+    const error = this.beginReplay(link.recipe);
+    if (error) this.fail(error);
+    else this.clearStatus();
+    this.render();
+    for (const fn of this.listeners) fn(this.state);
+    return { error, notices: link.notices };
   }
 
   /** Subscribe to changes (`fn(state)`), e.g. to write a permalink. Returns unsubscribe. */
@@ -433,7 +476,8 @@ export class SimulationWidget {
     const base = new URL(this.linkBase ?? location.href, location.href);
     base.search = '';
     base.hash = '';
-    return `${base.href}?${this.query()}`;
+    const extra = this.linkExtra?.() ?? '';
+    return `${base.href}?${this.query()}${extra ? `&${extra}` : ''}`;
   }
 
   /**
@@ -620,13 +664,22 @@ export class SimulationWidget {
         this.loadPreset(v);
         break;
       case 'toggle':
+        if (this.transport) return this.apply({ type: this.transport.playing() ? 'pause' : 'play' });
         return this.apply({ type: st.playing ? 'pause' : 'play' });
       case 'play':
+        if (this.transport) {
+          this.transport.play();
+          break;
+        }
         st.playing = true;
         this.stepCarry = 0;
         this.animator.start();
         break;
       case 'pause':
+        if (this.transport) {
+          this.transport.pause();
+          break;
+        }
         st.playing = false;
         this.controls.paced('');
         // Play's own step under way goes with it; steps asked for by Step go on.
@@ -836,7 +889,12 @@ export class SimulationWidget {
     const st = this.state;
     let playWant = 0;
     let rate = Infinity;
-    if (st.playing) {
+    if (st.playing && !this.inView) {
+      // Scrolled away: no steps for Play (the observer starts the loop again).
+      this.stepCarry = 0;
+      if (!this.stepping) return false;
+    }
+    if (st.playing && this.inView) {
       rate = SPEEDS[st.speed - 1];
       if (rate === Infinity) playWant = Infinity;
       else {
@@ -845,9 +903,9 @@ export class SimulationWidget {
         playWant = Math.min(Math.floor(this.stepCarry), Math.ceil(rate / 10));
       }
     }
-    const fast = st.playing && rate === Infinity && this.owed === 0;
+    const fast = st.playing && this.inView && rate === Infinity && this.owed === 0;
     const forPlay = this.stepFrame(fast ? FULL_SPEED_BUDGET_MS : FRAME_MS, playWant);
-    if (st.playing && rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - forPlay, 1);
+    if (st.playing && this.inView && rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - forPlay, 1);
     const per = this.stepper.pacer.perStep;
     const dear = st.playing && per !== null && per > FRAME_MS;
     this.controls.paced(dear ? `A step takes about ${stepCost(per)} at these settings, longer than a frame: Play spreads each step over several frames.` : '');
@@ -879,7 +937,7 @@ export class SimulationWidget {
     if (!this.model.sim) return;
     const t0 = performance.now();
     const view = this.model.view();
-    this.controls.update(view, this.state);
+    this.controls.update(view, this.transport ? { ...this.state, playing: this.transport.playing() } : this.state);
     this.grid.update(view);
     this.readouts.update(view);
     const mark = this.runMark?.generation === this.model.generation ? this.runMark : null;
@@ -930,6 +988,7 @@ export class SimulationWidget {
     if (this.destroyed) return;
     this.destroyed = true;
     this.animator.destroy();
+    this.viewWatch?.disconnect();
     this.unbindKeys();
     this.settleWaiters('this simulation was removed');
     this.replayAnimator.destroy();

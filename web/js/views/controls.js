@@ -169,7 +169,12 @@ function knobControl(knob, send, { placeholder } = {}) {
   return { knob, el: control, wrap, set, help, helpText };
 }
 
-export function createControls({ core, send, minimal = false, presetMenu = !minimal, copyLink = false }) {
+/**
+ * `knobs`: with `minimal`, the few settings to show anyway (knob names, e.g. the compare
+ * panels' critic, baseline and features, an embed's critic), each a control of its own in a
+ * compact box; without `minimal` every knob is shown and `knobs` is not read.
+ */
+export function createControls({ core, send, minimal = false, presetMenu = !minimal, copyLink = false, knobs: few = [] }) {
   const presetId = uniqueId('pg-f');
   const preset = h(
     'select',
@@ -302,6 +307,19 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       boxes.push(box);
     }
     settings = h('div', { class: 'pg-settings' }, boxes);
+  } else if (few.length) {
+    // The few settings a minimal widget shows: one control each, its help its description.
+    const boxes = [];
+    for (const name of few) {
+      const knob = core.knob(name);
+      if (!knob) continue;
+      const c = knobControl(knob, send);
+      c.box = c.wrap;
+      c.help.classList.add('pg-help-short');
+      knobs.push(c);
+      boxes.push(c.wrap);
+    }
+    settings = h('div', { class: 'pg-settings pg-settings-few' }, boxes);
   }
 
   /** The value of knob `name` in a snapshot (run-level knobs are fields of their own). */

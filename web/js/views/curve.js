@@ -25,7 +25,7 @@ function niceCeil(x) {
   return NICE.find((n) => n * e >= x - 1e-9) * e;
 }
 
-function ticks(lo, hi, approx) {
+export function ticks(lo, hi, approx) {
   const raw = (hi - lo) / approx;
   const e = 10 ** Math.floor(Math.log10(raw));
   const step = [1, 2, 2.5, 5, 10].find((n) => n * e >= raw) * e;
