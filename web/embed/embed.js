@@ -1,18 +1,42 @@
 // embed.html: one simulation, full-bleed, configured by the address (the permalink parameters
-// plus controls=minimal|full). Bad parameters become a notice inside the widget.
+// plus controls=minimal|full). Bad parameters become a notice inside the widget. Above it, the
+// preset's title from the core (with "(modified)" once the run departs from the preset), and
+// with minimal controls the Critic menu too, so a demo can show its repair: the incompatible
+// critic's stall, then the compatible critic's climb.
 
+import { h } from '../js/dom.js';
+import { departs } from '../js/views/controls.js';
 import { mountSimulation } from '../js/widget.js';
 
 const host = document.querySelector('[data-pglab-embed]');
 const q = new URLSearchParams(location.search);
+const full = q.get('controls') === 'full';
+
+const titleText = h('span', { class: 'embed-title-text' });
+const modified = h('span', { class: 'embed-modified', hidden: true }, ' (modified)');
+const title = h('h1', { class: 'embed-title' }, titleText, modified);
+
+/** The title of the run shown: its preset's, as the core names it. */
+function showTitle(widget) {
+  const view = widget.lastView;
+  const p = view?.preset ? widget.core.preset(view.preset) : null;
+  const text = p ? p.title : 'A run of its own';
+  if (titleText.textContent !== text) titleText.textContent = text;
+  const changed = Boolean(p && view && departs(p, view));
+  if (modified.hidden === changed) modified.hidden = !changed;
+}
 
 mountSimulation(host, {
-  controls: q.get('controls') === 'full' ? 'full' : 'minimal',
+  controls: full ? 'full' : 'minimal',
+  knobs: full ? [] : ['critic'],
   query: location.search,
   knownKeys: ['controls'],
   linkBase: new URL('../', import.meta.url).href,
 })
   .then((widget) => {
+    host.before(title);
+    showTitle(widget);
+    widget.onChange(() => showTitle(widget));
     // The tests' handle, as on the main page: only when window.__PGLAB_TEST__ was set first.
     if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget });
   })

@@ -3,7 +3,8 @@
 //   <script type="module" src="https://YOUR-HOST/embed/pglab-sim.js"></script>
 //   <pglab-sim preset="incompatible-critic" controls="minimal"></pglab-sim>
 //
-// Attributes (all optional): preset, controls (minimal | full), steps (take this many steps
+// Attributes (all optional): preset, controls (minimal: Play, Step, Reset and the Critic
+// menu; full: every setting), steps (take this many steps
 // on load, at most 100000, replayed between frames with a progress bar and Stop, and cut
 // short with a message after 5 s of work, as a link is), any setting of the core's knob table by its name (world,
 // features, critic, critic_features, baseline (on | off), alpha, schedule, tau, episodes,
@@ -85,8 +86,11 @@ export class PglabSimElement extends HTMLElement {
       (core) => {
         this.core = core;
         if (ticket !== this.mounting) return null;
+        const full = this.getAttribute('controls')?.trim() === 'full';
         const widget = new SimulationWidget(this.box, core, {
-          controls: this.getAttribute('controls')?.trim() === 'full' ? 'full' : 'minimal',
+          controls: full ? 'full' : 'minimal',
+          // Minimal controls keep the Critic menu: a demo's repair is one choice away.
+          knobs: full ? [] : ['critic'],
           query: queryFrom(this, core),
           source: this.hasAttribute('link') ? 'this element\u2019s link' : 'the run this element describes',
           noticeLead: this.hasAttribute('link')

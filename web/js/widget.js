@@ -185,6 +185,8 @@ export class SimulationWidget {
       this.progress.el,
       this.notice,
       this.controls.bar,
+      // A minimal widget's few settings sit under its toolbar, in reach of Play.
+      minimal ? this.controls.settings : null,
       this.keysList,
       minimal ? null : this.story,
       h(
@@ -203,7 +205,7 @@ export class SimulationWidget {
             minimal ? null : this.timeline.el,
           ),
           this.spread?.el ?? null,
-          this.controls.settings,
+          minimal ? null : this.controls.settings,
         ),
         minimal ? null : this.inspector.el,
         minimal ? null : this.log.el,

@@ -1,0 +1,351 @@
+// Browser tests of issue 9 items 7 and 8: the side-by-side view that compares (one overlaid
+// return chart and one alignment chart, one series per panel; identical runs draw identical
+// paths; each panel's Critic, Baseline and Policy features; a preset change starts every
+// panel at step 0; one clock, shown on every panel's Play; the setups in the permalink; the
+// page's simulation paused while the panels play; Play standing still out of view) and the
+// embeds (the preset's title from the core, the Critic menu of a minimal embed, no sideways
+// scroll at 390 px). Expected numbers come from the native `pglab` command line.
+//
+//   bash scripts/build.sh && node --test --test-concurrency=1 tests/compare.test.mjs
+
+import assert from 'node:assert/strict';
+import { describe, test } from 'node:test';
+
+import { button, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
+import { cli, cliLink, fix, num } from './helpers/reference.mjs';
+import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
+
+const suite = browserSuite();
+const open = pageOpener(suite, { replay: true });
+
+/** Open the side-by-side view from its button; the view's locator and its panels'. */
+async function openCompare(page) {
+  await button(page, 'Open the side-by-side view').click();
+  return compareOf(page);
+}
+
+/** The view already on the page (opened, or named by the link), once both grids are drawn. */
+async function compareOf(page) {
+  const cmp = page.locator('.cmp');
+  await cmp.locator('.cmp-panel .pg-grid').nth(1).waitFor({ timeout: 60_000 });
+  return { cmp, panels: cmp.locator('.cmp-panel') };
+}
+
+const steps = async (scope) => num(await readout(scope, 'Step count'));
+
+/** Every panel's step count. */
+async function allSteps(panels) {
+  const n = await panels.count();
+  const out = [];
+  for (let i = 0; i < n; i++) out.push(await steps(panels.nth(i)));
+  return out;
+}
+
+/** Step together `n` times by the button, then wait until every panel is at `target`. */
+async function stepTogether(cmp, panels, n, target) {
+  for (let i = 0; i < n; i++) await button(cmp, 'Step together').click();
+  await waitFor(async () => (await allSteps(panels)).every((k) => k === target), `every panel at step ${target}`);
+}
+
+/** The return chart's path data, one per series, in panel order. */
+const returnPaths = (cmp) => cmp.locator('.cmp-chart-svg .cmp-series').evaluateAll((ps) => ps.map((p) => ({ panel: p.dataset.panel, d: p.getAttribute('d') })));
+const alignPaths = (cmp) => cmp.locator('.cmp-strip-svg .cmp-align').evaluateAll((ps) => ps.map((p) => ({ panel: p.dataset.panel, d: p.getAttribute('d') })));
+
+/** Let the page draw `n` animation frames (a condition on frames, not on the clock). */
+const frames = (page, n) =>
+  page.evaluate(
+    (count) =>
+      new Promise((resolve) => {
+        let left = count;
+        const next = () => (--left <= 0 ? resolve() : requestAnimationFrame(next));
+        requestAnimationFrame(next);
+      }),
+    n,
+  );
+
+describe('the side-by-side view', () => {
+  test('one chart for all: a series per panel, identical runs draw identical paths, each panel its native run', async () => {
+    const page = await open('/', { handle: true });
+    const { cmp, panels } = await openCompare(page);
+    // Panel 2 to the same preset as panel 1: a new run there starts both at step 0.
+    await stepTogether(cmp, panels, 3, 3);
+    await control(panels.nth(1), 'Preset').selectOption('true-gradient');
+    await waitFor(async () => (await allSteps(panels)).join() === '0,0', 'both panels at step 0 after a preset change');
+    await stepTogether(cmp, panels, 30, 30);
+    let paths = await returnPaths(cmp);
+    assert.deepEqual(paths.map((p) => p.panel), ['1', '2'], 'one series per panel');
+    assert.ok(paths[0].d.length > 100, 'a drawn curve');
+    assert.equal(paths[0].d, paths[1].d, 'identical settings draw identical return paths');
+    const aligns = await alignPaths(cmp);
+    assert.equal(aligns[0].d, aligns[1].d, 'and identical alignment paths');
+    assert.match(await cmp.locator('.cmp-same').textContent(), /^Panels 1 and 2 draw the same return curve/);
+    // The readouts are the native run's.
+    const tg = cli('--preset', 'true-gradient', '--steps', '31');
+    for (let j = 0; j < 2; j++) assert.equal(await readout(panels.nth(j), 'Return'), fix(tg[30].return, 4));
+
+    // A third panel (a new run) starts all three afresh; its series differs.
+    await button(cmp, 'Add panel').click();
+    await waitFor(async () => (await panels.count()) === 3, 'a third panel');
+    await control(panels.nth(2), 'Preset').selectOption('incompatible-critic');
+    await waitFor(async () => (await allSteps(panels)).join() === '0,0,0', 'all three at step 0');
+    await stepTogether(cmp, panels, 20, 20);
+    paths = await returnPaths(cmp);
+    assert.deepEqual(paths.map((p) => p.panel), ['1', '2', '3']);
+    assert.equal(paths[0].d, paths[1].d);
+    assert.notEqual(paths[2].d, paths[0].d, 'the incompatible critic draws its own line');
+    assert.equal(await cmp.locator('.cmp-legend .cmp-key').count(), 3, 'a legend entry per panel');
+    // Each panel's colour differs from the others', and the legend's is the line's.
+    const colours = await cmp.locator('.cmp-chart-svg .cmp-series').evaluateAll((ps) => ps.map((p) => getComputedStyle(p).stroke));
+    assert.equal(new Set(colours).size, 3, `three colours: ${colours}`);
+    const keys = await cmp.locator('.cmp-legend .cmp-swatch').evaluateAll((ss) => ss.map((s) => getComputedStyle(s).backgroundColor));
+    assert.deepEqual(keys, colours);
+    const ic = cli('--preset', 'incompatible-critic', '--steps', '21');
+    assert.equal(await readout(panels.nth(2), 'Return'), fix(ic[20].return, 4));
+
+    // Hover step 7 on the return chart: every panel's J there, and its alignment, as natively.
+    const at = await page.evaluate(async () => {
+      const v = await window.pglab.compare();
+      const svg = document.querySelector('.cmp-chart-svg').getBoundingClientRect();
+      return { x: svg.left + v.chart.xOf(7), y: svg.top + svg.height / 2 };
+    });
+    await page.mouse.move(at.x, at.y);
+    const tip = cmp.locator('.cmp-tip');
+    await waitFor(async () => (await tip.getAttribute('data-step')) === '7', 'the tip at step 7');
+    const rows = await tip.locator('.cmp-tip-row').evaluateAll((rs) => rs.map((r) => ({ panel: r.dataset.panel, j: Number(r.dataset.return), a: Number(r.dataset.alignment), text: r.textContent })));
+    assert.deepEqual(
+      rows.map((r) => [r.panel, r.j, r.a]),
+      [
+        ['1', tg[7].return, tg[7].alignment],
+        ['2', tg[7].return, tg[7].alignment],
+        ['3', ic[7].return, ic[7].alignment],
+      ],
+    );
+    assert.equal(rows[2].text, `Panel 3: J = ${fix(ic[7].return, 4)}, alignment ${fix(ic[7].alignment, 2)}`);
+    // The alignment chart's hover is the same step: linked.
+    const strip = await cmp.locator('.cmp-strip-svg').boundingBox();
+    await page.mouse.move(at.x, strip.y + strip.height / 2);
+    await waitFor(async () => (await tip.getAttribute('data-step')) === '7', 'the same step from the alignment chart');
+  });
+
+  test("each panel's Critic, Baseline and Policy features: the panels are the native runs with those settings", async () => {
+    const page = await open('/');
+    const { cmp, panels } = await openCompare(page);
+    const [a, b] = [panels.nth(0), panels.nth(1)];
+    await control(a, 'Preset').selectOption('reinforce');
+    await waitFor(async () => (await control(a, 'Value baseline').isDisabled()) === false, 'the baseline matters for sampled returns');
+    await control(a, 'Value baseline').uncheck();
+    assert.equal(await control(b, 'Value baseline').isDisabled(), true, 'not for the compatible critic');
+    await control(b, 'Critic').selectOption('natural');
+    await control(b, 'Policy features').selectOption('rowcol');
+    // Features start a new run in panel 2, so both are at step 0 again.
+    await waitFor(async () => (await allSteps(panels)).join() === '0,0', 'both at step 0');
+    await stepTogether(cmp, panels, 12, 12);
+    const ra = cli('--preset', 'reinforce', '--baseline', 'off', '--steps', '13');
+    const rb = cli('--preset', 'compatible-critic', '--critic', 'natural', '--features', 'rowcol', '--steps', '13');
+    assert.equal(await readout(a, 'Return'), fix(ra[12].return, 4));
+    assert.equal(await readout(b, 'Return'), fix(rb[12].return, 4));
+    assert.equal(await readout(a, 'Alignment'), fix(ra[11].alignment, 2));
+    // Reset all: each panel afresh from its setup, its settings kept.
+    await button(cmp, 'Reset all').click();
+    await waitFor(async () => (await allSteps(panels)).join() === '0,0', 'both at step 0 after Reset all');
+    assert.equal(await control(a, 'Value baseline').isChecked(), false);
+    assert.equal(await control(b, 'Policy features').inputValue(), 'rowcol');
+    await stepTogether(cmp, panels, 12, 12);
+    assert.equal(await readout(a, 'Return'), fix(ra[12].return, 4));
+    assert.equal(await readout(b, 'Return'), fix(rb[12].return, 4));
+  });
+
+  test('the setups survive a permalink round trip, and a bad one is named', async () => {
+    const page = await open('/');
+    const { cmp, panels } = await openCompare(page);
+    await button(cmp, 'Add panel').click();
+    await waitFor(async () => (await panels.count()) === 3, 'a third panel');
+    await control(panels.nth(0), 'Preset').selectOption('reinforce');
+    await control(panels.nth(0), 'Value baseline').uncheck();
+    await control(panels.nth(1), 'Critic').selectOption('incompatible');
+    await control(panels.nth(2), 'Preset').selectOption('stochastic-optimum');
+    await control(panels.nth(2), 'Policy features').selectOption('rowcol');
+    const want = async (p) => {
+      const out = [];
+      for (let i = 0; i < (await p.count()); i++) {
+        const x = p.nth(i);
+        out.push([await control(x, 'Preset').inputValue(), await control(x, 'Critic').inputValue(), await control(x, 'Value baseline').isChecked(), await control(x, 'Policy features').inputValue()]);
+      }
+      return out;
+    };
+    const before = await want(panels);
+    assert.deepEqual(before, [
+      ['reinforce', 'sampled', false, 'tabular'],
+      ['compatible-critic', 'incompatible', true, 'tabular'],
+      ['stochastic-optimum', 'true', true, 'rowcol'],
+    ]);
+    // The address bar follows (throttled); then the same address in a fresh page.
+    const link = await waitFor(async () => {
+      const u = page.url();
+      return /compare=reinforce~baseline:off,compatible-critic~critic:incompatible,stochastic-optimum~features:rowcol(&|$)/.test(u) && u;
+    }, 'the address to hold the setups');
+    const again = await open(new URL(link).pathname + new URL(link).search);
+    const view = await compareOf(again);
+    assert.deepEqual(await want(view.panels), before, 'the same panels at the same settings');
+    assert.deepEqual(await allSteps(view.panels), [0, 0, 0]);
+    assert.equal(await again.locator('.cmp-notice').isHidden(), true);
+    await stepTogether(view.cmp, view.panels, 8, 8);
+    const refs = [
+      cli('--preset', 'reinforce', '--baseline', 'off', '--steps', '9'),
+      cli('--preset', 'compatible-critic', '--critic', 'incompatible', '--steps', '9'),
+      cli('--preset', 'stochastic-optimum', '--features', 'rowcol', '--steps', '9'),
+    ];
+    for (let i = 0; i < 3; i++) assert.equal(await readout(view.panels.nth(i), 'Return'), fix(refs[i][8].return, 4), `panel ${i + 1}`);
+    // Copy link carries the setups too.
+    await button(again.locator('#simulation'), 'Copy link').click();
+    await waitFor(async () => (await again.locator('#simulation .pg-copy').getAttribute('data-link'))?.includes('compare=reinforce~baseline:off,'), 'Copy link with the setups');
+
+    // A bad setup: the core's codec names the bad value in the panel, an unknown preset is replaced.
+    const bad = await open('/?compare=nope,true-gradient~critic:oracle');
+    const b = await compareOf(bad);
+    assert.equal(await b.panels.count(), 2);
+    assert.match(await bad.locator('.cmp-notice').textContent(), /panel 1: \u201cnope\u201d is not a preset/);
+    assert.match(await b.panels.nth(1).locator('.pg-notice').textContent(), /ignored critic=oracle/);
+    assert.equal(await control(b.panels.nth(1), 'Critic').inputValue(), 'true');
+  });
+
+  test("one clock: a panel's Play is Play together, the page's simulation pauses, and Play there pauses the panels", async () => {
+    const page = await open('/');
+    const sim = page.locator('#simulation');
+    await button(sim, 'Play').click();
+    await waitFor(async () => (await steps(sim)) >= 3, 'the page simulation playing');
+    const { cmp, panels } = await openCompare(page);
+    await button(panels.nth(1), 'Play').click();
+    assert.equal(await button(cmp, 'Pause together').count(), 1, 'a panel Play plays them all');
+    for (let i = 0; i < 2; i++) assert.equal(await button(panels.nth(i), 'Pause').count(), 1, `panel ${i + 1} shows the shared state`);
+    assert.equal(await button(sim, 'Play').count(), 1, 'the page simulation paused');
+    const held = await steps(sim);
+    await waitFor(async () => (await steps(panels.nth(0))) >= held + 10 || (await steps(panels.nth(0))) >= 10, 'the panels playing');
+    assert.equal(await steps(sim), held, 'the page simulation did not step meanwhile');
+    // Pause from panel 1: both stop, in step.
+    await button(panels.nth(0), 'Pause').click();
+    assert.equal(await button(cmp, 'Play together').count(), 1);
+    await waitFor(async () => new Set(await allSteps(panels)).size === 1, 'lockstep');
+    // Play together, then Play on the page: the panels pause.
+    await button(cmp, 'Play together').click();
+    await button(sim, 'Play').click();
+    assert.equal(await button(cmp, 'Play together').count(), 1, 'the panels paused');
+    assert.equal(await button(panels.nth(0), 'Play').count(), 1);
+    await button(sim, 'Pause').click();
+  });
+
+  test('scrolled out of view, Play stands still, and goes on when back in view (panels and the page simulation)', async () => {
+    const page = await open('/', { handle: true });
+    const { cmp, panels } = await openCompare(page);
+    await cmp.scrollIntoViewIfNeeded();
+    await button(cmp, 'Play together').click();
+    await waitFor(async () => (await steps(panels.nth(0))) >= 3, 'the panels playing');
+    // To the top of the page: the whole view out of sight.
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await waitFor(async () => (await cmp.getAttribute('data-offscreen')) === 'true', 'the view to know it is out of sight');
+    const held = await allSteps(panels);
+    await frames(page, 40);
+    assert.deepEqual(await allSteps(panels), held, 'no steps out of view');
+    assert.equal(await button(cmp, 'Pause together').count(), 1, 'still playing, only standing still');
+    assert.equal(await page.evaluate(async () => (await window.pglab.compare()).animator.running), false, 'no animation loop out of view');
+    await panels.nth(1).scrollIntoViewIfNeeded();
+    await waitFor(async () => (await steps(panels.nth(0))) > held[0] + 2, 'the panels going on in view');
+    await button(cmp, 'Pause together').click();
+    await waitFor(async () => new Set(await allSteps(panels)).size === 1, 'still in lockstep');
+
+    // The page's own simulation the same way.
+    const sim = page.locator('#simulation');
+    await sim.scrollIntoViewIfNeeded();
+    await button(sim, 'Play').click();
+    await waitFor(async () => (await steps(sim)) >= 3, 'the simulation playing');
+    await page.locator('.site-foot').scrollIntoViewIfNeeded();
+    await waitFor(async () => (await sim.locator('.pg').first().getAttribute('data-offscreen')) === 'true', 'the simulation to know it is out of sight');
+    const at = await steps(sim);
+    await frames(page, 40);
+    assert.equal(await steps(sim), at, 'no steps out of view');
+    assert.equal(await button(sim, 'Pause').count(), 1);
+    await sim.scrollIntoViewIfNeeded();
+    await waitFor(async () => (await steps(sim)) > at + 2, 'the simulation going on in view');
+    await button(sim, 'Pause').click();
+  });
+
+  for (const [width, height] of [
+    [1440, 900],
+    [1280, 800],
+    [768, 1024],
+    [390, 844],
+  ]) {
+    test(`at ${width}x${height}: no sideways scroll, and a screenshot (light and dark)`, async () => {
+      for (const colorScheme of ['light', 'dark']) {
+        const page = await open('/?compare=true-gradient,compatible-critic,incompatible-critic', { viewport: { width, height }, deviceScaleFactor: 1, colorScheme });
+        const { cmp, panels } = await compareOf(page);
+        await stepTogether(cmp, panels, 25, 25);
+        const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
+        assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
+        const box = await cmp.locator('.cmp-chart-svg').boundingBox();
+        await cmp.locator('.cmp-chart-svg').scrollIntoViewIfNeeded();
+        const b = await cmp.locator('.cmp-chart-svg').boundingBox();
+        await page.mouse.move(b.x + b.width * 0.45, b.y + box.height / 2);
+        await page.locator('#compare').screenshot({ path: `${ARTIFACTS}side-by-side-${width}x${height}-${colorScheme}.png` });
+      }
+    });
+  }
+});
+
+describe('embeds', () => {
+  /** The preset's title as the core names it (the page's own module). */
+  const titleFromCore = (page, name) => page.evaluate(async (n) => (await (await import('/js/model.js')).loadCore()).preset(n).title, name);
+
+  test("embed.html: the preset's title, and the Critic menu repairs the incompatible critic as natively", async () => {
+    const page = await open('/embed.html?preset=incompatible-critic&controls=minimal');
+    const title = page.locator('h1.embed-title');
+    assert.equal(await title.locator('.embed-title-text').textContent(), await titleFromCore(page, 'incompatible-critic'));
+    assert.equal(await title.locator('.embed-modified').isHidden(), true);
+    const critic = control(page, 'Critic');
+    assert.equal(await critic.inputValue(), 'incompatible');
+    // Three steps with the incompatible critic, then the repair, then three more.
+    for (let i = 0; i < 3; i++) await button(page, 'Step').click();
+    await waitFor(async () => (await steps(page)) === 3, 'step 3');
+    await critic.selectOption('compatible');
+    for (let i = 0; i < 3; i++) await button(page, 'Step').click();
+    await waitFor(async () => (await steps(page)) === 6, 'step 6');
+    const ref = cliLink('preset=incompatible-critic&steps=6&changes=3:critic=compatible');
+    assert.equal(await readout(page, 'Return'), fix(ref.ret, 4));
+    assert.equal(await readout(page, 'Alignment'), '1.00', 'the compatible critic steps along the gradient');
+    assert.equal(await readout(page, 'Alignment'), fix(ref.lines[5].alignment, 2));
+    assert.equal(await title.locator('.embed-modified').isHidden(), false, 'the run departs from its preset now');
+    // The incompatible critic's own run is not that one.
+    assert.notEqual(fix(cli('--preset', 'incompatible-critic', '--steps', '7')[6].return, 4), fix(ref.ret, 4));
+    // Full controls: the title follows the preset menu.
+    const full = await open('/embed.html?preset=reinforce&controls=full');
+    assert.equal(await full.locator('.embed-title-text').textContent(), await titleFromCore(full, 'reinforce'));
+    await control(full, 'Preset').selectOption('few-features');
+    await waitFor(async () => (await full.locator('.embed-title-text').textContent()) === (await titleFromCore(full, 'few-features')), 'the title to follow the preset');
+  });
+
+  test('<pglab-sim controls="minimal"> has the Critic menu too', async () => {
+    const page = await open('/examples/', { ready: '#demo-incompatible .pg-grid .pg-cell' });
+    const el = page.locator('#demo-incompatible');
+    await control(el, 'Critic').selectOption('compatible');
+    for (let i = 0; i < 4; i++) await button(el, 'Step').click();
+    await waitFor(async () => (await steps(el)) === 4, 'step 4');
+    const ref = cli('--preset', 'incompatible-critic', '--critic', 'compatible', '--steps', '5');
+    assert.equal(await readout(el, 'Return'), fix(ref[4].return, 4));
+  });
+
+  test('at 390 px the embed fits its frame: no sideways scroll, on its own or in the example page', async () => {
+    for (const controls of ['minimal', 'full']) {
+      for (const colorScheme of ['light', 'dark']) {
+        const page = await open(`/embed.html?preset=stochastic-optimum&controls=${controls}&steps=4`, { viewport: { width: 390, height: 844 }, colorScheme });
+        const [sw, cw] = await page.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.clientWidth]);
+        assert.ok(sw <= cw, `embed.html (${controls}, ${colorScheme}): scrollWidth ${sw} > clientWidth ${cw}`);
+      }
+    }
+    const page = await open('/examples/', { viewport: { width: 390, height: 844 }, ready: '#demo-reinforce .pg-grid .pg-cell' });
+    const frame = page.frameLocator('#demo-frame');
+    await frame.locator('.pg-grid .pg-cell').first().waitFor();
+    const [sw, cw] = await frame.locator('html').evaluate((el) => [el.scrollWidth, el.clientWidth]);
+    assert.ok(cw > 0 && cw < 390, `the frame is narrower than the phone (${cw})`);
+    assert.ok(sw <= cw, `the iframe's content: scrollWidth ${sw} > clientWidth ${cw}`);
+  });
+});
