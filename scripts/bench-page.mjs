@@ -9,12 +9,14 @@
 //     worker, click to histograms, and the frames dropped meanwhile; ten seeds of a run
 //   - the timeline: a jump to a random step of a 10,000-step run (and of a 100,000-step one),
 //     seek in the core plus one render, median and max
+//   - side by side: two panels playing together, the work of a frame that steps, p95
 //
 //   bash scripts/build.sh && node scripts/bench-page.mjs [--json]
 //
 // Targets (issue 3): under 150 KB gzipped in total, first grid under 300 ms, a frame under
 // 4 ms at p95, 60 fps while playing at full speed; issue 8: 200 estimates in under 1 s
-// without a dropped frame, a jump of the timeline under 50 ms.
+// without a dropped frame, a jump of the timeline under 50 ms; issue 9: a frame under 4 ms at
+// p95 with two panels playing side by side.
 
 import { existsSync, readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -278,6 +280,35 @@ try {
     }
     return out;
   });
+  // Side by side: two panels playing together (true gradient and compatible critic, the
+  // view's default) for 4 s at the view's pace; each frame that steps times its whole work
+  // (both panels' steps and drawing, the readout, both overlaid charts), and the frame gaps.
+  results.compare = await page.evaluate(async () => {
+    const w = window.pglab.widget;
+    w.pause();
+    document.querySelector('[data-compare-open]').click();
+    let view = null;
+    while (!view) {
+      await new Promise((r) => requestAnimationFrame(r));
+      view = await window.pglab.compare();
+    }
+    view.root.scrollIntoView({ block: 'start' });
+    view.frameTimes.length = 0;
+    const stamps = [];
+    view.play();
+    const t0 = performance.now();
+    await new Promise((done) => {
+      const tick = (t) => {
+        stamps.push(t);
+        if (t - t0 < 4000) requestAnimationFrame(tick);
+        else done();
+      };
+      requestAnimationFrame(tick);
+    });
+    view.pause();
+    const gaps = stamps.slice(2).map((s, i) => s - stamps[i + 1]);
+    return { frameMs: view.stats().frameMs, gaps, steps: view.panels[0].widget.stepCount, panels: view.panels.length };
+  });
   await context.close();
 } finally {
   await browser.close();
@@ -288,7 +319,8 @@ const r = results;
 if (asJson) {
   const stats = (xs) => ({ median: median(xs), p95: quantile(xs, 0.95) });
   const jumps = r.jumps.map((j) => ({ preset: j.preset, steps: j.steps, jumps: j.times.length, median: median(j.times), p95: quantile(j.times, 0.95), max: Math.max(...j.times), seekMedian: median(j.seeks), seekMax: Math.max(...j.seeks) }));
-  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs), jumps }, null, 2));
+  const compare = { panels: r.compare.panels, steps: r.compare.steps, frames: r.compare.frameMs.length, ...stats(r.compare.frameMs) };
+  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs), jumps, compare }, null, 2));
 } else {
   const chromium = await (async () => {
     try {
@@ -325,6 +357,10 @@ if (asJson) {
     );
     console.log(`  several seeds (10 x 300)  ${r.spread.seedsMs.toFixed(0)} ms, REINFORCE K = 4`);
   }
+  const c = r.compare;
+  console.log(
+    `  side by side, ${c.panels} playing   ${median(c.frameMs).toFixed(3)} ms median, ${quantile(c.frameMs, 0.95).toFixed(3)} ms p95 a frame that steps (${c.frameMs.length} frames, both panels' steps and drawing, the readout and the charts; ${c.steps} steps); ${(c.gaps.length / (c.gaps.reduce((x, y) => x + y, 0) / 1000)).toFixed(1)} fps   [target p95 < 4 ms]`,
+  );
   console.log(`  timeline: jump to a random step, seek + render (the seek alone)   [target < 50 ms]; load average ${loadavg().map((x) => x.toFixed(1)).join(' ')}`);
   for (const j of r.jumps) {
     const f = (xs) => `${median(xs).toFixed(1)} ms median, ${quantile(xs, 0.95).toFixed(1)} p95, ${Math.max(...xs).toFixed(1)} max`;

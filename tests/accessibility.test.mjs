@@ -1,6 +1,7 @@
 // Accessibility audit with axe-core (injected from node_modules, so nothing leaves the origin):
 // the main page in light and dark schemes, with the side-by-side view open, the corridor and
-// the few-features run with a cell inspected, the embedding example and the iframe page must
+// the few-features run with a cell inspected, the side-by-side view from a link (four panels,
+// stepped, its charts hovered), the minimal embed, the embedding example and the iframe page must
 // have no serious or critical violation; so must a heavy link's replay box, stopped and running,
 // and the world editor showing a world that cannot run.
 //
@@ -56,6 +57,27 @@ for (const colorScheme of ['light', 'dark']) {
     await page.locator('#simulation').getByLabel('Preset', { exact: true }).selectOption('few-features');
     await page.locator('#simulation').getByRole('button', { name: 'Step', exact: true }).click();
     await page.getByRole('button', { name: 'Cell (2, 2)' }).click();
+    assert.deepEqual(await audit(page), []);
+  });
+}
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`the side-by-side view from a link: four panels stepped, the charts hovered (${colorScheme})`, async () => {
+    const page = await open('/?compare=true-gradient,compatible-critic~features:rowcol,reinforce~baseline:off,value-methods', '.cmp .cmp-panel .pg-grid', { colorScheme });
+    await page.locator('.cmp .cmp-panel .pg-grid').nth(3).waitFor();
+    const cmp = page.locator('.cmp');
+    for (let i = 0; i < 6; i++) await cmp.getByRole('button', { name: 'Step together', exact: true }).click();
+    const chart = cmp.locator('.cmp-chart-svg');
+    await chart.scrollIntoViewIfNeeded();
+    const box = await chart.boundingBox();
+    await page.mouse.move(box.x + box.width * 0.3, box.y + box.height / 2);
+    await cmp.locator('.cmp-tip:not([hidden])').waitFor();
+    assert.deepEqual(await audit(page), []);
+  });
+
+  test(`the minimal embed with its title and Critic menu (${colorScheme})`, async () => {
+    const page = await open('/embed.html?preset=incompatible-critic&controls=minimal&steps=3', '.pg-grid .pg-cell', { colorScheme });
+    await page.getByLabel('Critic', { exact: true }).selectOption('compatible');
     assert.deepEqual(await audit(page), []);
   });
 }

@@ -522,7 +522,10 @@ describe('embedding', () => {
     const notice = await page.locator('.pg-notice').textContent();
     assert.match(notice, /ignored alpha=zero/);
     assert.doesNotMatch(notice, /controls/, 'the page reads controls itself');
-    assert.equal(await page.getByLabel('Critic', { exact: true }).count(), 0, 'minimal controls');
+    // Minimal controls: Play, Step, Reset and the Critic menu, no other setting.
+    assert.equal(await page.getByLabel('Critic', { exact: true }).count(), 1, 'minimal controls keep the Critic menu');
+    assert.deepEqual(await page.locator('.pg-settings [data-knob]').evaluateAll((fs) => fs.map((f) => f.dataset.knob)), ['critic']);
+    assert.equal(await page.getByLabel('Step size', { exact: true }).count(), 0, 'minimal controls');
     assert.equal(await page.evaluate(() => 'pglab' in window), false, 'no debugging handle unless asked for');
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
     assert.ok(overflow <= 0);

@@ -16,7 +16,7 @@ import { stepAxis, ticks } from './views/curve.js';
 const M = { top: 14, right: 14, bottom: 36, left: 52 };
 const STRIP = { top: 8, bottom: 8 };
 /** Stroke widths by panel: the first widest, so later ones sit inside it when they coincide. */
-const WIDTHS = [5.5, 3.5, 2, 1];
+const WIDTHS = [6, 4, 2.5, 1.5];
 
 /**
  * A series: `{panel, label, steps, returns, alignments}` (arrays of one length; an alignment
@@ -107,7 +107,8 @@ export function createOverlay() {
     }
     if (!Number.isFinite(lo)) [lo, hi] = [-1, 1];
     if (lo > 0 || (hi >= 0 && lo > -0.1 * (hi - lo))) lo = Math.min(lo, -0.1 * Math.max(hi, 0.5));
-    const span = Math.max(hi - lo, 1e-9);
+    // A flat start (every run at J*, or one point) still gets a readable range.
+    const span = Math.max(hi - lo, 0.01 * Math.max(1, Math.abs(hi)));
     const unit = 10 ** Math.floor(Math.log10(span)) / 10;
     const yLo = Math.floor((lo - 0.02 * span) / unit) * unit;
     const yHi = hi + 0.08 * span;

@@ -376,6 +376,9 @@ export class CompareView {
     this.carry = Math.min(this.carry - n, 1);
     if (n > 0) {
       this.stepTogether(n);
+      // The readout and the charts now, in this frame (not again in the next).
+      if (this.pending) cancelAnimationFrame(this.pending);
+      this.pending = 0;
       this.update();
       this.frameTimes.push(performance.now() - t0);
       if (this.frameTimes.length > STATS_KEEP) this.frameTimes.shift();
@@ -383,7 +386,11 @@ export class CompareView {
     return this.playing;
   }
 
-  /** The work of the frames that stepped while playing together (ms, newest last). */
+  /**
+   * The work of the frames that stepped while playing together (ms, newest last): every
+   * panel's steps and drawing, the readout and the charts (the browser's own style and layout
+   * work after it is not in it).
+   */
   stats() {
     return { frameMs: this.frameTimes.slice(), budgetMs: FRAME_MS };
   }
@@ -487,7 +494,8 @@ function seriesOf(view, panel, label) {
   const past = view.viewing !== null && view.viewing !== undefined;
   const end = past ? view.runStep : view.step;
   const endRet = past ? view.runRet : view.ret;
-  if (end > 0 && (!steps.length || steps[steps.length - 1] < end) && Number.isFinite(endRet)) {
+  // At step 0 the start is the one point (the chart shows where each run begins).
+  if ((end > 0 || !steps.length) && (!steps.length || steps[steps.length - 1] < end) && Number.isFinite(endRet)) {
     steps.push(end);
     returns.push(endRet);
     alignments.push(null);

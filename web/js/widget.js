@@ -110,6 +110,7 @@ export class SimulationWidget {
     this.noticeLead = options.noticeLead ?? 'Some of this link was not used, so those settings keep their defaults';
 
     const minimal = options.controls === 'minimal';
+    this.minimal = minimal;
     const send = (action) => this.dispatch(action);
     this.linkBase = options.linkBase ?? null;
     this.controls = createControls({
@@ -945,9 +946,13 @@ export class SimulationWidget {
     const mark = this.runMark?.generation === this.model.generation ? this.runMark : null;
     const band = this.spread?.bandFor(view, this.model.generation) ?? null;
     this.curve.update(view, { logSteps: this.state.logSteps, extraMarks: mark ? [mark] : [], band });
-    this.inspector.update(view);
-    this.timeline.update(view, this.replaying);
-    this.log.update(view);
+    // A minimal widget shows no inspector, timeline or log: nothing to draw for them (a frame
+    // of two or more side-by-side panels stays within its budget).
+    if (!this.minimal) {
+      this.inspector.update(view);
+      this.timeline.update(view, this.replaying);
+      this.log.update(view);
+    }
     // A new run while the editor is open (a preset, the World menu, a run file): the draft
     // follows its world, unless it is the editor's own.
     if (this.editor?.open && this.editorGeneration !== this.model.generation) {
