@@ -59,5 +59,6 @@ pub use recipe::{Edit, LinkRead, Recipe};
 pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
 pub use simulation::{
     Event, EventKind, LastStep, Replay, Simulation, StepRecord, StepReport, CHECKPOINT_EVERY,
+    MAX_SEGMENTS,
 };
 pub use world::{Action, Cell, CellKind, Terminal, World, WorldSpec, ACTIONS, N_ACTIONS};

@@ -261,7 +261,17 @@ pub struct Simulation {
     start_undo: Vec<Settings>,
     /// True while a quiet replay runs: nothing is logged.
     muted: bool,
+    /// The curves of the latest segments before the last resets (the clock each began at,
+    /// and its curve as the reset found it), so "Continue from here" to a step before a
+    /// reset takes the curve from here and the run from a checkpoint, instead of replaying
+    /// from the start (see `timeline.rs`). At most [`MAX_SEGMENTS`].
+    segments: Vec<(u64, History)>,
+    /// Steps this handle has taken in replays (a jump's or a branch's cost, for tests).
+    replayed: u64,
 }
+
+/// Earlier segments whose curves a run keeps (one [`History`] each, a few tens of KB).
+pub const MAX_SEGMENTS: usize = 8;
 
 impl Simulation {
     /// A run on `world` with policy features `features`, from theta = 0 with `settings`.
@@ -303,6 +313,8 @@ impl Simulation {
             checkpoint_every: CHECKPOINT_EVERY,
             start_undo: Vec::new(),
             muted: false,
+            segments: Vec::new(),
+            replayed: 0,
         })
     }
 
@@ -593,6 +605,8 @@ impl Simulation {
     /// theta back to 0, the step count to 0, the generator back to the start of its seed.
     /// The run's description keeps everything before it (a link replays through the reset).
     pub fn reset(&mut self) {
+        // The clock the ending segment began at (its curve is kept for the timeline).
+        let begun = self.clock - self.step;
         self.pending = None;
         // theta = 0 is finite and the world is valid, so this cannot fail; the old state
         // stays if it somehow does.
@@ -601,7 +615,11 @@ impl Simulation {
         self.step = 0;
         self.reached = false;
         self.last = None;
-        self.history.clear();
+        let old = std::mem::replace(&mut self.history, History::new(HISTORY_POINTS));
+        self.segments.push((begun, old));
+        if self.segments.len() > MAX_SEGMENTS {
+            self.segments.remove(0);
+        }
         self.record(Edit::Reset);
         self.log(EventKind::Reset);
     }
@@ -766,6 +784,7 @@ impl Simulation {
             while self.clock < replay.steps && taken < max_steps {
                 self.step()?;
                 taken += 1;
+                self.replayed += 1;
                 self.apply_due(replay)?;
             }
             Ok(())
@@ -814,6 +833,12 @@ impl Simulation {
             self.apply_due(replay)?;
         }
         Ok(Some(progress))
+    }
+
+    /// Steps this handle has taken in replays since it was made: after
+    /// [`Simulation::branch`], the steps the branch replayed.
+    pub fn replayed(&self) -> u64 {
+        self.replayed
     }
 
     /// Apply the replay's edits timed at the current clock.

@@ -7,7 +7,9 @@
 //! exact solve from theta, and the same solve, so a restored run goes on bit for bit. Going
 //! to step k restores the last checkpoint before k and replays the recipe from there: at
 //! most `checkpoint_every` steps, not k. The return curve is not copied per checkpoint:
-//! the live run's curve is cut back instead (see [`History::truncate`]).
+//! the live run's curve is cut back instead (see [`History::truncate`]), or, for a step
+//! before a reset, the curve that reset ended (the run keeps the latest few), so "Continue
+//! from here" to it restores a checkpoint too instead of replaying from the start.
 
 use super::*;
 
@@ -235,14 +237,24 @@ impl Simulation {
         // Changes are in clock order: those before the checkpoint are recorded already.
         let split = recipe.changes.partition_point(|(at, _)| *at < cp.clock);
         let after = &recipe.changes[split..];
-        // The live curve began at `begun`; the checkpoint's segment at its own.
-        let same_curve = cp.clock - cp.step == self.clock - self.step;
-        if curve && !same_curve && !after.iter().any(|(_, e)| *e == Edit::Reset) {
+        // The live curve began at `begun`; the checkpoint's segment at its own, whose curve
+        // the run keeps when a reset ended it (one of the latest MAX_SEGMENTS).
+        let begun = cp.clock - cp.step;
+        let same_curve = begun == self.clock - self.step;
+        let kept_curve = match same_curve {
+            true => Some(&self.history),
+            false => self
+                .segments
+                .iter()
+                .find(|(b, _)| *b == begun)
+                .map(|(_, h)| h),
+        };
+        if curve && kept_curve.is_none() && !after.iter().any(|(_, e)| *e == Edit::Reset) {
             return Ok(None);
         }
-        let mut history = match curve && same_curve {
-            true => self.history.clone(),
-            false => History::new(HISTORY_POINTS),
+        let mut history = match (curve, kept_curve) {
+            (true, Some(h)) => h.clone(),
+            _ => History::new(HISTORY_POINTS),
         };
         history.truncate(cp.step, cp.downhill, cp.latest);
         let mut sim = Simulation::new(self.world.clone(), self.features.set(), cp.settings)?;
@@ -258,6 +270,9 @@ impl Simulation {
         if curve {
             let kept = self.checkpoints.iter().filter(|c| c.clock <= cp.clock);
             sim.checkpoints = kept.cloned().collect();
+            // The segments before the checkpoint's own; a reset in the replay adds the rest.
+            let before = self.segments.iter().filter(|(b, _)| *b < begun);
+            sim.segments = before.cloned().collect();
         }
         sim.checkpoint_every = self.checkpoint_every;
         let mut replay = Replay {

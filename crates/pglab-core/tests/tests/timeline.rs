@@ -237,3 +237,54 @@ fn undo_in_slices_equals_undo_whole() {
     assert_eq!(sliced.history().points(), whole.history().points());
     assert_same(sliced, whole, "undo in slices");
 }
+
+#[test]
+fn continue_from_before_a_reset_restores_a_checkpoint_not_the_start() {
+    // Issue 8: after a reset, "Continue from here" to a step before it replayed the whole
+    // run from the start (the reset had dropped that segment's curve). The run now keeps the
+    // curve a reset ends, so the branch is a checkpoint and at most CHECKPOINT_EVERY steps.
+    let plan = plan();
+    for k in [5, 40, 50, 66] {
+        let mut sim = drive("reinforce", &plan, 160);
+        let before = sim.replayed();
+        assert!(sim.branch(k).unwrap());
+        let replayed = sim.replayed();
+        assert!(
+            replayed <= CHECKPOINT_EVERY,
+            "branch to {k} replayed {replayed} steps (before: {before})"
+        );
+        // And it is still the fresh run of the truncated plan, curve included.
+        let kept: Plan = plan.iter().copied().filter(|(at, _)| *at <= k).collect();
+        let fresh = drive("reinforce", &kept, k);
+        assert_eq!(
+            sim.history().points(),
+            fresh.history().points(),
+            "curve at {k}"
+        );
+        assert_same(sim, fresh, &format!("branched at {k}"));
+    }
+    // More resets than the run keeps curves of: the oldest segments are replayed from the
+    // start again, and are still right.
+    let resets: Plan = (1..=pglab_core::MAX_SEGMENTS as u64 + 2)
+        .map(|i| (20 * i, Edit::Reset))
+        .collect();
+    let end = 20 * (pglab_core::MAX_SEGMENTS as u64 + 3);
+    for (k, cheap) in [(18, false), (end - 30, true)] {
+        let mut sim = drive("reinforce", &resets, end);
+        assert!(sim.branch(k).unwrap());
+        assert_eq!(
+            sim.replayed() <= CHECKPOINT_EVERY,
+            cheap,
+            "branch to {k}: {} steps",
+            sim.replayed()
+        );
+        let kept: Plan = resets.iter().copied().filter(|(at, _)| *at <= k).collect();
+        let fresh = drive("reinforce", &kept, k);
+        assert_eq!(
+            sim.history().points(),
+            fresh.history().points(),
+            "curve at {k}"
+        );
+        assert_same(sim, fresh, &format!("branched at {k} among many resets"));
+    }
+}
