@@ -1,4 +1,4 @@
-// A PNG of SVGs as they are drawn on the page, at 2x: each SVG is cloned with its computed
+// A PNG of SVGs (and canvases) as they are drawn on the page, at 2x: each SVG is cloned with its computed
 // styles written into the clone as presentation attributes (an image has no access to the
 // page's stylesheet), loaded as a data: image (the pages' CSP allows img-src data:), and drawn
 // on a canvas with a caption. Nothing of the page changes; the clones never enter the DOM.
@@ -52,6 +52,12 @@ export function standaloneSvg(svg) {
   return { text: new XMLSerializer().serializeToString(copy), width: box.width, height: box.height };
 }
 
+/** A canvas as an image source, sized as drawn. */
+function canvasBox(canvas) {
+  const box = canvas.getBoundingClientRect();
+  return { img: canvas, width: box.width, height: box.height };
+}
+
 function load(text) {
   return new Promise((resolve, reject) => {
     const img = new Image();
@@ -76,8 +82,9 @@ export async function imageOf(columns, { caption = '', scale = 2, background = '
     let y = pad + head;
     let w = 0;
     for (const svg of col) {
-      const s = standaloneSvg(svg);
-      laid.push({ ...s, x, y, img: await load(s.text) });
+      // A canvas (the large worlds' grid) is drawn as it is, at the size it is shown.
+      const s = svg instanceof HTMLCanvasElement ? canvasBox(svg) : standaloneSvg(svg);
+      laid.push({ ...s, x, y, img: s.img ?? (await load(s.text)) });
       y += s.height + 8;
       w = Math.max(w, s.width);
     }

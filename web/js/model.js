@@ -143,8 +143,17 @@ export class Simulation {
   csv() {
     return Simulation.#live(this).csv();
   }
-  snapshot(eventsAfter) {
-    return Simulation.#live(this).snapshot(eventsAfter);
+  /** The view model; `withCells` false leaves out the object per cell (see `fields`). */
+  snapshot(eventsAfter, withCells) {
+    return Simulation.#live(this).snapshot(eventsAfter, withCells);
+  }
+  /** What changes only with the world: `{rows, cols, start, terminals, walls, swapped, ...}`. */
+  layout() {
+    return Simulation.#live(this).layout();
+  }
+  /** Every cell's pi, A (4 a cell), d and V as fresh Float64Array copies: `{pi, adv, d, v}`. */
+  fields() {
+    return Simulation.#live(this).fields();
   }
   theta() {
     return Simulation.#live(this).theta();
@@ -260,6 +269,8 @@ export class Core {
 export class SimModel {
   #sim = null;
   #destroyed = false;
+  /** `{generation, layout}`: the layout of the handle of that generation. */
+  #layout = null;
 
   constructor(core) {
     this.core = core;
@@ -479,18 +490,34 @@ export class SimModel {
   }
 
   /**
+   * The run's world layout (`Simulation.layout`), read once per handle: a world changes only
+   * with a new one. Throws when nothing is loaded.
+   */
+  layout() {
+    const why = this.#why();
+    if (why) throw new Error(why);
+    if (this.#layout?.generation !== this.generation) this.#layout = { generation: this.generation, layout: this.#sim.layout() };
+    return this.#layout.layout;
+  }
+
+  /**
    * The view model for one render: the core's snapshot with only the events not yet seen,
    * plus `eventsRestart` when a new handle replaced the old one (the log starts over and the
-   * world may have changed).
+   * world may have changed), and `layout` (the world's, `layout()`). For a grid drawn from
+   * arrays, `{cells: false, fields: true}` leaves out the object per cell and adds `fields`,
+   * this step's typed arrays (`Simulation.fields`): copies, good until the next call.
    */
-  view() {
+  view({ cells = true, fields = false } = {}) {
     const why = this.#why();
     if (why) throw new Error(why);
     const restart = this.lastGeneration !== this.generation;
-    const v = this.#sim.snapshot(restart ? 0 : this.eventsSeen);
+    const layout = this.layout();
+    const v = this.#sim.snapshot(restart ? 0 : this.eventsSeen, cells);
     this.lastGeneration = this.generation;
     this.eventsSeen = v.eventsTotal;
     v.eventsRestart = restart;
+    v.layout = layout;
+    v.fields = fields ? this.#sim.fields() : null;
     return v;
   }
 

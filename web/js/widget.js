@@ -25,10 +25,10 @@ import { FRAME_MS, REPLAY_BUDGET_MS } from './pacing.js';
 import { ReplayRun } from './replay.js';
 import { Stepper } from './stepping.js';
 import { createState, PAGE_REPLAY_CAP, setSpeed, SPEEDS } from './state.js';
+import { createBoard } from './views/board.js';
 import { createControls } from './views/controls.js';
 import { createCurve } from './views/curve.js';
 import { createEditor } from './views/editor.js';
-import { createGrid } from './views/grid.js';
 import { createInspector } from './views/inspector.js';
 import { createLog } from './views/log.js';
 import { createProgress } from './views/progress.js';
@@ -114,7 +114,7 @@ export class SimulationWidget {
       presetMenu: options.presetMenu ?? !minimal,
       copyLink: Boolean(options.copyLink),
     });
-    this.grid = createGrid({ onSelect: (cell) => send({ type: 'select', value: cell }) });
+    this.grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }) });
     this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m), onSeek: minimal ? null : (k) => send({ type: 'seek', value: k }) });
     this.timeline = createTimeline({
       onSeek: (k) => send({ type: 'seek', value: k }),
@@ -408,7 +408,7 @@ export class SimulationWidget {
 
   /** A new handle: select the same cell if this world has it, else its start. */
   afterLoad() {
-    const v = this.model.sim.snapshot(0);
+    const v = this.model.layout();
     const cell = this.state.selected;
     const fits = cell && cell[0] < v.rows && cell[1] < v.cols;
     this.state.selected = fits ? cell : [v.start[0], v.start[1]];
@@ -493,7 +493,7 @@ export class SimulationWidget {
     const title = view.preset ? this.core.preset(view.preset)?.title : 'A run of its own';
     const caption = `pglab \u00b7 ${title} \u00b7 ${this.core.choiceLabel('critic', view.lastCritic)} \u00b7 step ${count(view.step)} \u00b7 J = ${view.ret.toFixed(4)}`;
     try {
-      const png = await imageOf([[this.grid.el], this.curve.svgs()], {
+      const png = await imageOf([[this.grid.image], this.curve.svgs()], {
         caption,
         background: cs.getPropertyValue('--panel').trim() || '#fff',
         ink: cs.getPropertyValue('--ink').trim() || '#000',
@@ -878,7 +878,8 @@ export class SimulationWidget {
   render() {
     if (!this.model.sim) return;
     const t0 = performance.now();
-    const view = this.model.view();
+    // A large world's grid reads the step's typed arrays, not an object per cell.
+    const view = this.model.view(this.grid.wants(this.model.layout()));
     this.controls.update(view, this.state);
     this.grid.update(view);
     this.readouts.update(view);
@@ -935,6 +936,7 @@ export class SimulationWidget {
     this.replayAnimator.destroy();
     this.replay = null;
     this.curve.destroy();
+    this.grid.destroy();
     this.spread?.destroy();
     this.model.destroy();
     this.root.remove();

@@ -315,16 +315,9 @@ pub static CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
     ("coords", "Coordinates, uncentred"),
     ("aliased", "Aliased, uncentred"),
 ];
-/// The built-in worlds the page's menu offers: all but the 100 x 100 field, whose 10,000
-/// cells the page's SVG grid draws too slowly (about 30 s to open at 20 steps) until the
-/// canvas grid of issue 10 lands; links and the command line take it already.
-pub static WORLD_CHOICES: &[(&str, &str)] = &[
-    crate::world::BUILTIN_WORLDS[0],
-    crate::world::BUILTIN_WORLDS[1],
-    crate::world::BUILTIN_WORLDS[2],
-    crate::world::BUILTIN_WORLDS[3],
-    crate::world::BUILTIN_WORLDS[4],
-];
+/// The built-in worlds the page's menu offers: all of them (the 100 x 100 field is drawn on
+/// the page's canvas grid, issue 10).
+pub static WORLD_CHOICES: &[(&str, &str)] = &crate::world::BUILTIN_WORLDS;
 /// The step-size schedules, for menus.
 pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
     ("constant", "Constant"),

@@ -11,6 +11,7 @@
 use pglab_core as core;
 use wasm_bindgen::prelude::*;
 
+mod fields;
 mod input;
 mod instruments;
 mod spread;
@@ -407,17 +408,42 @@ impl Simulation {
     ///
     /// `eventsAfter` (optional) is how many events the caller has already seen (a previous
     /// snapshot's `eventsTotal`): only newer events are included.
-    pub fn snapshot(&self, events_after: JsValue) -> Result<JsValue, JsError> {
+    ///
+    /// `withCells` (optional, a boolean, default true): false leaves `cells` empty, for a
+    /// grid drawn from `layout()` and `fields()`, so a frame of a large world builds no
+    /// object per cell; `cell`, the selected cell's, is always there.
+    pub fn snapshot(&self, events_after: JsValue, with_cells: JsValue) -> Result<JsValue, JsError> {
         let after = match events_after.is_undefined() || events_after.is_null() {
             true => 0,
             false => whole("eventsAfter", &events_after, 0.0, MAX_SAFE_INTEGER)?,
+        };
+        let with_cells = match with_cells.is_undefined() || with_cells.is_null() {
+            true => true,
+            false => with_cells
+                .as_bool()
+                .ok_or_else(|| input::wrong("withCells", "true or false", &with_cells))?,
         };
         view::to_js(&view::snapshot(
             self.shown(),
             &self.inner,
             self.selected,
             after,
+            with_cells,
         ))
+    }
+
+    /// What changes only with the world, read once per run: `{rows, cols, start, gamma,
+    /// stepReward, world, terminals: [{row, col, reward, name}], walls: [[row, col]],
+    /// swapped: [[row, col]]}`.
+    pub fn layout(&self) -> Result<JsValue, JsError> {
+        view::to_js(&view::layout(self.shown().world()))
+    }
+
+    /// The step shown, every cell at once, as `{pi, adv, d, v}`: `Float64Array`s that are
+    /// fresh copies (never views of the module's memory), row-major by cell; `pi` and `adv`
+    /// 4 a cell (up, right, down, left) and 0 off the live cells, `d` and `v` 1 a cell.
+    pub fn fields(&self) -> Result<JsValue, JsError> {
+        fields::to_js(&fields::of(self.shown()))
     }
 
     /// The largest |theta_self - theta_other| over all entries (0 for identical runs).

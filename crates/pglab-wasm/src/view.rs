@@ -291,8 +291,84 @@ fn critic_features(sim: &core::Simulation, s: usize) -> J {
     ])
 }
 
+/// One cell as the inspector and the SVG grid read it: `{row, col, kind, name, reward,
+/// probs, adv, q, v, d, fw, gStar, gHat}`, the per-move lists empty off the live cells (and
+/// `fw`, `gStar`, `gHat` empty when there is no critic or no step yet).
+fn cell_view(sim: &core::Simulation, s: usize, fw: &[f64], g_star: &[f64], g_hat: &[f64]) -> J {
+    let world = sim.world();
+    let eval = sim.evaluation();
+    let c = world.cell(s);
+    let live = world.is_live(s);
+    // Empty off the live cells, and for a vector that is not there (no critic, no step).
+    let pick = |v: &[f64]| match v.get(s * N_ACTIONS..(s + 1) * N_ACTIONS) {
+        Some(x) if live => nums(x),
+        _ => J::Array(Vec::new()),
+    };
+    let (kind, terminal) = match world.kind(s) {
+        CellKind::Open => ("open", None),
+        CellKind::Swapped => ("swapped", None),
+        CellKind::Wall => ("wall", None),
+        CellKind::Terminal(i) => ("terminal", world.terminals().get(i)),
+    };
+    obj(vec![
+        ("row", num(c.row as f64)),
+        ("col", num(c.col as f64)),
+        ("kind", text(kind)),
+        ("name", terminal.map_or(J::Null, |t| text(&t.name))),
+        ("reward", opt(terminal.map(|t| t.reward))),
+        ("probs", pick(sim.policy().probs())),
+        ("adv", pick(&eval.adv)),
+        ("q", pick(&eval.q)),
+        ("v", num(eval.v.get(s).copied().unwrap_or(0.0))),
+        ("d", num(eval.d.get(s).copied().unwrap_or(0.0))),
+        ("fw", pick(fw)),
+        ("gStar", pick(g_star)),
+        ("gHat", pick(g_hat)),
+    ])
+}
+
+/// The largest d(s) over the live cells (0 when there are none): the shading's scale.
+fn d_max(world: &core::World, d: &[f64]) -> f64 {
+    world
+        .live_states()
+        .iter()
+        .filter_map(|&s| d.get(s).copied())
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// What changes only with the world, for a grid drawn from `fields()`: `{rows, cols, start,
+/// gamma, stepReward, world, terminals: [{row, col, reward, name}], walls: [[row, col]],
+/// swapped: [[row, col]]}`, the lists in the world file's order.
+pub(crate) fn layout(world: &core::World) -> J {
+    let at = |c: &core::Cell| nums(&[c.row as f64, c.col as f64]);
+    obj(vec![
+        ("rows", num(world.rows() as f64)),
+        ("cols", num(world.cols() as f64)),
+        ("start", at(&world.start())),
+        ("gamma", num(world.gamma())),
+        ("stepReward", num(world.step_reward())),
+        ("world", world.spec().builtin_name().map_or(J::Null, text)),
+        ("terminals", terminals(world)),
+        ("walls", list(world.walls(), at)),
+        ("swapped", list(world.swapped(), at)),
+    ])
+}
+
+fn terminals(world: &core::World) -> J {
+    list(world.terminals(), |t| {
+        obj(vec![
+            ("row", num(t.at.row as f64)),
+            ("col", num(t.at.col as f64)),
+            ("reward", num(t.reward)),
+            ("name", text(&t.name)),
+        ])
+    })
+}
+
 /// Everything the page draws: rows, cols, start, gamma, stepReward, world, terminals,
-/// cells (`{row, col, kind, name, reward, probs, adv, q, v, d, fw, gStar, gHat}`), features,
+/// cells (each a [`cell_view`], or empty when `with_cells` is false), cell (the selected
+/// one's, or null), dMax (the largest d over the live cells), features,
 /// parameters, selected, selectedFw, criticFeatures, scales, lastStep, step, clock, ret,
 /// optimal, reachedOptimal, alignment, criticError, stepSize, gradNorm, lastCritic,
 /// settings, preset, history, events (`{step, kind, message, setting, merges}`),
@@ -316,46 +392,22 @@ pub(crate) fn snapshot(
     run: &core::Simulation,
     selected: Option<usize>,
     events_after: u64,
+    with_cells: bool,
 ) -> J {
     let world = sim.world();
     let eval = sim.evaluation();
-    let policy = sim.policy();
     let fit = sim.critic_fit();
     let fw: &[f64] = fit.as_ref().map_or(&[], |f| f.f.as_slice());
     let (g_star, g_hat) = sim.last_step().map_or((Vec::new(), Vec::new()), |l| {
         let f = sim.features();
         (f.logit_change(l.grad), f.logit_change(l.estimate))
     });
-    let cells = list(0..world.n_states(), |s| {
-        let c = world.cell(s);
-        let live = world.is_live(s);
-        // Empty off the live cells, and for a vector that is not there (no critic, no step).
-        let pick = |v: &[f64]| match v.get(s * N_ACTIONS..(s + 1) * N_ACTIONS) {
-            Some(x) if live => nums(x),
-            _ => J::Array(Vec::new()),
-        };
-        let (kind, terminal) = match world.kind(s) {
-            CellKind::Open => ("open", None),
-            CellKind::Swapped => ("swapped", None),
-            CellKind::Wall => ("wall", None),
-            CellKind::Terminal(i) => ("terminal", world.terminals().get(i)),
-        };
-        obj(vec![
-            ("row", num(c.row as f64)),
-            ("col", num(c.col as f64)),
-            ("kind", text(kind)),
-            ("name", terminal.map_or(J::Null, |t| text(&t.name))),
-            ("reward", opt(terminal.map(|t| t.reward))),
-            ("probs", pick(policy.probs())),
-            ("adv", pick(&eval.adv)),
-            ("q", pick(&eval.q)),
-            ("v", num(eval.v[s])),
-            ("d", num(eval.d[s])),
-            ("fw", pick(fw)),
-            ("gStar", pick(&g_star)),
-            ("gHat", pick(&g_hat)),
-        ])
-    });
+    let cell = |s: usize| cell_view(sim, s, fw, &g_star, &g_hat);
+    // Every cell as an object only when asked: a large grid reads `fields()` instead.
+    let cells = match with_cells {
+        true => list(0..world.n_states(), cell),
+        false => J::Array(Vec::new()),
+    };
     // The critic the next step uses, at the selected cell: its estimate of A there.
     let live_selected = selected.filter(|&s| world.is_live(s));
     let selected_fw = live_selected
@@ -408,18 +460,10 @@ pub(crate) fn snapshot(
         ("gamma", num(world.gamma())),
         ("stepReward", num(world.step_reward())),
         ("world", world.spec().builtin_name().map_or(J::Null, text)),
-        (
-            "terminals",
-            list(world.terminals(), |t| {
-                obj(vec![
-                    ("row", num(t.at.row as f64)),
-                    ("col", num(t.at.col as f64)),
-                    ("reward", num(t.reward)),
-                    ("name", text(&t.name)),
-                ])
-            }),
-        ),
+        ("terminals", terminals(world)),
         ("cells", cells),
+        ("cell", selected.map_or(J::Null, cell)),
+        ("dMax", num(d_max(world, &eval.d))),
         ("features", text(sim.features().set().name())),
         ("parameters", num(sim.features().dim() as f64)),
         ("selected", opt(selected.map(|s| s as f64))),

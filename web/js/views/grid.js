@@ -10,8 +10,9 @@
 // behind it. The numbers are the core's; this module only scales and draws them.
 
 import { h, s, setAttr, uniqueId } from '../dom.js';
-import { fixed, rewardText, terminalText } from '../format.js';
-import { favoured, LEAD_MARGIN, LEAD_MIN } from './favour.js';
+import { fixed, terminalText } from '../format.js';
+import { favoured } from './favour.js';
+import { legendItems, terminalKind } from './legend.js';
 import { createStepLayer } from './step.js';
 
 const CELL = 100;
@@ -29,11 +30,6 @@ function arrowPath(p) {
   const hw = 6 + 5 * p; // head half width
   const b = Math.max(R0, len - hl);
   return `M${R0} ${-w}H${b.toFixed(2)}V${-hw}L${len.toFixed(2)} 0L${b.toFixed(2)} ${hw}V${w}H${R0}Z`;
-}
-
-/** A terminal's look by the sign of its reward: goal (star), trap (cross), end (ring). */
-function terminalKind(reward) {
-  return reward > 0 ? 'goal' : reward < 0 ? 'trap' : 'end';
 }
 
 /** The layout that decides the drawing (anything that changes only with the world). */
@@ -176,28 +172,13 @@ export function createGrid({ onSelect }) {
 
   /** The legend lists what this world has: arrows and shading, then its terminals, swapped cells, walls. */
   function buildLegend(view) {
-    const sw = (cls) => h('span', { class: `pg-sw ${cls}`, 'aria-hidden': 'true' });
-    const sym = (cls, text) => h('span', { class: `pg-sw-sym ${cls}`, 'aria-hidden': 'true' }, text);
-    const pct = (x) => `${Math.round(100 * x)}%`;
-    const ramp = h('span', { class: 'pg-ramp', 'aria-hidden': 'true' }, [0, 1, 2, 3, 4].map((i) => h('span', { class: `pg-ramp-${i}` })));
-    const items = [
-      h('li', null, sw('pg-sw-arrow'), 'arrow length = probability of that move'),
-      h('li', null, sw('pg-sw-fav'), `a clear favourite (above ${pct(LEAD_MIN)}, ${pct(LEAD_MARGIN)} ahead)`),
-      h('li', null, sw('pg-sw-tie'), `tied leaders (within ${pct(LEAD_MARGIN)})`),
-      h('li', { class: 'pg-shade-key' }, 'visits d(s): 0', ramp, shadeMax),
-    ];
-    const seen = new Set();
-    for (const c of view.cells) {
-      if (c.kind !== 'terminal') continue;
-      const text = terminalText(c);
-      if (seen.has(text)) continue;
-      seen.add(text);
-      const look = terminalKind(c.reward);
-      items.push(h('li', null, sym(`pg-sym-${look}`, look === 'goal' ? '\u2605' : look === 'trap' ? '\u2715' : '\u25ce'), `${text}, ends the episode`));
-    }
-    if (view.cells.some((c) => c.kind === 'swapped')) items.push(h('li', null, sym('pg-sym-swap', '\u21c4'), 'moves reversed (up \u2194 down, left \u2194 right)'));
-    if (view.cells.some((c) => c.kind === 'wall')) items.push(h('li', null, sw('pg-sw-wall'), 'wall'));
-    if (view.stepReward) items.push(h('li', null, `every move pays ${rewardText(view.stepReward)}`));
+    const items = legendItems({
+      terminals: view.cells.filter((c) => c.kind === 'terminal'),
+      swapped: view.cells.some((c) => c.kind === 'swapped'),
+      walls: view.cells.some((c) => c.kind === 'wall'),
+      stepReward: view.stepReward,
+      shadeMax,
+    });
     list.replaceChildren(...items);
     lastShadeMax = '';
   }

@@ -94,7 +94,8 @@ export function createInspector() {
   let pictureKey = null;
 
   function update(view) {
-    const c = view.selected === null || view.selected === undefined ? null : view.cells[view.selected];
+    // The selected cell's own object: the snapshot carries it even when it leaves out the rest.
+    const c = view.cell ?? null;
     el.classList.toggle('pg-none', !c);
     if (!c) {
       setText(where, '');
@@ -138,9 +139,7 @@ export function createInspector() {
     });
     setText(gNote, last ? `g* and g\u0302: the step from step ${last.step} (${last.critic}) per move, \u03c6(s,a)\u00b7g, the change of that move\u2019s logit per unit step size; their bars share the grid\u2019s scale.` : 'g* and g\u0302 appear after the first step.');
     drawFeatures(fw ? view.criticFeatures : null);
-    let dMax = 0;
-    for (const x of view.cells) if (x.probs.length === 4 && x.d > dMax) dMax = x.d;
-    const unvisited = live && !(c.d > NEGLIGIBLE_D * dMax);
+    const unvisited = live && !(c.d > NEGLIGIBLE_D * view.dMax);
     const turn = unvisited
       ? `This cell is almost never visited (d = ${fixed(c.d, 6)}), so the gradient hardly moves it, whatever A says.`
       : 'A move with positive advantage beats the cell\u2019s average; the gradient turns it up.';
