@@ -10,11 +10,19 @@
 //   - the timeline: a jump to a random step of a 10,000-step run (and of a 100,000-step one),
 //     seek in the core plus one render, median and max
 //
-//   bash scripts/build.sh && node scripts/bench-page.mjs [--json]
+//   - a big world (issue 10): the 100 x 100 open field opened from the World menu's action
+//     (the new run's first render), then played at 30 steps/s for 6 s on the canvas grid:
+//     steps per second, requestAnimationFrame gaps and render() times (snapshot without
+//     per-cell objects, the typed arrays, the canvas draw), median and p95
+//
+//   bash scripts/build.sh && node scripts/bench-page.mjs [--json] [--big]
+//
+// `--big` measures only the big world (a minute instead of several).
 //
 // Targets (issue 3): under 150 KB gzipped in total, first grid under 300 ms, a frame under
 // 4 ms at p95, 60 fps while playing at full speed; issue 8: 200 estimates in under 1 s
-// without a dropped frame, a jump of the timeline under 50 ms.
+// without a dropped frame, a jump of the timeline under 50 ms; issue 10: the 100 x 100
+// field played at 20 steps/s or more with a frame (render) p95 under 16 ms.
 
 import { existsSync, readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -24,6 +32,7 @@ import { launch } from '../tests/helpers/browser.mjs';
 import { DIST, serveStatic } from '../tests/helpers/server.mjs';
 
 const asJson = process.argv.includes('--json');
+const bigOnly = process.argv.includes('--big');
 const kb = (n) => `${(n / 1024).toFixed(1)} KB`;
 const median = (xs) => quantile(xs, 0.5);
 function quantile(xs, q) {
@@ -45,7 +54,55 @@ const server = await serveStatic(rootArg > 0 ? process.argv[rootArg + 1] : DIST)
 const browser = await launch();
 const results = {};
 
+/**
+ * The 100 x 100 field on the page's main widget: open it (the World menu's action, timed to
+ * the end of its first render), then Play at 30 steps/s for `seconds`, recording the frames'
+ * gaps and the widget's render times. The solve of a step (~15 ms in wasm) is the frame's
+ * other cost: a step is dearer than the 8 ms stepping budget, so Play takes one per frame.
+ */
+async function bigWorld(page, seconds = 6) {
+  return page.evaluate(
+    (seconds) =>
+      new Promise((done) => {
+        const w = window.pglab.widget;
+        const t0 = performance.now();
+        w.dispatch({ type: 'set', name: 'world', value: 'field' });
+        const openMs = performance.now() - t0;
+        const canvas = w.grid.onCanvas;
+        w.dispatch({ type: 'speed', value: 6 }); // 30 steps/s
+        const stamps = [];
+        const startStep = w.model.stepCount;
+        w.renderTimes.length = 0;
+        w.play();
+        const s0 = performance.now();
+        const tick = (t) => {
+          stamps.push(t);
+          if (t - s0 < seconds * 1000) requestAnimationFrame(tick);
+          else {
+            w.pause();
+            const gaps = stamps.slice(2).map((s, i) => s - stamps[i + 1]);
+            done({ openMs, canvas, gaps, render: w.stats().renderMs, steps: w.model.stepCount - startStep, seconds: (t - s0) / 1000 });
+          }
+        };
+        requestAnimationFrame(tick);
+      }),
+    seconds,
+  );
+}
+
 try {
+  if (bigOnly) {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    await context.addInitScript(() => {
+      window.__PGLAB_TEST__ = true;
+    });
+    const page = await context.newPage();
+    await page.goto(`${server.origin}/`);
+    await page.waitForFunction(() => window.pglab?.widget);
+    results.big = await bigWorld(page);
+    await context.close();
+    throw new BigOnly();
+  }
   // Sizes: the wasm, and every file the page actually requests, gzipped at level 9.
   const wasm = readFileSync(`${DIST}/pkg/pglab_wasm_bg.wasm`);
   results.wasmRaw = wasm.length;
@@ -278,17 +335,51 @@ try {
     }
     return out;
   });
+  results.big = await bigWorld(page);
   await context.close();
+} catch (e) {
+  if (!(e instanceof BigOnly)) throw e;
 } finally {
   await browser.close();
   await server.close();
+}
+
+/** The early way out of the try block for `--big`. */
+function BigOnly() {}
+
+/** The big world's figures, as printed and as JSON. */
+function bigFigures(b) {
+  return {
+    canvas: b.canvas,
+    openMs: b.openMs,
+    stepsPerSecond: b.steps / b.seconds,
+    fps: b.gaps.length / (b.gaps.reduce((a, x) => a + x, 0) / 1000),
+    renderMedianMs: median(b.render),
+    renderP95Ms: quantile(b.render, 0.95),
+    frameGapMedianMs: median(b.gaps),
+    frameGapP95Ms: quantile(b.gaps, 0.95),
+    frames: b.gaps.length,
+  };
+}
+
+function printBig(b) {
+  const f = bigFigures(b);
+  console.log(
+    `  100 x 100 field (${f.canvas ? 'canvas' : 'SVG'})   opened in ${f.openMs.toFixed(0)} ms; playing at 30 steps/s: ${f.stepsPerSecond.toFixed(1)} steps/s, render ${f.renderMedianMs.toFixed(2)} ms median / ${f.renderP95Ms.toFixed(2)} ms p95, frame gap ${f.frameGapMedianMs.toFixed(1)} / ${f.frameGapP95Ms.toFixed(1)} ms p95, ${f.fps.toFixed(1)} fps (${f.frames} frames)   [target >= 20 steps/s, frame p95 < 16 ms]; load average ${loadavg().map((x) => x.toFixed(1)).join(' ')}`,
+  );
+}
+
+if (bigOnly) {
+  if (asJson) console.log(JSON.stringify({ big: bigFigures(results.big) }, null, 2));
+  else printBig(results.big);
+  process.exit(0);
 }
 
 const r = results;
 if (asJson) {
   const stats = (xs) => ({ median: median(xs), p95: quantile(xs, 0.95) });
   const jumps = r.jumps.map((j) => ({ preset: j.preset, steps: j.steps, jumps: j.times.length, median: median(j.times), p95: quantile(j.times, 0.95), max: Math.max(...j.times), seekMedian: median(j.seeks), seekMax: Math.max(...j.seeks) }));
-  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs), jumps }, null, 2));
+  console.log(JSON.stringify({ ...r, renderMs: stats(r.renderMs), renderStepMs: stats(r.renderStepMs), jumps, big: bigFigures(r.big) }, null, 2));
 } else {
   const chromium = await (async () => {
     try {
@@ -330,4 +421,5 @@ if (asJson) {
     const f = (xs) => `${median(xs).toFixed(1)} ms median, ${quantile(xs, 0.95).toFixed(1)} p95, ${Math.max(...xs).toFixed(1)} max`;
     console.log(`      ${`${j.preset}, ${j.steps.toLocaleString('en-US')} steps`.padEnd(30)} ${f(j.times)} (${f(j.seeks)}), ${j.times.length} jumps`);
   }
+  printBig(r.big);
 }

@@ -101,6 +101,7 @@ describe('the simulation page', () => {
       'Cliff walk 4 x 12',
       'Four rooms 11 x 11',
       'Maze 20 x 20',
+      'Open field 100 x 100',
     ]);
     assert.deepEqual(await control(page, 'Policy features').locator('option').allTextContents(), [
       'Tabular',

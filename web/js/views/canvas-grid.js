@@ -583,10 +583,10 @@ export function createCanvasGrid({ onSelect }) {
       g.textAlign = 'left';
       g.fillText('start', sx + c * 0.06, sy + c * 0.16);
     } else {
-      // A ring around the start cell, at least 5 px across.
+      // A ring around the start cell, 14 px across at least (around the selection's 9 px box).
       g.lineWidth = 1.5;
       g.beginPath();
-      g.arc(sx + c / 2, sy + c / 2, Math.max(5, c * 0.46), 0, 2 * Math.PI);
+      g.arc(sx + c / 2, sy + c / 2, Math.max(7, c * 0.46), 0, 2 * Math.PI);
       g.stroke();
     }
   }
