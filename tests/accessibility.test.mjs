@@ -2,7 +2,7 @@
 // the main page in light and dark schemes, with the side-by-side view open, the corridor and
 // the few-features run with a cell inspected, the embedding example and the iframe page must
 // have no serious or critical violation; so must a heavy link's replay box, stopped and running,
-// and the world editor showing a world that cannot run.
+// the world editor showing a world that cannot run, and the 100 x 100 field on the canvas grid.
 //
 //   node --test tests/accessibility.test.mjs      (after scripts/build.sh)
 
@@ -107,6 +107,17 @@ for (const colorScheme of ['light', 'dark']) {
       await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
     }
     await page.locator('.pg-ed-problem').waitFor({ state: 'visible' });
+    assert.deepEqual(await audit(page), []);
+  });
+}
+
+for (const colorScheme of ['light', 'dark']) {
+  test(`the 100 x 100 field on the canvas grid, zoomed in, a cell chosen by the keys (${colorScheme})`, async () => {
+    const page = await open('/?world=field', '.pg-canvas-grid canvas', { colorScheme });
+    await page.getByRole('button', { name: 'Zoom in', exact: true }).click();
+    await page.locator('.pg-cv-view').focus();
+    await page.keyboard.press('ArrowUp');
+    await page.getByLabel('Cell inspector', { exact: true }).getByText('(98, 0)').waitFor();
     assert.deepEqual(await audit(page), []);
   });
 }

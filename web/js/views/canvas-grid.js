@@ -9,7 +9,8 @@
 //     a cell is at least ARROW_MIN_PX on screen: smaller arrows are noise, so zoom in;
 //   - row and column numbers in the margins, every k-th where they would crowd.
 //
-// Above ZOOM_ABOVE cells a side it zooms and pans: the - / + / Fit buttons, Ctrl + wheel (a
+// Above ZOOM_ABOVE cells a side (or where the full view's cells are too small for arrows) it
+// zooms and pans: the - / + / Fit buttons, Ctrl + wheel (a
 // trackpad's pinch sends that), a two-finger pinch, drag to pan, + - 0 keys. The canvas is
 // one focusable element (role "application"): the arrow keys move the selection, as on the
 // SVG grid, and a live region says the world's size, its start and the selected cell's
@@ -143,7 +144,24 @@ export function createCanvasGrid({ onSelect }) {
   const probsAt = [0, 0, 0, 0];
 
   const cell = () => fitCell * zoom;
-  const zoomable = () => Boolean(world) && (world.rows > ZOOM_ABOVE || world.cols > ZOOM_ABOVE);
+  // Above 30 a side; and wherever the full view's cells are too small for arrows (a 24 x 24
+  // world on a phone), so that every world's arrows can be seen.
+  const zoomable = () => Boolean(world) && (world.rows > ZOOM_ABOVE || world.cols > ZOOM_ABOVE || fitCell < ARROW_MIN_PX);
+  const arrowsNote = h('span');
+  let wasZoomable = null;
+
+  /** Show or hide the zoom controls and say so, when the world or the box changed it. */
+  function syncZoomable() {
+    const z = zoomable();
+    if (z === wasZoomable) return;
+    wasZoomable = z;
+    bar.hidden = !z;
+    hint.textContent = z
+      ? 'Click a cell or use the arrow keys to inspect it. Zoom with the buttons, Ctrl + wheel, a pinch or the + and \u2212 keys (0 fits); drag to pan.'
+      : 'Click a cell or use the arrow keys to inspect it.';
+    arrowsNote.textContent = `arrows are drawn where a cell is at least ${ARROW_MIN_PX} px${z ? ': zoom in to see them' : ''}`;
+    if (!z) setZoom(1, 0, 0);
+  }
   const maxZoom = () => Math.max(1, MAX_CELL_PX / fitCell);
 
   function readTheme() {
@@ -178,10 +196,7 @@ export function createCanvasGrid({ onSelect }) {
     ox = 0;
     oy = 0;
     view.setAttribute('aria-label', `Gridworld, ${rows} by ${cols} cells`);
-    bar.hidden = !zoomable();
-    hint.textContent = zoomable()
-      ? 'Click a cell or use the arrow keys to inspect it. Zoom with the buttons, Ctrl + wheel, a pinch or the + and \u2212 keys (0 fits); drag to pan.'
-      : 'Click a cell or use the arrow keys to inspect it.';
+    wasZoomable = null;
     list.replaceChildren(
       ...legendItems({
         terminals: layout.terminals,
@@ -189,7 +204,7 @@ export function createCanvasGrid({ onSelect }) {
         walls: layout.walls.length > 0,
         stepReward: layout.stepReward,
         shadeMax,
-        arrows: `arrows are drawn where a cell is at least ${ARROW_MIN_PX} px${zoomable() ? ': zoom in to see them' : ''}`,
+        arrows: arrowsNote,
       }),
     );
     resize();
@@ -215,6 +230,7 @@ export function createCanvasGrid({ onSelect }) {
       canvas.style.height = `${hgt}px`;
     }
     setZoom(zoom, ox, oy);
+    syncZoomable();
   }
 
   /** Zoom to `z` (1 = the whole world) with the grid's origin at (x, y), kept in bounds. */
@@ -465,14 +481,15 @@ export function createCanvasGrid({ onSelect }) {
     g.textBaseline = 'alphabetic';
     g.save();
     g.beginPath();
-    g.rect(MARGIN_LEFT, 0, boxW - MARGIN_LEFT, MARGIN_TOP);
+    // A little wider than the grid, so the first number is not cut at the corner.
+    g.rect(MARGIN_LEFT - 8, 0, boxW - MARGIN_LEFT + 8, MARGIN_TOP);
     g.clip();
     g.textAlign = 'center';
     for (let col = Math.ceil(c0 / k) * k; col < c1; col += k) g.fillText(String(col), MARGIN_LEFT + ox + (col + 0.5) * c, MARGIN_TOP - 5);
     g.restore();
     g.save();
     g.beginPath();
-    g.rect(0, MARGIN_TOP, MARGIN_LEFT, boxH - MARGIN_TOP);
+    g.rect(0, MARGIN_TOP - 6, MARGIN_LEFT, boxH - MARGIN_TOP + 6);
     g.clip();
     g.textAlign = 'right';
     for (let row = Math.ceil(r0 / k) * k; row < r1; row += k) g.fillText(String(row), MARGIN_LEFT - 5, MARGIN_TOP + oy + (row + 0.5) * c + 4);

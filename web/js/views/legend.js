@@ -14,7 +14,7 @@ export function terminalKind(reward) {
 /**
  * The legend's items: `terminals` ([{name, reward}]), `swapped` and `walls` (whether the
  * world has any), `stepReward`, `shadeMax` (the element that shows the shading's top d),
- * `arrows` (an extra sentence about where arrows are drawn, or null).
+ * `arrows` (an extra sentence or element about where arrows are drawn, or null).
  */
 export function legendItems({ terminals, swapped, walls, stepReward, shadeMax, arrows = null }) {
   const sw = (cls) => h('span', { class: `pg-sw ${cls}`, 'aria-hidden': 'true' });
