@@ -124,6 +124,7 @@ export function createCanvasGrid({ onSelect }) {
   // The layout, as drawn: {rows, cols, kinds (Uint8Array), start index, terminals by index}.
   let world = null;
   let shapeKey = '';
+  let lastLayout = null;
   let fields = null; // the last step's arrays (our copies; kept to redraw on a pan or resize)
   let selected = -1;
   let dMax = 0;
@@ -695,10 +696,15 @@ export function createCanvasGrid({ onSelect }) {
    */
   function update(v) {
     const layout = v.layout;
-    const key = `${layout.rows}x${layout.cols}@${layout.start}|${layout.walls.join(';')}|${layout.swapped.join(';')}|${layout.terminals.map((t) => `${t.row},${t.col},${t.reward},${t.name}`).join(';')}`;
-    if (key !== shapeKey) {
-      shapeKey = key;
-      setWorld(layout);
+    // The model hands the same layout object for as long as the run lasts; a new one is
+    // compared by content (a new run on the same world keeps its zoom and pan).
+    if (layout !== lastLayout) {
+      lastLayout = layout;
+      const key = `${layout.rows}x${layout.cols}@${layout.start}|${layout.walls.join(';')}|${layout.swapped.join(';')}|${layout.terminals.map((t) => `${t.row},${t.col},${t.reward},${t.name}`).join(';')}`;
+      if (key !== shapeKey) {
+        shapeKey = key;
+        setWorld(layout);
+      }
     }
     fields = v.fields;
     selected = v.selected ?? -1;
