@@ -11,7 +11,7 @@
 
 import { h, s, setAttr, setText } from './dom.js';
 import { count, fixed } from './format.js';
-import { stepAxis, ticks } from './views/curve.js';
+import { drawStripFrame, stepAxis, ticks } from './views/curve.js';
 
 const M = { top: 14, right: 14, bottom: 36, left: 52 };
 const STRIP = { top: 8, bottom: 8 };
@@ -227,19 +227,7 @@ export function createOverlay() {
     setAttr(stripHit, 'y', 0);
     setAttr(stripHit, 'height', sh);
 
-    strip.setAttribute('viewBox', `0 0 ${width} ${sh}`);
-    stripAxis.replaceChildren();
-    for (const v of [1, 0, -1]) {
-      stripAxis.append(
-        s('line', { x1: M.left, x2: width - M.right, y1: scale.sy(v), y2: scale.sy(v), class: v === 0 ? 'pg-zero' : null }),
-        s('text', { x: M.left - 7, y: scale.sy(v) + 4, 'text-anchor': 'end' }, fixed(v, 0)),
-      );
-    }
-    setAttr(belowBand, 'x', M.left);
-    setAttr(belowBand, 'width', width - M.left - M.right);
-    setAttr(belowBand, 'y', scale.sy(0));
-    setAttr(belowBand, 'height', scale.sy(-1) - scale.sy(0));
-    setAttr(stripTitle, 'transform', `translate(13 ${(sh / 2).toFixed(1)}) rotate(-90)`);
+    drawStripFrame({ strip, stripAxis, belowBand, stripTitle }, scale, M, width, sh);
   }
 
   /** The legend, and which panels draw the same return curve (their path data equal). */

@@ -23,6 +23,7 @@
 
 import { h, setText, uniqueId } from '../dom.js';
 import { fixed, signed, terminalText } from '../format.js';
+import { cellAfterKey } from './cell-keys.js';
 import { favoured } from './favour.js';
 import { legendItems, terminalKind } from './legend.js';
 
@@ -368,31 +369,21 @@ export function createCanvasGrid({ onSelect }) {
     if (!world || e.altKey || e.ctrlKey || e.metaKey) return;
     const { rows, cols } = world;
     const at = selected >= 0 ? selected : world.start;
-    let r = Math.floor(at / cols);
-    let c = at % cols;
-    if (e.key === 'ArrowUp') r = Math.max(0, r - 1);
-    else if (e.key === 'ArrowDown') r = Math.min(rows - 1, r + 1);
-    else if (e.key === 'ArrowLeft') c = Math.max(0, c - 1);
-    else if (e.key === 'ArrowRight') c = Math.min(cols - 1, c + 1);
-    else if (e.key === 'Home') c = 0;
-    else if (e.key === 'End') c = cols - 1;
-    else if (zoomable() && (e.key === '+' || e.key === '=')) {
+    const next = cellAfterKey(e.key, at, rows, cols);
+    if (next !== null) {
+      e.preventDefault();
+      reveal(next);
+      select(next);
+    } else if (zoomable() && (e.key === '+' || e.key === '=')) {
       e.preventDefault();
       zoomBy(ZOOM_STEP, ...centreOf(at));
-      return;
     } else if (zoomable() && (e.key === '-' || e.key === '_')) {
       e.preventDefault();
       zoomBy(1 / ZOOM_STEP, ...centreOf(at));
-      return;
     } else if (zoomable() && e.key === '0') {
       e.preventDefault();
       setZoom(1, 0, 0);
-      return;
-    } else return;
-    e.preventDefault();
-    const i = r * cols + c;
-    reveal(i);
-    select(i);
+    }
   });
   /** The centre of cell `i` in the grid area, to zoom about the selection. */
   const centreOf = (i) => [ox + ((i % world.cols) + 0.5) * cell(), oy + (Math.floor(i / world.cols) + 0.5) * cell()];

@@ -25,6 +25,26 @@ function niceCeil(x) {
   return NICE.find((n) => n * e >= x - 1e-9) * e;
 }
 
+/**
+ * The alignment strip's frame, shared with the side-by-side chart: gridlines at cos = 1, 0 and
+ * -1, the band below zero (a step downhill) and the title's place.
+ */
+export function drawStripFrame({ strip, stripAxis, belowBand, stripTitle }, scale, M, width, sh) {
+  strip.setAttribute('viewBox', `0 0 ${width} ${sh}`);
+  stripAxis.replaceChildren();
+  for (const v of [1, 0, -1]) {
+    stripAxis.append(
+      s('line', { x1: M.left, x2: width - M.right, y1: scale.sy(v), y2: scale.sy(v), class: v === 0 ? 'pg-zero' : null }),
+      s('text', { x: M.left - 7, y: scale.sy(v) + 4, 'text-anchor': 'end' }, fixed(v, 0)),
+    );
+  }
+  setAttr(belowBand, 'x', M.left);
+  setAttr(belowBand, 'width', width - M.left - M.right);
+  setAttr(belowBand, 'y', scale.sy(0));
+  setAttr(belowBand, 'height', scale.sy(-1) - scale.sy(0));
+  setAttr(stripTitle, 'transform', `translate(13 ${(sh / 2).toFixed(1)}) rotate(-90)`);
+}
+
 export function ticks(lo, hi, approx) {
   const raw = (hi - lo) / approx;
   const e = 10 ** Math.floor(Math.log10(raw));
@@ -348,19 +368,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     optLabel.setAttribute('y', yo - 6);
     setText(optLabel, `optimal J* = ${fixed(optimal, 3)}`);
 
-    strip.setAttribute('viewBox', `0 0 ${width} ${sh}`);
-    stripAxis.replaceChildren();
-    for (const v of [1, 0, -1]) {
-      stripAxis.append(
-        s('line', { x1: M.left, x2: width - M.right, y1: scale.sy(v), y2: scale.sy(v), class: v === 0 ? 'pg-zero' : null }),
-        s('text', { x: M.left - 7, y: scale.sy(v) + 4, 'text-anchor': 'end' }, fixed(v, 0)),
-      );
-    }
-    setAttr(belowBand, 'x', M.left);
-    setAttr(belowBand, 'width', width - M.left - M.right);
-    setAttr(belowBand, 'y', scale.sy(0));
-    setAttr(belowBand, 'height', scale.sy(-1) - scale.sy(0));
-    setAttr(stripTitle, 'transform', `translate(13 ${(sh / 2).toFixed(1)}) rotate(-90)`);
+    drawStripFrame({ strip, stripAxis, belowBand, stripTitle }, scale, M, width, sh);
     setText(stripTitle, sh >= 70 ? 'alignment' : 'cos');
   }
 

@@ -11,6 +11,7 @@
 
 import { h, s, setAttr, uniqueId } from '../dom.js';
 import { fixed, terminalText } from '../format.js';
+import { cellAfterKey } from './cell-keys.js';
 import { favoured } from './favour.js';
 import { legendItems, terminalKind } from './legend.js';
 import { createStepLayer } from './step.js';
@@ -199,22 +200,10 @@ export function createGrid({ onSelect }) {
 
   // Arrow keys move between cells (one tab stop for the whole grid); Enter or Space selects.
   svg.addEventListener('keydown', (e) => {
-    const rows = cells.length / cols;
-    let r = Math.floor(focusIndex / cols);
-    let c = focusIndex % cols;
-    if (e.key === 'ArrowUp') r = Math.max(0, r - 1);
-    else if (e.key === 'ArrowDown') r = Math.min(rows - 1, r + 1);
-    else if (e.key === 'ArrowLeft') c = Math.max(0, c - 1);
-    else if (e.key === 'ArrowRight') c = Math.min(cols - 1, c + 1);
-    else if (e.key === 'Home') c = 0;
-    else if (e.key === 'End') c = cols - 1;
-    else if (e.key === 'Enter' || e.key === ' ') {
-      e.preventDefault();
-      choose(focusIndex, true);
-      return;
-    } else return;
+    const next = cellAfterKey(e.key, focusIndex, cells.length / cols, cols);
+    if (next === null && e.key !== 'Enter' && e.key !== ' ') return;
     e.preventDefault();
-    choose(r * cols + c, true);
+    choose(next ?? focusIndex, true);
   });
 
   function update(view) {
