@@ -20,13 +20,16 @@ export function legendItems({ terminals, swapped, walls, stepReward, shadeMax, a
   const sw = (cls) => h('span', { class: `pg-sw ${cls}`, 'aria-hidden': 'true' });
   const sym = (cls, text) => h('span', { class: `pg-sw-sym ${cls}`, 'aria-hidden': 'true' }, text);
   const pct = (x) => `${Math.round(100 * x)}%`;
+  // Each item's words twice: the sentence, and the few words a phone's two columns hold
+  // (the stylesheet shows one of them; the symbols carry the rest).
+  const say = (long, short) => [h('span', { class: 'pg-leg-long' }, long), h('span', { class: 'pg-leg-short' }, short)];
   const ramp = h('span', { class: 'pg-ramp', 'aria-hidden': 'true' }, [0, 1, 2, 3, 4].map((i) => h('span', { class: `pg-ramp-${i}` })));
   const items = [
-    h('li', null, sw('pg-sw-arrow'), 'arrow length = probability of that move'),
-    h('li', null, sw('pg-sw-fav'), `a clear favourite (above ${pct(LEAD_MIN)}, ${pct(LEAD_MARGIN)} ahead)`),
-    h('li', null, sw('pg-sw-tie'), `tied leaders (within ${pct(LEAD_MARGIN)})`),
+    h('li', null, sw('pg-sw-arrow'), ...say('arrow length = probability of that move', 'length = probability')),
+    h('li', null, sw('pg-sw-fav'), ...say(`a clear favourite (above ${pct(LEAD_MIN)}, ${pct(LEAD_MARGIN)} ahead)`, 'clear favourite')),
+    h('li', null, sw('pg-sw-tie'), ...say(`tied leaders (within ${pct(LEAD_MARGIN)})`, 'tied leaders')),
     arrows ? h('li', { class: 'pg-arrows-note' }, arrows) : null,
-    h('li', { class: 'pg-shade-key' }, 'visits d(s): 0', ramp, shadeMax),
+    h('li', { class: 'pg-shade-key' }, ...say('visits d(s): 0', 'd(s): 0'), ramp, shadeMax),
   ].filter(Boolean);
   const seen = new Set();
   for (const t of terminals) {
@@ -34,9 +37,9 @@ export function legendItems({ terminals, swapped, walls, stepReward, shadeMax, a
     if (seen.has(text)) continue;
     seen.add(text);
     const look = terminalKind(t.reward);
-    items.push(h('li', null, sym(`pg-sym-${look}`, look === 'goal' ? '\u2605' : look === 'trap' ? '\u2715' : '\u25ce'), `${text}, ends the episode`));
+    items.push(h('li', null, sym(`pg-sym-${look}`, look === 'goal' ? '\u2605' : look === 'trap' ? '\u2715' : '\u25ce'), ...say(`${text}, ends the episode`, text)));
   }
-  if (swapped) items.push(h('li', null, sym('pg-sym-swap', '\u21c4'), 'moves reversed (up \u2194 down, left \u2194 right)'));
+  if (swapped) items.push(h('li', null, sym('pg-sym-swap', '\u21c4'), ...say('moves reversed (up \u2194 down, left \u2194 right)', 'moves reversed')));
   if (walls) items.push(h('li', null, sw('pg-sw-wall'), 'wall'));
   if (stepReward) items.push(h('li', null, `every move pays ${rewardText(stepReward)}`));
   return items;

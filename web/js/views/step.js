@@ -54,7 +54,7 @@ export function createStepLayer() {
     statusText,
     h('li', null, sw('pg-sw-gstar'), 'g*, the exact gradient'),
     h('li', null, sw('pg-sw-ghat'), estimateText),
-    h('li', null, sw('pg-sw-against'), 'g\u0302 turns the move the other way'),
+    h('li', null, sw('pg-sw-against'), 'g\u0302 turns a move the other way'),
     h('li', { class: 'pg-step-def' }, h('span', null, 'per move, \u03c6(s,a)\u00b7g: how far the step turns that move\u2019s logit up (arrow out) or down (arrow in); one scale for all cells, the longest = ', scaleText, '; fainter where d(s) is small')),
     episodesItem,
   );
