@@ -199,10 +199,16 @@ describe('the curve and the alignment history', () => {
       return { lines: [...root.querySelectorAll('.pg-mark-line')].map((l) => Number(l.getAttribute('x1'))), pts };
     });
     for (const [i, k] of [10, 20, 25].entries()) assert.ok(Math.abs(xs.lines[i] - xs.pts[k][0]) < 0.11, `mark ${k}`);
-    // A reset begins a new curve: its mark at step 0, the older ones gone with the old curve.
+    // A reset begins a new curve to the right of the old one, on the run's step axis: the
+    // old marks stay with the old curve and the reset is marked at step 40, where it came.
     await button(sim, 'Reset').click();
     await stepTimes(sim, 3);
-    assert.deepEqual(await marks.evaluateAll((ms) => ms.map((m) => m.getAttribute('aria-label'))), ['Change at step 0: Reset: \u03b8 back to 0']);
+    assert.deepEqual(await marks.evaluateAll((ms) => ms.map((m) => m.getAttribute('aria-label'))), [
+      'Change at step 10: Value baseline \u2192 off',
+      'Change at step 20: Critic \u2192 Compatible critic',
+      'Change at step 25: Step size \u2192 8; Episodes \u2192 3',
+      'Change at step 40: Reset: \u03b8 back to 0',
+    ]);
     // A new world begins a new run: its mark and its log line say which.
     await control(sim, 'World').selectOption('corridor');
     await waitFor(async () => (await marks.count()) === 1 && (await marks.first().getAttribute('data-step')) === '0', 'the world mark');

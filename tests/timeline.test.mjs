@@ -123,6 +123,56 @@ describe('the timeline', () => {
     await assertShows(page, lines, k2, `dragged to ${k2}`);
   });
 
+  test('after a reset the curve goes on at the run\'s step: the old curve drawn fainter, a click on it goes back there', async () => {
+    const page = await open(`/?${LINK}`);
+    const g = await page.evaluate(() => {
+      const root = document.querySelector('#simulation');
+      const xy = (d) => d.split(/[ML]/).filter(Boolean).map((p) => p.trim().split(' ').map(Number));
+      const hit = root.querySelector('.pg-curve-svg .pg-hit');
+      return {
+        old: xy(root.querySelector('.pg-line-old').getAttribute('d')),
+        now: xy(root.querySelector('.pg-line').getAttribute('d')),
+        reset: Number(root.querySelector('.pg-mark-line.pg-mark-reset').getAttribute('x1')),
+        head: Number(root.querySelector('.pg-head').getAttribute('cx')),
+        left: Number(hit.getAttribute('x')),
+        width: Number(hit.getAttribute('width')),
+        titles: [...root.querySelectorAll('.pg-curve-svg .pg-axis-title')].map((t) => t.textContent),
+      };
+    });
+    // The axis runs to step 100 (a round number already): step k is at left + k / 100 of the width.
+    const at = (k) => g.left + (k * g.width) / 100;
+    assert.ok(g.titles.includes('step of the run (k starts again at each reset)'), `axis titles ${g.titles}`);
+    assert.ok(Math.abs(g.old[0][0] - at(0)) < 0.11, 'the old curve starts at step 0');
+    assert.ok(Math.abs(g.reset - at(60)) < 0.11, 'the reset is marked at step 60');
+    assert.ok(g.old[g.old.length - 1][0] < g.reset, 'the old curve ends before the reset');
+    assert.ok(Math.abs(g.now[0][0] - g.reset) < 0.11, 'the new curve begins at the reset');
+    assert.ok(Math.abs(g.head - at(100)) < 0.11, 'the head at step 100');
+    // The new curve starts from theta = 0 again: its first J is the preset's first J.
+    const fresh = cli('--preset', 'reinforce', '--steps', '1', '--trace');
+    const y0 = await page.evaluate(() => Number(document.querySelector('#simulation .pg-line-old').getAttribute('d').split(/[ML]/)[1].trim().split(' ')[1]));
+    assert.ok(Math.abs(g.now[0][1] - y0) < 0.11, `J after the reset (${fresh[0].return}) drawn at the height of J at step 0`);
+    // A click a quarter of the way, on the old curve, goes to about step 25 of the run.
+    const hit = page.locator('.pg-curve-svg .pg-hit');
+    const box = await hit.boundingBox();
+    await hit.click({ position: { x: box.width / 4, y: box.height / 2 } });
+    const k = await waitFor(async () => {
+      const v = await page.locator('.pg-cursor').getAttribute('data-step');
+      return v ? Number(v) : null;
+    }, 'the cursor');
+    assert.ok(Math.abs(k - 25) <= 2, `a click a quarter of the way went to step ${k}`);
+    assert.equal(await where(page), `Viewing step ${k} of 100`);
+    const ref = cliLink(`preset=reinforce&steps=${k}&changes=12:baseline=off`);
+    const st = await runState(page);
+    assert.equal(st.clock, k);
+    assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta of that step, bit for bit');
+    assert.ok(Object.is(st.ret, ref.ret), `J ${st.ret}, the CLI says ${ref.ret}`);
+    // The scrub bar at 70 puts the cursor at step 70 of the same axis.
+    await scrubTo(page, 70);
+    await waitFor(async () => (await page.locator('.pg-cursor').getAttribute('data-step')) === '70', 'the cursor at 70');
+    const cx = Number(await page.locator('.pg-cursor-line').first().getAttribute('x1'));
+    assert.ok(Math.abs(cx - at(70)) < 0.11, `the cursor at x ${cx}, step 70 is at ${at(70)}`);
+  });
+
   test('Continue from here drops what came after, and stepping on equals the CLI replaying the truncated link', async () => {
     const page = await open(`/?${LINK}`);
     assert.equal(num(await readout(page, 'Step count')), 40, 'the link replayed: 40 steps since the reset at 60');

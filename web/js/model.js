@@ -151,6 +151,10 @@ export class Simulation {
   layout() {
     return Simulation.#live(this).layout();
   }
+  /** The kept curves before the run's last resets: `[{begun, steps, returns, alignments}]`. */
+  earlierCurves() {
+    return Simulation.#live(this).earlierCurves();
+  }
   /** Every cell's pi, A (4 a cell), d and V as fresh Float64Array copies: `{pi, adv, d, v}`. */
   fields() {
     return Simulation.#live(this).fields();
@@ -271,6 +275,8 @@ export class SimModel {
   #destroyed = false;
   /** `{generation, layout}`: the layout of the handle of that generation. */
   #layout = null;
+  /** The run's earlier curves (before its resets), read again when their key changes. */
+  #earlier = null;
 
   constructor(core) {
     this.core = core;
@@ -518,6 +524,9 @@ export class SimModel {
     v.eventsRestart = restart;
     v.layout = layout;
     v.fields = fields ? this.#sim.fields() : null;
+    const key = `${this.generation}|${v.curvesKey}`;
+    if (this.#earlier?.key !== key) this.#earlier = { key, curves: v.curvesKey ? this.#sim.earlierCurves() : [] };
+    v.earlier = this.#earlier.curves;
     return v;
   }
 

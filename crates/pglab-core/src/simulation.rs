@@ -981,6 +981,29 @@ impl Simulation {
     pub fn history(&self) -> &History {
         &self.history
     }
+    /// The curves of the segments before the last resets that the run keeps (at most
+    /// [`MAX_SEGMENTS`], oldest first), each with the clock it began at: the return curve
+    /// draws them on the run's clock, left of the current one.
+    pub fn earlier_curves(&self) -> impl Iterator<Item = (u64, &History)> {
+        self.segments.iter().map(|(begun, h)| (*begun, h))
+    }
+    /// The clock the current segment began at (0, or the last reset's).
+    pub fn segment_start(&self) -> u64 {
+        self.clock - self.step
+    }
+    /// The edits of the recipe on the curves drawn (the kept earlier segments' and the
+    /// current one's), each at the clock it came before (a reset at the clock its segment
+    /// begins).
+    pub fn run_marks(&self) -> impl Iterator<Item = (u64, Edit)> + '_ {
+        let from = self
+            .segments
+            .first()
+            .map_or(self.segment_start(), |(begun, _)| *begun);
+        self.changes
+            .iter()
+            .filter(move |(at, _)| *at >= from)
+            .copied()
+    }
     /// The edits of the recipe since the last reset (or the start), each with the step of the
     /// current curve it came before: where the return curve marks a control change. The
     /// reset that began the curve is at step 0; edits made before the first step are part of

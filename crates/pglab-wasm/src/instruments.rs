@@ -10,14 +10,19 @@ use core::Edit;
 use crate::view::obj;
 
 /// `downhill` (steps since the last reset whose alignment was below 0), `recorded` (steps
-/// since the last reset, every one, though the curve keeps a decimated few) and `marks`
-/// (`[{step, kind: "set" | "reset", knob, value}]`: the run description's edits on the
-/// current curve, `knob` and `value` in the knob table's names and text form).
+/// since the last reset, every one, though the curve keeps a decimated few), `segmentStart`
+/// (the clock the current curve began at), `marks` (`[{clock, step, kind: "set" | "reset",
+/// knob, value}]`: the run description's edits on the curves drawn, the kept earlier
+/// segments' and the current one's, at the run's clock; `step` is the clock for an edit
+/// before the last reset and the step of the current curve after it, as before; `knob` and
+/// `value` in the knob table's names and text form) and `curvesKey` (changes whenever the
+/// kept earlier curves do: read them again with `earlierCurves()`).
 pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
     let h = sim.history();
+    let begun = sim.segment_start();
     let marks = sim
-        .marks()
-        .map(|(step, edit)| {
+        .run_marks()
+        .map(|(clock, edit)| {
             let (kind, knob, value) = match edit {
                 Edit::Set(c) => (
                     "set",
@@ -26,7 +31,12 @@ pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
                 ),
                 Edit::Reset => ("reset", J::Null, J::Null),
             };
+            let step = match clock >= begun {
+                true => clock - begun,
+                false => clock,
+            };
             obj(vec![
+                ("clock", J::Number(clock as f64)),
                 ("step", J::Number(step as f64)),
                 ("kind", J::String(kind.into())),
                 ("knob", knob),
@@ -37,8 +47,54 @@ pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
     vec![
         ("downhill", J::Number(h.downhill() as f64)),
         ("recorded", J::Number(h.steps() as f64)),
+        ("segmentStart", J::Number(begun as f64)),
         ("marks", J::Array(marks)),
+        ("curvesKey", J::String(curves_key(sim))),
     ]
+}
+
+/// A short text that changes whenever the kept earlier curves do: each one's start, length
+/// and last return (two different curves of one length from one clock end on different
+/// returns, except by a coincidence of every bit).
+fn curves_key(sim: &core::Simulation) -> String {
+    let mut key = String::new();
+    for (begun, h) in sim.earlier_curves() {
+        let last = h.points().last().map_or(0, |p| p.ret.to_bits());
+        key.push_str(&format!("{begun}+{}:{last:x};", h.steps()));
+    }
+    key
+}
+
+/// The kept earlier curves, oldest first: `[{begun, steps, returns, alignments}]`, `steps`
+/// within each segment (its clock is `begun + step`), decimated as the current curve is.
+pub(crate) fn earlier_curves(sim: &core::Simulation) -> J {
+    J::Array(
+        sim.earlier_curves()
+            .map(|(begun, h)| {
+                let points = h.points();
+                obj(vec![
+                    ("begun", J::Number(begun as f64)),
+                    (
+                        "steps",
+                        J::Array(points.iter().map(|p| J::Number(p.step as f64)).collect()),
+                    ),
+                    (
+                        "returns",
+                        J::Array(points.iter().map(|p| J::Number(p.ret)).collect()),
+                    ),
+                    (
+                        "alignments",
+                        J::Array(
+                            points
+                                .iter()
+                                .map(|p| p.alignment.map_or(J::Null, J::Number))
+                                .collect(),
+                        ),
+                    ),
+                ])
+            })
+            .collect(),
+    )
 }
 
 /// The estimators with what each is: `[{name, describe}]`, in menu order.

@@ -432,6 +432,14 @@ impl Simulation {
         ))
     }
 
+    /// The return curves of the segments before the run's last resets that it keeps, oldest
+    /// first: `[{begun, steps, returns, alignments}]` (a snapshot's `curvesKey` says when
+    /// they change). The run's, also while an earlier step is shown.
+    #[wasm_bindgen(js_name = earlierCurves)]
+    pub fn earlier_curves(&self) -> Result<JsValue, JsError> {
+        view::to_js(&instruments::earlier_curves(&self.inner))
+    }
+
     /// What changes only with the world, read once per run: `{rows, cols, start, gamma,
     /// stepReward, world, terminals: [{row, col, reward, name}], walls: [[row, col]],
     /// swapped: [[row, col]]}`.

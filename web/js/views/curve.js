@@ -3,6 +3,11 @@
 // linear or logarithmic step axis, and under it the alignment history: cos(g_hat, g*) per
 // step, the area below zero shaded, with the exact count of steps that went downhill.
 //
+// The step axis is the run's clock, the timeline's: after a reset the new curve (from
+// theta = 0 again) continues to the right of the old one, which the core keeps (the last
+// few, views/model.js reads them when they change) and which is drawn fainter, so the scrub
+// bar, a click on the curve and the cursor all mean one step.
+//
 // Everything drawn comes from the core's snapshot: the curve's points (decimated in the core,
 // history.rs, which also keeps the early steps a log axis needs), the downhill count (every
 // step, not the kept points) and the change marks (the run description's edits since the
@@ -94,6 +99,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   const optLabel = s('text', { class: 'pg-opt-label', 'text-anchor': 'end' });
   const area = s('path', { class: 'pg-area', fill: `url(#${fillId})` });
   const line = s('path', { class: 'pg-line' });
+  // The curves before the last resets (the run keeps a few), fainter.
+  const oldLine = s('path', { class: 'pg-line-old' });
   const head = s('circle', { class: 'pg-head', r: 3.5 });
   const empty = s('text', { class: 'pg-empty', 'text-anchor': 'middle' }, 'Press Play or Step and the curve starts here.');
   const hoverLine = s('line', { class: 'pg-hover-line' });
@@ -105,7 +112,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   const cursorLine = s('line', { class: 'pg-cursor-line' });
   const cursorDot = s('circle', { class: 'pg-cursor-dot', r: 4.5 });
   const cursor = s('g', { class: 'pg-cursor', visibility: 'hidden' }, cursorLine, cursorDot);
-  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, band.el, line, head, empty, cursor, hover, hit);
+  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, band.el, oldLine, line, head, empty, cursor, hover, hit);
 
   // The alignment strip: -1 to 1, the zero line, the area below zero shaded.
   const strip = s('svg', { class: 'pg-strip-svg', role: 'img', 'aria-label': 'Alignment per step; below zero the step went downhill' });
@@ -178,7 +185,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     last = view;
     lastOpts = opts;
     if (logBox.checked !== Boolean(opts.logSteps)) logBox.checked = Boolean(opts.logSteps);
-    setText(downhill, `steps downhill: ${count(view.downhill ?? 0)} of ${count(view.recorded ?? 0)}`);
+    const since = (view.segmentStart ?? 0) > 0 ? ' since the reset' : '';
+    setText(downhill, `steps downhill: ${count(view.downhill ?? 0)} of ${count(view.recorded ?? 0)}${since}`);
     setAttr(downhill, 'data-downhill', view.downhill ?? 0);
     setAttr(downhill, 'data-of', view.recorded ?? 0);
     if (!width && !ro) {
@@ -187,20 +195,37 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
       layoutStrip(strip.getBoundingClientRect().height);
     }
     if (!width) return;
-    const hist = view.history;
     // The curve is the run's, to its end, also while the timeline shows an earlier step.
     const past = view.viewing !== null && view.viewing !== undefined;
     const endStep = past ? view.runStep : view.step;
     const endRet = past ? view.runRet : view.ret;
+    const begun = view.segmentStart ?? 0;
+    const endClock = begun + endStep;
+    // [clock, J, alignment, step k of its segment, first of a segment]; the earlier
+    // segments' points first (each ends where the reset after it began the next).
     pts = [];
-    for (let i = 0; i < hist.steps.length; i++) if (Number.isFinite(hist.returns[i])) pts.push([hist.steps[i], hist.returns[i], hist.alignments[i]]);
+    const earlier = view.earlier ?? [];
+    const segment = (hist, from) => {
+      let first = true;
+      for (let i = 0; i < hist.steps.length; i++) {
+        if (!Number.isFinite(hist.returns[i])) continue;
+        pts.push([from + hist.steps[i], hist.returns[i], hist.alignments[i], hist.steps[i], first && pts.length > 0]);
+        first = false;
+      }
+    };
+    for (const c of earlier) if (c.begun < begun) segment(c, c.begun);
+    const current = pts.length;
+    segment(view.history, begun);
     // The current state is the curve's newest point: J(theta_n) after n steps (no step from
     // it yet, so no alignment).
-    if (endStep > 0 && (!pts.length || pts[pts.length - 1][0] < endStep) && Number.isFinite(endRet)) pts.push([endStep, endRet, null]);
+    if ((endStep > 0 || begun > 0) && (pts.length === current || pts[pts.length - 1][0] < endClock) && Number.isFinite(endRet)) {
+      pts.push([endClock, endRet, null, endStep, pts.length === current && current > 0]);
+    }
+    const resets = begun > 0;
 
     const iw = width - M.left - M.right;
     const ih = height - M.top - M.bottom;
-    const axis = stepAxis(endStep, Boolean(opts.logSteps), M.left, iw);
+    const axis = stepAxis(endClock, Boolean(opts.logSteps), M.left, iw);
     // J*, the current J and everything drawn, with 0 when it is near; a little headroom.
     let lo = Math.min(view.optimal, endRet);
     let hi = Math.max(view.optimal, endRet);
@@ -221,9 +246,9 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     const y = (j) => M.top + (1 - (j - yLo) / (yHi - yLo)) * ih;
     const sh = stripHeight || 64;
     const sy = (a) => STRIP.top + ((1 - a) / 2) * (sh - STRIP.top - STRIP.bottom);
-    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max, end: endStep, begun: view.runClock - view.runStep };
+    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max, end: endClock, begun, resets };
 
-    const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}`;
+    const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}|${resets}`;
     if (key !== axesKey) {
       axesKey = key;
       marksKey = '';
@@ -247,13 +272,21 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
       let d = '';
       let a = '';
       let b = '';
+      // Where the current segment's path begins in `d` (the area fills under it alone).
+      let dCurrent = current < pts.length ? 0 : null;
       const zero = sy(0).toFixed(1);
       let col = null; // {x, j, lo, hi} of the column being gathered
       let open = false;
       let lastX = '';
       const flush = () => {
         const px = col.x.toFixed(1);
-        d += `${d ? 'L' : 'M'}${px} ${y(col.j).toFixed(1)}`;
+        if (col.brk) {
+          // A reset: the next segment's path starts afresh (no line down to its theta = 0).
+          if (open) b += `L${lastX} ${zero}Z`;
+          open = false;
+        }
+        if (col.first) dCurrent = d.length;
+        d += `${d && !col.brk ? 'L' : 'M'}${px} ${y(col.j).toFixed(1)}`;
         if (col.lo !== null) {
           const top = sy(col.hi).toFixed(1);
           a += `${open ? 'L' : 'M'}${px} ${top}`;
@@ -270,7 +303,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
         const p = pts[i];
         const px = x(p[0]);
         const al = typeof p[2] === 'number' ? p[2] : null;
-        if (col && Math.round(px) === Math.round(col.x) && i < pts.length - 1) {
+        if (col && !p[4] && i !== current && Math.round(px) === Math.round(col.x) && i < pts.length - 1) {
           col.j = p[1];
           if (al !== null) {
             col.lo = col.lo === null ? al : Math.min(col.lo, al);
@@ -279,35 +312,40 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
           continue;
         }
         if (col) flush();
-        col = { x: px, j: p[1], lo: al, hi: al };
+        col = { x: px, j: p[1], lo: al, hi: al, brk: p[4], first: i === current };
       }
       flush();
       if (open) b += `L${lastX} ${zero}Z`;
-      line.setAttribute('d', d);
+      if (dCurrent === null) dCurrent = d.length;
+      // The earlier segments' part of the line drawn apart, fainter.
+      line.setAttribute('d', d.slice(dCurrent));
+      oldLine.setAttribute('d', d.slice(0, dCurrent));
       stripLine.setAttribute('d', a);
       below.setAttribute('d', b);
       // The area fills down to 0 when 0 is on the plot, otherwise to the bottom.
       const base = y(yLo <= 0 && 0 <= yHi ? 0 : yLo).toFixed(1);
-      area.setAttribute('d', `${d}L${x(pts[pts.length - 1][0]).toFixed(1)} ${base}L${x(pts[0][0]).toFixed(1)} ${base}Z`);
+      const from = pts[Math.min(current, pts.length - 1)][0];
+      area.setAttribute('d', dCurrent < d.length ? `${d.slice(dCurrent)}L${x(pts[pts.length - 1][0]).toFixed(1)} ${base}L${x(from).toFixed(1)} ${base}Z` : '');
       const lastP = pts[pts.length - 1];
       setAttr(head, 'cx', x(lastP[0]).toFixed(1));
       setAttr(head, 'cy', y(lastP[1]).toFixed(1));
       setAttr(head, 'visibility', 'visible');
       setAttr(empty, 'visibility', 'hidden');
     } else {
-      for (const p of [line, area, stripLine, below]) p.setAttribute('d', '');
+      for (const p of [line, oldLine, area, stripLine, below]) p.setAttribute('d', '');
       setAttr(head, 'visibility', 'hidden');
       setAttr(empty, 'visibility', 'visible');
     }
-    band.draw(opts.band ?? null, scale, key, endStep);
-    drawMarks(view, opts.extraMarks ?? [], endStep);
+    // The seed band is over the current segment's steps.
+    band.draw(opts.band ?? null, { ...scale, x: (k) => x(begun + k) }, `${key}|${begun}`, endStep);
+    drawMarks(view, opts.extraMarks ?? [], endClock);
     drawCursor(view, past);
     if (hovering !== null) showHover(hovering);
   }
 
-  /** The cursor at the step shown (on this curve: after the run's last reset), J there exactly. */
+  /** The cursor at the step shown (the run's clock), J there exactly. */
   function drawCursor(view, past) {
-    const k = past ? view.viewing - scale.begun : -1;
+    const k = past ? view.viewing : -1;
     const on = past && k >= 0 && Number.isFinite(view.ret);
     setAttr(cursor, 'visibility', on ? 'visible' : 'hidden');
     setAttr(stripCursor, 'visibility', on ? 'visible' : 'hidden');
@@ -358,7 +396,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     setAttr(titleY, 'transform', `translate(13 ${midY.toFixed(1)}) rotate(-90)`);
     setAttr(titleX, 'x', (M.left + (width - M.right)) / 2);
     setAttr(titleX, 'y', height - 4);
-    setText(titleX, scale.log ? 'step k (log scale, from 0)' : 'step k');
+    const title = scale.resets ? 'step of the run (k starts again at each reset' : 'step k (';
+    setText(titleX, scale.log ? `${title}${scale.resets ? '; ' : ''}log scale, from 0)` : scale.resets ? `${title})` : 'step k');
     const yo = y(optimal);
     optLine.setAttribute('x1', M.left);
     optLine.setAttribute('x2', width - M.right);
@@ -374,9 +413,11 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
 
   /** The change marks: a line each in the plot and a button above it (rebuilt when they change). */
   function drawMarks(view, extra, endStep) {
-    const all = [...extra, ...(view.marks ?? [])].filter((m) => m.step <= Math.max(endStep, 0));
+    // Each at the run's clock (a mark the page adds, the world's, is at the run's start).
+    const at = (m) => m.clock ?? m.step;
+    const all = [...extra, ...(view.marks ?? [])].filter((m) => at(m) <= Math.max(endStep, 0));
     const shown = all.slice(-MAX_MARKS);
-    const key = `${axesKey}|${all.length}|${shown.map((m) => `${m.step}:${m.knob}:${m.value}`).join(',')}`;
+    const key = `${axesKey}|${all.length}|${shown.map((m) => `${at(m)}:${m.knob}:${m.value}`).join(',')}`;
     if (key === marksKey) return;
     marksKey = key;
     markLines.replaceChildren();
@@ -385,9 +426,9 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     // Several changes at one step share a line and a button.
     const byStep = new Map();
     for (const m of shown) {
-      const list = byStep.get(m.step) ?? [];
+      const list = byStep.get(at(m)) ?? [];
       list.push(m);
-      byStep.set(m.step, list);
+      byStep.set(at(m), list);
     }
     for (const [step, list] of byStep) {
       const px = scale.x(step);
@@ -445,7 +486,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     hover.setAttribute('visibility', 'visible');
     stripHover.setAttribute('visibility', 'visible');
     const al = typeof p[2] === 'number' ? `  \u00b7  alignment ${fixed(p[2], 2)}` : '';
-    showTip(`step ${count(p[0])}  \u00b7  J = ${fixed(p[1], 4)}${al}`, cx, cy);
+    const since = scale.resets ? ` (k = ${count(p[3])})` : '';
+    showTip(`step ${count(p[0])}${since}  \u00b7  J = ${fixed(p[1], 4)}${al}`, cx, cy);
   }
   function hideHover() {
     hovering = null;
@@ -466,7 +508,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     let pending = null;
     const seekAt = (e) => {
       if (!scale || !onSeek) return;
-      pending = scale.begun + stepAt(e.clientX - box.getBoundingClientRect().left);
+      pending = stepAt(e.clientX - box.getBoundingClientRect().left);
       requestAnimationFrame(() => {
         if (pending === null) return;
         const k = pending;

@@ -288,3 +288,54 @@ fn continue_from_before_a_reset_restores_a_checkpoint_not_the_start() {
         assert_same(sim, fresh, &format!("branched at {k} among many resets"));
     }
 }
+
+#[test]
+fn the_curves_before_resets_are_the_runs_without_them_and_the_marks_keep_their_clocks() {
+    // Resets at 30 and 70; edits between them. Each earlier curve is what a run stopped at
+    // its reset drew (driven by hand, no reset after), begun where that segment began.
+    let plan: Plan = vec![
+        (10, set(Knob::Alpha, 3.0)),
+        (30, Edit::Reset),
+        (45, Edit::Set(Change::Baseline(false))),
+        (70, Edit::Reset),
+    ];
+    let sim = drive("reinforce", &plan, 90);
+    let earlier: Vec<_> = sim.earlier_curves().collect();
+    assert_eq!(earlier.len(), 2);
+    for (i, &(begun, end)) in [(0u64, 30u64), (30, 70)].iter().enumerate() {
+        let before: Plan = plan.iter().copied().filter(|(at, _)| *at < end).collect();
+        let stopped = drive("reinforce", &before, end);
+        assert_eq!(earlier[i].0, begun, "segment {i} begins at {begun}");
+        assert_eq!(
+            earlier[i].1.points(),
+            stopped.history().points(),
+            "segment {i}'s curve"
+        );
+    }
+    assert_eq!(sim.segment_start(), 70);
+    assert_eq!(
+        sim.run_marks().collect::<Vec<_>>(),
+        plan,
+        "every edit at its clock"
+    );
+    // A run with more resets than it keeps curves of marks only what its curves cover.
+    let many: Plan = (1..=pglab_core::MAX_SEGMENTS as u64 + 2)
+        .map(|i| (10 * i, Edit::Reset))
+        .collect();
+    let sim = drive("reinforce", &many, 200);
+    let first = sim.earlier_curves().next().unwrap().0;
+    assert_eq!(sim.earlier_curves().count(), pglab_core::MAX_SEGMENTS);
+    assert_eq!(
+        first,
+        10 * 2,
+        "the oldest kept curve began at the second reset"
+    );
+    // Its mark is the reset that began it; the first reset's is gone with the first curve.
+    let marks: Vec<u64> = sim.run_marks().map(|(at, _)| at).collect();
+    assert_eq!(
+        marks,
+        (2..=pglab_core::MAX_SEGMENTS as u64 + 2)
+            .map(|i| 10 * i)
+            .collect::<Vec<_>>()
+    );
+}
