@@ -326,3 +326,26 @@ test('each glossary term shows its definition on keyboard focus, as its descript
   }
   assert.deepEqual([...seen].sort(), Object.keys(defs).sort(), 'every glossary term is used and checked at least once');
 });
+
+test('on a touch screen the first tap on a glossary term shows its definition in place, the second follows the link', async () => {
+  const page = await article({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+  const term = page.locator('.article a.gloss-term').filter({ visible: true }).first();
+  await term.scrollIntoViewIfNeeded();
+  const tipId = await term.getAttribute('aria-describedby');
+  const href = await term.getAttribute('href');
+  const state = () => page.evaluate((id) => ({ shown: document.getElementById(id).checkVisibility(), hash: location.hash, y: Math.round(scrollY) }), tipId);
+  const before = await state();
+  assert.equal(before.shown, false, 'no definition before the tap');
+  await term.tap();
+  const first = await state();
+  assert.equal(first.shown, true, 'the first tap shows the definition');
+  assert.notEqual(first.hash, href, 'and does not follow the link');
+  assert.ok(Math.abs(first.y - before.y) <= 2, `the page stays where it was (${before.y} -> ${first.y})`);
+  // A tap elsewhere closes it; the next tap opens it again and the one after follows the link.
+  await page.locator('.article p').filter({ visible: true }).first().tap({ position: { x: 4, y: 4 } });
+  assert.equal((await state()).shown, false, 'a tap elsewhere closes it');
+  await term.tap();
+  assert.equal((await state()).shown, true);
+  await term.tap();
+  assert.equal((await state()).hash, href, 'the second tap follows the link to the glossary');
+});

@@ -9,7 +9,8 @@
 //  3. The table of contents (render-article.mjs writes it closed) opens on wide screens, where
 //     it is a sticky sidebar, and marks the section being read with aria-current.
 //  4. Glossary tooltips: Escape hides the one shown (WCAG 1.4.13), and one that would overflow
-//     the right edge opens leftwards instead.
+//     the right edge opens leftwards instead. On a touch screen the first tap on a term
+//     shows its definition in place; a second tap follows the link to the glossary.
 //  5. The tour's list becomes a stepper: one step at a time, with Back and Next (each runs
 //     the step it goes to) and "Step k of n"; Leave the tour dispatches 'pglab-tour-leave'.
 //     Nothing scrolls: the page keeps the simulation beside the step (see web/styles/lab.css).
@@ -274,7 +275,27 @@ export function wireGlossary(root = document) {
   root.addEventListener('mouseover', show);
   root.addEventListener('keydown', (e) => {
     if (e.key !== 'Escape') return;
-    for (const g of root.querySelectorAll('.article .gloss:hover, .article .gloss:focus-within')) g.classList.add('is-dismissed');
+    for (const g of root.querySelectorAll('.article .gloss:hover, .article .gloss:focus-within, .article .gloss.is-open')) {
+      g.classList.add('is-dismissed');
+      g.classList.remove('is-open');
+    }
+  });
+  // A touch has no hover: the first tap on a term opens its definition where it stands (a
+  // link would jump to the glossary at the article's end); a second tap follows the link;
+  // a tap anywhere else closes it.
+  let touch = false;
+  root.addEventListener('pointerdown', (e) => {
+    touch = e.pointerType === 'touch' || e.pointerType === 'pen';
+  });
+  root.addEventListener('click', (e) => {
+    const term = e.target.closest && e.target.closest('.article a.gloss-term');
+    const gloss = term && term.parentElement;
+    for (const g of root.querySelectorAll('.article .gloss.is-open')) if (g !== gloss) g.classList.remove('is-open');
+    if (!term || !touch || gloss.classList.contains('is-open')) return;
+    e.preventDefault();
+    gloss.classList.remove('is-dismissed');
+    gloss.classList.add('is-open');
+    requestAnimationFrame(() => place(term));
   });
 }
 
