@@ -30,6 +30,18 @@ async function scrubTo(page, k) {
   }, k);
 }
 
+/** Click the curve `fraction` of the way along its step axis; the step the cursor goes to. */
+async function clickCurve(page, fraction) {
+  const hit = page.locator('.pg-curve-svg .pg-hit');
+  const box = await hit.boundingBox();
+  await hit.click({ position: { x: box.width * fraction, y: box.height / 2 } });
+  const k = await waitFor(async () => {
+    const v = await page.locator('.pg-cursor').getAttribute('data-step');
+    return v ? Number(v) : null;
+  }, 'the cursor');
+  return { hit, box, k };
+}
+
 /** Serious and critical axe violations of the page as it stands (as tests/accessibility.test.mjs audits). */
 async function audit(page) {
   await page.evaluate(`${AXE}\n;undefined`);
@@ -99,14 +111,8 @@ describe('the timeline', () => {
   test('a click on the curve goes back to the step under it, and a drag follows the pointer', async () => {
     const page = await open('/?preset=true-gradient&steps=200');
     const lines = cli('--preset', 'true-gradient', '--steps', '201', '--trace');
-    const hit = page.locator('.pg-curve-svg .pg-hit');
-    const box = await hit.boundingBox();
     // The step axis runs to a round 200 here: a quarter of the way is about step 50.
-    await hit.click({ position: { x: box.width / 4, y: box.height / 2 } });
-    const k = await waitFor(async () => {
-      const v = await page.locator('.pg-cursor').getAttribute('data-step');
-      return v ? Number(v) : null;
-    }, 'the cursor');
+    const { hit, box, k } = await clickCurve(page, 1 / 4);
     assert.ok(Math.abs(k - 50) <= 2, `a click a quarter of the way went to step ${k}`);
     assert.equal(await where(page), `Viewing step ${k} of 200`);
     await assertShows(page, lines, k, `clicked to ${k}`);
@@ -147,18 +153,17 @@ describe('the timeline', () => {
     assert.ok(g.old[g.old.length - 1][0] < g.reset, 'the old curve ends before the reset');
     assert.ok(Math.abs(g.now[0][0] - g.reset) < 0.11, 'the new curve begins at the reset');
     assert.ok(Math.abs(g.head - at(100)) < 0.11, 'the head at step 100');
-    // The new curve starts from theta = 0 again: its first J is the preset's first J.
+    // The new curve starts from theta = 0 again: at the reset the tip reads the preset's
+    // first J, at k = 0, and it is drawn at the height of the old curve's first point.
     const fresh = cli('--preset', 'reinforce', '--steps', '1', '--trace');
-    const y0 = await page.evaluate(() => Number(document.querySelector('#simulation .pg-line-old').getAttribute('d').split(/[ML]/)[1].trim().split(' ')[1]));
-    assert.ok(Math.abs(g.now[0][1] - y0) < 0.11, `J after the reset (${fresh[0].return}) drawn at the height of J at step 0`);
-    // A click a quarter of the way, on the old curve, goes to about step 25 of the run.
     const hit = page.locator('.pg-curve-svg .pg-hit');
-    const box = await hit.boundingBox();
-    await hit.click({ position: { x: box.width / 4, y: box.height / 2 } });
-    const k = await waitFor(async () => {
-      const v = await page.locator('.pg-cursor').getAttribute('data-step');
-      return v ? Number(v) : null;
-    }, 'the cursor');
+    await hit.hover({ position: { x: g.reset - g.left, y: 10 } });
+    // (Its alignment is not the preset's: the baseline is off and the step size 3 by then.)
+    const tip = await page.locator('#simulation .pg-tip').textContent();
+    assert.ok(tip.startsWith(`step 60 (k = 0)  \u00b7  J = ${fix(fresh[0].return, 4)}  \u00b7  alignment`), tip);
+    assert.ok(Math.abs(g.now[0][1] - g.old[0][1]) < 0.11, 'the new curve starts at the old one\'s height');
+    // A click a quarter of the way, on the old curve, goes to about step 25 of the run.
+    const { k } = await clickCurve(page, 1 / 4);
     assert.ok(Math.abs(k - 25) <= 2, `a click a quarter of the way went to step ${k}`);
     assert.equal(await where(page), `Viewing step ${k} of 100`);
     const ref = cliLink(`preset=reinforce&steps=${k}&changes=12:baseline=off`);
