@@ -62,34 +62,40 @@ const results = {};
  * gaps and the widget's render times. The solve of a step (~15 ms in wasm) is the frame's
  * other cost: a step is dearer than the 8 ms stepping budget, so Play takes one per frame.
  */
+/**
+ * In the page (an init script): `framesFor(ms)` records requestAnimationFrame's stamps for
+ * `ms` and resolves to `{gaps, seconds}`, the gaps between frames (the first two frames,
+ * which start the play, left out) and the time recorded.
+ */
+function installFramesFor() {
+  window.framesFor = (ms) =>
+    new Promise((done) => {
+      const stamps = [];
+      const t0 = performance.now();
+      const tick = (t) => {
+        stamps.push(t);
+        if (t - t0 < ms) requestAnimationFrame(tick);
+        else done({ gaps: stamps.slice(2).map((s, i) => s - stamps[i + 1]), seconds: (t - t0) / 1000 });
+      };
+      requestAnimationFrame(tick);
+    });
+}
+
 async function bigWorld(page, seconds = 6) {
-  return page.evaluate(
-    (seconds) =>
-      new Promise((done) => {
-        const w = window.pglab.widget;
-        const t0 = performance.now();
-        w.dispatch({ type: 'set', name: 'world', value: 'field' });
-        const openMs = performance.now() - t0;
-        const canvas = w.grid.onCanvas;
-        w.dispatch({ type: 'speed', value: 6 }); // 30 steps/s
-        const stamps = [];
-        const startStep = w.model.stepCount;
-        w.renderTimes.length = 0;
-        w.play();
-        const s0 = performance.now();
-        const tick = (t) => {
-          stamps.push(t);
-          if (t - s0 < seconds * 1000) requestAnimationFrame(tick);
-          else {
-            w.pause();
-            const gaps = stamps.slice(2).map((s, i) => s - stamps[i + 1]);
-            done({ openMs, canvas, gaps, render: w.stats().renderMs, steps: w.model.stepCount - startStep, seconds: (t - s0) / 1000 });
-          }
-        };
-        requestAnimationFrame(tick);
-      }),
-    seconds,
-  );
+  return page.evaluate(async (seconds) => {
+    const w = window.pglab.widget;
+    const t0 = performance.now();
+    w.dispatch({ type: 'set', name: 'world', value: 'field' });
+    const openMs = performance.now() - t0;
+    const canvas = w.grid.onCanvas;
+    w.dispatch({ type: 'speed', value: 6 }); // 30 steps/s
+    const startStep = w.model.stepCount;
+    w.renderTimes.length = 0;
+    w.play();
+    const f = await window.framesFor(seconds * 1000);
+    w.pause();
+    return { openMs, canvas, gaps: f.gaps, render: w.stats().renderMs, steps: w.model.stepCount - startStep, seconds: f.seconds };
+  }, seconds);
 }
 
 try {
@@ -98,6 +104,7 @@ try {
     await context.addInitScript(() => {
       window.__PGLAB_TEST__ = true;
     });
+    await context.addInitScript(installFramesFor);
     const page = await context.newPage();
     await page.goto(`${server.origin}/`);
     await page.waitForFunction(() => window.pglab?.widget);
@@ -151,6 +158,7 @@ try {
   await context.addInitScript(() => {
     window.__PGLAB_TEST__ = true;
   });
+  await context.addInitScript(installFramesFor);
   const page = await context.newPage();
   await page.goto(`${server.origin}/`);
   await page.waitForFunction(() => window.pglab?.widget);
@@ -224,29 +232,17 @@ try {
   });
 
   // Playing at full speed: frame intervals from requestAnimationFrame, render times from the widget.
-  const play = await page.evaluate(
-    () =>
-      new Promise((done) => {
-        const w = window.pglab.widget;
-        w.dispatch({ type: 'preset', value: 'true-gradient' });
-        w.dispatch({ type: 'speed', value: 10 });
-        const stamps = [];
-        const startStep = w.model.stepCount;
-        w.renderTimes.length = 0;
-        w.play();
-        const t0 = performance.now();
-        const tick = (t) => {
-          stamps.push(t);
-          if (t - t0 < 4000) requestAnimationFrame(tick);
-          else {
-            w.pause();
-            const gaps = stamps.slice(2).map((s, i) => s - stamps[i + 1]);
-            done({ gaps, render: w.stats().renderMs, steps: w.model.stepCount - startStep, seconds: (t - t0) / 1000 });
-          }
-        };
-        requestAnimationFrame(tick);
-      }),
-  );
+  const play = await page.evaluate(async () => {
+    const w = window.pglab.widget;
+    w.dispatch({ type: 'preset', value: 'true-gradient' });
+    w.dispatch({ type: 'speed', value: 10 });
+    const startStep = w.model.stepCount;
+    w.renderTimes.length = 0;
+    w.play();
+    const f = await window.framesFor(4000);
+    w.pause();
+    return { gaps: f.gaps, render: w.stats().renderMs, steps: w.model.stepCount - startStep, seconds: f.seconds };
+  });
   results.playing = {
     fps: play.gaps.length / (play.gaps.reduce((a, b) => a + b, 0) / 1000),
     frameGapMedianMs: median(play.gaps),
@@ -351,19 +347,9 @@ try {
     }
     view.root.scrollIntoView({ block: 'start' });
     view.frameTimes.length = 0;
-    const stamps = [];
     view.play();
-    const t0 = performance.now();
-    await new Promise((done) => {
-      const tick = (t) => {
-        stamps.push(t);
-        if (t - t0 < 4000) requestAnimationFrame(tick);
-        else done();
-      };
-      requestAnimationFrame(tick);
-    });
+    const { gaps } = await window.framesFor(4000);
     view.pause();
-    const gaps = stamps.slice(2).map((s, i) => s - stamps[i + 1]);
     return { frameMs: view.stats().frameMs, gaps, steps: view.panels[0].widget.stepCount, panels: view.panels.length };
   });
   results.big = await bigWorld(page);

@@ -11,7 +11,7 @@
 
 import { h, s, setAttr, setText } from './dom.js';
 import { count, fixed } from './format.js';
-import { drawStripFrame, stepAxis, ticks } from './views/curve.js';
+import { drawGrid, drawStripFrame, nearestIndex, stepAxis, wireHover } from './views/curve.js';
 
 const M = { top: 14, right: 14, bottom: 36, left: 52 };
 const STRIP = { top: 8, bottom: 8 };
@@ -188,24 +188,7 @@ export function createOverlay() {
 
   function drawAxes(axis, yLo, yHi, sh, optima) {
     svg.setAttribute('viewBox', `0 0 ${width} ${height}`);
-    gridY.replaceChildren();
-    const ys = ticks(yLo, yHi, 4);
-    const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
-    const digits = Math.max(0, Math.min(3, -Math.floor(Math.log10(gap) + 1e-9)));
-    for (const v of ys) {
-      gridY.append(
-        s('line', { x1: M.left, x2: width - M.right, y1: scale.y(v), y2: scale.y(v), class: v === 0 ? 'pg-zero' : null }),
-        s('text', { x: M.left - 7, y: scale.y(v) + 4, 'text-anchor': 'end' }, fixed(v, digits)),
-      );
-    }
-    gridX.replaceChildren();
-    for (const v of axis.ticks) {
-      gridX.append(
-        s('line', { x1: axis.x(v), x2: axis.x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
-        s('text', { x: axis.x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
-      );
-    }
-    gridX.append(s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }));
+    drawGrid({ gridY, gridX }, axis, scale.y, yLo, yHi, M, width, height);
     setAttr(titleY, 'transform', `translate(13 ${(M.top + (height - M.top - M.bottom) / 2).toFixed(1)}) rotate(-90)`);
     setAttr(titleX, 'x', (M.left + (width - M.right)) / 2);
     setAttr(titleX, 'y', height - 4);
@@ -313,16 +296,17 @@ export function createOverlay() {
     tip.hidden = true;
   }
 
-  for (const [target, box] of [
-    [hit, svg],
-    [stripHit, strip],
-  ]) {
-    target.addEventListener('pointermove', (e) => {
-      hovering = e.clientX - box.getBoundingClientRect().left;
-      showHover(hovering);
-    });
-    target.addEventListener('pointerleave', hideHover);
-  }
+  wireHover(
+    [
+      [hit, svg],
+      [stripHit, strip],
+    ],
+    (px) => {
+      hovering = px;
+      showHover(px);
+    },
+    hideHover,
+  );
 
   return {
     el,
@@ -340,12 +324,5 @@ export function createOverlay() {
 
 /** The step in `steps` (sorted) whose x is nearest `px`. */
 function nearestStep(steps, xOf, px) {
-  let lo = 0;
-  let hi = steps.length - 1;
-  while (hi - lo > 1) {
-    const mid = (lo + hi) >> 1;
-    if (xOf(steps[mid]) < px) lo = mid;
-    else hi = mid;
-  }
-  return Math.abs(xOf(steps[lo]) - px) <= Math.abs(xOf(steps[hi]) - px) ? steps[lo] : steps[hi];
+  return steps[nearestIndex(steps.length, (i) => xOf(steps[i]), px)];
 }

@@ -50,6 +50,54 @@ export function drawStripFrame({ strip, stripAxis, belowBand, stripTitle }, scal
   setAttr(stripTitle, 'transform', `translate(13 ${(sh / 2).toFixed(1)}) rotate(-90)`);
 }
 
+/**
+ * Hover wiring shared with the side-by-side chart: for each `[target, box]`, a pointer move
+ * over `target` calls `onMove(px)` with the pointer's x in `box`'s pixels; leaving calls `onLeave()`.
+ */
+export function wireHover(pairs, onMove, onLeave) {
+  for (const [target, box] of pairs) {
+    target.addEventListener('pointermove', (e) => onMove(e.clientX - box.getBoundingClientRect().left));
+    target.addEventListener('pointerleave', onLeave);
+  }
+}
+
+/** The index in 0..n-1 whose x (`xAt(i)`, increasing with i) is nearest `px`: a binary search. */
+export function nearestIndex(n, xAt, px) {
+  let lo = 0;
+  let hi = n - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (xAt(mid) < px) lo = mid;
+    else hi = mid;
+  }
+  return Math.abs(xAt(lo) - px) <= Math.abs(xAt(hi) - px) ? lo : hi;
+}
+
+/**
+ * The return chart's gridlines, shared with the side-by-side chart: J ticks across `gridY`
+ * (`y(j)` in pixels, the zero line marked), the step axis's ticks and baseline in `gridX`.
+ */
+export function drawGrid({ gridY, gridX }, axis, y, yLo, yHi, M, width, height) {
+    gridY.replaceChildren();
+    const ys = ticks(yLo, yHi, 4);
+    const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
+    const digits = Math.max(0, Math.min(3, -Math.floor(Math.log10(gap) + 1e-9)));
+    for (const v of ys) {
+      gridY.append(
+        s('line', { x1: M.left, x2: width - M.right, y1: y(v), y2: y(v), class: v === 0 ? 'pg-zero' : null }),
+        s('text', { x: M.left - 7, y: y(v) + 4, 'text-anchor': 'end' }, fixed(v, digits)),
+      );
+    }
+    gridX.replaceChildren();
+    for (const v of axis.ticks) {
+      gridX.append(
+        s('line', { x1: axis.x(v), x2: axis.x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
+        s('text', { x: axis.x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
+      );
+    }
+    gridX.append(s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }));
+}
+
 export function ticks(lo, hi, approx) {
   const raw = (hi - lo) / approx;
   const e = 10 ** Math.floor(Math.log10(raw));
@@ -374,24 +422,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   }
 
   function drawAxes(axis, y, yLo, yHi, optimal, sh) {
-    gridY.replaceChildren();
-    const ys = ticks(yLo, yHi, 4);
-    const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
-    const digits = Math.max(0, Math.min(3, -Math.floor(Math.log10(gap) + 1e-9)));
-    for (const v of ys) {
-      gridY.append(
-        s('line', { x1: M.left, x2: width - M.right, y1: y(v), y2: y(v), class: v === 0 ? 'pg-zero' : null }),
-        s('text', { x: M.left - 7, y: y(v) + 4, 'text-anchor': 'end' }, fixed(v, digits)),
-      );
-    }
-    gridX.replaceChildren();
-    for (const v of axis.ticks) {
-      gridX.append(
-        s('line', { x1: axis.x(v), x2: axis.x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
-        s('text', { x: axis.x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
-      );
-    }
-    gridX.append(s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }));
+    drawGrid({ gridY, gridX }, axis, y, yLo, yHi, M, width, height);
     const midY = M.top + (height - M.top - M.bottom) / 2;
     setAttr(titleY, 'transform', `translate(13 ${midY.toFixed(1)}) rotate(-90)`);
     setAttr(titleX, 'x', (M.left + (width - M.right)) / 2);
@@ -462,15 +493,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   let hovering = null;
   function showHover(px) {
     if (!scale || !pts.length) return hideHover();
-    const cxOf = (p) => scale.x(p[0]);
-    let lo = 0;
-    let hi = pts.length - 1;
-    while (hi - lo > 1) {
-      const mid = (lo + hi) >> 1;
-      if (cxOf(pts[mid]) < px) lo = mid;
-      else hi = mid;
-    }
-    const p = Math.abs(cxOf(pts[lo]) - px) <= Math.abs(cxOf(pts[hi]) - px) ? pts[lo] : pts[hi];
+    const p = pts[nearestIndex(pts.length, (i) => scale.x(pts[i][0]), px)];
     const cx = scale.x(p[0]);
     const cy = scale.y(p[1]);
     setAttr(hoverLine, 'x1', cx);
@@ -495,15 +518,19 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     stripHover.setAttribute('visibility', 'hidden');
     tip.hidden = true;
   }
-  for (const [target, box] of [
+  const pairs = [
     [hit, svg],
     [stripHit, strip],
-  ]) {
-    target.addEventListener('pointermove', (e) => {
-      hovering = e.clientX - box.getBoundingClientRect().left;
-      showHover(hovering);
-    });
-    target.addEventListener('pointerleave', hideHover);
+  ];
+  wireHover(
+    pairs,
+    (px) => {
+      hovering = px;
+      showHover(px);
+    },
+    hideHover,
+  );
+  for (const [target, box] of pairs) {
     // Click or drag to go back to a step (the timeline): one seek per frame while dragging.
     let pending = null;
     const seekAt = (e) => {
