@@ -352,7 +352,13 @@ try {
     view.pause();
     return { frameMs: view.stats().frameMs, gaps, steps: view.panels[0].widget.stepCount, panels: view.panels.length };
   });
-  results.big = await bigWorld(page);
+  // The field on a page of its own: this one's simulation stays paused while the side by
+  // side is open (its panels have the stage), so it would take no step.
+  const fieldPage = await context.newPage();
+  await fieldPage.goto(`${server.origin}/`);
+  await fieldPage.waitForFunction(() => window.pglab?.widget);
+  await page.close();
+  results.big = await bigWorld(fieldPage);
   await context.close();
 } catch (e) {
   if (!(e instanceof BigOnly)) throw e;

@@ -16,6 +16,17 @@ node_modules/.bin/wasm-opt -Oz --enable-simd --enable-bulk-memory --enable-nontr
   --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
   dist/pkg/pglab_wasm_bg.wasm -o dist/pkg/pglab_wasm_bg.wasm
 cp -r web/. dist/
+# The page's script as one minified module (its imports inlined; compare.js, imported when
+# the side-by-side view opens, too): the first grid waits for one request, not thirty, and
+# the parser is not starved while they stream in. The sources stay in dist/js/ beside it
+# (the spread worker and the embed load them as they are). The wasm glue, imported at run
+# time from pkg/, stays outside; it and the stylesheets are minified in place.
+esbuild() { node_modules/.bin/esbuild --log-level=warning "$@"; }
+esbuild web/js/main.js --bundle --format=esm --minify --keep-names --external:'../pkg/*' --outfile=dist/js/main.js --allow-overwrite
+esbuild dist/pkg/pglab_wasm.js --minify --keep-names --format=esm --outfile=dist/pkg/pglab_wasm.js --allow-overwrite
+for css in dist/styles/pglab.css dist/styles/lab.css dist/article/article.css; do
+  esbuild "$css" --minify --outfile="$css" --allow-overwrite
+done
 # The article's text face, straight from its npm package (web/fonts/README.md); the math face
 # is a committed subset, already in web/fonts/.
 for face in 400-normal 400-italic 700-normal; do

@@ -3,7 +3,7 @@
 #   - the wasm32-unknown-unknown Rust target
 #   - wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock
 #   - Debian's Chromium (for the browser tests)
-#   - the npm packages of package-lock.json (playwright-core, binaryen's wasm-opt, temml, axe-core, the STIX Two fonts)
+#   - the npm packages of package-lock.json (playwright-core, binaryen's wasm-opt, esbuild, temml, axe-core, the STIX Two fonts)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -34,7 +34,7 @@ if [ "${PGLAB_SKIP_BROWSER:-0}" != 1 ] && [ ! -x /usr/bin/chromium ]; then
   apt-get install -y -qq chromium >/dev/null
 fi
 
-if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/temml ] || [ ! -d node_modules/axe-core ] \
+if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -x node_modules/.bin/esbuild ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/temml ] || [ ! -d node_modules/axe-core ] \
    || [ ! -d node_modules/@fontsource/stix-two-text ] || [ ! -d node_modules/@fontsource/stix-two-math ] \
    || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   say "installing npm packages"

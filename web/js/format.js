@@ -19,18 +19,51 @@ export function signed(x, digits) {
   return `+${t}`;
 }
 
+/**
+ * Digits grouped in threes with thin spaces: '12345.5' -> '12 345.5'. By hand, not
+ * `toLocaleString`: the first call of that loads the locale data, 30 ms before the first grid.
+ */
+function grouped(t) {
+  const dot = t.indexOf('.');
+  const whole = dot < 0 ? t : t.slice(0, dot);
+  return whole.replace(/\B(?=(\d{3})+$)/g, '\u2009') + (dot < 0 ? '' : t.slice(dot));
+}
+
 /** A whole number with thin grouping: 12 345. */
 export function count(n) {
   if (typeof n !== 'number' || !Number.isFinite(n)) return DASH;
-  return Math.round(n).toLocaleString('en-US').replace(/,/g, '\u2009');
+  const r = Math.round(n);
+  if (Math.abs(r) >= 1e21) return String(r);
+  return (r < 0 ? '-' : '') + grouped(String(Math.abs(r)));
 }
 
 /** A setting's value for display, to 4 significant digits: 20, 2.5, 0.01, 10 000. */
 export function valueText(x) {
   if (typeof x !== 'number' || !Number.isFinite(x)) return DASH;
   const r = Number(x.toPrecision(4));
-  const t = r.toLocaleString('en-US', { maximumFractionDigits: 8 }).replace(/,/g, '\u2009');
-  return t.startsWith('-') ? MINUS + t.slice(1) : t;
+  if (Math.abs(r) >= 1e21) return String(r);
+  const t = grouped(decimals8(Math.abs(r)));
+  return r < 0 || Object.is(r, -0) ? MINUS + t : t;
+}
+
+/**
+ * `x` >= 0 in plain decimals, at most 8 of them, rounded half up from its shortest decimal
+ * form (as `maximumFractionDigits: 8` does; `toFixed` would round the binary value), with
+ * trailing zeros dropped: 6.585e-6 -> '0.00000659', 2.5 -> '2.5'.
+ */
+function decimals8(x) {
+  const [mantissa, e] = x.toExponential().split('e');
+  const digits = mantissa.replace('.', '');
+  const exp = Number(e);
+  let whole = exp >= 0 ? digits.slice(0, exp + 1).padEnd(exp + 1, '0') : '0';
+  let frac = exp >= 0 ? digits.slice(exp + 1) : '0'.repeat(-exp - 1) + digits;
+  if (frac.length > 8) {
+    const n = (BigInt(whole + frac.slice(0, 8)) + (frac[8] >= '5' ? 1n : 0n)).toString().padStart(9, '0');
+    whole = n.slice(0, -8);
+    frac = n.slice(-8);
+  }
+  frac = frac.replace(/0+$/, '');
+  return frac ? `${whole}.${frac}` : whole;
 }
 
 /** A reward with its sign: +1, −1, 0, +2.5. */

@@ -6,13 +6,19 @@
 import { createTour } from './tour.js';
 import { mountSimulation } from './widget.js';
 
-const host = document.querySelector('[data-pglab-sim]');
-const section = host.closest('section') ?? host;
-const compareSection = document.getElementById('compare');
-const compareHost = document.querySelector('[data-pglab-compare]');
-const compareOpens = document.querySelector('[data-compare-opens]');
-const lab = document.querySelector('[data-lab]');
-const tourCompareHost = document.querySelector('[data-tour-compare-host]');
+// This script loads `async`: it may run while the parser is still inside the article (a
+// third of a megabyte of MathML, half a second of parsing), so the simulation mounts as soon
+// as its host exists and everything that reaches further into the page waits for the parse.
+/** Run `fn` once the whole document is parsed (at once if it is). */
+function whenParsed(fn) {
+  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', fn, { once: true });
+  else fn();
+}
+let compareSection = null;
+let compareHost = null;
+let compareOpens = null;
+let lab = null;
+let tourCompareHost = null;
 
 /** Address-bar updates at most this often (browsers throttle replaceState themselves). */
 const URL_EVERY_MS = 500;
@@ -57,10 +63,18 @@ function openCompare(presets, read = null) {
     return view;
   });
 }
-// Each opener names its panels' presets (data-compare-open="a,b"), or none for the default.
-for (const button of document.querySelectorAll('[data-compare-open]')) {
-  const keys = button.dataset.compareOpen;
-  button.addEventListener('click', () => openCompare(keys ? keys.split(',') : undefined));
+/** The page around the simulation, once parsed: the side-by-side view's openers and hosts. */
+function findPage() {
+  compareSection = document.getElementById('compare');
+  compareHost = document.querySelector('[data-pglab-compare]');
+  compareOpens = document.querySelector('[data-compare-opens]');
+  lab = document.querySelector('[data-lab]');
+  tourCompareHost = document.querySelector('[data-tour-compare-host]');
+  // Each opener names its panels' presets (data-compare-open="a,b"), or none for the default.
+  for (const button of document.querySelectorAll('[data-compare-open]')) {
+    const keys = button.dataset.compareOpen;
+    button.addEventListener('click', () => openCompare(keys ? keys.split(',') : undefined));
+  }
 }
 
 /**
@@ -143,9 +157,15 @@ function layOutArticle() {
     requestAnimationFrame(() => requestAnimationFrame(() => idle(next, { timeout: 1000 })));
   };
 }
-const afterFirstGrid = layOutArticle();
-
-mountSimulation(host, {
+/** Mount the simulation into `host`, then wire the rest of the page once it is parsed. */
+function start(host) {
+  const section = host.closest('section') ?? host;
+  let afterFirstGrid = () => {};
+  whenParsed(() => {
+    findPage();
+    afterFirstGrid = layOutArticle();
+  });
+  mountSimulation(host, {
   preset: host.dataset.preset || 'true-gradient',
   query: location.search,
   knownKeys: ['compare'],
@@ -153,7 +173,7 @@ mountSimulation(host, {
   copyLink: true,
   spread: true,
 })
-  .then((widget) => {
+  .then((widget) => whenParsed(() => {
     mainWidget = widget;
     // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
     // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
@@ -183,10 +203,16 @@ mountSimulation(host, {
       if (e.detail && tour.run(e.detail)) e.preventDefault();
     });
     document.addEventListener('pglab-tour-leave', () => tour.leave());
-  })
+  }))
   .catch((e) => {
-    afterFirstGrid();
+    whenParsed(() => afterFirstGrid());
     host.classList.add('pg-failed');
     host.textContent = `The simulation could not start: ${e instanceof Error ? e.message : e}`;
     throw e;
   });
+}
+
+// The host is near the top of the page: usually parsed by the time this runs.
+const host = document.querySelector('[data-pglab-sim]');
+if (host) start(host);
+else whenParsed(() => start(document.querySelector('[data-pglab-sim]')));
