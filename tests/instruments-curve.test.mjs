@@ -8,45 +8,17 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { afterEach, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { openPage } from './helpers/browser.mjs';
+import { button, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { cli, num, PGLAB } from './helpers/reference.mjs';
-import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
+const opener = pageOpener(suite, { replay: true, acceptDownloads: true });
 
-let session;
-
-afterEach(async () => {
-  if (!session) return;
-  const { problems, context } = session;
-  session = null;
-  await context.close();
-  assert.deepEqual(problems, [], 'console errors, CSP violations, failed requests or requests outside the origin');
-});
-
-async function open(path = '/', options = {}) {
-  session = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, acceptDownloads: true, ...options });
-  const { page } = session;
-  await page.goto(`${suite.server.origin}${path}`);
-  await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
-  await replayDone(page);
-  return page.locator('#simulation');
-}
-
-const readout = (sim, name) => sim.getByLabel(name, { exact: true }).textContent();
-const button = (sim, name) => sim.getByRole('button', { name, exact: true });
-const control = (sim, name) => sim.getByLabel(name, { exact: true });
-
-async function waitFor(check, what, timeout = 20_000) {
-  const t0 = Date.now();
-  while (!(await check())) {
-    if (Date.now() - t0 > timeout) throw new Error(`timed out waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 25));
-  }
-}
+/** The page at `path`, replayed: its simulation. */
+const open = async (path = '/', options = {}) => (await opener(path, options)).locator('#simulation');
 
 async function stepTimes(sim, n) {
   const start = num(await readout(sim, 'Step count'));

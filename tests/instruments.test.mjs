@@ -8,32 +8,17 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { afterEach, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 
-import { openPage } from './helpers/browser.mjs';
+import { pageOpener } from './helpers/page.mjs';
 import { cli } from './helpers/reference.mjs';
-import { replayDone } from './helpers/replay.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
-let session;
+const opener = pageOpener(suite, { replay: true, deviceScaleFactor: 1 });
 
-afterEach(async () => {
-  if (!session) return;
-  const { problems, context } = session;
-  session = null;
-  await context.close();
-  assert.deepEqual(problems, [], 'console errors, CSP violations, failed requests or requests outside the origin');
-});
-
-async function open(query, { viewport = { width: 1280, height: 800 }, colorScheme = 'light' } = {}) {
-  session = await openPage(suite.browser, suite.server.origin, { viewport, colorScheme, deviceScaleFactor: 1 });
-  const { page } = session;
-  await page.goto(`${suite.server.origin}/?${query}`);
-  await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
-  await replayDone(page);
-  return page;
-}
+/** The page at `/?query`, replayed; `viewport` and `colorScheme` as a context's. */
+const open = (query, { viewport = { width: 1280, height: 800 }, colorScheme = 'light' } = {}) => opener(`/?${query}`, { viewport, colorScheme });
 
 const showStep = (page) => page.getByRole('checkbox', { name: 'Show the step', exact: true }).check();
 const stepCount = async (page) => Number((await page.getByLabel('Step count', { exact: true }).textContent()).replace(/\D/g, ''));
@@ -305,8 +290,7 @@ describe('favoured moves', () => {
     const world = encodeURIComponent(JSON.stringify(TIES));
     let page = await open(`preset=true-gradient&world=${world}`);
     assert.ok((await marks(page)).every((m) => m.fav.length === 0 && m.tie.length === 0), 'uniform: no favourite');
-    await session.context.close();
-    session = null;
+    assert.deepEqual(await opener.close(page), []);
     page = await open(`preset=true-gradient&world=${world}&steps=12`);
     const policy = policyAt(TIES, 12);
     const got = await marks(page);
@@ -358,9 +342,7 @@ describe('screenshots of the instruments', () => {
           assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
           // The widget, not .pg-main: on a phone the page orders the main area's parts itself (lab.css).
           await page.locator('#simulation .pg').screenshot({ path: `${ARTIFACTS}instruments-${preset}-${width}x${height}-${colorScheme}.png` });
-          await session.context.close();
-          assert.deepEqual(session.problems, []);
-          session = null;
+          assert.deepEqual(await opener.close(page), []);
         }
       });
     }
