@@ -57,18 +57,6 @@ impl Critic {
         Critic::QLearning,
     ];
 
-    /// The policy-gradient estimators (everything but the value-based learners).
-    pub const GRADIENTS: [Critic; 8] = [
-        Critic::True,
-        Critic::Compatible,
-        Critic::Incompatible,
-        Critic::Unweighted,
-        Critic::Natural,
-        Critic::Sampled,
-        Critic::SampledCompatible,
-        Critic::SampledNatural,
-    ];
-
     /// The short name used by the command line, the URL and the page.
     pub fn name(self) -> &'static str {
         match self {

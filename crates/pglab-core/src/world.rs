@@ -98,15 +98,65 @@ pub struct WorldSpec {
     pub swapped: Vec<Cell>,
 }
 
-/// The built-in worlds, by the name the command line, links and the page use.
-pub const BUILTIN_WORLDS: [(&str, &str); 6] = [
-    ("classic", "Classic 5 x 5"),
-    ("corridor", "Short corridor"),
-    ("cliff", "Cliff walk 4 x 12"),
-    ("four-rooms", "Four rooms 11 x 11"),
-    ("maze", "Maze 20 x 20"),
-    ("field", "Open field 100 x 100"),
+/// A built-in world: its name (the command line's, the links' and the page's), its label,
+/// its size (to rule most out without building them) and how it is built.
+struct Builtin {
+    name: &'static str,
+    label: &'static str,
+    size: (usize, usize),
+    build: fn() -> WorldSpec,
+}
+
+/// The built-in worlds, in menu order.
+const BUILTINS: [Builtin; 6] = [
+    Builtin {
+        name: "classic",
+        label: "Classic 5 x 5",
+        size: (5, 5),
+        build: WorldSpec::classic,
+    },
+    Builtin {
+        name: "corridor",
+        label: "Short corridor",
+        size: (1, 4),
+        build: WorldSpec::corridor,
+    },
+    Builtin {
+        name: "cliff",
+        label: "Cliff walk 4 x 12",
+        size: (4, 12),
+        build: crate::gallery::cliff,
+    },
+    Builtin {
+        name: "four-rooms",
+        label: "Four rooms 11 x 11",
+        size: (11, 11),
+        build: crate::gallery::four_rooms,
+    },
+    Builtin {
+        name: "maze",
+        label: "Maze 20 x 20",
+        size: (20, 20),
+        build: crate::gallery::gallery_maze,
+    },
+    Builtin {
+        name: "field",
+        label: "Open field 100 x 100",
+        size: (100, 100),
+        build: crate::gallery::field,
+    },
 ];
+
+/// The built-in worlds' (name, label), in menu order.
+pub const BUILTIN_WORLDS: [(&str, &str); 6] = {
+    let mut out = [("", ""); 6];
+    let mut i = 0;
+    while i < BUILTINS.len() {
+        out[i] = (BUILTINS[i].name, BUILTINS[i].label);
+        i += 1;
+    }
+    out
+};
 
 impl PartialEq for WorldSpec {
     fn eq(&self, other: &Self) -> bool {
@@ -125,16 +175,6 @@ impl PartialEq for WorldSpec {
             && sorted(&self.swapped) == sorted(&other.swapped)
     }
 }
-
-/// Each built-in world's (rows, cols), to rule most out without building them.
-const BUILTIN_SIZES: [(&str, (usize, usize)); 6] = [
-    ("classic", (5, 5)),
-    ("corridor", (1, 4)),
-    ("cliff", (4, 12)),
-    ("four-rooms", (11, 11)),
-    ("maze", (20, 20)),
-    ("field", (100, 100)),
-];
 
 impl WorldSpec {
     /// The classic 5 x 5 world: start bottom-left, goal (+1) top-right, trap (-1) at (1, 3).
@@ -169,14 +209,9 @@ impl WorldSpec {
 
     /// A built-in world by name (see [`BUILTIN_WORLDS`]).
     pub fn builtin(name: &str) -> Result<Self> {
-        match name {
-            "classic" => Ok(WorldSpec::classic()),
-            "corridor" => Ok(WorldSpec::corridor()),
-            "cliff" => Ok(crate::gallery::cliff()),
-            "four-rooms" => Ok(crate::gallery::four_rooms()),
-            "maze" => Ok(crate::gallery::gallery_maze()),
-            "field" => Ok(crate::gallery::field()),
-            _ => Err(Error::InvalidSetting {
+        match BUILTINS.iter().find(|b| b.name == name) {
+            Some(b) => Ok((b.build)()),
+            None => Err(Error::InvalidSetting {
                 name: "world",
                 expected: "classic, corridor, cliff, four-rooms, maze, field, or a world file",
                 got: format!("'{}'", json::clip(name)),
@@ -186,11 +221,11 @@ impl WorldSpec {
 
     /// The name of the built-in world this is, if it is one.
     pub fn builtin_name(&self) -> Option<&'static str> {
-        BUILTIN_WORLDS.iter().map(|&(n, _)| n).find(|n| {
-            // Most worlds differ in size: skip building those.
-            let size = BUILTIN_SIZES.iter().find(|(m, _)| m == n).map(|&(_, s)| s);
-            size == Some((self.rows, self.cols)) && WorldSpec::builtin(n).as_ref() == Ok(self)
-        })
+        // Most worlds differ in size: skip building those.
+        BUILTINS
+            .iter()
+            .find(|b| b.size == (self.rows, self.cols) && (b.build)() == *self)
+            .map(|b| b.name)
     }
 
     /// Read the file format: one JSON object with `rows`, `cols`, `start`, `gamma`,
