@@ -18,7 +18,11 @@ import { h, s, setAttr, setText, uniqueId } from '../dom.js';
 import { count, fixed } from '../format.js';
 import { createBandLayer } from './band.js';
 
-const M = { top: 16, right: 14, bottom: 40, left: 52 };
+// The top margin holds the change marks' buttons (3 to 15 px, styles/pglab.css) above the
+// "optimal J*" label, which sits just under the plot's top when J* is the highest value.
+const M = { top: 26, right: 14, bottom: 40, left: 52 };
+/** Where a change mark's button ends: its line starts there. */
+const MARK_BOTTOM = 15;
 /** The alignment strip's own height and margins (its left and right are the curve's). */
 const STRIP = { top: 8, bottom: 8 };
 const NICE = [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10];
@@ -463,7 +467,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     }
     for (const [step, list] of byStep) {
       const px = scale.x(step);
-      markLines.append(s('line', { class: list.some((m) => m.kind === 'reset') ? 'pg-mark-line pg-mark-reset' : 'pg-mark-line', x1: px, x2: px, y1: M.top, y2: height - M.bottom }));
+      markLines.append(s('line', { class: list.some((m) => m.kind === 'reset') ? 'pg-mark-line pg-mark-reset' : 'pg-mark-line', x1: px, x2: px, y1: MARK_BOTTOM, y2: height - M.bottom }));
       const text = `step ${count(step)}: ${list.map((m) => m.label ?? markLabel(m)).join('; ')}`;
       const b = h('button', { type: 'button', class: 'pg-mark', 'aria-label': `Change at ${text}`, 'data-step': step, 'data-label': text });
       b.style.transform = `translate(${(px - 6).toFixed(1)}px, 0)`;
