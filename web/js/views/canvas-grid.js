@@ -106,7 +106,7 @@ export function createCanvasGrid({ onSelect }) {
     'aria-roledescription': 'grid',
     'aria-describedby': hintId,
   }, canvas);
-  const summary = h('p', { class: 'pg-sr-only pg-cv-summary', 'aria-live': 'polite' });
+  const summary = h('p', { class: 'pg-sr pg-cv-summary', 'aria-live': 'polite' });
   const zoomText = h('span', { class: 'pg-cv-zoom-text', 'aria-live': 'off' });
   const zoomOut = h('button', { type: 'button', class: 'pg-btn pg-cv-btn', 'aria-label': 'Zoom out', title: 'Zoom out (-)', onclick: () => zoomBy(1 / ZOOM_STEP) }, '\u2212');
   const zoomIn = h('button', { type: 'button', class: 'pg-btn pg-cv-btn', 'aria-label': 'Zoom in', title: 'Zoom in (+)', onclick: () => zoomBy(ZOOM_STEP) }, '+');
