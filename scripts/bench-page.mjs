@@ -98,17 +98,28 @@ async function bigWorld(page, seconds = 6) {
   }, seconds);
 }
 
+/** A context whose pages expose the widget handle (main.js, when asked before load) and `framesFor`. */
+async function benchContext() {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  await context.addInitScript(() => {
+    window.__PGLAB_TEST__ = true;
+  });
+  await context.addInitScript(installFramesFor);
+  return context;
+}
+
+/** A new page of `context` on the site, once its widget is mounted. */
+async function openWidgetPage(context) {
+  const page = await context.newPage();
+  await page.goto(`${server.origin}/`);
+  await page.waitForFunction(() => window.pglab?.widget);
+  return page;
+}
+
 try {
   if (bigOnly) {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-    await context.addInitScript(() => {
-      window.__PGLAB_TEST__ = true;
-    });
-    await context.addInitScript(installFramesFor);
-    const page = await context.newPage();
-    await page.goto(`${server.origin}/`);
-    await page.waitForFunction(() => window.pglab?.widget);
-    results.big = await bigWorld(page);
+    const context = await benchContext();
+    results.big = await bigWorld(await openWidgetPage(context));
     await context.close();
     throw new BigOnly();
   }
@@ -154,17 +165,11 @@ try {
   results.files = perFile;
 
   // In-page figures on one page, through the handle main.js exposes when asked before load.
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-  await context.addInitScript(() => {
-    window.__PGLAB_TEST__ = true;
-  });
-  await context.addInitScript(installFramesFor);
-  const page = await context.newPage();
-  await page.goto(`${server.origin}/`);
-  await page.waitForFunction(() => window.pglab?.widget);
+  const context = await benchContext();
+  const page = await openWidgetPage(context);
 
-  // Through the page's own facade (web/js/model.js: the one module that touches pkg/), which
-  // is the module instance the page runs.
+  // Through the page's facade (web/js/model.js: the one module that touches pkg/), imported
+  // as its source module: the same code and wasm as the page's bundle, in an instance of its own.
   results.stepsPerSecond = await page.evaluate(async () => {
     const core = await (await import('/js/model.js')).loadCore();
     const out = {};
@@ -354,9 +359,7 @@ try {
   });
   // The field on a page of its own: this one's simulation stays paused while the side by
   // side is open (its panels have the stage), so it would take no step.
-  const fieldPage = await context.newPage();
-  await fieldPage.goto(`${server.origin}/`);
-  await fieldPage.waitForFunction(() => window.pglab?.widget);
+  const fieldPage = await openWidgetPage(context);
   await page.close();
   results.big = await bigWorld(fieldPage);
   await context.close();

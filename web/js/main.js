@@ -166,50 +166,50 @@ function start(host) {
     afterFirstGrid = layOutArticle();
   });
   mountSimulation(host, {
-  preset: host.dataset.preset || 'true-gradient',
-  query: location.search,
-  knownKeys: ['compare'],
-  linkExtra: () => compareView?.link() ?? '',
-  copyLink: true,
-  spread: true,
-})
-  .then((widget) => whenParsed(() => {
-    mainWidget = widget;
-    // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
-    // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
-    if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget, compare: () => compare });
-    afterFirstGrid();
-    addressChanged = keepAddress(widget, () => compareView?.link() ?? '');
-    // Play here pauses the panels (one thing plays at a time).
-    widget.onChange(() => {
-      if (widget.state.playing && compareView?.playing) compareView.pause();
-    });
-    // A link with a side-by-side setup opens the view with those panels, and shows it.
-    if (COMPARE_IN_LINK.test(location.search)) {
-      import('./compare.js').then((m) => {
-        const read = m.readSetups(location.search);
-        openCompare(undefined, read).then(() => {
-          if (!location.hash) compareSection.scrollIntoView({ block: 'start' });
-        });
+    preset: host.dataset.preset || 'true-gradient',
+    query: location.search,
+    knownKeys: ['compare'],
+    linkExtra: () => compareView?.link() ?? '',
+    copyLink: true,
+    spread: true,
+  })
+    .then((widget) => whenParsed(() => {
+      mainWidget = widget;
+      // A handle for the tests and scripts/bench-page.mjs, only when they ask for it by setting
+      // window.__PGLAB_TEST__ before the page loads (an init script): a visitor's page has none.
+      if (window.__PGLAB_TEST__ === true) window.pglab = Object.freeze({ widget, compare: () => compare });
+      afterFirstGrid();
+      addressChanged = keepAddress(widget, () => compareView?.link() ?? '');
+      // Play here pauses the panels (one thing plays at a time).
+      widget.onChange(() => {
+        if (widget.state.playing && compareView?.playing) compareView.pause();
       });
-    } else if (widget.fromLink && !location.hash) {
-      // A shared link is about the simulation: show it (unless the link points elsewhere).
-      section.scrollIntoView({ block: 'start' });
-    }
-    // The article's tour runs in the lab, beside (or above) its steps: nothing scrolls.
-    const mountTourCompare = (el, options) => import('./compare.js').then((m) => m.mountCompare(el, options));
-    const tour = createTour({ widget, lab, compareHost: tourCompareHost, mountCompare: mountTourCompare });
-    document.addEventListener('pglab-tour', (e) => {
-      if (e.detail && tour.run(e.detail)) e.preventDefault();
+      // A link with a side-by-side setup opens the view with those panels, and shows it.
+      if (COMPARE_IN_LINK.test(location.search)) {
+        import('./compare.js').then((m) => {
+          const read = m.readSetups(location.search);
+          openCompare(undefined, read).then(() => {
+            if (!location.hash) compareSection.scrollIntoView({ block: 'start' });
+          });
+        });
+      } else if (widget.fromLink && !location.hash) {
+        // A shared link is about the simulation: show it (unless the link points elsewhere).
+        section.scrollIntoView({ block: 'start' });
+      }
+      // The article's tour runs in the lab, beside (or above) its steps: nothing scrolls.
+      const mountTourCompare = (el, options) => import('./compare.js').then((m) => m.mountCompare(el, options));
+      const tour = createTour({ widget, lab, compareHost: tourCompareHost, mountCompare: mountTourCompare });
+      document.addEventListener('pglab-tour', (e) => {
+        if (e.detail && tour.run(e.detail)) e.preventDefault();
+      });
+      document.addEventListener('pglab-tour-leave', () => tour.leave());
+    }))
+    .catch((e) => {
+      whenParsed(() => afterFirstGrid());
+      host.classList.add('pg-failed');
+      host.textContent = `The simulation could not start: ${e instanceof Error ? e.message : e}`;
+      throw e;
     });
-    document.addEventListener('pglab-tour-leave', () => tour.leave());
-  }))
-  .catch((e) => {
-    whenParsed(() => afterFirstGrid());
-    host.classList.add('pg-failed');
-    host.textContent = `The simulation could not start: ${e instanceof Error ? e.message : e}`;
-    throw e;
-  });
 }
 
 // The host is near the top of the page: usually parsed by the time this runs.

@@ -739,7 +739,7 @@ export class SimulationWidget {
           const shown = (x) => (typeof x === 'string' && !x.startsWith('{') ? this.core.choiceLabel(action.name, x) : 'a world of its own');
           const label = `${this.core.label(action.name)}: ${shown(from)} \u2192 ${shown(v)} (a new run from \u03b8 = 0)`;
           const value = typeof v === 'string' ? v.slice(0, 40) : String(v);
-          this.runMark = { generation: this.model.generation, step: 0, kind: 'set', knob: action.name, value, label, logged: false };
+          this.runMark = { generation: this.model.generation, clock: 0, kind: 'set', knob: action.name, value, label, logged: false };
         }
         break;
       }

@@ -11,12 +11,11 @@ use crate::view::obj;
 
 /// `downhill` (steps since the last reset whose alignment was below 0), `recorded` (steps
 /// since the last reset, every one, though the curve keeps a decimated few), `segmentStart`
-/// (the clock the current curve began at), `marks` (`[{clock, step, kind: "set" | "reset",
-/// knob, value}]`: the run description's edits on the curves drawn, the kept earlier
-/// segments' and the current one's, at the run's clock; `step` is the clock for an edit
-/// before the last reset and the step of the current curve after it, as before; `knob` and
-/// `value` in the knob table's names and text form) and `curvesKey` (changes whenever the
-/// kept earlier curves do: read them again with `earlierCurves()`).
+/// (the clock the current curve began at), `marks` (`[{clock, kind: "set" | "reset", knob,
+/// value}]`: the run description's edits on the curves drawn, the kept earlier segments' and
+/// the current one's, at the run's clock; `knob` and `value` in the knob table's names and
+/// text form) and `curvesKey` (changes whenever the kept earlier curves do: read them again
+/// with `earlierCurves()`).
 pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
     let h = sim.history();
     let begun = sim.segment_start();
@@ -31,13 +30,8 @@ pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
                 ),
                 Edit::Reset => ("reset", J::Null, J::Null),
             };
-            let step = match clock >= begun {
-                true => clock - begun,
-                false => clock,
-            };
             obj(vec![
                 ("clock", J::Number(clock as f64)),
-                ("step", J::Number(step as f64)),
                 ("kind", J::String(kind.into())),
                 ("knob", knob),
                 ("value", value),
@@ -59,7 +53,7 @@ pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
 fn curves_key(sim: &core::Simulation) -> String {
     let mut key = String::new();
     for (begun, h) in sim.earlier_curves() {
-        let last = h.points().last().map_or(0, |p| p.ret.to_bits());
+        let last = h.latest().map_or(0, |p| p.ret.to_bits());
         key.push_str(&format!("{begun}+{}:{last:x};", h.steps()));
     }
     key

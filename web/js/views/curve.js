@@ -82,24 +82,37 @@ export function nearestIndex(n, xAt, px) {
  * (`y(j)` in pixels, the zero line marked), the step axis's ticks and baseline in `gridX`.
  */
 export function drawGrid({ gridY, gridX }, axis, y, yLo, yHi, M, width, height) {
-    gridY.replaceChildren();
-    const ys = ticks(yLo, yHi, 4);
-    const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
-    const digits = Math.max(0, Math.min(3, -Math.floor(Math.log10(gap) + 1e-9)));
-    for (const v of ys) {
-      gridY.append(
-        s('line', { x1: M.left, x2: width - M.right, y1: y(v), y2: y(v), class: v === 0 ? 'pg-zero' : null }),
-        s('text', { x: M.left - 7, y: y(v) + 4, 'text-anchor': 'end' }, fixed(v, digits)),
-      );
-    }
-    gridX.replaceChildren();
-    for (const v of axis.ticks) {
-      gridX.append(
-        s('line', { x1: axis.x(v), x2: axis.x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
-        s('text', { x: axis.x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
-      );
-    }
-    gridX.append(s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }));
+  gridY.replaceChildren();
+  const ys = ticks(yLo, yHi, 4);
+  const gap = ys.length > 1 ? ys[1] - ys[0] : 1;
+  const digits = Math.max(0, Math.min(3, -Math.floor(Math.log10(gap) + 1e-9)));
+  for (const v of ys) {
+    gridY.append(
+      s('line', { x1: M.left, x2: width - M.right, y1: y(v), y2: y(v), class: v === 0 ? 'pg-zero' : null }),
+      s('text', { x: M.left - 7, y: y(v) + 4, 'text-anchor': 'end' }, fixed(v, digits)),
+    );
+  }
+  gridX.replaceChildren();
+  for (const v of axis.ticks) {
+    gridX.append(
+      s('line', { x1: axis.x(v), x2: axis.x(v), y1: height - M.bottom, y2: height - M.bottom + 4 }),
+      s('text', { x: axis.x(v), y: height - M.bottom + 17, 'text-anchor': 'middle' }, count(v)),
+    );
+  }
+  gridX.append(s('line', { x1: M.left, x2: width - M.right, y1: height - M.bottom, y2: height - M.bottom, class: 'pg-base' }));
+}
+
+/**
+ * Append `hist`'s points (a segment's curve begun at clock `from`) to `out` as [clock, J,
+ * alignment, step k, first of a segment after another].
+ */
+function addSegment(out, hist, from) {
+  let first = true;
+  for (let i = 0; i < hist.steps.length; i++) {
+    if (!Number.isFinite(hist.returns[i])) continue;
+    out.push([from + hist.steps[i], hist.returns[i], hist.alignments[i], hist.steps[i], first && out.length > 0]);
+    first = false;
+  }
 }
 
 export function ticks(lo, hi, approx) {
@@ -131,7 +144,7 @@ export function stepAxis(lastStep, log, left, width) {
 
 /**
  * `onLogSteps(on)`: the log-axis box was toggled. `markLabel(mark)`: the words for a change
- * mark of the snapshot (`{step, kind, knob, value}`), in the knob table's labels.
+ * mark of the snapshot (`{clock, kind, knob, value}`), in the knob table's labels.
  */
 export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = null } = {}) {
   const fillId = uniqueId('pg-fill');
@@ -192,7 +205,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   let stripHeight = 0;
   let last = null; // the last view and options
   let lastOpts = {};
-  let pts = []; // [step, J, alignment] drawn
+  let pts = []; // [clock, J, alignment, step k, first of a segment] drawn
+  let earlierPts = { curves: null, begun: -1, pts: [] };
   let scale = null;
   let axesKey = '';
   let marksKey = '';
@@ -255,19 +269,17 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     const endClock = begun + endStep;
     // [clock, J, alignment, step k of its segment, first of a segment]; the earlier
     // segments' points first (each ends where the reset after it began the next).
-    pts = [];
+    // The earlier segments change only at a reset (the model hands the same array until
+    // then): their points are gathered once, not every frame.
     const earlier = view.earlier ?? [];
-    const segment = (hist, from) => {
-      let first = true;
-      for (let i = 0; i < hist.steps.length; i++) {
-        if (!Number.isFinite(hist.returns[i])) continue;
-        pts.push([from + hist.steps[i], hist.returns[i], hist.alignments[i], hist.steps[i], first && pts.length > 0]);
-        first = false;
-      }
-    };
-    for (const c of earlier) if (c.begun < begun) segment(c, c.begun);
+    if (earlierPts.curves !== earlier || earlierPts.begun !== begun) {
+      const out = [];
+      for (const c of earlier) if (c.begun < begun) addSegment(out, c, c.begun);
+      earlierPts = { curves: earlier, begun, pts: out };
+    }
+    pts = earlierPts.pts.slice();
     const current = pts.length;
-    segment(view.history, begun);
+    addSegment(pts, view.history, begun);
     // The current state is the curve's newest point: J(theta_n) after n steps (no step from
     // it yet, so no alignment).
     if ((endStep > 0 || begun > 0) && (pts.length === current || pts[pts.length - 1][0] < endClock) && Number.isFinite(endRet)) {
@@ -298,7 +310,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     const y = (j) => M.top + (1 - (j - yLo) / (yHi - yLo)) * ih;
     const sh = stripHeight || 64;
     const sy = (a) => STRIP.top + ((1 - a) / 2) * (sh - STRIP.top - STRIP.bottom);
-    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max, end: endClock, begun, resets };
+    scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max, end: endClock, resets };
 
     const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}|${resets}`;
     if (key !== axesKey) {
@@ -431,8 +443,9 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     setAttr(titleY, 'transform', `translate(13 ${midY.toFixed(1)}) rotate(-90)`);
     setAttr(titleX, 'x', (M.left + (width - M.right)) / 2);
     setAttr(titleX, 'y', height - 4);
-    const title = scale.resets ? 'step of the run (k starts again at each reset' : 'step k (';
-    setText(titleX, scale.log ? `${title}${scale.resets ? '; ' : ''}log scale, from 0)` : scale.resets ? `${title})` : 'step k');
+    const notes = [scale.resets && 'k starts again at each reset', scale.log && 'log scale, from 0'].filter(Boolean);
+    const title = scale.resets ? 'step of the run' : 'step k';
+    setText(titleX, notes.length ? `${title} (${notes.join('; ')})` : title);
     const yo = y(optimal);
     optLine.setAttribute('x1', M.left);
     optLine.setAttribute('x2', width - M.right);
@@ -447,12 +460,11 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   }
 
   /** The change marks: a line each in the plot and a button above it (rebuilt when they change). */
-  function drawMarks(view, extra, endStep) {
+  function drawMarks(view, extra, endClock) {
     // Each at the run's clock (a mark the page adds, the world's, is at the run's start).
-    const at = (m) => m.clock ?? m.step;
-    const all = [...extra, ...(view.marks ?? [])].filter((m) => at(m) <= Math.max(endStep, 0));
+    const all = [...extra, ...(view.marks ?? [])].filter((m) => m.clock <= Math.max(endClock, 0));
     const shown = all.slice(-MAX_MARKS);
-    const key = `${axesKey}|${all.length}|${shown.map((m) => `${at(m)}:${m.knob}:${m.value}`).join(',')}`;
+    const key = `${axesKey}|${all.length}|${shown.map((m) => `${m.clock}:${m.knob}:${m.value}`).join(',')}`;
     if (key === marksKey) return;
     marksKey = key;
     markLines.replaceChildren();
@@ -461,9 +473,9 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     // Several changes at one step share a line and a button.
     const byStep = new Map();
     for (const m of shown) {
-      const list = byStep.get(at(m)) ?? [];
+      const list = byStep.get(m.clock) ?? [];
       list.push(m);
-      byStep.set(at(m), list);
+      byStep.set(m.clock, list);
     }
     for (const [step, list] of byStep) {
       const px = scale.x(step);
