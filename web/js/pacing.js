@@ -17,6 +17,12 @@ const MAX_CHUNK = 100_000;
 
 export class Pacer {
   constructor() {
+    /**
+     * The lowest cost per step any chunk has shown (ms), kept across resets: a lower bound
+     * on what a step can cost here, which one chunk that stalled (a busy machine, the
+     * module's code compiling) does not raise. Null before any.
+     */
+    this.cheapest = null;
     this.reset();
   }
 
@@ -39,5 +45,6 @@ export class Pacer {
     if (n <= 0) return;
     this.perStep = Math.max(ms, TICK_MS) / n;
     this.lastChunk = n;
+    this.cheapest = Math.min(this.cheapest ?? Infinity, this.perStep);
   }
 }

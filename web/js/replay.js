@@ -68,6 +68,11 @@ export class ReplayRun {
     return this.stepper.perStepMs;
   }
 
+  /** The lowest cost a step has shown, kept across the run's changes (null before any). */
+  get cheapestStepMs() {
+    return this.stepper.cheapestStepMs;
+  }
+
   /** Replay for about `ms` (at least one call into the core); returns the steps completed. */
   run(ms = FRAME_MS) {
     const t0 = performance.now();
@@ -77,10 +82,9 @@ export class ReplayRun {
     return taken;
   }
 
-  /** Milliseconds the rest would take at the measured cost (null before any). */
-  estimateMs() {
-    const per = this.perStepMs;
-    if (per === null) return null;
+  /** Milliseconds the rest would take at `per` ms a step (by default the last measured; null before any). */
+  estimateMs(per = this.perStepMs) {
+    if (per == null) return null;
     return Math.max(this.left * per - (this.pending?.workMs ?? 0), 0);
   }
 }

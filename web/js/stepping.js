@@ -61,6 +61,15 @@ export class Stepper {
     return p && p.episodes > 0 ? (p.workMs * p.of) / p.episodes : null;
   }
 
+  /**
+   * The lowest cost a step has shown (ms): the cheapest chunk's, or the step under way's if
+   * it is lower so far; null before either. What a replay's estimate rests on.
+   */
+  get cheapestStepMs() {
+    const c = Math.min(this.pacer.cheapest ?? Infinity, this.perStepMs ?? Infinity);
+    return c === Infinity ? null : c;
+  }
+
   /** A step is known to fit a frame: take steps whole. */
   get cheap() {
     const per = this.pacer.perStep;

@@ -339,8 +339,10 @@ export class SimulationWidget {
 
   /**
    * One frame of the replay under way. After the first (the slice before it also compiled
-   * the module's code, so its cost says little), the estimate of the whole: a replay that
-   * would take longer than the budget stops at once and says so.
+   * the module's code, so its cost says little), the estimate of the whole at the cheapest
+   * cost a step has shown (so one chunk that stalled on a busy machine does not count as the
+   * rule): a replay that would take longer than the budget even so stops at once and says so.
+   * Steps that grow dear later are stopped by the measured budget.
    */
   replayTick() {
     const r = this.replay;
@@ -350,7 +352,7 @@ export class SimulationWidget {
       this.finishReplay();
       return false;
     }
-    const estimate = r.estimated ? null : r.run.estimateMs();
+    const estimate = r.estimated ? null : r.run.estimateMs(r.run.cheapestStepMs);
     r.estimated = true;
     if (estimate !== null && r.run.workMs + estimate > r.budgetMs) {
       this.stopReplay('estimate');
@@ -404,13 +406,13 @@ export class SimulationWidget {
     this.controls.setBusy(false);
     this.root.dataset.replay = 'stopped';
     const { step, total } = r.run;
-    const est = r.run.estimateMs();
+    const est = r.run.estimateMs(why === 'estimate' ? r.run.cheapestStepMs : undefined);
     const rest = est === null ? '' : ` The rest would take about ${duration(est)}.`;
     const steps = step === 0 ? 'the start' : step === 1 ? 'the first step' : `the first ${count(step)} steps`;
     const prefix = `this run is ${steps} of ${r.source}.`;
     let text;
     if (why === 'estimate') {
-      const per = r.run.perStepMs;
+      const per = r.run.cheapestStepMs;
       text = `${sentence(r.source)} asks for ${count(total)} steps at about ${stepCost(per)} each: about ${duration(r.run.workMs + est)} of work, more than the ${duration(r.budgetMs)} a replay may take. It stopped at step ${count(step)}; ${prefix}`;
     } else if (why === 'budget') {
       text = `The replay stopped at step ${count(step)} of ${count(total)} after ${duration(r.run.workMs)} of work; ${prefix}${rest}`;
