@@ -1,5 +1,5 @@
 // Browser tests of issue 9 items 1 and 2: the first screen holds the simulation (at 1280 x 800
-// the grid, the alignment lamp and the return curve; at 390 x 844 the grid and the lamp), and
+// the whole grid, alignment lamp and return curve; at 390 x 844 the grid and the lamp), and
 // the tour runs beside the simulation: each step, reached with Next, leaves the page's scroll
 // position where it was, pauses at the step count its text names, and shows there the
 // readouts the native core (`pglab run`) computes for that run; Back runs the step before.
@@ -24,12 +24,14 @@ const PHONE = { width: 390, height: 844 };
 /** How far the scroll position may move when a step runs (rounding, not a jump). */
 const SCROLL_SLACK = 4;
 
-/** Whether the first element matching `selector` intersects the viewport, and its box. */
-const onScreen = (page, selector) => page.locator(selector).first().evaluate((el) => {
+/** Whether the first element matching `selector` intersects the viewport (or, `whole`, lies wholly inside it), and its box. */
+const onScreen = (page, selector, whole = false) => page.locator(selector).first().evaluate((el, whole) => {
   const r = el.getBoundingClientRect();
-  const seen = r.width > 0 && r.height > 0 && r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth;
+  const seen = r.width > 0 && r.height > 0 && (whole
+    ? r.top >= 0 && r.left >= 0 && r.bottom <= innerHeight && r.right <= innerWidth
+    : r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth);
   return { seen, box: `${Math.round(r.left)},${Math.round(r.top)} ${Math.round(r.width)}x${Math.round(r.height)}` };
-});
+}, whole);
 
 describe('the first screen', () => {
   const cases = [
@@ -41,8 +43,8 @@ describe('the first screen', () => {
       const page = await open('/', { viewport });
       assert.equal(await page.evaluate(() => scrollY), 0);
       for (const part of parts) {
-        const { seen, box } = await onScreen(page, part);
-        assert.ok(seen, `${part} at ${box} is outside the ${viewport.width} x ${viewport.height} viewport`);
+        const { seen, box } = await onScreen(page, part, true);
+        assert.ok(seen, `${part} at ${box} is not wholly inside the ${viewport.width} x ${viewport.height} viewport`);
       }
       // The paper's title is the page's one h1, a kicker line; the idea is one sentence.
       const h1 = await page.locator('h1').evaluate((el) => ({ size: parseFloat(getComputedStyle(el).fontSize), text: el.textContent }));
