@@ -48,3 +48,45 @@ export class Pacer {
     this.cheapest = Math.min(this.cheapest ?? Infinity, this.perStep);
   }
 }
+
+/** A frame is late when it comes this many display intervals after the one before. */
+const LATE = 1.5;
+/** The display's interval is taken as at most a 60 Hz screen's, at least a 240 Hz one's. */
+const MAX_INTERVAL_MS = 1000 / 60;
+const MIN_INTERVAL_MS = 1000 / 240;
+/** Two late frames this close together mean the frame is full; one alone is noise. */
+const LATE_AGAIN = 10;
+
+/**
+ * The stepping time of a frame at full speed, fitted to the machine as it plays: it grows a
+ * little while frames come at the display's rate and shrinks when they come late (two late
+ * frames close together: the steps, the drawing and the browser's own work no longer fit a
+ * frame; one alone is a collection or another program), so full speed takes as many steps as
+ * still leave every frame drawn. The display's interval is the shortest gap seen between
+ * frames. The budget never goes below `min`: where the drawing alone misses frames, fewer
+ * steps would not bring them back, only slow the run.
+ */
+export class FrameBudget {
+  constructor({ start = 5, min = 2.5, max = FRAME_MS, grow = 0.01, shrink = 0.8 } = {}) {
+    Object.assign(this, { min, max, grow, shrink });
+    /** Milliseconds of stepping the next frame may take. */
+    this.ms = start;
+    /** The display's frame interval as far as seen (ms). */
+    this.interval = MAX_INTERVAL_MS;
+    /** Frames since the last late one. */
+    this.sinceLate = Infinity;
+  }
+
+  /** The frame now begun came `dt` ms after the one before (0: the first frame of a play). */
+  observe(dt) {
+    if (!(dt > 0)) return;
+    this.interval = Math.max(MIN_INTERVAL_MS, Math.min(this.interval, dt));
+    if (dt > LATE * this.interval) {
+      if (this.sinceLate < LATE_AGAIN) this.ms = Math.max(this.min, this.ms * this.shrink);
+      this.sinceLate = 0;
+    } else {
+      this.sinceLate += 1;
+      this.ms = Math.min(this.max, this.ms + this.grow);
+    }
+  }
+}

@@ -21,7 +21,7 @@ import { imageOf } from './export-image.js';
 import { count, duration, stepCost } from './format.js';
 import { bindKeys, SHORTCUTS } from './keys.js';
 import { loadCore } from './model.js';
-import { FRAME_MS, REPLAY_BUDGET_MS } from './pacing.js';
+import { FRAME_MS, FrameBudget, REPLAY_BUDGET_MS } from './pacing.js';
 import { ReplayRun } from './replay.js';
 import { Stepper } from './stepping.js';
 import { createState, PAGE_REPLAY_CAP, setSpeed, SPEEDS } from './state.js';
@@ -36,8 +36,6 @@ import { createReadouts } from './views/readouts.js';
 import { createSpreadPanel } from './views/spread.js';
 import { createTimeline } from './views/timeline.js';
 
-/** At full speed, stepping stops after this long in a frame, leaving room to draw at 60 fps. */
-const FULL_SPEED_BUDGET_MS = 5;
 /** Render-time samples kept for `stats()`. */
 const STATS_KEEP = 600;
 /** A link longer than this, or with more recorded changes, is offered as a file instead. */
@@ -231,6 +229,8 @@ export class SimulationWidget {
     this.unbindKeys = bindKeys(this.root, send);
 
     this.animator = createAnimator((dt) => this.tick(dt));
+    /** Full speed's stepping time a frame, fitted to this machine as it plays (pacing.js). */
+    this.fullSpeed = new FrameBudget();
     this.replayAnimator = createAnimator(() => this.replayTick());
     // Out of view, Play stands still (the button still says Pause): nobody watches the steps,
     // and the page's other work gets the frames. Steps asked for (Step, a link) go on.
@@ -915,7 +915,9 @@ export class SimulationWidget {
       if (st.until !== null) playWant = Math.max(0, Math.min(playWant, st.until - this.model.stepCount));
     }
     const fast = st.playing && this.inView && rate === Infinity && this.owed === 0;
-    const forPlay = this.stepFrame(fast ? FULL_SPEED_BUDGET_MS : FRAME_MS, playWant);
+    // At full speed, stepping stops when the frame's share is spent, so every frame is drawn.
+    if (fast) this.fullSpeed.observe(dt);
+    const forPlay = this.stepFrame(fast ? this.fullSpeed.ms : FRAME_MS, playWant);
     if (st.playing && this.inView && rate !== Infinity) this.stepCarry = Math.min(this.stepCarry - forPlay, 1);
     if (st.playing && st.until !== null && this.model.stepCount >= st.until && !this.stepper.pending) {
       st.playing = false;
