@@ -57,6 +57,26 @@ describe('the first screen', () => {
   }
 });
 
+test('on wide screens each readout\'s value fits its card (the corridor\'s J of about -11.66 at step 100 000)', async () => {
+  for (const width of [1100, 1280]) {
+    const page = await open('/?preset=stochastic-optimum&steps=100000', { viewport: { width, height: 800 } });
+    await waitFor(async () => (await readout(page.locator('#simulation'), 'Step count')) === '100\u2009000', 'the replay to end', 60_000);
+    const boxes = await page.locator('#simulation .pg-readouts .pg-big').evaluateAll((els) => els.map((el) => {
+      const card = el.closest('.pg-card').getBoundingClientRect();
+      const r = el.getBoundingClientRect();
+      const pad = parseFloat(getComputedStyle(el.closest('.pg-card')).paddingRight);
+      // The text's own width (an inline box), not the block it sits in.
+      const range = document.createRange();
+      range.selectNodeContents(el);
+      const text = range.getBoundingClientRect();
+      return { value: el.textContent, fits: text.right <= card.right - pad + 0.5 && r.left >= card.left, text: Math.round(text.width), room: Math.round(card.width - 2 * pad) };
+    }));
+    const over = boxes.filter((b) => !b.fits).map((b) => `${b.value}: ${b.text} px in ${b.room} px`);
+    assert.deepEqual(over, [], `at ${width} px every readout value fits its card`);
+    assert.ok(boxes.some((b) => /^\u221211\.\d{4}$/.test(b.value)), `the corridor's return (about -11.66) is shown (${boxes.map((b) => b.value).join(', ')})`);
+  }
+});
+
 /** What a step's button asks for (its data-tour-* attributes) and the step its text names. */
 async function stepPlan(page, i) {
   return page.locator('.tour-step').nth(i).evaluate((li) => {
