@@ -94,6 +94,7 @@ describe('Pacer', () => {
     const p = new Pacer();
     p.record(1000, 0);
     assert.equal(p.perStep, 0.1 / 1000);
-    assert.equal(p.fit(1), Math.min(8000, 10_000));
+    // 1 ms holds 10 000 such steps, but a chunk is at most 8 times the last (1000).
+    assert.equal(p.fit(1), 8000);
   });
 });

@@ -82,8 +82,8 @@ export class ReplayRun {
     return taken;
   }
 
-  /** Milliseconds the rest would take at `per` ms a step (by default the last measured; null before any). */
-  estimateMs(per = this.perStepMs) {
+  /** Milliseconds the rest would take at `per` ms a step (null when no cost is known yet). */
+  estimateMs(per) {
     if (per == null) return null;
     return Math.max(this.left * per - (this.pending?.workMs ?? 0), 0);
   }

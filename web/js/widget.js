@@ -406,13 +406,14 @@ export class SimulationWidget {
     this.controls.setBusy(false);
     this.root.dataset.replay = 'stopped';
     const { step, total } = r.run;
-    const est = r.run.estimateMs(why === 'estimate' ? r.run.cheapestStepMs : undefined);
+    // The cost a step is taken at: the cheapest shown when that is what stopped it, else the last.
+    const per = why === 'estimate' ? r.run.cheapestStepMs : r.run.perStepMs;
+    const est = r.run.estimateMs(per);
     const rest = est === null ? '' : ` The rest would take about ${duration(est)}.`;
     const steps = step === 0 ? 'the start' : step === 1 ? 'the first step' : `the first ${count(step)} steps`;
     const prefix = `this run is ${steps} of ${r.source}.`;
     let text;
     if (why === 'estimate') {
-      const per = r.run.cheapestStepMs;
       text = `${sentence(r.source)} asks for ${count(total)} steps at about ${stepCost(per)} each: about ${duration(r.run.workMs + est)} of work, more than the ${duration(r.budgetMs)} a replay may take. It stopped at step ${count(step)}; ${prefix}`;
     } else if (why === 'budget') {
       text = `The replay stopped at step ${count(step)} of ${count(total)} after ${duration(r.run.workMs)} of work; ${prefix}${rest}`;
