@@ -9,7 +9,7 @@
 //     worker, click to histograms, and the frames dropped meanwhile; ten seeds of a run
 //   - the timeline: a jump to a random step of a 10,000-step run (and of a 100,000-step one),
 //     seek in the core plus one render, median and max
-//   - side by side: two panels playing together, the work of a frame that steps, p95
+//   - side by side: two panels playing together, the view's work in each frame that has any, p95
 //
 //   - a big world (issue 10): the 100 x 100 open field opened from the World menu's action
 //     (the new run's first render), then played at 30 steps/s for 6 s on the canvas grid:
@@ -445,7 +445,7 @@ if (asJson) {
   }
   const c = r.compare;
   console.log(
-    `  side by side, ${c.panels} playing   ${median(c.frameMs).toFixed(3)} ms median, ${quantile(c.frameMs, 0.95).toFixed(3)} ms p95 a frame that steps (${c.frameMs.length} frames, both panels' steps and drawing, the readout and the charts; ${c.steps} steps); ${(c.gaps.length / (c.gaps.reduce((x, y) => x + y, 0) / 1000)).toFixed(1)} fps   [target p95 < 4 ms]`,
+    `  side by side, ${c.panels} playing   ${median(c.frameMs).toFixed(3)} ms median, ${quantile(c.frameMs, 0.95).toFixed(3)} ms p95 a frame with work (${c.frameMs.length} frames: the panels' steps and drawing, the readout and the charts, spread over frames; ${c.steps} steps); ${(c.gaps.length / (c.gaps.reduce((x, y) => x + y, 0) / 1000)).toFixed(1)} fps   [target p95 < 4 ms]`,
   );
   console.log(`  timeline: jump to a random step, seek + render (the seek alone)   [target < 50 ms]; load average ${loadavg().map((x) => x.toFixed(1)).join(' ')}`);
   for (const j of r.jumps) {

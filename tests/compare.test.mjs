@@ -234,6 +234,39 @@ describe('the side-by-side view', () => {
     await button(sim, 'Pause').click();
   });
 
+  test('Play together spreads a step\'s drawing over frames; paused, every panel and both charts show the step the panels are at, the native run\'s', async () => {
+    const page = await open('/', { handle: true });
+    const { cmp, panels } = await openCompare(page);
+    await button(cmp, 'Play together').click();
+    await waitFor(async () => (await steps(panels.nth(0))) >= 20, 'the panels playing');
+    // Pause in the middle of whatever is being drawn, and read what is shown at once (no
+    // frame in between): the drawing a step still owed is done by the pause itself.
+    const shown = await page.evaluate(async () => {
+      const view = await window.pglab.compare();
+      view.pause();
+      const last = (path) => Number(path.getAttribute('d').trim().split(/[ML]/).filter(Boolean).pop().split(/[ ,]/)[0]);
+      return {
+        models: view.panels.map((p) => p.widget.stepCount),
+        drawn: view.panels.map((p) => Number(p.widget.root.dataset.step)),
+        charted: view.shownViews.map((v) => v.step),
+        ends: [...view.root.querySelectorAll('.cmp-chart-svg .cmp-series')].map(last),
+        owed: view.drawQueue.length,
+      };
+    });
+    assert.equal(shown.owed, 0, 'nothing left to draw once paused');
+    assert.equal(new Set(shown.models).size, 1, `lockstep: ${shown.models}`);
+    assert.deepEqual(shown.drawn, shown.models, 'each panel drawn at its step');
+    assert.deepEqual(shown.charted, shown.models, 'the charts and readout drawn from those steps');
+    assert.equal(new Set(shown.ends).size, 1, `the series end at one x: ${shown.ends}`);
+    // And the numbers are the native runs' at that step.
+    const k = shown.models[0];
+    const tg = cli('--preset', 'true-gradient', '--steps', String(k + 1));
+    const cc = cli('--preset', 'compatible-critic', '--steps', String(k + 1));
+    assert.equal(await readout(panels.nth(0), 'Return'), fix(tg[k].return, 4));
+    assert.equal(await readout(panels.nth(1), 'Return'), fix(cc[k].return, 4));
+    assert.equal(await steps(panels.nth(1)), k);
+  });
+
   test('scrolled out of view, Play stands still, and goes on when back in view (panels and the page simulation)', async () => {
     const page = await open('/', { handle: true });
     const { cmp, panels } = await openCompare(page);

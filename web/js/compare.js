@@ -30,6 +30,14 @@ const PANEL_KNOBS = ['critic', 'baseline', 'features'];
 export const LINK_KEY = 'compare';
 /** Frame times kept for `stats()`. */
 const STATS_KEEP = 600;
+/**
+ * Drawing a frame may take while playing together (ms): a step's drawing (each panel, then
+ * the charts and the readout) is spread over frames, a part going into a frame only when its
+ * last cost still fits (and at least one part a frame), so no frame holds all of it. Two
+ * panels' grids and the charts in one frame took 3.8 ms at the median and 8-12 ms at p95 on
+ * a busy 2-core machine; at 30 steps a second two frames hold a step's drawing.
+ */
+const DRAW_BUDGET_MS = 2.5;
 
 /**
  * Load the core (once per page) and mount a compare view into `container`. `setups` (from
@@ -144,6 +152,14 @@ export class CompareView {
     this.onChangeFn = onChange;
     this.restarting = false;
     this.frameTimes = [];
+    /** The requestAnimationFrame stamp of the frame `frameTimes`'s last entry is for. */
+    this.workFrame = -1;
+    /** The drawing still owed for the last step taken while playing: `{key, draw}`, in order. */
+    this.drawQueue = [];
+    /** What each part of that drawing cost the last time (ms), by key (a panel's index, 'update'). */
+    this.drawCost = new Map();
+    /** The panels' views the readout and charts last showed (update() skips a repeat). */
+    this.shownViews = [];
     /** Elements of the view in sight (the charts, the panels): none, and Play stands still. */
     this.seen = new Set();
 
@@ -166,7 +182,7 @@ export class CompareView {
       this.grid,
     );
     container.replaceChildren(this.root);
-    this.animator = createAnimator((dt) => this.tick(dt));
+    this.animator = createAnimator((dt, now) => this.tick(dt, now));
     this.watch =
       typeof IntersectionObserver === 'function'
         ? new IntersectionObserver((entries) => {
@@ -348,6 +364,8 @@ export class CompareView {
   pause() {
     this.playing = false;
     this.animator.pause();
+    // What the last step still owes is drawn now: paused panels show the step they are at.
+    while (this.drawQueue.length) this.drawQueue.shift().draw();
     this.showPlaying();
   }
 
@@ -358,7 +376,7 @@ export class CompareView {
     for (const p of this.panels) p.widget.render();
   }
 
-  tick(dt) {
+  tick(dt, now) {
     if (!this.playing) return false;
     // Out of sight: stand still (the observer starts the clock again).
     if (!this.inView) {
@@ -367,7 +385,16 @@ export class CompareView {
     }
     const t0 = performance.now();
     this.carry += (TOGETHER_RATE * dt) / 1000;
-    // Lockstep: no new steps while a panel is still taking the last ones.
+    // Lockstep, on screen too: no new steps while a panel is still taking the last ones or
+    // the last step is still being drawn.
+    if (this.drawQueue.length) {
+      // The steps the clock owes meanwhile wait (a tenth of a second's at most), and are
+      // taken together next: the rate holds however the drawing is spread.
+      this.carry = Math.min(this.carry, Math.ceil(TOGETHER_RATE / 10));
+      this.drawSome(t0);
+      this.noteWork(now, performance.now() - t0);
+      return this.playing;
+    }
     if (this.stepping) {
       this.carry = Math.min(this.carry, 1);
       return this.playing;
@@ -375,31 +402,62 @@ export class CompareView {
     const n = Math.min(Math.floor(this.carry), Math.ceil(TOGETHER_RATE / 10));
     this.carry = Math.min(this.carry - n, 1);
     if (n > 0) {
-      this.stepTogether(n);
-      // The readout and the charts now, in this frame (not again in the next).
+      // Every panel's steps now; their drawing, then the charts and the readout, from this
+      // frame on, within the budget (a panel's own slow steps draw it when they are done).
+      for (const p of this.panels) p.widget.stepOnly(n);
       if (this.pending) cancelAnimationFrame(this.pending);
       this.pending = 0;
-      this.update();
-      this.frameTimes.push(performance.now() - t0);
-      if (this.frameTimes.length > STATS_KEEP) this.frameTimes.shift();
+      this.drawQueue = [...this.panels.map((p, i) => ({ key: i, draw: () => this.panels.includes(p) && p.widget.render() })), { key: 'update', draw: () => this.update() }];
+      this.drawSome(t0);
+      this.noteWork(now, performance.now() - t0);
     }
     return this.playing;
   }
 
   /**
-   * The work of the frames that stepped while playing together (ms, newest last): every
-   * panel's steps and drawing, the readout and the charts (the browser's own style and layout
-   * work after it is not in it).
+   * Draw owed parts while the next one's last cost fits in the frame's budget (from `t0`):
+   * at least one part a frame.
+   */
+  drawSome(t0) {
+    do {
+      const part = this.drawQueue.shift();
+      const t = performance.now();
+      part.draw();
+      this.drawCost.set(part.key, performance.now() - t);
+    } while (this.drawQueue.length && performance.now() - t0 + (this.drawCost.get(this.drawQueue[0].key) ?? 0) <= DRAW_BUDGET_MS);
+  }
+
+  /** Count `ms` of the view's work in the frame stamped `now` (one entry a frame). */
+  noteWork(now, ms) {
+    if (now === this.workFrame) {
+      this.frameTimes[this.frameTimes.length - 1] += ms;
+      return;
+    }
+    this.workFrame = now;
+    this.frameTimes.push(ms);
+    if (this.frameTimes.length > STATS_KEEP) this.frameTimes.shift();
+  }
+
+  /**
+   * The work of each frame that did any while playing together (ms, newest last): the
+   * panels' steps, their drawing, the readout and the charts, whichever fell in that frame
+   * (the browser's own style and layout work after it is not in it).
    */
   stats() {
     return { frameMs: this.frameTimes.slice(), budgetMs: FRAME_MS };
   }
 
   scheduleUpdate() {
-    if (this.pending) return;
-    this.pending = requestAnimationFrame(() => {
+    // While a step is being drawn its last part is the update: never a chart half drawn.
+    if (this.pending || this.drawQueue.length) return;
+    this.pending = requestAnimationFrame((now) => {
       this.pending = 0;
+      // The panels show what the readout and charts already show (a step whose drawing
+      // ended with its update): nothing to redo.
+      if (this.shownViews.length === this.panels.length && this.panels.every((p, i) => p.widget.lastView === this.shownViews[i])) return;
+      const t0 = performance.now();
       this.update();
+      if (this.playing) this.noteWork(now, performance.now() - t0);
     });
   }
 
@@ -434,6 +492,7 @@ export class CompareView {
 
   update() {
     const n = this.panels.length;
+    this.shownViews = this.panels.map((p) => p.widget.lastView);
     const series = [];
     this.panels.forEach((p, i) => {
       const t = this.core.preset(p.widget.preset)?.title ?? 'a run of its own';

@@ -946,6 +946,16 @@ export class SimulationWidget {
     return done;
   }
 
+  /**
+   * n steps as `advance` takes them, but not drawn: the caller draws (`render`), as the side
+   * by side does to spread its panels' drawing over frames. Steps too dear for this frame go
+   * on over the next ones, and those draw themselves as they land.
+   */
+  stepOnly(n) {
+    if (this.destroyed) return Promise.resolve('this simulation was removed');
+    return this.requestSteps(n);
+  }
+
   /** Steps taken since the start or the last reset. */
   get stepCount() {
     return this.model.stepCount;
