@@ -26,7 +26,10 @@ function message(e) {
 export function loadCore() {
   if (!ready) {
     ready = import('../pkg/pglab_wasm.js').then(async (mod) => {
-      await mod.default({ module_or_path: new URL('../pkg/pglab_wasm_bg.wasm', import.meta.url) });
+      // Compiled since the page's head (js/boot.js), or fetched and compiled here.
+      const early = await globalThis.__pglabWasm?.catch(() => null);
+      const compiled = early instanceof WebAssembly.Module ? early : null;
+      await mod.default({ module_or_path: compiled ?? new URL('../pkg/pglab_wasm_bg.wasm', import.meta.url) });
       return new Core(mod, MINT);
     });
     // A failed load may be retried (e.g. after a network blip).
