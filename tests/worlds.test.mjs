@@ -88,3 +88,42 @@ test('a custom world in a link replays bit for bit, page and native alike, and i
     await context.close();
   }
 });
+
+test("the grid's cells from the typed arrays are the snapshot's own (custom world, corridor, classic)", async () => {
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 900 } }, { handle: true });
+  try {
+    const out = [];
+    for (const query of [QUERY, 'preset=stochastic-optimum&steps=30', 'preset=reinforce&steps=12']) {
+      await page.goto(`${suite.server.origin}/?${query}`);
+      await page.waitForFunction(() => { const sim = window.pglab?.widget?.model?.sim; return sim && sim.replayRemaining() === 0 && sim.clock() > 0; }, null, { timeout: 20000 });
+      out.push(
+        await page.evaluate(async () => {
+          const { cellsFromFields } = await import('/js/views/grid.js');
+          const { widget } = window.pglab;
+          const sim = widget.model.sim;
+          const keep = ({ row, col, kind, name, reward, probs, d }) => ({ row, col, kind, name, reward, probs, d });
+          const own = sim.snapshot().cells.map(keep);
+          const made = cellsFromFields(sim.layout(), sim.fields()).map(keep);
+          // And what the page drew by default: the arrows of the cells made from the arrays.
+          const drawn = widget.grid.el.querySelectorAll('.pg-cell').length;
+          return { own, made, drawn, overlay: widget.grid.el.closest('.pg')?.querySelector('.pg-step-toggle')?.checked ?? null };
+        }),
+      );
+    }
+    for (const r of out) {
+      assert.ok(r.own.length > 0);
+      assert.equal(r.drawn, r.own.length, 'a drawn cell each');
+      assert.equal(r.overlay, false, 'the default: no overlay, so the page draws from the arrays');
+      // Bit for bit: the same numbers by two ways out of the core (JSON text and Float64Array).
+      r.own.forEach((c, i) => {
+        const m = r.made[i];
+        assert.deepEqual({ ...m, probs: m.probs.map(String), d: String(m.d) }, { ...c, probs: c.probs.map(String), d: String(c.d) }, `cell ${i}`);
+        assert.ok(m.probs.every((p, a) => Object.is(p, c.probs[a])) && Object.is(m.d, c.d), `cell ${i} bits`);
+      });
+    }
+    assert.ok(out[0].own.some((c) => c.kind === 'wall') && out[0].own.some((c) => c.kind === 'swapped'));
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
