@@ -121,7 +121,7 @@ export class SimulationWidget {
     });
     this.transport = options.transport ?? null;
     this.linkExtra = options.linkExtra ?? null;
-    this.grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }), onRedraw: () => this.render() });
+    this.grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }) });
     this.curve = createCurve({ onLogSteps: (on) => send({ type: 'logSteps', value: on }), markLabel: (m) => this.markLabel(m), onSeek: minimal ? null : (k) => send({ type: 'seek', value: k }) });
     this.timeline = createTimeline({
       onSeek: (k) => send({ type: 'seek', value: k }),

@@ -8,8 +8,7 @@
 //
 // The board swaps the two in place (the same spot in the stage, the same legend slot) when
 // a new run's world crosses the line, and says which one the snapshot must feed: the SVG
-// grid reads `view.cells` (made from `view.layout` and `view.fields` unless its step overlay
-// is on and needs the snapshot's own), the canvas grid `view.layout` and `view.fields`.
+// grid reads `view.cells`, the canvas grid `view.layout` and `view.fields`.
 
 import { createCanvasGrid } from './canvas-grid.js';
 import { createGrid } from './grid.js';
@@ -22,8 +21,8 @@ export function drawsOnCanvas(layout) {
   return layout.rows * layout.cols > CANVAS_ABOVE;
 }
 
-export function createBoard({ onSelect, onRedraw = null }) {
-  const svg = createGrid({ onSelect, onRedraw });
+export function createBoard({ onSelect }) {
+  const svg = createGrid({ onSelect });
   let canvas = null;
   let current = svg;
 
@@ -40,10 +39,8 @@ export function createBoard({ onSelect, onRedraw = null }) {
     legend: svg.legend,
     /** What the snapshot must carry for `layout`: `{cells, fields}` (model.js's `view`). */
     wants(layout) {
-      // The SVG grid draws from the typed arrays too, unless its step overlay is on: the
-      // cells' JSON (their Q, A, f_w, g*, g_hat) was half a frame's snapshot.
-      const cells = !drawsOnCanvas(layout) && svg.wantsCells;
-      return { cells, fields: !cells };
+      const big = drawsOnCanvas(layout);
+      return { cells: !big, fields: big };
     },
     update(view) {
       if (drawsOnCanvas(view.layout)) {

@@ -38,38 +38,7 @@ function layoutKey(view) {
   return `${view.rows}x${view.cols}@${view.start}|${view.cells.map((c) => (c.kind === 'terminal' ? `t${c.name}:${c.reward}` : c.kind[0])).join(',')}`;
 }
 
-/**
- * The cells as the grid draws them (row, col, kind, name, reward, probs, d), from the world's
- * layout and a step's typed arrays (`{cells: false, fields: true}`), in state order: the same
- * numbers as the snapshot's cells, without their Q, A, f_w, g* and g_hat (a third of the JSON
- * of a render, which only the step's overlay and the inspector read).
- */
-export function cellsFromFields(layout, fields) {
-  const { rows, cols } = layout;
-  const kinds = new Array(rows * cols).fill('open');
-  const terminals = new Map();
-  for (const [r, c] of layout.walls) kinds[r * cols + c] = 'wall';
-  for (const [r, c] of layout.swapped) kinds[r * cols + c] = 'swapped';
-  for (const t of layout.terminals) {
-    kinds[t.row * cols + t.col] = 'terminal';
-    terminals.set(t.row * cols + t.col, t);
-  }
-  return kinds.map((kind, i) => {
-    const t = terminals.get(i);
-    const live = kind === 'open' || kind === 'swapped';
-    return {
-      row: Math.floor(i / cols),
-      col: i % cols,
-      kind,
-      name: t ? t.name : null,
-      reward: t ? t.reward : null,
-      probs: live ? Array.from(fields.pi.subarray(4 * i, 4 * i + 4)) : [],
-      d: fields.d[i],
-    };
-  });
-}
-
-export function createGrid({ onSelect, onRedraw = null }) {
+export function createGrid({ onSelect }) {
   const hatch = uniqueId('pg-hatch');
   const swapPattern = uniqueId('pg-swap');
   const svg = s('svg', {
@@ -86,10 +55,7 @@ export function createGrid({ onSelect, onRedraw = null }) {
   toggle.addEventListener('change', () => {
     svg.classList.toggle('pg-show-step', toggle.checked);
     layer.key.hidden = !toggle.checked;
-    // A view drawn from the typed arrays has no g* or g_hat: the widget draws afresh, and
-    // asks the snapshot for them (`wantsCells`).
-    if (lastView?.fromFields) onRedraw?.();
-    else if (lastView) layer.update(lastView, toggle.checked);
+    if (lastView) layer.update(lastView, toggle.checked);
   });
   const legend = h(
     'div',
@@ -241,7 +207,6 @@ export function createGrid({ onSelect, onRedraw = null }) {
   });
 
   function update(view) {
-    if (!view.cells.length && view.fields) view = { ...view, cells: cellsFromFields(view.layout, view.fields), fromFields: true };
     // The layout changes only with a new run (a new handle); check it then.
     if (view.eventsRestart || !cells.length) {
       const key = layoutKey(view);
@@ -302,15 +267,7 @@ export function createGrid({ onSelect, onRedraw = null }) {
     lastView = view;
   }
 
-  return {
-    el: svg,
-    legend,
-    update,
-    /** Does the next view need the snapshot's cells (the step's overlay is on)? */
-    get wantsCells() {
-      return toggle.checked;
-    },
-  };
+  return { el: svg, legend, update };
 }
 
 function cellLabel(c, view) {
