@@ -24,6 +24,8 @@ export const MIN_PANELS = 2;
 export const MAX_PANELS = 4;
 /** Steps per second while playing together (pacing only). */
 const TOGETHER_RATE = 30;
+/** The most steps one frame takes while playing together (a tenth of a second's). */
+const MOST_STEPS = Math.ceil(TOGETHER_RATE / 10);
 /** The settings each panel shows (the knob table's names; one it lacks is left out). */
 const PANEL_KNOBS = ['critic', 'baseline', 'features'];
 /** The permalink key of the setups. */
@@ -390,7 +392,7 @@ export class CompareView {
     if (this.drawQueue.length) {
       // The steps the clock owes meanwhile wait (a tenth of a second's at most), and are
       // taken together next: the rate holds however the drawing is spread.
-      this.carry = Math.min(this.carry, Math.ceil(TOGETHER_RATE / 10));
+      this.carry = Math.min(this.carry, MOST_STEPS);
       this.drawSome(t0);
       this.noteWork(now, performance.now() - t0);
       return this.playing;
@@ -399,7 +401,7 @@ export class CompareView {
       this.carry = Math.min(this.carry, 1);
       return this.playing;
     }
-    const n = Math.min(Math.floor(this.carry), Math.ceil(TOGETHER_RATE / 10));
+    const n = Math.min(Math.floor(this.carry), MOST_STEPS);
     this.carry = Math.min(this.carry - n, 1);
     if (n > 0) {
       // Every panel's steps now; their drawing, then the charts and the readout, from this
