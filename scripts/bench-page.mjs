@@ -1,7 +1,9 @@
 #!/usr/bin/env node
 // Measure the simulation page in headless Chromium and print the figures (no assertions):
 //   - wasm size, raw and gzip; the gzipped weight of everything the page loads
-//   - time from navigation to the first drawn grid (the 'pglab:first-grid' mark), on localhost
+//   - time from navigation to the first drawn grid (the 'pglab:first-grid' mark), on localhost;
+//     and to the build's picture of the first screen (boot.js's 'pglab:first-picture' marks,
+//     scripts/prerender-first-screen.mjs) and the browser's first paint
 //   - steps per second of each estimator inside the page (through web/js/model.js, the facade)
 //   - the time to draw one frame (render(): snapshot + DOM/SVG updates), median and p95
 //   - frames per second while playing at full speed
@@ -131,6 +133,11 @@ try {
   // First grid: fresh contexts (no cache), median of several loads.
   const firstGrid = [];
   const firstPaint = [];
+  // The build's picture of the first screen (scripts/prerender-first-screen.mjs), marked by
+  // boot.js, and the browser's own first paint (its presentation time).
+  const picture = [];
+  const picturePainted = [];
+  const browserPaint = [];
   let files = [];
   for (let run = 0; run < 9; run++) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
@@ -139,14 +146,24 @@ try {
     page.on('request', (r) => urls.push(r.url()));
     await page.goto(`${server.origin}/`);
     await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid-painted').length > 0);
-    const t = await page.evaluate(() => ['pglab:first-grid', 'pglab:first-grid-painted'].map((n) => performance.getEntriesByName(n)[0].startTime));
+    const t = await page.evaluate(() => [
+      ...['pglab:first-grid', 'pglab:first-grid-painted', 'pglab:first-picture', 'pglab:first-picture-painted'].map((n) => performance.getEntriesByName(n)[0]?.startTime ?? NaN),
+      performance.getEntriesByName('first-paint')[0]?.startTime ?? NaN,
+    ]);
     firstGrid.push(t[0]);
     firstPaint.push(t[1]);
+    picture.push(t[2]);
+    picturePainted.push(t[3]);
+    browserPaint.push(t[4]);
     if (run === 0) files = urls;
     await context.close();
   }
   results.firstGridMs = { median: median(firstGrid), min: Math.min(...firstGrid), max: Math.max(...firstGrid), runs: firstGrid.length };
   results.firstGridPaintedMs = { median: median(firstPaint), min: Math.min(...firstPaint), max: Math.max(...firstPaint) };
+  const spread = (xs) => ({ median: median(xs), min: Math.min(...xs), max: Math.max(...xs) });
+  results.firstPictureMs = spread(picture);
+  results.firstPicturePaintedMs = spread(picturePainted);
+  results.firstPaintMs = spread(browserPaint);
 
   let total = 0;
   let simOnly = 0;
@@ -422,6 +439,10 @@ if (asJson) {
   for (const [p, gz] of r.files) console.log(`      ${p.padEnd(28)} ${kb(gz)}`);
   console.log(
     `  navigation -> first grid  ${r.firstGridMs.median.toFixed(0)} ms median in the DOM (${r.firstGridMs.min.toFixed(0)}-${r.firstGridMs.max.toFixed(0)}), ${r.firstGridPaintedMs.median.toFixed(0)} ms painted (${r.firstGridPaintedMs.min.toFixed(0)}-${r.firstGridPaintedMs.max.toFixed(0)}), ${r.firstGridMs.runs} loads   [target < 300 ms]`,
+  );
+  const range = (x) => `${x.median.toFixed(0)} ms (${x.min.toFixed(0)}-${x.max.toFixed(0)})`;
+  console.log(
+    `  first screen's picture    in a frame at ${range(r.firstPictureMs)}, painted ${range(r.firstPicturePaintedMs)}; the browser's first paint ${range(r.firstPaintMs)}`,
   );
   console.log('  steps per second in the page');
   for (const [k, v] of Object.entries(r.stepsPerSecond)) console.log(`      ${k.padEnd(26)} ${v.toLocaleString('en-US')}`);

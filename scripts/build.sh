@@ -37,4 +37,7 @@ if [ -f scripts/render-article.mjs ]; then
   # The article's source fragments are inputs, not pages: only the rendered page ships.
   rm -f dist/article/before.html dist/article/tour.html dist/article/after.html
 fi
+# The first screen as a still picture in the page, drawn by the built page itself: it shows
+# before the wasm and the page's module are ready, and the widget replaces it.
+node scripts/prerender-first-screen.mjs dist
 printf 'built dist/ (wasm %s bytes)\n' "$(wc -c < dist/pkg/pglab_wasm_bg.wasm)"

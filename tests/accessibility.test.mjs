@@ -13,7 +13,7 @@ import { createRequire } from 'node:module';
 import { test } from 'node:test';
 
 import { showDeferred } from './helpers/browser.mjs';
-import { pageOpener } from './helpers/page.mjs';
+import { LIVE_GRID, pageOpener } from './helpers/page.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
@@ -41,7 +41,7 @@ async function audit(page) {
 
 for (const colorScheme of ['light', 'dark']) {
   test(`the main page, stepped, with the side-by-side view open (${colorScheme})`, async () => {
-    const page = await open('/', '.pg-grid .pg-cell', { colorScheme });
+    const page = await open('/', LIVE_GRID, { colorScheme });
     await page.locator('#simulation').getByRole('button', { name: 'Step', exact: true }).click();
     await page.getByRole('button', { name: 'Open the side-by-side view' }).click();
     await page.locator('.cmp .cmp-panel .pg-grid').nth(1).waitFor();
@@ -51,7 +51,7 @@ for (const colorScheme of ['light', 'dark']) {
 
 for (const colorScheme of ['light', 'dark']) {
   test(`the corridor and the few-features run, inspected (${colorScheme})`, async () => {
-    const page = await open('/?preset=stochastic-optimum&steps=40', '.pg-grid .pg-cell', { colorScheme });
+    const page = await open('/?preset=stochastic-optimum&steps=40', LIVE_GRID, { colorScheme });
     await page.getByRole('button', { name: 'Cell (0, 1), moves reversed here' }).click();
     assert.deepEqual(await audit(page), []);
     await page.locator('#simulation').getByLabel('Preset', { exact: true }).selectOption('few-features');
@@ -105,7 +105,7 @@ for (const colorScheme of ['light', 'dark']) {
 
 for (const colorScheme of ['light', 'dark']) {
   test(`the spread of estimates, sampled and with the seed band (${colorScheme})`, async () => {
-    const page = await open('/?preset=reinforce&steps=20', '.pg-grid .pg-cell', { colorScheme });
+    const page = await open('/?preset=reinforce&steps=20', LIVE_GRID, { colorScheme });
     const panel = page.locator('.pg-spread');
     await panel.getByRole('button', { name: 'Sample the estimator', exact: true }).click();
     await panel.locator('.pg-hists:not([hidden])').waitFor({ timeout: 60_000 });
@@ -117,7 +117,7 @@ for (const colorScheme of ['light', 'dark']) {
 
 for (const colorScheme of ['light', 'dark']) {
   test(`the world editor, with a world that cannot run (${colorScheme})`, async () => {
-    const page = await open('/', '.pg-grid .pg-cell', { colorScheme });
+    const page = await open('/', LIVE_GRID, { colorScheme });
     await page.getByRole('button', { name: 'Edit world', exact: true }).click();
     const gamma = page.getByLabel('Gamma', { exact: true });
     await gamma.fill('1');

@@ -10,7 +10,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { button, control, pageOpener, waitFor } from './helpers/page.mjs';
+import { button, control, LIVE_GRID, pageOpener, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliWorld } from './helpers/reference.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
@@ -44,7 +44,7 @@ async function geometry(page, cols) {
 }
 
 test('the 100 x 100 field is drawn on the canvas, the classic world and the 20 x 20 maze on SVG, and the World menu offers the field', async () => {
-  const page = await open('/', { ready: '.pg-grid .pg-cell' });
+  const page = await open('/', { ready: LIVE_GRID });
   assert.equal(await page.locator('.pg-grid .pg-cell').count(), 25);
   assert.equal(await page.locator('.pg-canvas-grid').count(), 0);
   await control(page, 'World').selectOption({ label: 'Maze 20 x 20' });

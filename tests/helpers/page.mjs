@@ -11,12 +11,19 @@ import { num } from './reference.mjs';
 import { replayDone } from './replay.mjs';
 
 /**
+ * The live widget's grid: the page's built picture of its first screen (`.pg-picture`,
+ * scripts/prerender-first-screen.mjs) has a grid too, which shows before the widget mounts.
+ */
+export const LIVE_GRID = '.pg:not(.pg-picture) .pg-grid .pg-cell';
+
+/**
  * The `open(path, options)` of a test file of `suite` (helpers/suite.mjs): open `path` in a
  * fresh context and wait for the selector `ready` (null: do not wait). Options, each
- * defaulting to `defaults`' and then to the value shown: `ready` ('.pg-grid .pg-cell'),
+ * defaulting to `defaults`' and then to the value shown: `ready` (LIVE_GRID),
  * `handle` (false; true asks the page for `window.pglab`), `replay` (false; true also waits
  * for a link's replay to end, continuing it when the budget stops it), `init` (a function run
- * in every document before its scripts, e.g. to record frames from the start); anything else
+ * in every document before its scripts, e.g. to record frames from the start), `hold` (null; a
+ * URL glob whose requests wait until `page.release()`); anything else
  * is a context option (the viewport is 1280 x 800 unless given). Every context opened is
  * closed after each test, and the test fails on a console error, a CSP violation, a failed
  * request or one outside the origin in any of them; `open.close(page)` closes one sooner.
@@ -34,11 +41,24 @@ export function pageOpener(suite, defaults = {}) {
     assert.deepEqual(problems, [], 'console errors, CSP violations, failed requests or requests outside the origin');
   });
   async function open(path = '/', options = {}) {
-    const { ready = '.pg-grid .pg-cell', handle = false, replay = false, init = null, ...context } = { ...defaults, ...options };
+    const { ready = LIVE_GRID, handle = false, replay = false, init = null, hold = null, ...context } = { ...defaults, ...options };
     const s = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 }, ...context }, { handle });
     sessions.push(s);
     if (init) await s.context.addInitScript(init);
-    await s.page.goto(`${suite.server.origin}${path}`);
+    if (hold) {
+      // Requests matching `hold` wait until `page.release()`: the page as a slow machine shows it.
+      let release;
+      const released = new Promise((r) => {
+        release = r;
+      });
+      s.page.release = release;
+      await s.page.route(hold, async (route) => {
+        await released;
+        await route.continue();
+      });
+    }
+    // Held requests would keep "load" from firing.
+    await s.page.goto(`${suite.server.origin}${path}`, hold ? { waitUntil: 'domcontentloaded' } : {});
     if (ready) {
       // Generous: the machine is shared, and a link may replay hundreds of steps first.
       await s.page.locator(ready).first().waitFor({ timeout: 60_000 });

@@ -7,6 +7,19 @@
 // the module itself when this is absent or failed (a host that serves .wasm with another
 // type refuses compileStreaming; the glue then compiles from the bytes).
 (() => {
+  // The page may open with the build's picture of its first screen (step 0 of the default
+  // preset; scripts/prerender-first-screen.mjs). A link (any query) names a run of its own:
+  // there the picture only holds the layout until the widget draws that run.
+  if (location.search) document.documentElement.classList.add('pg-linked');
+  // The picture's marks, as the widget's first grid has its own: in the DOM at the frame that
+  // finds it (rAF runs before that frame's paint), painted at the next.
+  const findPicture = () => {
+    if (document.querySelector('.pg-picture > .pg-picture-end')) {
+      performance.mark('pglab:first-picture');
+      requestAnimationFrame(() => performance.mark('pglab:first-picture-painted'));
+    } else if (document.readyState === 'loading') requestAnimationFrame(findPicture);
+  };
+  requestAnimationFrame(findPicture);
   const self = document.currentScript;
   if (!self || typeof WebAssembly !== 'object' || typeof WebAssembly.compileStreaming !== 'function') return;
   const url = new URL('../pkg/pglab_wasm_bg.wasm', self.src);

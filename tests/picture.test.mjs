@@ -1,0 +1,96 @@
+// Browser tests of the first screen's picture (scripts/prerender-first-screen.mjs): the built
+// page holds a still copy of the widget's first screen, which shows before the page's module
+// runs. Here the module is held back (its request waits) to see the page as a slow machine
+// shows it first: the picture's grid, lamp and curve lie where the live widget's then do,
+// its numbers are the native core's for step 0, it is inert and hidden from assistive
+// technology, and a link (which names another run) hides it. Released, the widget replaces
+// it and nothing moves.
+//
+//   bash scripts/build.sh && node --test --test-concurrency=1 tests/picture.test.mjs
+
+import assert from 'node:assert/strict';
+import { describe, test } from 'node:test';
+
+import { pageOpener, waitFor } from './helpers/page.mjs';
+import { cli, fix } from './helpers/reference.mjs';
+import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
+
+const suite = browserSuite();
+const open = pageOpener(suite);
+
+const DESKTOP = { width: 1280, height: 800 };
+const PHONE = { width: 390, height: 844 };
+
+/** Boxes (rounded to 0.1 px) of the parts in `scope` (the picture or the live widget). */
+const boxes = (page, scope, parts) => page.evaluate(([scope, parts]) => parts.map((p) => {
+  const el = document.querySelector(`${scope} ${p}`);
+  if (!el) return null;
+  const r = el.getBoundingClientRect();
+  return [r.left, r.top, r.width, r.height].map((v) => Math.round(v * 10) / 10);
+}), [scope, parts]);
+
+const PARTS = ['.pg-grid', '.pg-lamp', '.pg-curve-svg', '.pg-readouts', '.pg-toolbar'];
+
+describe('the first screen\'s picture', () => {
+  for (const viewport of [DESKTOP, PHONE]) {
+    test(`at ${viewport.width} x ${viewport.height} it shows the step-0 run where the widget then draws it`, async () => {
+      const page = await open('/', { viewport, ready: null, hold: '**/js/main.js' });
+      await page.locator('.pg-picture .pg-grid').waitFor();
+      // The module is held, so what shows is the picture alone.
+      assert.equal(await page.locator('[data-pglab-sim] .pg-grid').count(), 1, 'one grid: the picture\'s');
+      const pic = await page.evaluate(() => {
+        const root = document.querySelector('.pg-picture');
+        const visible = getComputedStyle(root).visibility;
+        const r = root.querySelector('.pg-grid').getBoundingClientRect();
+        return {
+          inert: root.inert,
+          hidden: root.getAttribute('aria-hidden'),
+          visible,
+          inView: r.top >= 0 && r.bottom <= innerHeight && r.width > 0,
+          focusable: root.querySelectorAll('[tabindex], [id]:not([id^="pg-picture-"])').length,
+          ret: [...root.querySelectorAll('.pg-card')].find((c) => /Return/.test(c.textContent))?.querySelector('.pg-big')?.textContent,
+          steps: [...root.querySelectorAll('.pg-card')].find((c) => /Steps/.test(c.textContent))?.querySelector('.pg-big')?.textContent,
+          preset: root.querySelector('.pg-preset select')?.selectedOptions[0]?.textContent,
+        };
+      });
+      assert.equal(pic.inert, true, 'the picture is inert');
+      assert.equal(pic.hidden, 'true', 'the picture is hidden from assistive technology');
+      assert.equal(pic.visible, 'visible');
+      assert.ok(pic.inView, 'the picture\'s grid lies wholly in the first screen');
+      assert.equal(pic.focusable, 0, 'no tab stops and no ids of the widget\'s own');
+      assert.equal(pic.steps, '0');
+      assert.equal(pic.ret, fix(cli('--preset', 'true-gradient', '--steps', '1')[0].return, 4), 'J(theta_0) as the native core computes it');
+      const before = await boxes(page, '.pg-picture', PARTS);
+      await page.screenshot({ path: `${ARTIFACTS}picture-${viewport.width}.png` });
+      const cellsBefore = await page.locator('.pg-picture .pg-cell').evaluateAll((cells) => cells.map((c) => c.outerHTML));
+      page.release();
+      await page.locator('[data-pglab-sim] > .pg:not(.pg-picture) .pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+      assert.equal(await page.locator('.pg-picture').count(), 0, 'the widget replaced the picture');
+      const after = await boxes(page, '[data-pglab-sim] > .pg', PARTS);
+      assert.deepEqual(after, before, `the live parts (${PARTS.join(', ')}) lie where the picture's did`);
+      // The live grid's cells draw what the picture's did (less the step overlay and the
+      // selection's tab stop, which the picture leaves out).
+      const cellsAfter = await page.locator('[data-pglab-sim] .pg-cell').evaluateAll((cells) => cells.map((c) => {
+        const k = c.cloneNode(true);
+        k.querySelector('.pg-step')?.remove();
+        return k.outerHTML;
+      }));
+      // Ids (and the url(#id) references to them) are each widget's own.
+      const plain = (cells) => cells.map((c) => c.replace(/ (tabindex|id)="[^"]*"/g, '').replace(/url\(#[^)]*\)/g, 'url(#)'));
+      assert.deepEqual(plain(cellsAfter), plain(cellsBefore), 'the cells\' shading and arrows');
+    });
+  }
+
+  test('a link hides the picture (it names another run) and keeps its room', async () => {
+    const page = await open('/?preset=reinforce&steps=3', { viewport: DESKTOP, ready: null, hold: '**/js/main.js' });
+    await page.locator('.pg-picture .pg-grid').waitFor({ state: 'attached' });
+    const seen = await page.evaluate(() => {
+      const root = document.querySelector('.pg-picture');
+      return { visibility: getComputedStyle(root).visibility, height: root.getBoundingClientRect().height };
+    });
+    assert.equal(seen.visibility, 'hidden');
+    assert.ok(seen.height > 400, `the picture still holds the layout (${seen.height} px)`);
+    page.release();
+    await waitFor(() => page.evaluate(() => !document.querySelector('.pg-picture') && Boolean(document.querySelector('[data-pglab-sim] .pg-grid'))), 'the widget to mount');
+  });
+});
