@@ -139,7 +139,7 @@ try {
   const picturePainted = [];
   const browserPaint = [];
   let files = [];
-  for (let run = 0; run < 9; run++) {
+  for (let run = 0; run < 15; run++) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
     const page = await context.newPage();
     const urls = [];
@@ -161,8 +161,12 @@ try {
   results.firstGridMs = { median: median(firstGrid), min: Math.min(...firstGrid), max: Math.max(...firstGrid), runs: firstGrid.length };
   results.firstGridPaintedMs = { median: median(firstPaint), min: Math.min(...firstPaint), max: Math.max(...firstPaint) };
   const spread = (xs) => ({ median: median(xs), min: Math.min(...xs), max: Math.max(...xs) });
-  results.firstPictureMs = spread(picture);
-  results.firstPicturePaintedMs = spread(picturePainted);
+  // A load whose widget mounted before any frame showed the picture has no picture marks:
+  // there the first grid on screen is the live one.
+  const shown = picture.filter((t) => !Number.isNaN(t));
+  results.firstPictureMs = { ...spread(shown), runs: shown.length };
+  results.firstPicturePaintedMs = spread(picturePainted.filter((t) => !Number.isNaN(t)));
+  results.firstGridOnScreenMs = spread(picturePainted.map((t, i) => (Number.isNaN(t) ? firstPaint[i] : t)));
   results.firstPaintMs = spread(browserPaint);
 
   let total = 0;
@@ -438,12 +442,13 @@ if (asJson) {
   console.log(`  page weight (gzip)        ${kb(r.pageGzip)} total, of which ${kb(r.pageGzipWithoutArticleAssets)} outside article/   [target < 150 KB]`);
   for (const [p, gz] of r.files) console.log(`      ${p.padEnd(28)} ${kb(gz)}`);
   console.log(
-    `  navigation -> first grid  ${r.firstGridMs.median.toFixed(0)} ms median in the DOM (${r.firstGridMs.min.toFixed(0)}-${r.firstGridMs.max.toFixed(0)}), ${r.firstGridPaintedMs.median.toFixed(0)} ms painted (${r.firstGridPaintedMs.min.toFixed(0)}-${r.firstGridPaintedMs.max.toFixed(0)}), ${r.firstGridMs.runs} loads   [target < 300 ms]`,
+    `  navigation -> first grid  ${r.firstGridMs.median.toFixed(0)} ms median in the DOM (${r.firstGridMs.min.toFixed(0)}-${r.firstGridMs.max.toFixed(0)}), ${r.firstGridPaintedMs.median.toFixed(0)} ms painted (${r.firstGridPaintedMs.min.toFixed(0)}-${r.firstGridPaintedMs.max.toFixed(0)}), ${r.firstGridMs.runs} loads (the live widget's)`,
   );
   const range = (x) => `${x.median.toFixed(0)} ms (${x.min.toFixed(0)}-${x.max.toFixed(0)})`;
   console.log(
-    `  first screen's picture    in a frame at ${range(r.firstPictureMs)}, painted ${range(r.firstPicturePaintedMs)}; the browser's first paint ${range(r.firstPaintMs)}`,
+    `  first screen's picture    in a frame at ${range(r.firstPictureMs)}, painted ${range(r.firstPicturePaintedMs)} (${r.firstPictureMs.runs} of ${r.firstGridMs.runs} loads showed it); the browser's first paint ${range(r.firstPaintMs)}`,
   );
+  console.log(`  first grid on screen      ${range(r.firstGridOnScreenMs)} painted (the picture's, else the live one's)   [target < 300 ms]`);
   console.log('  steps per second in the page');
   for (const [k, v] of Object.entries(r.stepsPerSecond)) console.log(`      ${k.padEnd(26)} ${v.toLocaleString('en-US')}`);
   console.log(
