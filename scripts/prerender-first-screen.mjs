@@ -16,10 +16,10 @@
 // them), label and ARIA references, tab stops, form names. Its two style attributes, which
 // the page's Content-Security-Policy would refuse, become rules appended to styles/lab.css.
 
-import { readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 
-import { launch } from '../tests/helpers/browser.mjs';
+import { CHROMIUM, launch } from '../tests/helpers/browser.mjs';
 import { serveStatic } from '../tests/helpers/server.mjs';
 
 /** The comment in web/index.html's simulation host that the picture replaces. */
@@ -31,6 +31,64 @@ const page0 = readFileSync(pagePath, 'utf8');
 if (page0.split(MARKER).length !== 2) {
   console.error(`prerender-first-screen: ${pagePath} must hold ${MARKER} exactly once (in the simulation's host)`);
   process.exit(1);
+}
+
+/**
+ * Runs in the page, inside picture(): draw the grid's arrows (`clone`'s copies of `live`'s) as
+ * one path per look (class and opacity) instead of four elements a cell, and put each hub, a
+ * circle, in its cell directly (at step 0 on the classic world: 92 arrows and 23 groups become
+ * one path). The picture is the same, its edges within 4/255 of the live grid's: the
+ * rasterizer rounds a transformed shape a little differently. Each arrow is mapped into the
+ * grid's coordinates with its element's transform; one with other commands than M, L, H, V
+ * and Z, or a transform that is not a rotation and a shift, leaves the grid as it is.
+ */
+function lightenGrid(live, clone) {
+  if (!live || !clone) return;
+  const sel = '.pg-cell .pg-arrow';
+  const shapes = [...live.querySelectorAll(sel)];
+  const copies = [...clone.querySelectorAll(sel)];
+  if (!shapes.length || shapes.length !== copies.length) return;
+  const toGrid = live.getScreenCTM().inverse();
+  const f = (v) => String(Math.round(v * 1000) / 1000);
+  const groups = new Map();
+  for (const el of shapes) {
+    const m = toGrid.multiply(el.getScreenCTM());
+    if (Math.abs(m.a * m.a + m.b * m.b - 1) > 1e-6 || Math.abs(m.a - m.d) > 1e-6 || Math.abs(m.b + m.c) > 1e-6) return;
+    const at = (x, y) => `${f(m.a * x + m.c * y + m.e)} ${f(m.b * x + m.d * y + m.f)}`;
+    const commands = (el.getAttribute('d') ?? '').match(/[A-Za-z][^A-Za-z]*/g) ?? [];
+    let x = 0;
+    let y = 0;
+    let d = '';
+    for (const c of commands) {
+      const n = c.slice(1).trim().split(/[\s,]+/).filter(Boolean).map(Number);
+      const op = c[0];
+      if (op === 'M' || op === 'L') [x, y] = n;
+      else if (op === 'H') [x] = n;
+      else if (op === 'V') [y] = n;
+      else if (op !== 'Z') return;
+      if (n.some((v) => !Number.isFinite(v)) || (op === 'M' || op === 'L' ? n.length !== 2 : op === 'Z' ? n.length : n.length !== 1)) return;
+      d += op === 'Z' ? 'Z' : `${op === 'M' ? 'M' : 'L'}${at(x, y)}`;
+    }
+    const look = [...el.attributes].filter((a) => !['d', 'transform'].includes(a.name)).map((a) => `${a.name}=${a.value}`).join(' ');
+    if (!groups.has(look)) groups.set(look, { from: el, d: [] });
+    groups.get(look).d.push(d);
+  }
+  for (const el of copies) el.remove();
+  // A hub stays a circle (drawn as arcs its edge would differ), placed in its cell directly.
+  for (const hub of clone.querySelectorAll('.pg-cell > g[transform] > .pg-hub:only-child')) {
+    const g = hub.parentElement;
+    const m = /^translate\(([-\d.]+)[ ,]+([-\d.]+)\)$/.exec(g.getAttribute('transform'));
+    if (!m || hub.hasAttribute('cx') || hub.hasAttribute('cy')) continue;
+    hub.setAttribute('cx', m[1]);
+    hub.setAttribute('cy', m[2]);
+    g.replaceWith(hub);
+  }
+  for (const { from, d } of groups.values()) {
+    const path = document.createElementNS('http://www.w3.org/2000/svg', 'path');
+    for (const a of from.attributes) if (!['d', 'transform'].includes(a.name)) path.setAttribute(a.name, a.value);
+    path.setAttribute('d', d.join(''));
+    clone.append(path);
+  }
 }
 
 /** Runs in the page: the mounted widget's first-screen parts as `{html, styles}`. */
@@ -47,8 +105,10 @@ function picture() {
     } else if (el.type === 'checkbox' || el.type === 'radio') el.toggleAttribute('checked', from.checked);
     else el.setAttribute('value', from.value);
   });
-  // Below the first screen, or hidden: left out. The step overlay (.pg-step) is empty at step 0.
-  const drop = '[hidden], .pg-step, .pg-spread, .pg-settings, .pg-inspector, .pg-log-panel, .pg-editor, .pg-keys, .pg-status';
+  lightenGrid(live.querySelector('.pg-grid'), root.querySelector('.pg-grid'));
+  // Below the first screen, or hidden: left out. The step overlay (.pg-step) is empty at step 0,
+  // and an unselected cell's selection ring has no stroke.
+  const drop = '[hidden], .pg-step, .pg-spread, .pg-settings, .pg-inspector, .pg-log-panel, .pg-editor, .pg-keys, .pg-status, .pg-cell:not(.pg-selected) > .pg-sel';
   for (const el of root.querySelectorAll(drop)) el.remove();
   const styles = [];
   for (const el of [root, ...root.querySelectorAll('*')]) {
@@ -77,6 +137,11 @@ function picture() {
   return { html: root.outerHTML, styles };
 }
 
+if (!existsSync(CHROMIUM)) {
+  console.error(`prerender-first-screen: the picture is drawn by the built page in Chromium, and there is none at ${CHROMIUM}: run scripts/setup.sh (it installs Debian's chromium), or set PGLAB_CHROMIUM to another`);
+  process.exit(1);
+}
+
 const server = await serveStatic(dist);
 const browser = await launch();
 let shot;
@@ -87,7 +152,8 @@ try {
   await page.goto(`${server.origin}/`);
   await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid-painted').length > 0, null, { timeout: 120_000 });
   if (errors.length) throw new Error(`the page failed: ${errors.join('; ')}`);
-  shot = await page.evaluate(picture);
+  // picture() calls lightenGrid(): the page gets both, as one expression.
+  shot = await page.evaluate(`(${picture})()`.replace('lightenGrid(live', `(${lightenGrid})(live`));
 } finally {
   await browser.close();
   await server.close();

@@ -9,7 +9,12 @@
 //   bash scripts/build.sh && node --test --test-concurrency=1 tests/picture.test.mjs
 
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
 import { describe, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
 
 import { pageOpener, waitFor } from './helpers/page.mjs';
 import { cli, fix } from './helpers/reference.mjs';
@@ -30,6 +35,33 @@ const boxes = (page, scope, parts) => page.evaluate(([scope, parts]) => parts.ma
 }), [scope, parts]);
 
 const PARTS = ['.pg-grid', '.pg-lamp', '.pg-curve-svg', '.pg-readouts', '.pg-toolbar'];
+
+/** The largest difference of a colour channel between two PNG screenshots of one size (decoded in `page`), and how many pixels differ. */
+const pixelDiff = (page, a, b) => page.evaluate(async ([a, b]) => {
+  const load = (src) => new Promise((done, fail) => {
+    const img = new Image();
+    img.onload = () => done(img);
+    img.onerror = () => fail(new Error('an undecodable screenshot'));
+    img.src = src;
+  });
+  const pixels = (img) => {
+    const c = new OffscreenCanvas(img.width, img.height);
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    return g.getImageData(0, 0, img.width, img.height).data;
+  };
+  const [ia, ib] = await Promise.all([load(a), load(b)]);
+  if (ia.width !== ib.width || ia.height !== ib.height) return { size: false, max: 255, pixels: -1 };
+  const [da, db] = [pixels(ia), pixels(ib)];
+  let max = 0;
+  let differ = 0;
+  for (let i = 0; i < da.length; i += 4) {
+    const d = Math.max(Math.abs(da[i] - db[i]), Math.abs(da[i + 1] - db[i + 1]), Math.abs(da[i + 2] - db[i + 2]));
+    if (d) differ++;
+    max = Math.max(max, d);
+  }
+  return { size: true, max, pixels: differ };
+}, [a, b].map((png) => `data:image/png;base64,${png.toString('base64')}`));
 
 describe('the first screen\'s picture', () => {
   for (const viewport of [DESKTOP, PHONE]) {
@@ -63,21 +95,33 @@ describe('the first screen\'s picture', () => {
       const before = await boxes(page, '.pg-picture', PARTS);
       await page.screenshot({ path: `${ARTIFACTS}picture-${viewport.width}.png` });
       const cellsBefore = await page.locator('.pg-picture .pg-cell').evaluateAll((cells) => cells.map((c) => c.outerHTML));
+      const gridBefore = await page.locator('.pg-picture .pg-grid').screenshot({ animations: 'disabled' });
       page.release();
       await page.locator('[data-pglab-sim] > .pg:not(.pg-picture) .pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
       assert.equal(await page.locator('.pg-picture').count(), 0, 'the widget replaced the picture');
       const after = await boxes(page, '[data-pglab-sim] > .pg', PARTS);
       assert.deepEqual(after, before, `the live parts (${PARTS.join(', ')}) lie where the picture's did`);
-      // The live grid's cells draw what the picture's did (less the step overlay and the
-      // selection's tab stop, which the picture leaves out).
-      const cellsAfter = await page.locator('[data-pglab-sim] .pg-cell').evaluateAll((cells) => cells.map((c) => {
-        const k = c.cloneNode(true);
-        k.querySelector('.pg-step')?.remove();
-        return k.outerHTML;
-      }));
+      // The live grid draws what the picture did, pixel for pixel (the picture draws the arrows
+      // and hubs as one path each), and its cells are the picture's: the same kinds, shading,
+      // labels and selection (less the arrows and hubs, the empty step overlay and the rings
+      // that show nothing, which the picture leaves out, merges or moves).
+      const gridAfter = await page.locator('[data-pglab-sim] .pg-grid').screenshot({ animations: 'disabled' });
+      const diff = await pixelDiff(page, gridBefore, gridAfter);
+      // A missing or misplaced arrow differs by 100 and more; the rasterizer's rounding of a
+      // transformed shape (the live arrows) against the same shape mapped beforehand, by 4.
+      assert.ok(diff.size && diff.max <= 8, `the live grid's pixels are the picture's, within 8/255 (${JSON.stringify(diff)})`);
+      const cellsAfter = await page.locator('[data-pglab-sim] .pg-cell').evaluateAll((cells) => cells.map((c) => c.outerHTML));
       // Ids (and the url(#id) references to them) are each widget's own.
-      const plain = (cells) => cells.map((c) => c.replace(/ (tabindex|id)="[^"]*"/g, '').replace(/url\(#[^)]*\)/g, 'url(#)'));
-      assert.deepEqual(plain(cellsAfter), plain(cellsBefore), 'the cells\' shading and arrows');
+      const bare = (html) => html
+        .replace(/<g class="pg-step"[\s\S]*?<\/g>/g, '')
+        .replace(/<g transform="translate\(50 50\)">[\s\S]*?<\/g>/g, '')
+        .replace(/<rect class="pg-sel"[^>]*><\/rect>/g, '')
+        .replace(/<circle class="pg-hub"[^>]*><\/circle>/g, '')
+        .replace(/ (tabindex|id)="[^"]*"/g, '')
+        .replace(/url\(#[^)]*\)/g, 'url(#)');
+      assert.deepEqual(cellsAfter.map(bare), cellsBefore.map(bare), 'the cells\' kinds, shading and labels');
+      const rings = (cells) => cells.filter((html) => html.includes('pg-selected')).map((html) => html.includes('class="pg-sel"'));
+      assert.deepEqual(rings(cellsBefore), rings(cellsAfter), 'the selected cell keeps its ring');
     });
   }
 
@@ -93,4 +137,17 @@ describe('the first screen\'s picture', () => {
     page.release();
     await waitFor(() => page.evaluate(() => !document.querySelector('.pg-picture') && Boolean(document.querySelector('[data-pglab-sim] .pg-grid'))), 'the widget to mount');
   });
+});
+
+test('the build step fails loudly, and leaves the page as it was, without its one marker', () => {
+  const script = fileURLToPath(new URL('../scripts/prerender-first-screen.mjs', import.meta.url));
+  for (const html of ['<main><div data-pglab-sim></div></main>', '<!-- FIRST-SCREEN --><!-- FIRST-SCREEN -->']) {
+    const dir = mkdtempSync(path.join(tmpdir(), 'pglab-picture-'));
+    writeFileSync(path.join(dir, 'index.html'), html);
+    const r = spawnSync(process.execPath, [script, dir], { encoding: 'utf8' });
+    assert.equal(r.status, 1, r.stderr);
+    assert.match(r.stderr, /must hold <!-- FIRST-SCREEN --> exactly once/);
+    assert.equal(readFileSync(path.join(dir, 'index.html'), 'utf8'), html, 'page untouched');
+    rmSync(dir, { recursive: true, force: true });
+  }
 });
