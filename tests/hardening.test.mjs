@@ -27,6 +27,13 @@ const URL_FUZZ_LOADS = 24;
  * K = 10000 on this machine): the bound leaves room for a loaded, shared machine.
  */
 const CLICK_MS = 1000;
+/**
+ * A heavy step taken in slices has no frame gap (and no task) near the step's own length; one
+ * taken whole has a gap of a full step. Half a step tells the two apart with room for the
+ * stalls of a loaded, shared machine: a quarter failed once there (a 450 ms gap, with a 215 ms
+ * task of the machine's, against a 1.66 s step).
+ */
+const SLICE_OF_STEP = 0.5;
 
 const open = pageOpener(suite, { handle: true });
 
@@ -355,8 +362,8 @@ describe('a step dearer than a frame', () => {
     // Ratios, not timings: a step taken in one go would be one frame (and one task) as long as the step.
     assert.ok(stepMs > 500, `the step is heavy enough to test (${stepMs} ms)`);
     assert.ok(gaps.length >= 10, `the step spans frames (${gaps.length})`);
-    assert.ok(maxGap < 0.25 * stepMs, `the longest frame gap ${maxGap} ms against a step of ${stepMs} ms`);
-    assert.ok(longest < 0.25 * stepMs, `the longest task ${longest} ms against a step of ${stepMs} ms`);
+    assert.ok(maxGap < SLICE_OF_STEP * stepMs, `the longest frame gap ${maxGap} ms against a step of ${stepMs} ms`);
+    assert.ok(longest < SLICE_OF_STEP * stepMs, `the longest task ${longest} ms against a step of ${stepMs} ms`);
     assert.equal(num(await readout(page, 'Step count')), 1);
     assert.equal(await bar.isVisible(), false);
     assert.equal(await step.getAttribute('aria-busy'), null);
@@ -446,8 +453,8 @@ describe('a step dearer than a frame', () => {
     // long as a step.
     assert.ok(stepMs > 500, `the steps are heavy enough to test (${stepMs} ms)`);
     assert.ok(rec.gaps.length >= 10 * STEPS, `the replay spans frames (${rec.gaps.length})`);
-    assert.ok(maxGap < 0.25 * stepMs, `the longest frame gap ${maxGap} ms against a step of ${stepMs} ms`);
-    assert.ok(longest < 0.25 * stepMs, `the longest task ${longest} ms against a step of ${stepMs} ms`);
+    assert.ok(maxGap < SLICE_OF_STEP * stepMs, `the longest frame gap ${maxGap} ms against a step of ${stepMs} ms`);
+    assert.ok(longest < SLICE_OF_STEP * stepMs, `the longest task ${longest} ms against a step of ${stepMs} ms`);
     // Every step was under way over frames, and said so.
     for (let k = 1; k <= STEPS; k++) assert.ok(episodes.some((x) => x.startsWith(`Replaying step ${k} of 3, episode`)), `step ${k}: ${rec.texts.join(' | ')}`);
     const end = await runState(page);
