@@ -3,7 +3,9 @@
 //   - wasm size, raw and gzip; the gzipped weight of everything the page loads
 //   - time from navigation to the first drawn grid (the 'pglab:first-grid' mark), on localhost;
 //     and to the build's picture of the first screen (boot.js's 'pglab:first-picture' marks,
-//     scripts/prerender-first-screen.mjs) and the browser's first paint
+//     scripts/prerender-first-screen.mjs) and the browser's first paint; and when each grid
+//     reached the screen (Element Timing's renderTime for its first label, views/grid.js),
+//     which the marks at the next requestAnimationFrame only bound from below
 //   - steps per second of each estimator inside the page (through web/js/model.js, the facade)
 //   - the time to draw one frame (render(): snapshot + DOM/SVG updates), median and p95
 //   - frames per second while playing at full speed
@@ -132,42 +134,80 @@ try {
 
   // First grid: fresh contexts (no cache), median of several loads.
   const firstGrid = [];
-  const firstPaint = [];
+  const gridPainted = [];
   // The build's picture of the first screen (scripts/prerender-first-screen.mjs), marked by
   // boot.js, and the browser's own first paint (its presentation time).
   const picture = [];
   const picturePainted = [];
   const browserPaint = [];
+  // Presented: Element Timing's renderTime for the grids' first label (views/grid.js), the
+  // time the frame that first showed it reached the screen. The rAF marks above only bound it
+  // from below: the next frame's rAF can run while the last is still being rastered.
+  const gridPresented = [];
   let files = [];
   for (let run = 0; run < 15; run++) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
     const page = await context.newPage();
     const urls = [];
     page.on('request', (r) => urls.push(r.url()));
+    await page.addInitScript(() => {
+      window.__pglabShown = {};
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) window.__pglabShown[e.identifier] ??= e.renderTime;
+      }).observe({ type: 'element', buffered: true });
+    });
     await page.goto(`${server.origin}/`);
     await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid-painted').length > 0);
+    // The live grid's entry comes once its frame is presented, after the marks.
+    await page.waitForFunction(() => window.__pglabShown['pglab-grid'] > 0, null, { timeout: 5000 }).catch(() => {});
     const t = await page.evaluate(() => [
       ...['pglab:first-grid', 'pglab:first-grid-painted', 'pglab:first-picture', 'pglab:first-picture-painted'].map((n) => performance.getEntriesByName(n)[0]?.startTime ?? NaN),
       performance.getEntriesByName('first-paint')[0]?.startTime ?? NaN,
+      window.__pglabShown['pglab-grid'] ?? NaN,
     ]);
     firstGrid.push(t[0]);
-    firstPaint.push(t[1]);
+    gridPainted.push(t[1]);
     picture.push(t[2]);
     picturePainted.push(t[3]);
     browserPaint.push(t[4]);
+    gridPresented.push(t[5]);
     if (run === 0) files = urls;
     await context.close();
   }
   results.firstGridMs = { median: median(firstGrid), min: Math.min(...firstGrid), max: Math.max(...firstGrid), runs: firstGrid.length };
-  results.firstGridPaintedMs = { median: median(firstPaint), min: Math.min(...firstPaint), max: Math.max(...firstPaint) };
+  results.firstGridPaintedMs = { median: median(gridPainted), min: Math.min(...gridPainted), max: Math.max(...gridPainted) };
   const spread = (xs) => ({ median: median(xs), min: Math.min(...xs), max: Math.max(...xs) });
   // A load whose widget mounted before any frame showed the picture has no picture marks:
   // there the first grid on screen is the live one.
   const shown = picture.filter((t) => !Number.isNaN(t));
   results.firstPictureMs = { ...spread(shown), runs: shown.length };
   results.firstPicturePaintedMs = spread(picturePainted.filter((t) => !Number.isNaN(t)));
-  results.firstGridOnScreenMs = spread(picturePainted.map((t, i) => (Number.isNaN(t) ? firstPaint[i] : t)));
+  results.firstGridOnScreenMs = spread(picturePainted.map((t, i) => (Number.isNaN(t) ? gridPainted[i] : t)));
+  // The picture's own entry rarely comes in these loads (1 of 15 when this was written): the
+  // widget replaces the picture before the entry is made, and an element gone by then gets
+  // none. So it is timed in loads of its own, with the module's request held back (the
+  // module's work then does not compete with the frame; a little optimistic).
+  const pictureAlone = [];
+  for (let run = 0; run < 15; run++) {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    await page.route('**/js/main.js', () => {});
+    await page.goto(`${server.origin}/`, { waitUntil: 'commit' });
+    pictureAlone.push(
+      await page.evaluate(() => new Promise((done) => {
+        setTimeout(() => done(NaN), 10_000);
+        new PerformanceObserver((list) => {
+          const e = list.getEntries().find((x) => x.identifier === 'pglab-picture-grid');
+          if (e) done(e.renderTime);
+        }).observe({ type: 'element', buffered: true });
+      })),
+    );
+    await context.close();
+  }
   results.firstPaintMs = spread(browserPaint);
+  const known = (xs) => xs.filter((t) => !Number.isNaN(t));
+  results.gridPresentedMs = { ...spread(known(gridPresented)), runs: known(gridPresented).length };
+  results.pictureAlonePresentedMs = { ...spread(known(pictureAlone)), runs: known(pictureAlone).length };
 
   let total = 0;
   let simOnly = 0;
@@ -448,7 +488,9 @@ if (asJson) {
   console.log(
     `  first screen's picture    in a frame at ${range(r.firstPictureMs)}, painted ${range(r.firstPicturePaintedMs)} (${r.firstPictureMs.runs} of ${r.firstGridMs.runs} loads showed it); the browser's first paint ${range(r.firstPaintMs)}`,
   );
-  console.log(`  first grid on screen      ${range(r.firstGridOnScreenMs)} painted (the picture's, else the live one's)   [target < 300 ms]`);
+  console.log(`  first grid on screen      ${range(r.firstGridOnScreenMs)} by the next frame's rAF, a lower bound (the picture's, else the live one's)`);
+  console.log(`  presented (Element Timing) the live grid ${range(r.gridPresentedMs)} (${r.gridPresentedMs.runs} loads)`);
+  console.log(`  the picture presented     ${range(r.pictureAlonePresentedMs)} with the module held back (${r.pictureAlonePresentedMs.runs} loads)   [target < 300 ms]`);
   console.log('  steps per second in the page');
   for (const [k, v] of Object.entries(r.stepsPerSecond)) console.log(`      ${k.padEnd(26)} ${v.toLocaleString('en-US')}`);
   console.log(

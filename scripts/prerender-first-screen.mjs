@@ -44,6 +44,8 @@ if (page0.split(MARKER).length !== 2) {
  */
 function lightenGrid(live, clone) {
   if (!live || !clone) return;
+  // How many numbers each path command takes (absolute commands only).
+  const ARGUMENTS = { M: 2, L: 2, H: 1, V: 1, Z: 0 };
   const sel = '.pg-cell .pg-arrow';
   const shapes = [...live.querySelectorAll(sel)];
   const copies = [...clone.querySelectorAll(sel)];
@@ -66,7 +68,7 @@ function lightenGrid(live, clone) {
       else if (op === 'H') [x] = n;
       else if (op === 'V') [y] = n;
       else if (op !== 'Z') return;
-      if (n.some((v) => !Number.isFinite(v)) || (op === 'M' || op === 'L' ? n.length !== 2 : op === 'Z' ? n.length : n.length !== 1)) return;
+      if (n.some((v) => !Number.isFinite(v)) || n.length !== ARGUMENTS[op]) return;
       d += op === 'Z' ? 'Z' : `${op === 'M' ? 'M' : 'L'}${at(x, y)}`;
     }
     const look = [...el.attributes].filter((a) => !['d', 'transform'].includes(a.name)).map((a) => `${a.name}=${a.value}`).join(' ');
@@ -91,8 +93,11 @@ function lightenGrid(live, clone) {
   }
 }
 
-/** Runs in the page: the mounted widget's first-screen parts as `{html, styles}`. */
-function picture() {
+/**
+ * Runs in the page: the mounted widget's first-screen parts as `{html, styles}`. It is sent as
+ * source text, so lightenGrid() comes with it as an argument.
+ */
+function picture(lightenGrid) {
   const live = document.querySelector('[data-pglab-sim] > .pg');
   if (!live) throw new Error('no widget in [data-pglab-sim]');
   const root = live.cloneNode(true);
@@ -113,6 +118,8 @@ function picture() {
   const styles = [];
   for (const el of [root, ...root.querySelectorAll('*')]) {
     if (el.id) el.id = `pg-picture-${el.id}`;
+    // Element Timing names the picture's grid apart from the live one (the bench times both).
+    if (el.getAttribute('elementtiming') === 'pglab-grid') el.setAttribute('elementtiming', 'pglab-picture-grid');
     for (const name of ['for', 'tabindex', 'name', 'form', 'list', 'aria-labelledby', 'aria-describedby', 'aria-controls', 'aria-owns', 'aria-activedescendant']) el.removeAttribute(name);
     for (const a of [...el.attributes]) {
       if (a.value.includes('url(#')) el.setAttribute(a.name, a.value.replaceAll('url(#', 'url(#pg-picture-'));
@@ -152,8 +159,7 @@ try {
   await page.goto(`${server.origin}/`);
   await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid-painted').length > 0, null, { timeout: 120_000 });
   if (errors.length) throw new Error(`the page failed: ${errors.join('; ')}`);
-  // picture() calls lightenGrid(): the page gets both, as one expression.
-  shot = await page.evaluate(`(${picture})()`.replace('lightenGrid(live', `(${lightenGrid})(live`));
+  shot = await page.evaluate(`(${picture})(${lightenGrid})`);
 } finally {
   await browser.close();
   await server.close();

@@ -16,7 +16,7 @@ import path from 'node:path';
 import { describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
-import { pageOpener, waitFor } from './helpers/page.mjs';
+import { onScreen, pageOpener, presentedAt, waitFor } from './helpers/page.mjs';
 import { cli, fix } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -73,12 +73,10 @@ describe('the first screen\'s picture', () => {
       const pic = await page.evaluate(() => {
         const root = document.querySelector('.pg-picture');
         const visible = getComputedStyle(root).visibility;
-        const r = root.querySelector('.pg-grid').getBoundingClientRect();
         return {
           inert: root.inert,
           hidden: root.getAttribute('aria-hidden'),
           visible,
-          inView: r.top >= 0 && r.bottom <= innerHeight && r.width > 0,
           focusable: root.querySelectorAll('[tabindex], [id]:not([id^="pg-picture-"])').length,
           ret: [...root.querySelectorAll('.pg-card')].find((c) => /Return/.test(c.textContent))?.querySelector('.pg-big')?.textContent,
           steps: [...root.querySelectorAll('.pg-card')].find((c) => /Steps/.test(c.textContent))?.querySelector('.pg-big')?.textContent,
@@ -88,7 +86,13 @@ describe('the first screen\'s picture', () => {
       assert.equal(pic.inert, true, 'the picture is inert');
       assert.equal(pic.hidden, 'true', 'the picture is hidden from assistive technology');
       assert.equal(pic.visible, 'visible');
-      assert.ok(pic.inView, 'the picture\'s grid lies wholly in the first screen');
+      const grid = await onScreen(page, '.pg-picture .pg-grid', true);
+      assert.ok(grid.seen, `the picture's grid lies wholly in the first screen (${grid.box})`);
+      // The bench's time for the picture on screen is its Element Timing entry's: presented
+      // by the frame that found it whole (boot.js's mark is that frame's rAF) or later.
+      const shown = await presentedAt(page, 'pglab-picture-grid');
+      const found = await page.evaluate(() => performance.getEntriesByName('pglab:first-picture')[0]?.startTime);
+      assert.ok(shown >= found, `the picture's grid was presented (${shown} ms) no sooner than the frame that found it (${found} ms)`);
       assert.equal(pic.focusable, 0, 'no tab stops and no ids of the widget\'s own');
       assert.equal(pic.steps, '0');
       assert.equal(pic.ret, fix(cli('--preset', 'true-gradient', '--steps', '1')[0].return, 4), 'J(theta_0) as the native core computes it');
@@ -99,6 +103,9 @@ describe('the first screen\'s picture', () => {
       page.release();
       await page.locator('[data-pglab-sim] > .pg:not(.pg-picture) .pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
       assert.equal(await page.locator('.pg-picture').count(), 0, 'the widget replaced the picture');
+      const live = await presentedAt(page, 'pglab-grid');
+      const drawn = await page.evaluate(() => performance.getEntriesByName('pglab:first-grid')[0]?.startTime);
+      assert.ok(live >= drawn, `the live grid was presented (${live} ms) after it was drawn (${drawn} ms)`);
       const after = await boxes(page, '[data-pglab-sim] > .pg', PARTS);
       assert.deepEqual(after, before, `the live parts (${PARTS.join(', ')}) lie where the picture's did`);
       // The live grid draws what the picture did, pixel for pixel (the picture draws the arrows

@@ -12,7 +12,7 @@ import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { describe, test } from 'node:test';
 
-import { pageOpener, readout, waitFor } from './helpers/page.mjs';
+import { onScreen, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { cli, fix, num, pct } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -24,14 +24,6 @@ const PHONE = { width: 390, height: 844 };
 /** How far the scroll position may move when a step runs (rounding, not a jump). */
 const SCROLL_SLACK = 4;
 
-/** Whether the first element matching `selector` intersects the viewport (or, `whole`, lies wholly inside it), and its box. */
-const onScreen = (page, selector, whole = false) => page.locator(selector).first().evaluate((el, whole) => {
-  const r = el.getBoundingClientRect();
-  const seen = r.width > 0 && r.height > 0 && (whole
-    ? r.top >= 0 && r.left >= 0 && r.bottom <= innerHeight && r.right <= innerWidth
-    : r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth);
-  return { seen, box: `${Math.round(r.left)},${Math.round(r.top)} ${Math.round(r.width)}x${Math.round(r.height)}` };
-}, whole);
 
 describe('the first screen', () => {
   const cases = [

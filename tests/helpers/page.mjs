@@ -17,6 +17,33 @@ import { replayDone } from './replay.mjs';
 export const LIVE_GRID = '.pg:not(.pg-picture) .pg-grid .pg-cell';
 
 /**
+ * Whether the first element matching `selector` intersects the viewport (or, `whole`, lies
+ * wholly inside it), and its box as "left,top widthxheight".
+ */
+export const onScreen = (page, selector, whole = false) => page.locator(selector).first().evaluate((el, whole) => {
+  const r = el.getBoundingClientRect();
+  const seen = r.width > 0 && r.height > 0 && (whole
+    ? r.top >= 0 && r.left >= 0 && r.bottom <= innerHeight && r.right <= innerWidth
+    : r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth);
+  return { seen, box: `${Math.round(r.left)},${Math.round(r.top)} ${Math.round(r.width)}x${Math.round(r.height)}` };
+}, whole);
+
+/**
+ * The renderTime of the page's Element Timing entry named `identifier` (the frame that first
+ * showed that element reached the screen), once it comes; NaN after `timeout` ms without it.
+ */
+export const presentedAt = (page, identifier, timeout = 10_000) => page.evaluate(([id, timeout]) => new Promise((done) => {
+  const stop = setTimeout(() => done(NaN), timeout);
+  new PerformanceObserver((list, observer) => {
+    const entry = list.getEntries().find((e) => e.identifier === id);
+    if (!entry) return;
+    clearTimeout(stop);
+    observer.disconnect();
+    done(entry.renderTime);
+  }).observe({ type: 'element', buffered: true });
+}), [identifier, timeout]);
+
+/**
  * The `open(path, options)` of a test file of `suite` (helpers/suite.mjs): open `path` in a
  * fresh context and wait for the selector `ready` (null: do not wait). Options, each
  * defaulting to `defaults`' and then to the value shown: `ready` (LIVE_GRID),

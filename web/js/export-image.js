@@ -45,6 +45,8 @@ export function standaloneSvg(svg) {
     }
     out.removeAttribute('class');
     out.removeAttribute('style');
+    // The page's own timing name (views/grid.js) means nothing in a file.
+    out.removeAttribute('elementtiming');
   });
   copy.setAttribute('xmlns', 'http://www.w3.org/2000/svg');
   copy.setAttribute('width', String(Math.round(box.width)));

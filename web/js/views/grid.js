@@ -99,7 +99,14 @@ export function createGrid({ onSelect }) {
     );
     // Row and column numbers, as the inspector names cells: (row, col), row 0 at the top.
     const axis = s('g', { class: 'pg-axis', 'aria-hidden': 'true' });
-    for (let c = 0; c < view.cols; c++) axis.append(s('text', { class: 'pg-axis-text', x: c * CELL + 50, y: -6, 'text-anchor': 'middle' }, String(c)));
+    // The first label carries Element Timing's name: its entry's renderTime is when the frame
+    // that first shows this grid reached the screen (scripts/bench-page.mjs), which a mark at
+    // the next requestAnimationFrame only approximates: that frame can run before the last is
+    // rastered and presented (on a loaded machine, 70-120 ms before).
+    for (let c = 0; c < view.cols; c++) {
+      const timing = c === 0 ? { elementtiming: 'pglab-grid' } : {};
+      axis.append(s('text', { class: 'pg-axis-text', x: c * CELL + 50, y: -6, 'text-anchor': 'middle', ...timing }, String(c)));
+    }
     for (let r = 0; r < view.rows; r++) axis.append(s('text', { class: 'pg-axis-text', x: -7, y: r * CELL + 55, 'text-anchor': 'end' }, String(r)));
     svg.append(axis);
     if (focusIndex >= view.cells.length) focusIndex = 0;
