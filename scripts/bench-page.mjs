@@ -34,7 +34,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { gzipSync } from 'node:zlib';
 
-import { launch } from '../tests/helpers/browser.mjs';
+import { launch, presentedAt } from '../tests/helpers/browser.mjs';
 import { DIST, serveStatic } from '../tests/helpers/server.mjs';
 
 const asJson = process.argv.includes('--json');
@@ -150,27 +150,20 @@ try {
     const page = await context.newPage();
     const urls = [];
     page.on('request', (r) => urls.push(r.url()));
-    await page.addInitScript(() => {
-      window.__pglabShown = {};
-      new PerformanceObserver((list) => {
-        for (const e of list.getEntries()) window.__pglabShown[e.identifier] ??= e.renderTime;
-      }).observe({ type: 'element', buffered: true });
-    });
     await page.goto(`${server.origin}/`);
     await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid-painted').length > 0);
     // The live grid's entry comes once its frame is presented, after the marks.
-    await page.waitForFunction(() => window.__pglabShown['pglab-grid'] > 0, null, { timeout: 5000 }).catch(() => {});
+    const presented = await presentedAt(page, 'pglab-grid', 5000);
     const t = await page.evaluate(() => [
       ...['pglab:first-grid', 'pglab:first-grid-painted', 'pglab:first-picture', 'pglab:first-picture-painted'].map((n) => performance.getEntriesByName(n)[0]?.startTime ?? NaN),
       performance.getEntriesByName('first-paint')[0]?.startTime ?? NaN,
-      window.__pglabShown['pglab-grid'] ?? NaN,
     ]);
     firstGrid.push(t[0]);
     gridPainted.push(t[1]);
     picture.push(t[2]);
     picturePainted.push(t[3]);
     browserPaint.push(t[4]);
-    gridPresented.push(t[5]);
+    gridPresented.push(presented);
     if (run === 0) files = urls;
     await context.close();
   }
@@ -193,15 +186,7 @@ try {
     const page = await context.newPage();
     await page.route('**/js/main.js', () => {});
     await page.goto(`${server.origin}/`, { waitUntil: 'commit' });
-    pictureAlone.push(
-      await page.evaluate(() => new Promise((done) => {
-        setTimeout(() => done(NaN), 10_000);
-        new PerformanceObserver((list) => {
-          const e = list.getEntries().find((x) => x.identifier === 'pglab-picture-grid');
-          if (e) done(e.renderTime);
-        }).observe({ type: 'element', buffered: true });
-      })),
-    );
+    pictureAlone.push(await presentedAt(page, 'pglab-picture-grid'));
     await context.close();
   }
   results.firstPaintMs = spread(browserPaint);

@@ -16,7 +16,8 @@ import path from 'node:path';
 import { describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
-import { onScreen, pageOpener, presentedAt, waitFor } from './helpers/page.mjs';
+import { presentedAt } from './helpers/browser.mjs';
+import { onScreen, pageOpener, waitFor } from './helpers/page.mjs';
 import { cli, fix } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 

@@ -24,7 +24,6 @@ const PHONE = { width: 390, height: 844 };
 /** How far the scroll position may move when a step runs (rounding, not a jump). */
 const SCROLL_SLACK = 4;
 
-
 describe('the first screen', () => {
   const cases = [
     [DESKTOP, ['#simulation .pg-grid', '#simulation .pg-lamp', '#simulation .pg-curve-svg']],

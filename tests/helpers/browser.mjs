@@ -1,4 +1,5 @@
-// Debian's Chromium through playwright-core (never `playwright install`).
+// Debian's Chromium through playwright-core (never `playwright install`), and what tests and the
+// bench read from its pages (an Element Timing entry's presentation time).
 
 import { chromium } from 'playwright-core';
 
@@ -102,3 +103,18 @@ export async function fullPageShot(page, path) {
   await page.screenshot({ path, fullPage: true, timeout: 180_000 });
   await shown.undo();
 }
+
+/**
+ * The renderTime of the page's Element Timing entry named `identifier` (the frame that first
+ * showed that element reached the screen), once it comes; NaN after `timeout` ms without it.
+ */
+export const presentedAt = (page, identifier, timeout = 10_000) => page.evaluate(([id, timeout]) => new Promise((done) => {
+  const stop = setTimeout(() => done(NaN), timeout);
+  new PerformanceObserver((list, observer) => {
+    const entry = list.getEntries().find((e) => e.identifier === id);
+    if (!entry) return;
+    clearTimeout(stop);
+    observer.disconnect();
+    done(entry.renderTime);
+  }).observe({ type: 'element', buffered: true });
+}), [identifier, timeout]);

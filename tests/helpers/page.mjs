@@ -29,21 +29,6 @@ export const onScreen = (page, selector, whole = false) => page.locator(selector
 }, whole);
 
 /**
- * The renderTime of the page's Element Timing entry named `identifier` (the frame that first
- * showed that element reached the screen), once it comes; NaN after `timeout` ms without it.
- */
-export const presentedAt = (page, identifier, timeout = 10_000) => page.evaluate(([id, timeout]) => new Promise((done) => {
-  const stop = setTimeout(() => done(NaN), timeout);
-  new PerformanceObserver((list, observer) => {
-    const entry = list.getEntries().find((e) => e.identifier === id);
-    if (!entry) return;
-    clearTimeout(stop);
-    observer.disconnect();
-    done(entry.renderTime);
-  }).observe({ type: 'element', buffered: true });
-}), [identifier, timeout]);
-
-/**
  * The `open(path, options)` of a test file of `suite` (helpers/suite.mjs): open `path` in a
  * fresh context and wait for the selector `ready` (null: do not wait). Options, each
  * defaulting to `defaults`' and then to the value shown: `ready` (LIVE_GRID),

@@ -102,7 +102,7 @@ export function createGrid({ onSelect }) {
     // The first label carries Element Timing's name: its entry's renderTime is when the frame
     // that first shows this grid reached the screen (scripts/bench-page.mjs), which a mark at
     // the next requestAnimationFrame only approximates: that frame can run before the last is
-    // rastered and presented (on a loaded machine, 70-120 ms before).
+    // rastered and presented (on a loaded machine, 70-135 ms before).
     for (let c = 0; c < view.cols; c++) {
       const timing = c === 0 ? { elementtiming: 'pglab-grid' } : {};
       axis.append(s('text', { class: 'pg-axis-text', x: c * CELL + 50, y: -6, 'text-anchor': 'middle', ...timing }, String(c)));
