@@ -94,6 +94,21 @@ Examples:
   pglab estimate --critic incompatible --critic-features coords --world corridor --samples 1 --theta-seed 2"
     )]
     Estimate(EstimateArgs),
+    /// Print the paths the page's "Show an episode" draws for a run, one JSON object per line.
+    #[command(
+        after_help = "The run is a permalink's query (as `run --link` reads it), replayed to its \
+step. Path k (0 first, as the page counts the paths shown of a run) is drawn from the start \
+under the run's policy, cut at its horizon H, from the seed episode_seed(seed, k); it leaves \
+the run untouched. Each line: seed, horizon, moves (T), cells (the T + 1 cells visited, \
+[row, col], the start first), actions (0 up, 1 right, 2 down, 3 left), rewards (the T \
+rewards), return (sum gamma^t r_{t+1}), end (terminal or cut) and terminal ({row, col, \
+reward, name} or null).
+
+Examples:
+  pglab episode --link 'preset=true-gradient&steps=40'
+  pglab episode --link 'preset=cliff&steps=200' --from 3 --count 5"
+    )]
+    Episode(EpisodeArgs),
 }
 
 /// Help for a knob flag, from the knob table.
@@ -235,6 +250,24 @@ pub struct EstimateArgs {
     /// that have one (norm 0 has none; those are counted) and (1/M) sum |g_hat - mean|^2.
     #[arg(long)]
     pub summary: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct EpisodeArgs {
+    /// The run: a permalink's query string, with or without '?' and the address before it.
+    #[arg(
+        long,
+        value_name = "QUERY",
+        required = true,
+        allow_hyphen_values = true
+    )]
+    pub link: String,
+    /// The first path's number k (default 0).
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// How many paths to print, k, k + 1, ... (default 1, at most 100000).
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub count: Option<String>,
 }
 
 pub enum ParseOutcome {

@@ -17,7 +17,7 @@ use pglab_core::{
     Recipe, Settings, Simulation, World, WorldSpec,
 };
 
-use crate::args::{Cli, Command, EstimateArgs, RunArgs, WorldArgs};
+use crate::args::{Cli, Command, EpisodeArgs, EstimateArgs, RunArgs, WorldArgs};
 use crate::input::{self, usage, Failure};
 use crate::json;
 
@@ -31,6 +31,7 @@ pub fn run(cli: Cli, out: Out<'_>) -> Result<(), Failure> {
         Command::World(args) => world(args, out),
         Command::Run(args) => run_steps(args, out),
         Command::Estimate(args) => estimate_at(args, out),
+        Command::Episode(args) => episodes(args, out),
     }
 }
 
@@ -191,6 +192,41 @@ fn run_steps(args: RunArgs, out: Out<'_>) -> Result<(), Failure> {
     }
     for _ in 0..extra {
         step(&mut sim, out)?;
+    }
+    Ok(())
+}
+
+/// Most paths one `episode` prints.
+const MAX_EPISODES: u64 = 100_000;
+
+/// The paths "Show an episode" draws for the run a link describes: paths k, k + 1, ... of
+/// the run at its step, one JSON object per line (the core's, as the page reads it).
+fn episodes(args: EpisodeArgs, out: Out<'_>) -> Result<(), Failure> {
+    let from = args
+        .from
+        .as_deref()
+        .map_or(Ok(0), |t| input::whole("--from", t, 0))?;
+    let count = args
+        .count
+        .as_deref()
+        .map_or(Ok(1), |t| input::whole("--count", t, 1))?;
+    if count > MAX_EPISODES {
+        return Err(usage(
+            "--count",
+            format!("at most {MAX_EPISODES} paths are printed at once, got {count}"),
+        ));
+    }
+    let recipe = read_link(&args.link)?;
+    recipe.validate().map_err(|e| usage("--link", e))?;
+    let sim = Simulation::from_recipe(&recipe).map_err(|e| usage("--link", e))?;
+    for k in 0..count {
+        // The page's counter is a JavaScript number: past 2^53 - 1 there is no such path.
+        let shown = from
+            .checked_add(k)
+            .filter(|&x| x <= pglab_core::settings::MAX_SEED);
+        let shown = shown.ok_or_else(|| usage("--from", "a path's number is at most 2^53 - 1"))?;
+        let path = pglab_core::trajectory::shown(&sim, shown);
+        line(out, &pglab_core::json::write(&path.to_value(sim.world())))?;
     }
     Ok(())
 }

@@ -1273,3 +1273,73 @@ fn help_explains_each_command_and_flag_with_examples() {
     assert_eq!(bare.status.code(), Some(2));
     assert!(bare.stdout.is_empty());
 }
+
+#[test]
+fn episode_prints_the_paths_the_page_draws_from_the_runs_policy() {
+    // The run a link describes, replayed in process: the paths are the core's from its policy.
+    let link = "preset=reinforce&steps=12";
+    let read = pglab_core::Recipe::from_query(link, &[], 1000);
+    let sim = Simulation::from_recipe(&read.recipe.unwrap()).unwrap();
+    let world = sim.world();
+    let out = lines(&pglab(&["episode", "--link", link, "--count", "20"]));
+    assert_eq!(out.len(), 20);
+    let start = world.start();
+    for (k, path) in out.iter().enumerate() {
+        let seed = pglab_core::trajectory::episode_seed(sim.settings().seed, k as u64);
+        assert_eq!(path["seed"].as_u64().unwrap(), seed);
+        let cells: Vec<(usize, usize)> = path["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                (
+                    c[0].as_u64().unwrap() as usize,
+                    c[1].as_u64().unwrap() as usize,
+                )
+            })
+            .collect();
+        assert_eq!(cells[0], (start.row, start.col));
+        let actions = path["actions"].as_array().unwrap();
+        let rewards = path["rewards"].as_array().unwrap();
+        assert_eq!(cells.len(), actions.len() + 1);
+        assert_eq!(path["moves"].as_u64().unwrap() as usize, actions.len());
+        // Each move is the world's, and the return the discounted sum of the rewards.
+        let mut g = 0.0;
+        for (t, a) in actions.iter().enumerate() {
+            let s = world.index(Cell::new(cells[t].0, cells[t].1)).unwrap();
+            let a = a.as_u64().unwrap() as usize;
+            let next = world.cell(world.next(s, a));
+            assert_eq!((next.row, next.col), cells[t + 1]);
+            assert_eq!(f(&rewards[t]), world.reward(s, a));
+            g += world.gamma().powi(t as i32) * f(&rewards[t]);
+        }
+        assert!((g - f(&path["return"])).abs() < 1e-12);
+        let last = cells[cells.len() - 1];
+        match path["end"].as_str().unwrap() {
+            "terminal" => {
+                let t = &path["terminal"];
+                assert_eq!(
+                    (
+                        t["row"].as_u64().unwrap() as usize,
+                        t["col"].as_u64().unwrap() as usize
+                    ),
+                    last
+                );
+            }
+            "cut" => assert_eq!(actions.len(), sim.settings().horizon),
+            other => panic!("end {other}"),
+        }
+    }
+    // --from k starts at path k: the same lines, bit for bit.
+    let later = stdout_text(&pglab(&[
+        "episode", "--link", link, "--from", "7", "--count", "2",
+    ]));
+    let all = stdout_text(&pglab(&["episode", "--link", link, "--count", "9"]));
+    assert_eq!(
+        later.lines().collect::<Vec<_>>(),
+        all.lines().skip(7).collect::<Vec<_>>()
+    );
+    assert_usage_error(&["episode", "--link", link, "--count", "0"], "--count");
+    assert_usage_error(&["episode", "--link", link, "--count", "100001"], "--count");
+    assert_usage_error(&["episode", "--link", "colour=red"], "--link");
+}

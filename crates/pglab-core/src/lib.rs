@@ -45,6 +45,7 @@ pub mod settings;
 pub mod simulation;
 pub mod sparse;
 pub mod spread;
+pub mod trajectory;
 pub mod world;
 pub mod world_code;
 

@@ -11,6 +11,7 @@
 use pglab_core as core;
 use wasm_bindgen::prelude::*;
 
+mod episode;
 mod fields;
 mod input;
 mod instruments;
@@ -469,6 +470,16 @@ impl Simulation {
             .zip(b)
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max))
+    }
+
+    /// "Show an episode": the `shown`-th path shown of this run (a whole number, 0 first),
+    /// drawn from the start under the policy of the step shown with a generator of its own,
+    /// seeded with the core's `episode_seed(seed, shown)` and cut at the run's horizon:
+    /// `{seed, horizon, moves, cells: [[row, col]], actions, rewards, return, end: "terminal"
+    /// | "cut", terminal: {row, col, reward, name} | null}`. Changes nothing in the run.
+    pub fn episode(&self, shown: JsValue) -> Result<JsValue, JsError> {
+        let shown = whole("the episode's number", &shown, 0.0, MAX_SAFE_INTEGER)?;
+        view::to_js(&episode::of(self.shown(), shown))
     }
 
     /// theta as a Float64Array of K entries, a copy.
