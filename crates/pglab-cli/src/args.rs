@@ -45,11 +45,15 @@ pub enum Command {
     #[command(
         after_help = "The keys: rows, cols, start, gamma, step_reward, terminals \
 [{at, reward, name}], walls, swapped, optimal_return. Without optimal_return the line is a \
-world file that --world reads.
+world file that --world reads. With --features also class_best (the best return of that \
+policy class) and class_best_method (how it was found: a closed form, value iteration, \
+dynamic programming, or ascent from 8 seeded starts to |g*| < 1e-8).
 
 Examples:
   pglab world
   pglab world --world corridor
+  pglab world --world corridor --features aliased
+  pglab world --world corridor --features aliased --critic sarsa --epsilon 0.1
   pglab world --world my-world.json"
     )]
     World(WorldArgs),
@@ -142,6 +146,22 @@ fn preset_help() -> String {
 pub struct WorldArgs {
     #[arg(long, value_name = "W", help = world_help(), allow_hyphen_values = true)]
     pub world: Option<PathBuf>,
+    /// Also print class_best, the best return of the policies over these features (see
+    /// class_best_method for how it was found), beside optimal_return (J*, over all policies).
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    pub features: Option<String>,
+    /// The estimator whose class class_best is of (default true): every gradient estimator
+    /// holds the softmax policies of the features; sarsa and q-learning their epsilon-greedy
+    /// policies (see --epsilon).
+    #[arg(
+        long,
+        value_name = "C",
+        requires = "features",
+        allow_hyphen_values = true
+    )]
+    pub critic: Option<String>,
+    #[arg(long, value_name = "E", help = knob_help(Knob::Epsilon), requires = "features", allow_hyphen_values = true)]
+    pub epsilon: Option<String>,
 }
 
 /// Flags that describe a run; none of them may come with --recipe or --link.

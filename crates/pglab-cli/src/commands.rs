@@ -3,6 +3,7 @@
 
 use std::io::Write;
 
+use pglab_core::class_best::{class_best, AscentOptions, PolicyClass};
 use pglab_core::critic::Basis;
 use pglab_core::estimators::estimate;
 use pglab_core::export::{csv_row, CSV_HEADER};
@@ -44,7 +45,28 @@ fn line(out: Out<'_>, text: &str) -> Result<(), Failure> {
 fn world(args: WorldArgs, out: Out<'_>) -> Result<(), Failure> {
     let spec = input::world("--world", args.world.as_deref())?.unwrap_or_else(WorldSpec::classic);
     let world = World::new(spec).map_err(|e| usage("--world", e))?;
-    line(out, &json::world_line(world.spec(), optimal_return(&world)))
+    let best = match input::features("--features", args.features.as_deref())? {
+        None => None,
+        Some(set) => {
+            let mut settings = Settings::default();
+            for (knob, flag, text) in [
+                (Knob::Critic, "--critic", args.critic.as_deref()),
+                (Knob::Epsilon, "--epsilon", args.epsilon.as_deref()),
+            ] {
+                if let Some(change) = input::knob(flag, knob, text)? {
+                    settings.apply(change);
+                }
+            }
+            let class = PolicyClass::of_run(settings.critic, set, settings.epsilon);
+            let best = class_best(&world, class, AscentOptions::default())
+                .map_err(|e| Failure::Stopped(format!("the class best was refused: {e}")))?;
+            Some(best)
+        }
+    };
+    line(
+        out,
+        &json::world_line(world.spec(), optimal_return(&world), best.as_ref()),
+    )
 }
 
 /// The flag of a knob.

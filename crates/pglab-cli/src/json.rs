@@ -5,7 +5,7 @@
 //! left) for tabular features, whose theta is `theta[s * 4 + a]`; a flat array of K otherwise.
 
 use pglab_core::json::Value;
-use pglab_core::{FeatureSet, StepReport, World, WorldSpec, N_ACTIONS};
+use pglab_core::{ClassBest, FeatureSet, StepReport, World, WorldSpec, N_ACTIONS};
 
 /// A number, or `null` if it is not finite (JSON has no NaN).
 pub fn num(x: f64) -> Value {
@@ -72,10 +72,14 @@ pub fn step_line(report: &StepReport, world: &World, set: FeatureSet, trace: boo
 }
 
 /// `pglab world`: the file format plus `optimal_return`.
-pub fn world_line(spec: &WorldSpec, optimal: f64) -> String {
+pub fn world_line(spec: &WorldSpec, optimal: f64, best: Option<&ClassBest>) -> String {
     let mut v = spec.to_value();
     if let Value::Object(fields) = &mut v {
         fields.push(("optimal_return".into(), num(optimal)));
+        if let Some(b) = best {
+            fields.push(("class_best".into(), num(b.value)));
+            fields.push(("class_best_method".into(), Value::String(b.method())));
+        }
     }
     pglab_core::json::write(&v)
 }

@@ -1343,3 +1343,72 @@ fn episode_prints_the_paths_the_page_draws_from_the_runs_policy() {
     assert_usage_error(&["episode", "--link", link, "--count", "100001"], "--count");
     assert_usage_error(&["episode", "--link", "colour=red"], "--link");
 }
+
+#[test]
+fn world_prints_the_class_best_of_features() {
+    // The aliased corridor: the closed form -(6 + 4 sqrt 2) = -11.657, at right share 2 - sqrt 2.
+    let v = &lines(&pglab(&[
+        "world",
+        "--world",
+        "corridor",
+        "--features",
+        "aliased",
+    ]))[0];
+    let best = f(&v["class_best"]);
+    assert!((best - -11.66).abs() < 0.01, "{v}");
+    assert!((best - -(6.0 + 4.0 * 2f64.sqrt())).abs() < 1e-12, "{v}");
+    assert!(v["class_best_method"]
+        .as_str()
+        .unwrap()
+        .contains("closed form"));
+    assert_eq!(f(&v["optimal_return"]), -3.0);
+    // A table reaches J* (value iteration); coordinates on the classic world reach it by ascent.
+    for (features, method) in [("tabular", "J*"), ("coords", "ascent")] {
+        let v = &lines(&pglab(&["world", "--features", features]))[0];
+        assert!(
+            (f(&v["class_best"]) - CLASSIC_OPTIMUM).abs() < 1e-6,
+            "{features}: {v}"
+        );
+        assert!(
+            v["class_best_method"].as_str().unwrap().contains(method),
+            "{v}"
+        );
+    }
+    // SARSA's epsilon-greedy class on the corridor, by hand: greedy right moves right
+    // 1 - 3 eps / 4, left eps / 4, stays eps / 2; J = J(p) / (1 - stay) with p the right share
+    // of the moves and J(p) = (2p - 4) / (p (1 - p)).
+    let eps = 0.2;
+    let v = &lines(&pglab(&[
+        "world",
+        "--world",
+        "corridor",
+        "--features",
+        "aliased",
+        "--critic",
+        "sarsa",
+        "--epsilon",
+        "0.2",
+    ]))[0];
+    let p = (1.0 - 0.75 * eps) / (1.0 - 0.5 * eps);
+    let by_hand = (2.0 * p - 4.0) / (p * (1.0 - p)) / (1.0 - 0.5 * eps);
+    assert!(
+        (f(&v["class_best"]) - by_hand).abs() < 1e-9,
+        "{v} vs {by_hand}"
+    );
+    assert!(v["class_best_method"]
+        .as_str()
+        .unwrap()
+        .contains("epsilon-greedy"));
+    // Without --features the line is as it was: no class best.
+    let v = &lines(&pglab(&["world", "--world", "corridor"]))[0];
+    assert!(v.get("class_best").is_none());
+    // A bad epsilon or critic is refused before anything is printed.
+    assert_usage_error(
+        &["world", "--features", "aliased", "--epsilon", "2"],
+        "--epsilon",
+    );
+    assert_usage_error(
+        &["world", "--features", "aliased", "--critic", "nope"],
+        "--critic",
+    );
+}

@@ -26,6 +26,7 @@
 #![deny(missing_docs)]
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod class_best;
 pub mod critic;
 pub mod error;
 pub mod estimators;
@@ -49,6 +50,7 @@ pub mod trajectory;
 pub mod world;
 pub mod world_code;
 
+pub use class_best::{class_best, AscentOptions, ClassBest, Found, PolicyClass};
 pub use critic::{CriticBasis, CriticFit};
 pub use error::{Error, Result};
 pub use estimators::{Critic, Episodes, Estimate, Oracle, SampleOptions, Sampler};

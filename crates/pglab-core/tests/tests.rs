@@ -5,6 +5,7 @@ mod util;
 
 mod tests {
     mod actor_critic;
+    mod class_best;
     mod codec;
     mod cooperative;
     mod curve;
