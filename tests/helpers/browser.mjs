@@ -48,10 +48,11 @@ function askForHandle() {
 
 /**
  * A page that records every console error, page error, Content-Security-Policy violation,
- * failed request and request outside `origin` into `problems`. With `handle: true` the page
- * exposes its debugging handle `window.pglab` (web/js/main.js); without, it has none.
+ * failed request and request outside `origin` (and the origins in `allow`) into `problems`.
+ * With `handle: true` the page exposes its debugging handle `window.pglab` (web/js/main.js);
+ * without, it has none.
  */
-export async function openPage(browser, origin, contextOptions = {}, { handle = false } = {}) {
+export async function openPage(browser, origin, contextOptions = {}, { handle = false, allow = [] } = {}) {
   const context = await browser.newContext(contextOptions);
   // A loaded shared machine can take over 30 s (Playwright's default) to fire "load".
   context.setDefaultNavigationTimeout(120_000);
@@ -66,7 +67,8 @@ export async function openPage(browser, origin, contextOptions = {}, { handle = 
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText ?? ''}`));
   page.on('request', (r) => {
     const u = r.url();
-    if (!u.startsWith(`${origin}/`) && !u.startsWith('data:') && !u.startsWith('blob:')) problems.push(`request outside the origin: ${u}`);
+    const ours = [origin, ...allow].some((o) => u.startsWith(`${o}/`));
+    if (!ours && !u.startsWith('data:') && !u.startsWith('blob:')) problems.push(`request outside the origin: ${u}`);
   });
   return { context, page, problems };
 }

@@ -3,12 +3,33 @@
 // preset's title from the core (with "(modified)" once the run departs from the preset), and
 // with minimal controls the Critic menu too, so a demo can show its repair: the incompatible
 // critic's stall, then the compatible critic's climb.
+//
+// In a frame, the page posts its height to the host whenever it changes (one message,
+// `{type: 'pglab-height', height}` in CSS pixels), so the host's two lines in the README
+// ("Embedding") size the iframe to fit at any width. Only the height crosses: the message
+// carries nothing of the run. The page sizes itself by its content, never by the frame's
+// height (no vh units), so the frame following it cannot grow without end. Chromium does not
+// render a cross-origin frame while it is off screen, so a frame the host's layout moved
+// out of view posts its new height when it comes back into view.
 
 import { h } from '../js/dom.js';
 import { departs } from '../js/views/controls.js';
 import { mountSimulation } from '../js/widget.js';
 
 const host = document.querySelector('[data-pglab-embed]');
+
+/** The height last posted to the host (none yet). */
+let postedHeight = -1;
+
+/** Tell the host page this page's height, when it changed. */
+function postHeight() {
+  if (window.parent === window) return;
+  const height = Math.ceil(document.documentElement.getBoundingClientRect().height);
+  if (height === postedHeight) return;
+  postedHeight = height;
+  window.parent.postMessage({ type: 'pglab-height', height }, '*');
+}
+new ResizeObserver(postHeight).observe(document.documentElement);
 const q = new URLSearchParams(location.search);
 const full = q.get('controls') === 'full';
 

@@ -17,6 +17,11 @@
 // element draws into a shadow root with its own copy of the stylesheet, so the host page's
 // CSS neither breaks it nor is touched by it. Removing the element stops its animation loop
 // and frees its handle. `element.widget` is the SimulationWidget (dispatch, play, pause, ...).
+//
+// When something fails: until this module has loaded, the element is not defined, and what
+// the host page wrote inside the tag shows (style it with `pglab-sim:not(:defined)`; the shadow
+// root hides it once the element runs); when the wasm module or its glue cannot be loaded or
+// run, the element says so itself (`failureText`).
 
 import { loadCore } from '../js/model.js';
 import { SimulationWidget } from '../js/widget.js';
@@ -38,6 +43,21 @@ export function queryFrom(el, core) {
   for (const knob of core.knobs) put(knob.key, get(knob.name));
   put('steps', get('steps'));
   return parts.join('&');
+}
+
+/**
+ * What the element says when the wasm module or its glue cannot be loaded or run: where from,
+ * the two usual causes on another site's page, and the browser's own words.
+ */
+export function failureText(e) {
+  const from = new URL('../', import.meta.url).origin;
+  const said = e instanceof Error ? e.message : String(e);
+  return (
+    `This pglab simulation could not start: its WebAssembly module could not be loaded or run from ${from}. ` +
+    'On a page of another site, the site serving pglab must send its files with Access-Control-Allow-Origin, ' +
+    "and this page's Content-Security-Policy, if it has one, must allow that site (see Embedding in pglab's README). " +
+    `The browser said: ${said}`
+  );
 }
 
 /** Does a change of this attribute change the run? */
@@ -102,8 +122,10 @@ export class PglabSimElement extends HTMLElement {
         return widget;
       },
       (e) => {
-        this.box.textContent = `The simulation could not start: ${e instanceof Error ? e.message : e}`;
+        if (ticket !== this.mounting) return null;
+        this.box.textContent = failureText(e);
         this.box.className = 'pg-failed';
+        this.box.setAttribute('role', 'alert');
         return null;
       },
     );
