@@ -214,6 +214,10 @@ describe('the iframe sizes itself', () => {
         const inner = page.frames().find((f) => f.url().startsWith(`${suite.dist.origin}/embed.html`));
         assert.ok(inner, 'the frame');
         const contentHeight = () => inner.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
+        // The element above can push the frame below the fold before it first posts (at 1280
+        // px the host's own simulation is tall), and Chromium lays out an off-screen
+        // cross-origin frame only once it is in view: look at it, as a reader scrolling to it.
+        await frameEl.scrollIntoViewIfNeeded();
         await waitFor(async () => Math.abs((await frameEl.evaluate((f) => f.clientHeight)) - (await contentHeight())) <= 1, 'the frame to take its page\'s height');
         const h = await contentHeight();
         assert.ok(h > 300, `taller than the 300 px it started at: ${h}`);
