@@ -97,7 +97,7 @@ function keepAddress(widget, extra) {
       stopped = true;
       return;
     }
-    if (stopped) widget.controls.shareNote('');
+    if (stopped) widget.shareNote('');
     stopped = false;
     const more = extra();
     const query = more ? `${link.query}&${more}` : link.query;

@@ -116,6 +116,10 @@ export class Simulation {
   clearSelection() {
     return Simulation.#live(this).clearSelection();
   }
+  /** The selected cell's index (row-major), or undefined when none is: the handle owns it. */
+  selectedIndex() {
+    return Simulation.#live(this).selectedIndex();
+  }
   /** A new run from theta = 0 with this run's settings and `name` (world, features) set. */
   restartWith(name, value) {
     return new Simulation(MINT, Simulation.#live(this).restartWith(name, value));
@@ -329,11 +333,31 @@ export class SimModel {
       next.free();
       return FREED;
     }
+    const was = this.selectedCell();
     this.#sim?.free();
     this.#sim = next;
     this.eventsSeen = 0;
     this.generation += 1;
+    // The handle owns the inspected cell: a new one selects the same cell if its world has
+    // it, else its start.
+    const l = this.layout();
+    const cell = was && was[0] < l.rows && was[1] < l.cols ? was : l.start;
+    this.select([cell[0], cell[1]]);
     return null;
+  }
+
+  /** The inspected cell as `[row, col]`, or null when none is (read from the handle). */
+  selectedCell() {
+    if (!this.#sim || this.#sim.freed) return null;
+    let i;
+    try {
+      i = this.#sim.selectedIndex();
+    } catch {
+      return null;
+    }
+    if (i === undefined || i === null) return null;
+    const cols = this.layout().cols;
+    return [Math.floor(i / cols), i % cols];
   }
 
   /** Call `fn(sim)`; a thrown error becomes the returned message. */

@@ -404,6 +404,13 @@ impl Simulation {
         self.selected = None;
     }
 
+    /// The selected cell's index (row-major, row 0 at the top), or undefined when none is.
+    /// The handle owns the selection: the page reads it here and in the snapshot.
+    #[wasm_bindgen(js_name = selectedIndex)]
+    pub fn selected_index(&self) -> Option<u32> {
+        self.selected.and_then(|s| u32::try_from(s).ok())
+    }
+
     /// The view model: world, probabilities, d, V, A, J, J*, alignment, critic error,
     /// settings, history, event log, and the selected cell's critic values.
     ///

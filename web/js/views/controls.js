@@ -5,8 +5,9 @@
 // place. The controls say what is true: the preset's name gains "(modified)" once a setting
 // differs from it, New sample shows only where episodes are sampled, and a slider sends its
 // value once per drag or key-repeat (on release), so one gesture is one change of the run. Each control reports an intent through `send(action)`;
-// `update(view, state)` keeps them in step with the core's snapshot (the settings) and the
-// page state (playing, speed); `setBusy` disables them all while a replay runs. Accessible
+// `update(view, page)` keeps them in step with the core's snapshot (the settings) and the
+// page state (state.js: playing, speed, a replay running, the step under way, why Play is
+// paced, the link copied): while a replay runs they are all disabled. Accessible
 // names are the table's labels plus Preset, Play/Pause, Step, Reset, New sample and Speed.
 
 import { h, setAttr, setText, uniqueId } from '../dom.js';
@@ -352,9 +353,10 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   }
 
   function update(view, state) {
+    if (state.busy !== busy) setBusy(state.busy);
     showPreset(view);
-    setText(play, state.playing ? 'Pause' : 'Play');
-    setAttr(play, 'data-playing', state.playing);
+    setText(play, state.showPlaying ? 'Pause' : 'Play');
+    setAttr(play, 'data-playing', state.showPlaying);
     const full = String(view.settings[IN_TOOLBAR] ?? '');
     setText(seed, shortSeed(full));
     setAttr(seed, 'title', full);
@@ -401,25 +403,18 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       setText(speedOut, speedText(state.speed));
       setAttr(speed, 'aria-valuetext', speedText(state.speed));
     }
+    setText(pace, state.paced);
+    stepping(state.stepping, state.stepWaiting);
+    if (copy) {
+      // After "Copy link": the link on the button (data-link) and a short word beside it.
+      if (state.share.link && copy.dataset.link !== state.share.link) copy.dataset.link = state.share.link;
+      setText(copied, state.share.note);
+    }
   }
 
-  /** After "Copy link": the link on the button (data-link) and a short word beside it. */
-  function linked(link, note) {
-    if (!copy) return;
-    copy.dataset.link = link;
-    setText(copied, note);
-  }
-
-  /** A note beside the share buttons, and whether to offer "Download run". */
-  function shareNote(note, { offerDownload = false } = {}) {
-    if (!copy) return;
-    setText(copied, note);
-    if (offerDownload) saves.open = true;
-  }
-
-  /** Why Play goes slower than asked ("" for no note). */
-  function paced(note) {
-    setText(pace, note);
+  /** Open the Download menu (a run too long for a link is offered as a file). */
+  function offerDownload() {
+    if (saves) saves.open = true;
   }
 
   /**
@@ -456,5 +451,5 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     }
   }
 
-  return { bar, settings, update, linked, shareNote, paced, setBusy, stepping };
+  return { bar, settings, update, offerDownload };
 }

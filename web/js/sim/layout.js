@@ -1,0 +1,176 @@
+// The widget's DOM, built once: its views (each `update(view, page)` from the core's
+// snapshot and the page state) and where they sit. The grid is built again only when the
+// world changes (the board does that itself); every frame only updates attributes and text.
+
+import { h } from '../dom.js';
+import { SHORTCUTS } from '../keys.js';
+import { createBoard } from '../views/board.js';
+import { createControls } from '../views/controls.js';
+import { createCurve } from '../views/curve.js';
+import { createEditor } from '../views/editor.js';
+import { createInspector } from '../views/inspector.js';
+import { createLog } from '../views/log.js';
+import { createProgress } from '../views/progress.js';
+import { createReadouts } from '../views/readouts.js';
+import { createSpreadPanel } from '../views/spread.js';
+import { createTimeline } from '../views/timeline.js';
+
+/** The key list ("?"): every shortcut, shown while the page state's `keysOpen`. */
+function createKeyList() {
+  const el = h(
+    'aside',
+    { class: 'pg-keys', hidden: true, 'aria-label': 'Keyboard shortcuts' },
+    h('h3', { class: 'pg-h' }, 'Keys'),
+    h(
+      'dl',
+      null,
+      SHORTCUTS.flatMap((k) => [h('dt', null, h('kbd', null, k.name)), h('dd', null, k.does)]),
+    ),
+    h('p', { class: 'pg-hint' }, 'While the focus is in the simulation and not in a field. Escape closes this list.'),
+  );
+  return {
+    el,
+    update(_view, page) {
+      if (el.hidden !== !page.keysOpen) el.hidden = !page.keysOpen;
+    },
+  };
+}
+
+/** The error line (the page state's `status`; hidden when there is none). */
+function createStatus() {
+  const el = h('p', { class: 'pg-status', role: 'alert', hidden: true });
+  return {
+    el,
+    update(_view, page) {
+      if (el.textContent !== page.status) el.textContent = page.status;
+      if (el.hidden !== !page.status) el.hidden = !page.status;
+    },
+  };
+}
+
+/** What a permalink got wrong (the page state's `notices`), politely, with Dismiss. */
+function createNotice({ lead, onDismiss }) {
+  const text = h('span', { class: 'pg-notice-text' });
+  const el = h(
+    'div',
+    { class: 'pg-notice', role: 'status', hidden: true },
+    text,
+    h('button', { type: 'button', class: 'pg-btn pg-dismiss', onclick: onDismiss }, 'Dismiss'),
+  );
+  return {
+    el,
+    text,
+    update(_view, page) {
+      const list = page.notices;
+      const want = list.length ? `${lead}: ${list.join('; ')}.` : '';
+      if (text.textContent !== want) text.textContent = want;
+      if (el.hidden !== (list.length === 0)) el.hidden = list.length === 0;
+    },
+  };
+}
+
+/**
+ * Build the views of widget `w` (`send` is its dispatch) for `options` (the widget's: see
+ * SimulationWidget). Returns the views by name; `arrange` puts them in a root.
+ */
+export function buildViews(w, options, send) {
+  const { core } = w;
+  const minimal = options.controls === 'minimal';
+  const controls = createControls({
+    core,
+    send,
+    minimal,
+    presetMenu: options.presetMenu ?? !minimal,
+    copyLink: Boolean(options.copyLink),
+    knobs: options.knobs ?? [],
+  });
+  const grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }) });
+  const curve = createCurve({
+    onLogSteps: (on) => send({ type: 'logSteps', value: on }),
+    markLabel: (m) => w.markLabel(m),
+    onSeek: minimal ? null : (k) => send({ type: 'seek', value: k }),
+  });
+  const timeline = createTimeline({
+    onSeek: (k) => send({ type: 'seek', value: k }),
+    onContinue: () => send({ type: 'continueHere' }),
+    onLatest: () => send({ type: 'seek', value: w.lastView?.runClock ?? 0 }),
+    onUndo: () => send({ type: 'undo' }),
+  });
+  // The spread of estimates (options.spread: the page's widget, not an embed's).
+  const spread = options.spread
+    ? createSpreadPanel({
+        getRun: () => (w.model.sim && w.lastView ? { recipe: w.model.recipe(), theta: w.model.theta(), view: w.lastView, generation: w.model.generation } : null),
+        onBand: () => w.render(),
+      })
+    : null;
+  // The world editor (the page's widget: an embed has no toolbar room for it).
+  const editor =
+    options.copyLink && !minimal
+      ? createEditor({
+          core,
+          onWorld: (json) => send({ type: 'set', name: 'world', value: json }),
+          onFail: (message) => w.log.add({ step: w.model.stepCount, kind: 'error', message }),
+          onSave: (blob) => w.save(blob, 'json', 'pglab-world.json'),
+        })
+      : null;
+  return {
+    minimal,
+    controls,
+    grid,
+    curve,
+    timeline,
+    keys: createKeyList(),
+    readouts: createReadouts({ core }),
+    spread,
+    editor,
+    inspector: createInspector(),
+    log: createLog(),
+    story: h('p', { class: 'pg-story' }),
+    status: createStatus(),
+    progress: createProgress({
+      onStop: () => send({ type: 'stopReplay' }),
+      onContinue: () => send({ type: 'continueReplay' }),
+      onDismiss: () => send({ type: 'dismissReplay' }),
+    }),
+    notice: createNotice({ lead: options.noticeLead ?? 'Some of this link was not used, so those settings keep their defaults', onDismiss: () => w.showNotices([]) }),
+  };
+}
+
+/** Put the views in the widget's root: the toolbar, then the grid beside the instruments. */
+export function arrange(v) {
+  const { minimal } = v;
+  const root = h(
+    'div',
+    { class: `pg${minimal ? ' pg-minimal' : ''}` },
+    v.progress.el,
+    v.notice.el,
+    v.controls.bar,
+    // A minimal widget's few settings sit under its toolbar, in reach of Play.
+    minimal ? v.controls.settings : null,
+    v.keys.el,
+    minimal ? null : v.story,
+    h(
+      'div',
+      { class: 'pg-main' },
+      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.legend),
+      h(
+        'div',
+        { class: 'pg-side' },
+        v.readouts.el,
+        h(
+          'figure',
+          { class: 'pg-panel pg-curve' },
+          h('figcaption', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h' }, 'Return per step'), h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell')),
+          v.curve.el,
+          minimal ? null : v.timeline.el,
+        ),
+        v.spread?.el ?? null,
+        minimal ? null : v.controls.settings,
+      ),
+      minimal ? null : v.inspector.el,
+      minimal ? null : v.log.el,
+    ),
+    v.status.el,
+  );
+  return root;
+}
