@@ -247,6 +247,44 @@ describe('the timeline', () => {
     assert.deepEqual(bitDiff(st.theta, flat(ref[100].theta)), [], 'theta of the plain preset');
   });
 
+  test('Undo after Continue: theta, J and the link equal to those before Continue', async () => {
+    // Issue 22 item 7: undo after Continue reverted the critic switch at step 60 instead, the
+    // 100 dropped steps were lost, and the address lost both changes.
+    const before = 'preset=incompatible-critic&steps=200&changes=60:critic=compatible;130:alpha=3';
+    const page = await open(`/?${before}`);
+    const ref = cliLink(before);
+    const link = () => page.evaluate(() => window.pglab.widget.query());
+    const address = () => page.evaluate(() => location.search.slice(1));
+    assert.equal(await link(), before, 'the run\'s link is the one it was opened with');
+    await scrubTo(page, 100);
+    await waitFor(async () => (await where(page)) === 'Viewing step 100 of 200', 'viewing step 100');
+    await button(page, 'Continue from here').click();
+    await waitFor(async () => (await where(page)) === 'At the latest step, 100', 'the run ends at 100');
+    assert.equal(await link(), 'preset=incompatible-critic&steps=100&changes=60:critic=compatible', 'the link after Continue');
+    await waitFor(async () => (await address()) === (await link()), 'the address follows the Continue');
+    const logged = await page.getByRole('list', { name: 'Event log' }).locator('li').count();
+    await button(page, 'Undo').click();
+    await replayDone(page);
+    await waitFor(async () => (await where(page)) === 'At the latest step, 200', 'back at step 200');
+    // One log line, with what came back.
+    assert.match(await logText(page), /Undo: Continue from step 100 reverted: the 100 later steps and 1 later change are back/);
+    assert.equal(await page.getByRole('list', { name: 'Event log' }).locator('li').count(), logged + 1, 'one line for the undo');
+    const st = await runState(page);
+    assert.equal(st.clock, 200);
+    assert.deepEqual(bitDiff(st.theta, ref.theta), [], 'theta before Continue (the CLI replaying the link), bit for bit');
+    assert.ok(Object.is(st.ret, ref.ret), `J ${st.ret}, the CLI says ${ref.ret}`);
+    assert.equal(st.settings.critic, 'compatible', 'the critic switch at 60 is still there');
+    assert.equal(st.settings.alpha, 3, 'and the step size from 130');
+    assert.equal(await link(), before, 'the link before Continue');
+    await waitFor(async () => (await address()) === before, 'the address before Continue');
+    // Undo again takes back the step size at 130, as it would have before the Continue.
+    await button(page, 'Undo').click();
+    await replayDone(page);
+    await waitFor(async () => /Undo: Step size \(at step 130\) reverted/.test(await logText(page)), 'the step size undone next');
+    const ref2 = cliLink('preset=incompatible-critic&steps=200&changes=60:critic=compatible');
+    assert.deepEqual(bitDiff((await runState(page)).theta, ref2.theta), [], 'theta without the step size change');
+  });
+
   test('a long undo replays between frames, with its progress, to what the CLI replays', async () => {
     const page = await open('/?preset=few-features&steps=3000&changes=10:alpha=5');
     // Watch the widget's replay state from before the click.

@@ -21,7 +21,7 @@ use crate::settings::{value_text, Change, Settings};
 use crate::world::{World, WorldSpec};
 
 mod timeline;
-use timeline::Checkpoint;
+use timeline::{Branch, Checkpoint};
 pub use timeline::{CHECKPOINT_EVERY, CHECKPOINT_FLOATS};
 
 /// Points kept on the return curve, however long the run.
@@ -125,6 +125,15 @@ pub enum EventKind {
         /// Recorded changes dropped (those timed after `at`).
         changes: usize,
     },
+    /// "Undo" of a "Continue from here": the dropped steps and changes are back.
+    Rejoined {
+        /// The clock the run had gone back to.
+        at: u64,
+        /// Steps restored (the run's clock is back at its end before Continue).
+        steps: u64,
+        /// Recorded changes restored.
+        changes: usize,
+    },
     /// "Undo": the last recorded change was removed and the run replayed without it.
     Undone {
         /// The clock the change was at.
@@ -161,10 +170,25 @@ impl Event {
             EventKind::Reset => "Reset: theta back to 0 (uniform policy)".to_string(),
             EventKind::NewSample { seed } => format!("New sample: seed {seed}"),
             EventKind::Branched { at, steps, changes } => format!(
-                "Continued from step {at}: the {steps} later steps and {changes} later changes were dropped"
+                "Continued from step {at}: the {} and {} were dropped",
+                later(*steps, "step"),
+                later(*changes as u64, "change")
+            ),
+            EventKind::Rejoined { at, steps, changes } => format!(
+                "Undo: Continue from step {at} reverted: the {} and {} are back",
+                later(*steps, "step"),
+                later(*changes as u64, "change")
             ),
             EventKind::Undone { at, what } => format!("Undo: {what} (at step {at}) reverted"),
         }
+    }
+}
+
+/// "1 later step", "50 later steps", "0 later changes".
+fn later(n: u64, what: &str) -> String {
+    match n {
+        1 => format!("1 later {what}"),
+        _ => format!("{n} later {what}s"),
     }
 }
 
@@ -259,6 +283,8 @@ pub struct Simulation {
     checkpoint_every: u64,
     /// The starting settings before each edit folded into them (for undo before a step).
     start_undo: Vec<Settings>,
+    /// The "Continue from here"s Undo can take back, oldest first (what each dropped).
+    branches: Vec<Branch>,
     /// True while a quiet replay runs: nothing is logged.
     muted: bool,
     /// The curves of the latest segments before the last resets (the clock each began at,
@@ -312,6 +338,7 @@ impl Simulation {
             checkpoints: Vec::new(),
             checkpoint_every: CHECKPOINT_EVERY,
             start_undo: Vec::new(),
+            branches: Vec::new(),
             muted: false,
             segments: Vec::new(),
             replayed: 0,
@@ -685,29 +712,38 @@ impl Simulation {
 
     /// Record an edit for the recipe. Before the first step an edit is folded into the
     /// starting settings; two edits of one knob at the same step (a slider drag) become one.
+    ///
+    /// An edit never merges into one made before the last "Continue from here" (it is
+    /// recorded beside it), so Undo takes back what came after the Continue first, whole,
+    /// and then the Continue itself.
     fn record(&mut self, edit: Edit) {
+        let (kept, kept_start) = self
+            .branches
+            .last()
+            .map_or((0, 0), |b| (b.kept(), b.kept_start()));
         if self.clock == 0 {
             if let Edit::Set(c) = edit {
                 let before = self.start;
                 // A second change of one knob before the first step is one change, as in the
                 // recipe: undo goes back past both.
-                let merges = self.start_undo.last().is_some_and(|prev| {
-                    let mut p = *prev;
-                    p.apply(c);
-                    p == {
-                        let mut now = before;
-                        now.apply(c);
-                        now
-                    }
-                });
+                let since = self.start_undo.len() > kept_start;
+                let merges = since
+                    && self.start_undo.last().is_some_and(|prev| {
+                        let mut p = *prev;
+                        p.apply(c);
+                        p == {
+                            let mut now = before;
+                            now.apply(c);
+                            now
+                        }
+                    });
                 if self.start.apply(c) && !merges {
                     self.start_undo.push(before);
                 }
             }
             return;
         }
-        let same_step = self
-            .changes
+        let same_step = self.changes[kept.min(self.changes.len())..]
             .iter()
             .rev()
             .take_while(|(at, e)| *at == self.clock && *e != Edit::Reset);

@@ -436,7 +436,7 @@ pub(crate) fn snapshot(
             core::EventKind::Reset => "reset",
             core::EventKind::NewSample { .. } => "new-sample",
             core::EventKind::Branched { .. } => "branched",
-            core::EventKind::Undone { .. } => "undone",
+            core::EventKind::Undone { .. } | core::EventKind::Rejoined { .. } => "undone",
         };
         let setting = match &e.kind {
             core::EventKind::Changed { setting, .. } => text(setting),

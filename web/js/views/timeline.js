@@ -3,8 +3,9 @@
 // ("Viewing step 40 of 300" or "At the latest step"), "Continue from here", which makes the
 // step shown the end of the run (the later steps and changes are dropped; the core's log
 // says so), "Latest", back to the run's end, and "Undo", which takes back the run's last
-// change. While an earlier step is shown, Step, Play, Reset or a setting continue from it:
-// the note says so before anything is dropped.
+// change (a Continue too: the core keeps what it dropped and replays back to it). While an
+// earlier step is shown, Step, Play, Reset or a setting continue from it: the note says so
+// before anything is dropped.
 
 import { h, setAttr, setText, uniqueId } from '../dom.js';
 import { count } from '../format.js';

@@ -10,6 +10,11 @@
 //! the live run's curve is cut back instead (see [`History::truncate`]), or, for a step
 //! before a reset, the curve that reset ended (the run keeps the latest few), so "Continue
 //! from here" to it restores a checkpoint too instead of replaying from the start.
+//!
+//! "Continue from here" is itself a change Undo takes back: the run keeps what it dropped
+//! (a [`Branch`]: the changes timed after the step, and the step count before), and once
+//! everything recorded after the Continue is undone, Undo replays the run back to its end
+//! before the Continue with those changes in place, bit for bit the run and the link it had.
 
 use super::*;
 
@@ -33,6 +38,33 @@ pub(super) struct Checkpoint {
     /// live curve's, cut back: [`History::truncate`]).
     downhill: u64,
     latest: Option<Point>,
+}
+
+/// What one "Continue from here" dropped, for Undo: the pre-Continue run is this run's
+/// recipe with `changes` appended, replayed to clock `steps`.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Branch {
+    /// The clock the run went back to.
+    at: u64,
+    /// The run's clock before the Continue.
+    steps: u64,
+    /// The changes timed after `at`, in clock order (those before stay in the run).
+    changes: Vec<(u64, Edit)>,
+    /// The run's count of recorded changes and of starting-setting edits just after the
+    /// Continue: what was recorded since is above them, and is undone first.
+    kept: usize,
+    kept_start: usize,
+}
+
+impl Branch {
+    /// Recorded changes the run had just after the Continue.
+    pub(super) fn kept(&self) -> usize {
+        self.kept
+    }
+    /// Starting-setting edits the run had just after the Continue.
+    pub(super) fn kept_start(&self) -> usize {
+        self.kept_start
+    }
 }
 
 impl Simulation {
@@ -81,22 +113,26 @@ impl Simulation {
     /// "Continue from here": go back to clock `k` and drop everything after it, the steps,
     /// the curve beyond it and the changes timed after it (those at `k` stay: they are part
     /// of the state at `k`). The log keeps its lines and says what was dropped. Returns
-    /// false (and does nothing) when `k` is the current clock.
+    /// false (and does nothing) when `k` is the current clock. Undo takes it back
+    /// ([`Simulation::undo`]).
     pub fn branch(&mut self, k: u64) -> Result<bool> {
         self.check_clock(k)?;
         if k == self.clock {
             return Ok(false);
         }
-        let kept: Vec<_> = self
-            .changes
-            .iter()
-            .copied()
-            .filter(|(at, _)| *at <= k)
-            .collect();
-        let dropped = self.changes.len() - kept.len();
-        let (mut next, mut replay) = self.rebuild(kept, k, k, true)?;
+        let split = self.changes.partition_point(|(at, _)| *at <= k);
+        let (kept, later) = self.changes.split_at(split);
+        let dropped = later.len();
+        let (mut next, mut replay) = self.rebuild(kept.to_vec(), k, k, true)?;
         next.replay(&mut replay, u64::MAX)?;
         let (step, steps) = (next.step, self.clock - k);
+        next.branches.push(Branch {
+            at: k,
+            steps: self.clock,
+            changes: later.to_vec(),
+            kept: next.changes.len(),
+            kept_start: next.start_undo.len(),
+        });
         next.continue_log(self);
         next.log_at(
             step,
@@ -112,12 +148,16 @@ impl Simulation {
 
     /// True when there is a change to undo.
     pub fn can_undo(&self) -> bool {
-        !self.changes.is_empty() || !self.start_undo.is_empty()
+        !self.changes.is_empty() || !self.start_undo.is_empty() || !self.branches.is_empty()
     }
 
     /// "Undo": remove the last recorded change (a setting, a reset, a new sample) and replay
     /// the run without it to the same clock; before the first step, put back the starting
-    /// setting the last edit changed. Returns false when there is nothing to undo.
+    /// setting the last edit changed. When the last change was a "Continue from here", put
+    /// back what it dropped: the run is replayed with the dropped changes to its clock
+    /// before the Continue (or to the current clock, if steps taken since went further),
+    /// so right after a Continue the run and its recipe are again those it had before it.
+    /// Returns false when there is nothing to undo.
     pub fn undo(&mut self) -> Result<bool> {
         let Some(mut replay) = self.undo_begin()? else {
             return Ok(false);
@@ -134,7 +174,15 @@ impl Simulation {
     /// `None` when there is nothing to undo.
     pub fn undo_begin(&mut self) -> Result<Option<Replay>> {
         let (clock, step) = (self.clock, self.step);
-        let (mut next, replay, at, what) = if let Some(&(at, edit)) = self.changes.last() {
+        // What was recorded since the last Continue comes off first, then the Continue.
+        let branch = self.branches.last();
+        let (kept, kept_start) = branch.map_or((0, 0), |b| (b.kept, b.kept_start));
+        let last_change = self.changes.last().filter(|_| self.changes.len() > kept);
+        let last_start = self
+            .start_undo
+            .last()
+            .filter(|_| self.start_undo.len() > kept_start);
+        let (mut next, replay, event) = if let Some(&(at, edit)) = last_change {
             let mut changes = self.changes.clone();
             changes.pop();
             let (next, replay) = self.rebuild(changes, clock, at, true)?;
@@ -142,8 +190,8 @@ impl Simulation {
                 Edit::Set(c) => c.knob().spec().label,
                 Edit::Reset => "the reset",
             };
-            (next, replay, at, what)
-        } else if let Some(&before) = self.start_undo.last() {
+            (next, replay, EventKind::Undone { at, what })
+        } else if let Some(&before) = last_start {
             let what = crate::settings::LIVE_KNOBS
                 .iter()
                 .find(|&&k| before.get(k) != self.start.get(k))
@@ -153,12 +201,27 @@ impl Simulation {
             let (mut next, mut replay) = Simulation::start_replay(&recipe)?;
             replay.quiet = true;
             next.start_undo = self.start_undo[..self.start_undo.len() - 1].to_vec();
-            (next, replay, 0, what)
+            next.branches.clone_from(&self.branches);
+            (next, replay, EventKind::Undone { at: 0, what })
+        } else if let Some(b) = branch {
+            // The run is the Continue's own (nothing recorded since): its recipe is a prefix
+            // of the one before, which agrees with it up to the first dropped change.
+            let mut changes = self.changes.clone();
+            changes.extend_from_slice(&b.changes);
+            let valid = b.changes.first().map_or(clock, |&(at, _)| at);
+            let event = EventKind::Rejoined {
+                at: b.at,
+                steps: b.steps - b.at,
+                changes: b.changes.len(),
+            };
+            let (mut next, replay) = self.rebuild(changes, b.steps.max(clock), valid, true)?;
+            next.branches.pop();
+            (next, replay, event)
         } else {
             return Ok(None);
         };
         next.continue_log(self);
-        next.log_at(step, EventKind::Undone { at, what });
+        next.log_at(step, event);
         *self = next;
         Ok(Some(replay))
     }
@@ -222,6 +285,7 @@ impl Simulation {
         };
         replay.quiet = true;
         sim.start_undo.clone_from(&self.start_undo);
+        sim.branches.clone_from(&self.branches);
         Ok((sim, replay))
     }
 

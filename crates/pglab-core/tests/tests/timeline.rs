@@ -339,3 +339,188 @@ fn the_curves_before_resets_are_the_runs_without_them_and_the_marks_keep_their_c
             .collect::<Vec<_>>()
     );
 }
+
+/// The run before a Continue, its link and the next step, against `expect` (a run driven by
+/// hand through the whole plan: no timeline, no replay).
+fn assert_rejoined(sim: &Simulation, expect: Simulation, what: &str) {
+    assert_eq!(sim.recipe(), expect.recipe(), "{what}: recipe");
+    assert_eq!(
+        sim.recipe().to_query(),
+        expect.recipe().to_query(),
+        "{what}: link"
+    );
+    assert_eq!(
+        sim.marks().collect::<Vec<_>>(),
+        expect.marks().collect::<Vec<_>>(),
+        "{what}: marks"
+    );
+    assert_same(sim.clone(), expect, what);
+}
+
+#[test]
+fn undo_after_continue_puts_back_the_dropped_steps_and_changes() {
+    // Issue 22 item 7: Undo after "Continue from here" reverted the last kept change (the
+    // critic switch at 60) instead, and the dropped steps and changes were lost.
+    let plan: Plan = vec![
+        (20, set(Knob::Alpha, 3.0)),
+        (60, Edit::Set(Change::Critic(pglab_core::Critic::Sampled))),
+        (90, Edit::Set(Change::Baseline(false))),
+        (120, Edit::Reset),
+        (140, Edit::Set(Change::Seed(5))),
+    ];
+    for k in [0, 5, 59, 60, 61, 100, 130, 159] {
+        let mut sim = drive("true-gradient", &plan, 160);
+        let before = sim.recipe().to_query();
+        assert!(sim.branch(k).unwrap());
+        let dropped = plan.iter().filter(|(at, _)| *at > k).count();
+        let logged = sim.events_total();
+        assert!(sim.can_undo());
+        assert!(sim.undo().unwrap());
+        // One line, with the counts of what came back.
+        assert_eq!(sim.events_total(), logged + 1, "one log line at {k}");
+        let last = sim.events().last().unwrap();
+        assert_eq!(
+            last.kind,
+            EventKind::Rejoined {
+                at: k,
+                steps: 160 - k,
+                changes: dropped
+            },
+            "at {k}"
+        );
+        assert!(
+            last.message()
+                .starts_with(&format!("Undo: Continue from step {k} reverted")),
+            "{}",
+            last.message()
+        );
+        assert_eq!(
+            sim.recipe().to_query(),
+            before,
+            "the link before Continue, at {k}"
+        );
+        assert_rejoined(&sim, drive("true-gradient", &plan, 160), &format!("at {k}"));
+        // Then the plan's own changes come off one by one, as if there never was a Continue.
+        let mut rest = plan.clone();
+        while let Some((at, _)) = rest.pop() {
+            assert!(sim.undo().unwrap());
+            assert!(matches!(
+                sim.events().last().unwrap().kind,
+                EventKind::Undone { at: a, .. } if a == at
+            ));
+        }
+        assert!(!sim.undo().unwrap());
+        assert_same(
+            sim,
+            drive("true-gradient", &[], 160),
+            &format!("all undone, {k}"),
+        );
+    }
+}
+
+#[test]
+fn undo_takes_back_what_came_after_a_continue_first_then_the_continue() {
+    let plan = plan();
+    let mut sim = drive("reinforce", &plan, 160);
+    // Continue from 40 (dropping 70's reset and later), then steps and two changes, one
+    // of them of a knob changed at 40 already (the episodes): recorded beside it.
+    assert!(sim.branch(40).unwrap());
+    sim.set(Change::Episodes(3)).unwrap();
+    sim.run(10).unwrap();
+    sim.set(Change::Alpha(4.0)).unwrap();
+    sim.run(5).unwrap();
+    let mut after: Plan = plan.iter().copied().filter(|(at, _)| *at <= 40).collect();
+    after.push((40, set(Knob::Episodes, 3.0)));
+    after.push((50, set(Knob::Alpha, 4.0)));
+    assert_same(
+        sim.clone(),
+        drive("reinforce", &after, 55),
+        "after the Continue",
+    );
+    // Undo the step size, then the episodes: the run is the Continue's, at clock 55.
+    assert!(sim.undo().unwrap());
+    assert!(sim.undo().unwrap());
+    let kept: Plan = plan.iter().copied().filter(|(at, _)| *at <= 40).collect();
+    assert_same(
+        sim.clone(),
+        drive("reinforce", &kept, 55),
+        "back to the Continue's run",
+    );
+    // Undo the Continue: the plan's run, to 160 (the end before the Continue).
+    assert!(sim.undo().unwrap());
+    assert_rejoined(&sim, drive("reinforce", &plan, 160), "the Continue undone");
+    // Undo the plan's last change next, as always.
+    assert!(sim.undo().unwrap());
+    let mut shorter = plan.clone();
+    shorter.pop();
+    assert_same(
+        sim,
+        drive("reinforce", &shorter, 160),
+        "and the last change",
+    );
+}
+
+#[test]
+fn undo_after_continue_and_more_steps_goes_on_to_the_later_clock() {
+    // Steps taken after the Continue beyond the old end: undo keeps the clock (as an undo of
+    // a change does) and replays the plan's run that far.
+    let plan = plan();
+    let mut sim = drive("reinforce", &plan, 160);
+    assert!(sim.branch(90).unwrap());
+    sim.run(100).unwrap();
+    assert!(sim.undo().unwrap());
+    assert_rejoined(&sim, drive("reinforce", &plan, 190), "to 190");
+}
+
+#[test]
+fn nested_continues_undo_in_turn() {
+    let plan = plan();
+    let mut sim = drive("reinforce", &plan, 160);
+    assert!(sim.branch(120).unwrap());
+    assert!(sim.branch(30).unwrap());
+    assert!(sim.undo().unwrap());
+    let to120: Plan = plan.iter().copied().filter(|(at, _)| *at <= 120).collect();
+    assert_rejoined(
+        &sim,
+        drive("reinforce", &to120, 120),
+        "the second Continue undone",
+    );
+    assert!(sim.undo().unwrap());
+    assert_rejoined(&sim, drive("reinforce", &plan, 160), "both undone");
+}
+
+#[test]
+fn continue_to_the_start_then_a_starting_setting_undoes_in_order() {
+    let plan = plan();
+    let mut sim = drive("reinforce", &plan, 160);
+    assert!(sim.branch(0).unwrap());
+    let start = *sim.settings();
+    sim.set(Change::Alpha(6.5)).unwrap();
+    sim.run(3).unwrap();
+    assert_ne!(*sim.settings(), start);
+    assert!(sim.undo().unwrap());
+    assert_eq!(*sim.settings(), start, "the starting step size back");
+    assert_eq!(sim.clock(), 3);
+    assert!(sim.undo().unwrap());
+    assert_rejoined(
+        &sim,
+        drive("reinforce", &plan, 160),
+        "the Continue to 0 undone",
+    );
+}
+
+#[test]
+fn undo_after_continue_in_slices_equals_undo_whole() {
+    let plan = plan();
+    let mut whole = drive("reinforce", &plan, 160);
+    whole.branch(33).unwrap();
+    whole.undo().unwrap();
+    let mut sliced = drive("reinforce", &plan, 160);
+    sliced.branch(33).unwrap();
+    let mut replay = sliced.undo_begin().unwrap().expect("a Continue to undo");
+    while sliced.replay_partial(&mut replay, 3).unwrap().is_some() {}
+    assert_eq!(sliced.events_total(), whole.events_total());
+    assert_eq!(sliced.history().points(), whole.history().points());
+    assert_rejoined(&sliced, drive("reinforce", &plan, 160), "sliced");
+    assert_same(sliced, whole, "undo of a Continue in slices");
+}
