@@ -112,8 +112,9 @@ function picture(lightenGrid) {
   });
   lightenGrid(live.querySelector('.pg-grid'), root.querySelector('.pg-grid'));
   // Below the first screen, or hidden: left out. The step overlay (.pg-step) is empty at step 0,
+  // as is Show an episode's path (.pg-walk) until it is asked for,
   // and an unselected cell's selection ring has no stroke.
-  const drop = '[hidden], .pg-step, .pg-spread, .pg-settings, .pg-inspector, .pg-log-panel, .pg-editor, .pg-keys, .pg-status, .pg-cell:not(.pg-selected) > .pg-sel';
+  const drop = '[hidden], .pg-step, .pg-walk, .pg-spread, .pg-settings, .pg-inspector, .pg-log-panel, .pg-editor, .pg-keys, .pg-status, .pg-cell:not(.pg-selected) > .pg-sel';
   for (const el of root.querySelectorAll(drop)) el.remove();
   const styles = [];
   for (const el of [root, ...root.querySelectorAll('*')]) {

@@ -16,7 +16,7 @@ import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
 import { launch, openPage } from './helpers/browser.mjs';
-import { button, clickSteps, readout, waitFor } from './helpers/page.mjs';
+import { button, clickSteps, control, readout, waitFor } from './helpers/page.mjs';
 import { bitDiff, buildCli, cli, cliLink, fix, ROOT } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
 import { DIST, serveStatic } from './helpers/server.mjs';
@@ -62,7 +62,7 @@ function servePy() {
 const LINK = 'preset=reinforce&steps=3';
 const FRAME_QUERY = 'preset=true-gradient&controls=minimal';
 
-const suite = { browser: null, dist: null, host: null };
+const suite = { browser: null, dist: null, host: null, dir: null };
 before(async () => {
   buildCli();
   suite.dist = await servePy();
@@ -77,6 +77,7 @@ before(async () => {
   assert.ok(resizeLines?.includes('pglab-height'), "the README has the host's lines for the iframe");
   assert.equal(resizeLines.trim().split('\n').length, 2, 'two lines');
   const dir = mkdtempSync(join(tmpdir(), 'pglab-host-'));
+  suite.dir = dir;
   writeFileSync(join(dir, 'host.css'), `body { margin: 0; font: 16px Georgia, serif; }\n${fallbackRule}`);
   writeFileSync(join(dir, 'host.js'), resizeLines);
   writeFileSync(
@@ -270,5 +271,63 @@ describe('the iframe sizes itself', () => {
       await context.close();
     }
     assert.deepEqual(problems, []);
+  });
+});
+
+describe('Copy embed code', () => {
+  test('the element and the iframe it gives rebuild the run on another site, bit for bit', async () => {
+    const d = suite.dist.origin;
+    // The page, on pglab's own origin: a run with steps and a change of its own.
+    const own = await openPage(suite.browser, d, { viewport: { width: 1280, height: 800 } }, { handle: true });
+    let code;
+    let theta;
+    try {
+      await own.page.goto(`${d}/?preset=reinforce&steps=4`);
+      await own.page.locator('.pg:not(.pg-picture) .pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+      await replayDone(own.page);
+      await control(own.page, 'Value baseline').click();
+      await clickSteps(own.page, 'Step', 3);
+      await button(own.page, 'Copy embed code').click();
+      code = {
+        element: await own.page.getByLabel('Element', { exact: true }).inputValue(),
+        iframe: await own.page.getByLabel('Iframe', { exact: true }).inputValue(),
+      };
+      theta = await own.page.evaluate(() => Array.from(window.pglab.widget.model.theta()));
+      assert.equal(await own.page.evaluate(() => window.pglab.widget.stepCount), 7);
+    } finally {
+      await own.context.close();
+    }
+    assert.deepEqual(own.problems, []);
+    assert.ok(code.element.includes(`${d}/embed/pglab-sim.js`) && code.element.includes('<pglab-sim '), code.element);
+    assert.ok(code.iframe.includes(`${d}/embed.html?`) && code.iframe.includes('pglab-height'), code.iframe);
+    // An ordinary host page (no policy of its own, so the iframe's two lines may be inline)
+    // with the code pasted as it is.
+    writeFileSync(join(suite.dir, 'pasted.html'), `<!doctype html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n<title>Pasted</title>\n<link rel="icon" href="data:,">\n</head>\n<body>\n<main>\n${code.element}\n${code.iframe}\n</main>\n</body>\n</html>\n`);
+    const s = await openPage(suite.browser, suite.host.origin, { viewport: { width: 1280, height: 800 } }, { handle: true, allow: [d] });
+    try {
+      await s.page.goto(`${suite.host.origin}/pasted.html`);
+      const sim = s.page.locator('pglab-sim');
+      await sim.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+      await replayDone(sim);
+      const fromElement = await s.page.evaluate(() => Array.from(document.querySelector('pglab-sim').widget.model.theta()));
+      assert.deepEqual(bitDiff(fromElement, theta), [], "the element's theta is the page's");
+      const frame = s.page.frameLocator('iframe');
+      await frame.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+      await replayDone(frame.locator('body'));
+      const inner = s.page.frames().find((f) => f.url().startsWith(`${d}/embed.html`));
+      const fromFrame = await inner.evaluate(() => Array.from(window.pglab.widget.model.theta()));
+      assert.deepEqual(bitDiff(fromFrame, theta), [], "the iframe's theta is the page's");
+      assert.equal(await readout(frame.locator('body'), 'Step count'), '7');
+      // The pasted lines size the frame to its page.
+      await s.page.locator('iframe').scrollIntoViewIfNeeded();
+      await waitFor(async () => {
+        const fh = await s.page.locator('iframe').evaluate((f) => f.clientHeight);
+        const ch = await inner.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
+        return Math.abs(fh - ch) <= 1;
+      }, 'the pasted frame to take its height');
+    } finally {
+      await s.context.close();
+    }
+    assert.deepEqual(s.problems, []);
   });
 });

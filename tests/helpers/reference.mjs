@@ -49,6 +49,14 @@ export function cliRecipe(json) {
   return { theta: flat(last.theta), ret: last.return, lines };
 }
 
+/**
+ * The paths "Show an episode" draws for the run a permalink query describes, natively:
+ * `pglab episode --link QUERY --from K --count N`, one object per path.
+ */
+export function cliEpisodes(query, from = 0, count = 1) {
+  return pglab(['episode', '--link', query, '--from', String(from), '--count', String(count)]);
+}
+
 /** `pglab world ARGS` as one parsed object. */
 export function cliWorld(...args) {
   return pglab(['world', ...args])[0];

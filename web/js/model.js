@@ -124,6 +124,10 @@ export class Simulation {
   restartWith(name, value) {
     return new Simulation(MINT, Simulation.#live(this).restartWith(name, value));
   }
+  /** "Show an episode": path `k` from the start under the policy shown (the binding's `episode`); the run is untouched. */
+  episode(k) {
+    return Simulation.#live(this).episode(k);
+  }
   /** Show the run as it stood at clock `k` (the run's own clock: the run again); see the binding's `seek`. */
   seek(k) {
     return Simulation.#live(this).seek(k);
@@ -420,6 +424,15 @@ export class SimModel {
     } catch (e) {
       return message(e);
     }
+  }
+
+  /**
+   * "Show an episode": the `k`-th path shown of this run (see `Simulation.episode`): `{seed,
+   * horizon, moves, cells, actions, rewards, return, end, terminal}`, or the message of why
+   * not (a string). Changes nothing in the run.
+   */
+  episode(k) {
+    return this.#progress((sim) => sim.episode(k));
   }
 
   /** Drop the step under way, if any; true when there was one. */

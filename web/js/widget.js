@@ -70,6 +70,8 @@ export class SimulationWidget {
     this.linkExtra = options.linkExtra ?? null;
     /** The change of world or features that began this run (a new run: the core cannot know). */
     this.runMark = null;
+    /** Paths "Show an episode" has drawn: the next is path k of the core's episode seeds. */
+    this.episodesShown = 0;
 
     const send = (action) => this.dispatch(action);
     const v = buildViews(this, options, send);

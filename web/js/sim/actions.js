@@ -5,6 +5,7 @@
 // far, and drops a step under way; a step may cost anything afterwards, so its cost is
 // measured again.
 
+import { logText as episodeLog } from '../views/episode.js';
 import * as saving from './saving.js';
 import { setSpeed } from '../state.js';
 
@@ -23,6 +24,7 @@ export const KEEPS_RUN = new Set([
   'dismissReplay',
   'pause',
   'cancelStep',
+  'showEpisode',
 ]);
 /** Actions that go on with a step under way (the others drop it first). */
 export const KEEPS_STEP = new Set([...KEEPS_RUN, 'toggle', 'play', 'step', 'steps']);
@@ -33,6 +35,22 @@ function halt(w) {
   st.playing = false;
   w.frames.animator.pause();
   st.paced = '';
+}
+
+/**
+ * "Show an episode": walk the next path from the start under the policy of the step shown on
+ * the grid (the core's, with a generator of its own seeded episode_seed(run seed, k), k the
+ * paths shown so far: the run is not touched) and log its seed. The message of why not, or null.
+ */
+function showEpisode(w) {
+  const k = w.episodesShown;
+  const ep = w.model.episode(k);
+  if (typeof ep === 'string') return ep;
+  w.episodesShown = k + 1;
+  const step = w.model.stepCount;
+  w.grid.showEpisode(ep, step);
+  w.log.add({ step, kind: 'episode', message: episodeLog(ep, k) });
+  return null;
 }
 
 /**
@@ -155,6 +173,9 @@ export function apply(w, action) {
       break;
     case 'dismissReplay':
       if (w.replays.current?.status === 'stopped') w.replays.end();
+      break;
+    case 'showEpisode':
+      err = showEpisode(w);
       break;
     case 'select':
       // The run's handle owns the selected cell (the inspector reads it from the snapshot).

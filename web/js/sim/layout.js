@@ -3,6 +3,7 @@
 // world changes (the board does that itself); every frame only updates attributes and text.
 
 import { h } from '../dom.js';
+import { createEmbedPanel } from '../embed-code.js';
 import { SHORTCUTS } from '../keys.js';
 import { createBoard } from '../views/board.js';
 import { createControls } from '../views/controls.js';
@@ -14,6 +15,7 @@ import { createProgress } from '../views/progress.js';
 import { createReadouts } from '../views/readouts.js';
 import { createSpreadPanel } from '../views/spread.js';
 import { createTimeline } from '../views/timeline.js';
+import { embedCode } from './saving.js';
 
 /** The key list ("?"): every shortcut, shown while the page state's `keysOpen`. */
 function createKeyList() {
@@ -84,7 +86,8 @@ export function buildViews(w, options, send) {
     copyLink: Boolean(options.copyLink),
     knobs: options.knobs ?? [],
   });
-  const grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }) });
+  // "Show an episode" (views/episode.js) on the full widget's grid.
+  const grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }), onEpisode: minimal ? null : () => send({ type: 'showEpisode' }) });
   const curve = createCurve({
     onLogSteps: (on) => send({ type: 'logSteps', value: on }),
     markLabel: (m) => w.markLabel(m),
@@ -113,9 +116,13 @@ export function buildViews(w, options, send) {
           onSave: (blob) => w.save(blob, 'json', 'pglab-world.json'),
         })
       : null;
+  // "Copy embed code" beside Copy link, its panel under the toolbar.
+  const embed = options.copyLink ? createEmbedPanel({ code: () => embedCode(w) }) : null;
+  if (embed) controls.bar.querySelector('.pg-copy')?.after(embed.button);
   return {
     minimal,
     controls,
+    embed,
     grid,
     curve,
     timeline,
@@ -145,6 +152,7 @@ export function arrange(v) {
     v.progress.el,
     v.notice.el,
     v.controls.bar,
+    v.embed?.panel ?? null,
     // A minimal widget's few settings sit under its toolbar, in reach of Play.
     minimal ? v.controls.settings : null,
     v.keys.el,
@@ -152,7 +160,7 @@ export function arrange(v) {
     h(
       'div',
       { class: 'pg-main' },
-      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.legend),
+      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.episode?.el ?? null, v.grid.legend),
       h(
         'div',
         { class: 'pg-side' },

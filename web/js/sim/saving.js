@@ -4,6 +4,7 @@
 // replay). Each function takes the widget.
 
 import { h } from '../dom.js';
+import { embedCode as codeFor } from '../embed-code.js';
 import { imageOf } from '../export-image.js';
 import { count } from '../format.js';
 
@@ -123,6 +124,17 @@ export async function openRun(w, file) {
   else w.clearStatus();
   w.render();
   w.notify();
+}
+
+/**
+ * "Copy embed code": the element and the iframe that rebuild the run as it is, from this
+ * page's site (`{element, iframe}`), or `{error}` when its link is too long to embed.
+ */
+export function embedCode(w) {
+  const state = linkState(w);
+  if (!state.ok) return { error: 'This run is too long for a link, so it cannot be embedded; Download run saves it as a file.' };
+  const site = new URL('./', new URL(w.linkBase ?? location.href, location.href)).href;
+  return codeFor({ site, query: state.query });
 }
 
 /** Put the permalink on the clipboard (or, failing that, show where to find it). */

@@ -9,8 +9,13 @@
 // The board swaps the two in place (the same spot in the stage, the same legend slot) when
 // a new run's world crosses the line, and says which one the snapshot must feed: the SVG
 // grid reads `view.cells`, the canvas grid `view.layout` and `view.fields`.
+//
+// "Show an episode" (episode.js) is the board's too: the walk is drawn by whichever grid
+// shows the run, and goes when a new run (a new handle) starts or the grid is swapped.
+// With `onEpisode`, `episode.el` is its button and caption for the stage.
 
 import { createCanvasGrid } from './canvas-grid.js';
+import { createEpisodeControl, createEpisodeWalk } from './episode.js';
 import { createGrid } from './grid.js';
 
 /** Worlds with more cells than this are drawn on the canvas. */
@@ -21,13 +26,21 @@ export function drawsOnCanvas(layout) {
   return layout.rows * layout.cols > CANVAS_ABOVE;
 }
 
-export function createBoard({ onSelect }) {
+export function createBoard({ onSelect, onEpisode = null }) {
   const svg = createGrid({ onSelect });
   let canvas = null;
   let current = svg;
+  const walk = createEpisodeWalk((state) => current.drawEpisode(state));
+  const episode = onEpisode ? createEpisodeControl({ onShow: onEpisode, onHide: () => hideEpisode() }) : null;
+
+  function hideEpisode() {
+    walk.clear();
+    episode?.hide();
+  }
 
   function use(next) {
     if (next === current) return;
+    hideEpisode();
     current.el.replaceWith(next.el);
     current.legend.replaceWith(next.legend);
     current = next;
@@ -43,6 +56,7 @@ export function createBoard({ onSelect }) {
       return { cells: !big, fields: big };
     },
     update(view) {
+      if (view.eventsRestart) hideEpisode();
       if (drawsOnCanvas(view.layout)) {
         canvas ??= createCanvasGrid({ onSelect });
         use(canvas);
@@ -59,7 +73,16 @@ export function createBoard({ onSelect }) {
     get canvasGrid() {
       return canvas;
     },
+    /** The button and caption of "Show an episode" (null without `onEpisode`). */
+    episode: episode ? { el: episode.el, button: episode.button } : null,
+    /** Walk episode `ep` (the core's, from the policy at step `step`) on the grid shown. */
+    showEpisode(ep, step) {
+      walk.start(ep);
+      episode?.show(ep, step);
+    },
+    hideEpisode,
     destroy() {
+      walk.clear();
       canvas?.destroy();
     },
   };

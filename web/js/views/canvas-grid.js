@@ -43,7 +43,7 @@ const DRAG_PX = 4;
 /** The tallest the grid gets, as a share of its width (a 100 x 5 world stays on screen). */
 const MAX_TALL = 1.4;
 /** The colours read from CSS variables. */
-const COLOURS = ['cell', 'line', 'line-strong', 'visit', 'arrow', 'clay', 'clay-strong', 'goal', 'goal-bg', 'trap', 'trap-bg', 'end', 'end-bg', 'swap', 'ink', 'muted', 'focus'];
+const COLOURS = ['cell', 'line', 'line-strong', 'visit', 'arrow', 'clay', 'clay-strong', 'goal', 'goal-bg', 'trap', 'trap-bg', 'end', 'end-bg', 'swap', 'ink', 'muted', 'focus', 'curve'];
 /** Cell kinds in the kind map. */
 const OPEN = 0;
 const SWAPPED = 1;
@@ -143,6 +143,7 @@ export function createCanvasGrid({ onSelect }) {
   let oy = 0;
   let frame = 0;
   let summaryKey = '';
+  let episode = null; // the walk of "Show an episode" drawn on top, or null
   const probsAt = [0, 0, 0, 0];
 
   const cell = () => fitCell * zoom;
@@ -461,7 +462,45 @@ export function createCanvasGrid({ onSelect }) {
     drawMarks(c, c0, c1, r0, r1);
     if (c >= ARROW_MIN_PX && fields) drawArrows(c, c0, c1, r0, r1);
     drawSelection(c);
+    if (episode) drawEpisode(c);
     g.restore();
+  }
+
+  /** "Show an episode" (episode.js): the trail to the dot, a ring at the start, the dot. */
+  function drawEpisode(c) {
+    const { points, shown, head, done } = episode;
+    const w = Math.max(1.5, Math.min(5, c * 0.05));
+    g.strokeStyle = css(theme.curve);
+    g.globalAlpha = 0.75;
+    g.lineWidth = w;
+    g.lineCap = 'round';
+    g.lineJoin = 'round';
+    g.beginPath();
+    g.moveTo(points[0].x * c, points[0].y * c);
+    for (let i = 1; i < shown; i++) g.lineTo(points[i].x * c, points[i].y * c);
+    if (!done && head) g.lineTo(head.x * c, head.y * c);
+    g.stroke();
+    g.globalAlpha = 1;
+    const r = Math.max(3, Math.min(11, c * 0.12));
+    g.beginPath();
+    g.arc(points[0].x * c, points[0].y * c, r * 1.3, 0, 2 * Math.PI);
+    g.lineWidth = Math.max(1.5, w * 0.6);
+    g.stroke();
+    const at = head ?? points[0];
+    g.beginPath();
+    g.arc(at.x * c, at.y * c, r, 0, 2 * Math.PI);
+    g.fillStyle = css(done ? theme.curve : theme['clay-strong']);
+    g.fill();
+    g.strokeStyle = css(theme.cell);
+    g.lineWidth = Math.max(1, r * 0.3);
+    g.stroke();
+  }
+
+  /** Draw a walk's state (episode.js), or none (null), on the next frame. */
+  function drawEpisodeState(state) {
+    episode = state;
+    el.dataset.episode = state ? (state.done ? 'done' : 'walking') : 'none';
+    schedule();
   }
 
   function drawAxes(c, c0, c1, r0, r1) {
@@ -726,5 +765,5 @@ export function createCanvasGrid({ onSelect }) {
     return { x: box.left + MARGIN_LEFT + ox + (col + 0.5) * cell(), y: box.top + MARGIN_TOP + oy + (row + 0.5) * cell(), cell: cell(), zoom };
   }
 
-  return { el, legend, canvas, update, destroy, cellCentre, zoomBy, setZoom };
+  return { el, legend, canvas, update, destroy, cellCentre, zoomBy, setZoom, drawEpisode: drawEpisodeState };
 }

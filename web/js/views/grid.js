@@ -14,6 +14,7 @@ import { fixed, terminalText } from '../format.js';
 import { cellAfterKey } from './cell-keys.js';
 import { favoured } from './favour.js';
 import { legendItems, terminalKind } from './legend.js';
+import { createEpisodeSvg } from './episode.js';
 import { createStepLayer } from './step.js';
 
 const CELL = 100;
@@ -50,6 +51,8 @@ export function createGrid({ onSelect }) {
   const list = h('ul', { class: 'pg-legend', 'aria-label': 'Legend' });
   const shadeMax = h('span', { class: 'pg-ramp-max' });
   const layer = createStepLayer();
+  // "Show an episode" on top of everything (board.js walks it; a rebuild keeps it on top).
+  const episode = createEpisodeSvg(CELL);
   const toggle = h('input', { type: 'checkbox', class: 'pg-step-toggle' });
   // The toggle is the page's own state (what to draw), so it lives here, not in the core.
   toggle.addEventListener('change', () => {
@@ -175,6 +178,7 @@ export function createGrid({ onSelect }) {
       return { g, shade, arrows, sel, kind: c.kind, row: c.row, col: c.col, lastP: [-1, -1, -1, -1], lastFav: '', lastShade: '' };
     });
     layer.build(view, svg, cells);
+    svg.append(episode.el);
     buildLegend(view);
   }
 
@@ -274,7 +278,7 @@ export function createGrid({ onSelect }) {
     lastView = view;
   }
 
-  return { el: svg, legend, update };
+  return { el: svg, legend, update, drawEpisode: episode.draw };
 }
 
 function cellLabel(c, view) {

@@ -8,7 +8,7 @@ import { count } from '../format.js';
 
 const KEEP = 200;
 
-const ICON = { loaded: '\u25b8', optimal: '\u2605', changed: '\u21c4', reset: '\u21ba', 'new-sample': '\u2684', error: '!', dropped: '\u2715', branched: '\u2442', undone: '\u21b6' };
+const ICON = { loaded: '\u25b8', optimal: '\u2605', changed: '\u21c4', reset: '\u21ba', 'new-sample': '\u2684', error: '!', dropped: '\u2715', branched: '\u2442', undone: '\u21b6', episode: '\u21dd' };
 
 export function createLog() {
   const list = h('ol', { class: 'pg-log', 'aria-label': 'Event log', reversed: true });
