@@ -160,7 +160,7 @@ test('the typed arrays are the core\u2019s: pi bit for bit the native run\u2019s
   const page = await open(`/?world=field&steps=${steps}`);
   const world = cliWorld('--world', 'field');
   // Line k of the trace is the state before step k: after 2 steps, line 2's policy.
-  const native = cli('--world', 'field', '--steps', String(steps + 1), '--trace');
+  const native = cli('--preset', 'true-gradient', '--world', 'field', '--steps', String(steps + 1), '--trace');
   const got = await page.evaluate(() => {
     const w = window.pglab.widget;
     const f = w.model.sim.fields();

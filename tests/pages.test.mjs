@@ -322,7 +322,8 @@ describe('permalinks', () => {
     assert.equal(await page3.locator('.pg-grid .pg-cell').count(), 4);
     assert.equal(await readout(page3, 'Return'), fix(ref3[30].return, 4));
     assert.equal(await page3.getByLabel('Preset', { exact: true }).inputValue(), '', 'a run of its own');
-    assert.match(await page3.locator('.pg-story').textContent(), /A run of its own/);
+    // The corridor's recommended run (world=corridor alone would be the defaults): its story.
+    assert.match(await page3.locator('.pg-story').textContent(), /best mix of right and left/);
   });
 
   test('bad or unknown parameters fall back to defaults with a visible notice', async () => {

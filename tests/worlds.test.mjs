@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
 import { openPage } from './helpers/browser.mjs';
-import { bitDiff, cliLink, cliWorld } from './helpers/reference.mjs';
+import { bitDiff, cli, cliLink, cliWorld } from './helpers/reference.mjs';
 import { browserSuite } from './helpers/suite.mjs';
 
 const WORLD = {
@@ -83,6 +83,58 @@ test('a custom world in a link replays bit for bit, page and native alike, and i
     const w = cliWorld('--world', file);
     const optimal = await page.evaluate(() => window.pglab.widget.model.sim.snapshot().optimal);
     assert.ok(Object.is(optimal, w.optimal_return), `J* ${optimal} vs ${w.optimal_return}`);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('choosing the cliff in the World menu starts its recommended run, the native one, under a story it keeps', async () => {
+  // The native binary's recommended run: `pglab run --world cliff` with no other flag.
+  const native = cli('--world', 'cliff', '--steps', '31');
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 } }, { handle: true });
+  const view = () => page.evaluate(() => {
+    const v = window.pglab.widget.lastView;
+    return { clock: v.clock, world: v.world, preset: v.preset, features: v.features, critic: v.settings.critic, alpha: v.settings.alpha, ret: v.ret, story: document.querySelector('.pg-story').textContent };
+  });
+  const stepTo = async (k) => {
+    await page.evaluate((k) => window.pglab.widget.dispatch({ type: 'steps', value: k - window.pglab.widget.lastView.clock }), k);
+    await page.waitForFunction((k) => window.pglab.widget.lastView.clock === k, k, { timeout: 20000 });
+  };
+  try {
+    await page.goto(`${suite.server.origin}/`);
+    await page.waitForFunction(() => window.pglab?.widget?.lastView, null, { timeout: 20000 });
+    const before = await view();
+    assert.deepEqual([before.preset, before.critic, before.alpha], ['true-gradient', 'true', 20]);
+    // The menu says what each world is for.
+    assert.match(await page.locator('select option[value="cliff"]').getAttribute('title'), /plain gradient falls/);
+    await page.getByLabel('World', { exact: true }).selectOption('cliff');
+    await page.waitForFunction(() => window.pglab.widget.lastView.world === 'cliff', null, { timeout: 20000 });
+    const chosen = await view();
+    assert.equal(chosen.clock, 0);
+    assert.equal(chosen.preset, null, 'the world\u2019s recommended run belongs to no preset');
+    assert.deepEqual([chosen.critic, chosen.alpha, chosen.features], [native[0].critic, native[0].step_size, 'tabular']);
+    assert.deepEqual([chosen.critic, chosen.alpha], ['natural', 1], 'the natural gradient at alpha 1, not the true gradient at 20');
+    assert.ok(Object.is(chosen.ret, native[0].return), `J(theta_0) ${chosen.ret} vs ${native[0].return}`);
+    // The story is the cliff's: it never says the return climbs to optimal, and its figure
+    // (round the cliff one row clear of the edge, J = -15) is where the run goes.
+    assert.doesNotMatch(chosen.story, /climbs to optimal/);
+    assert.match(chosen.story, /J = -15/);
+    await stepTo(30);
+    const ran = await view();
+    assert.ok(Object.is(ran.ret, native[30].return), `J at step 30: ${ran.ret} vs native ${native[30].return}`);
+    assert.ok(Math.abs(ran.ret + 15) < 1e-3, `J ${ran.ret} is the story's -15`);
+    assert.equal(ran.story, chosen.story);
+    // The true gradient on the same world: into the cliff (-101), under a story that says
+    // what the estimator is and that the run departs from the recommendation, not the cliff's.
+    await page.evaluate(() => window.pglab.widget.dispatch({ type: 'set', name: 'critic', value: 'true' }));
+    await page.evaluate(() => window.pglab.widget.dispatch({ type: 'reset' }));
+    await page.waitForFunction(() => window.pglab.widget.lastView.clock === 0 && window.pglab.widget.lastView.settings.critic === 'true', null, { timeout: 20000 });
+    await stepTo(30);
+    const fell = await view();
+    assert.ok(Math.abs(fell.ret + 101) < 0.01, `the true gradient falls in: J ${fell.ret}`);
+    assert.doesNotMatch(fell.story, /optimal|J = -15/);
+    assert.match(fell.story, /departs from the world\u2019s recommended run/);
     assert.deepEqual(problems, []);
   } finally {
     await context.close();

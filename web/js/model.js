@@ -206,6 +206,9 @@ export class Core {
     this.#mod = mod;
     /** [{name, title, story, world, features, settings}], in menu order. */
     this.presets = mod.presets();
+    /** The built-in worlds and their recommended runs: [{name, title, purpose, story, world,
+     * features, settings}], in menu order (choosing one starts its run). */
+    this.worlds = mod.worlds();
     /** The knob table: [{name, key, label, help, live, kind, choices, slider, when, ...}]. */
     this.knobs = mod.knobs();
     /** The estimators with what each is: [{name, describe}]. */
@@ -215,6 +218,11 @@ export class Core {
 
   preset(name) {
     return this.presets.find((p) => p.name === name) ?? null;
+  }
+
+  /** A built-in world's row of `worlds` by name, or null. */
+  world(name) {
+    return this.worlds.find((w) => w.name === name) ?? null;
   }
 
   /** A row of the knob table by name, or null. */

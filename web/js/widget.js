@@ -370,7 +370,7 @@ export class SimulationWidget {
     this.views.status.update(view, page);
     this.views.notice.update(view, page);
     // The story follows the preset, the estimator and the run's world and features.
-    const storyKey = `${view.preset}|${view.settings.critic}|${view.world}|${view.features}`;
+    const storyKey = `${view.preset}|${view.settings.critic}|${view.world}|${view.features}|${view.settings.alpha}|${view.settings.horizon}`;
     if (view.eventsRestart || storyKey !== this.storyKey) {
       this.storyKey = storyKey;
       this.story.textContent = this.storyText(view);

@@ -119,10 +119,18 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
     if let Some(link) = &args.link {
         return Ok((read_link(link)?, extra.unwrap_or(0)));
     }
-    let name = args.preset.as_deref().unwrap_or("true-gradient");
-    let p = preset(name).map_err(|e| usage("--preset", e))?;
-    let mut recipe = Recipe::fresh(Some(p));
-    if let Some(spec) = input::world("--world", args.world.as_deref())? {
+    let world = input::world("--world", args.world.as_deref())?;
+    let builtin = args.world.as_deref().and_then(input::builtin_name);
+    let mut recipe = match (args.preset.as_deref(), builtin) {
+        // A built-in world without a preset: its recommended run (the page's World menu
+        // starts the same), under the flags given.
+        (None, Some(name)) => Recipe::recommended(name).map_err(|e| usage("--world", e))?,
+        (name, _) => {
+            let p = preset(name.unwrap_or("true-gradient")).map_err(|e| usage("--preset", e))?;
+            Recipe::fresh(Some(p))
+        }
+    };
+    if let Some(spec) = world {
         recipe.world = spec;
     }
     if let Some(f) = input::features("--features", args.features.as_deref())? {

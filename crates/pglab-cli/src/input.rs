@@ -130,18 +130,22 @@ pub fn whole(flag: &str, text: &str, min: u64) -> Result<u64, Failure> {
     }
 }
 
+/// The built-in world `--world` names, if it names one rather than a file.
+pub fn builtin_name(given: &Path) -> Option<&'static str> {
+    let text = given.to_str()?;
+    pglab_core::world::BUILTIN_WORLDS
+        .iter()
+        .map(|&(n, _)| n)
+        .find(|&n| n == text)
+}
+
 /// `--world NAME|FILE` (a built-in world's name or a world file), validated as a world (a file named like a built-in world
 /// is reached as ./NAME).
 pub fn world(flag: &str, given: Option<&Path>) -> Result<Option<WorldSpec>, Failure> {
     let Some(path) = given else {
         return Ok(None);
     };
-    let builtin = path.to_str().filter(|t| {
-        pglab_core::world::BUILTIN_WORLDS
-            .iter()
-            .any(|(n, _)| n == t)
-    });
-    let spec = match builtin {
+    let spec = match builtin_name(path) {
         // A built-in name wins over a file of that name in the working directory.
         Some(name) => WorldSpec::builtin(name).map_err(|e| usage(flag, e))?,
         _ => {

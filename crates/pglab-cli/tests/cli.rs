@@ -182,6 +182,57 @@ fn the_gallery_worlds_run_by_name_and_by_their_link_codes() {
 }
 
 #[test]
+fn run_with_a_built_in_world_and_no_preset_starts_its_recommended_run() {
+    // The cliff with no other flag: the recommended run (the natural gradient, tabular),
+    // which covers 90% of the way from J(theta_0) to J* within its 100 default steps.
+    let optimum = f(&lines(&pglab(&["world", "--world", "cliff"]))[0]["optimal_return"]);
+    let rows = lines(&pglab(&["run", "--world", "cliff"]));
+    assert_eq!(rows.len(), 100);
+    let (j0, end) = (f(&rows[0]["return"]), f(&rows[99]["return"]));
+    assert!((j0 + 110.66).abs() < 0.01, "the uniform walk: {j0}");
+    assert!(
+        end - j0 >= 0.9 * (optimum - j0),
+        "J {end} from {j0} towards {optimum}"
+    );
+    assert!(rows.iter().all(|r| r["critic"] == "natural"));
+    // It is the run its link names (what the page's World menu starts), line for line.
+    let link = pglab_core::Recipe::recommended("cliff").unwrap().to_query();
+    assert_eq!(link, "world=cliff&critic=natural&alpha=1&steps=0");
+    assert_eq!(
+        rows,
+        lines(&pglab(&["run", "--link", &link, "--steps", "100"]))
+    );
+    // Flags win over the recommendation; with a preset the preset's settings hold, as they
+    // always did: the true gradient at alpha 20 walks into the cliff (-1 - 100) and stays.
+    let alpha2 = lines(&pglab(&[
+        "run", "--world", "cliff", "--alpha", "2", "--steps", "3",
+    ]));
+    assert!(alpha2
+        .iter()
+        .all(|r| r["step_size"] == 2.0 && r["critic"] == "natural"));
+    let preset = lines(&pglab(&[
+        "run",
+        "--preset",
+        "true-gradient",
+        "--world",
+        "cliff",
+    ]));
+    assert!(preset
+        .iter()
+        .all(|r| r["critic"] == "true" && r["step_size"] == 20.0));
+    assert!(
+        (f(&preset[99]["return"]) + 101.0).abs() < 1e-6,
+        "{}",
+        preset[99]
+    );
+    // A world file, even the cliff's own, keeps the default preset's settings.
+    let scratch = Scratch::new("recommended");
+    let path = scratch.file("cliff.json", &pglab_core::gallery::cliff().to_json());
+    let by_file = lines(&pglab(&["run", "--world", &path, "--steps", "2"]));
+    assert!(by_file.iter().all(|r| r["critic"] == "true"));
+}
+
+#[test]
 fn world_prints_the_file_format_and_the_optimal_return() {
     let scratch = Scratch::new("world");
     // 1 x 5, gamma 0.5, +8 at the far end: four moves right, paid on the fourth: 0.5^3 * 8 = 1.

@@ -94,6 +94,53 @@ impl Recipe {
         }
     }
 
+    /// The recommended run of built-in world `name` ([`crate::world::Recommended`]), no
+    /// steps and no preset: what choosing that world starts (the page's World menu,
+    /// `pglab run --world NAME` without `--preset`). Its link names the world and every
+    /// setting that differs from the defaults, so it replays the same anywhere.
+    pub fn recommended(name: &str) -> Result<Self> {
+        let world = WorldSpec::builtin(name)?;
+        let rec = crate::world::recommended(name).ok_or_else(|| Error::InvalidSetting {
+            name: "world",
+            expected: "a built-in world",
+            got: format!("'{}'", json::clip(name)),
+        })?;
+        Ok(Recipe {
+            preset: None,
+            world,
+            features: rec.features,
+            start: rec.settings,
+            changes: Vec::new(),
+            steps: 0,
+        })
+    }
+
+    /// A new run from theta = 0 that changes this run's world to `world` (a built-in name,
+    /// or a world file's JSON text starting with `{`), as choosing a world means: a built-in
+    /// world brings its recommended run ([`Recipe::recommended`]); a world of its own (the
+    /// editor's, a file's) keeps this run's preset, features and `settings` (the settings
+    /// now, which may differ from the run's start).
+    pub fn with_world(&self, settings: Settings, world: &str) -> Result<Self> {
+        if !world.starts_with('{') {
+            return Recipe::recommended(world);
+        }
+        Ok(Recipe {
+            world: WorldSpec::from_json(world)?,
+            ..self.restarted(settings)
+        })
+    }
+
+    /// A new run from theta = 0 with this run's preset, world and features and `settings`
+    /// at the start: no edits, no steps.
+    pub fn restarted(&self, settings: Settings) -> Self {
+        Recipe {
+            start: settings,
+            changes: Vec::new(),
+            steps: 0,
+            ..self.clone()
+        }
+    }
+
     /// Check the settings, the order of the edits and the bounds of the step count.
     pub fn validate(&self) -> Result<()> {
         self.start.validate()?;

@@ -76,23 +76,27 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings {
-            critic: Critic::True,
-            critic_features: CriticBasis::Axes,
-            baseline: true,
-            alpha: 20.0,
-            schedule: Schedule::Constant,
-            tau: 100.0,
-            episodes: 1,
-            horizon: DEFAULT_HORIZON,
-            seed: 1,
-            discount_score: true,
-            epsilon: DEFAULT_EPSILON,
-        }
+        Settings::DEFAULT
     }
 }
 
 impl Settings {
+    /// The settings when nothing (no preset, no world's recommendation) says otherwise: the
+    /// true gradient at alpha = 20, every other knob at its table default.
+    pub const DEFAULT: Settings = Settings {
+        critic: Critic::True,
+        critic_features: CriticBasis::Axes,
+        baseline: true,
+        alpha: 20.0,
+        schedule: Schedule::Constant,
+        tau: 100.0,
+        episodes: 1,
+        horizon: DEFAULT_HORIZON,
+        seed: 1,
+        discount_score: true,
+        epsilon: DEFAULT_EPSILON,
+    };
+
     /// Check every field against [`KNOBS`].
     pub fn validate(&self) -> Result<()> {
         for knob in LIVE_KNOBS {
@@ -286,6 +290,15 @@ pub fn choice_group(knob: &str, value: &str) -> Option<&'static str> {
     match knob {
         "critic" if LEARNERS.contains(&value) => Some("Value-based learners (no policy gradient)"),
         "critic" => Some("Policy-gradient estimators"),
+        _ => None,
+    }
+}
+
+/// A few words on a choice of `knob` (by its run-description name) that its menu shows
+/// beside the label: what each built-in world is for.
+pub fn choice_note(knob: &str, value: &str) -> Option<&'static str> {
+    match knob {
+        "world" => crate::world::purpose(value),
         _ => None,
     }
 }

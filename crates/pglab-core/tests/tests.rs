@@ -14,6 +14,7 @@ mod tests {
     mod instruments;
     mod learners;
     mod properties;
+    mod recommended;
     mod simulation;
     mod sparse;
     mod spread;

@@ -57,6 +57,13 @@ pub fn presets() -> Result<JsValue, JsError> {
     view::to_js(&view::presets())
 }
 
+/// The built-in worlds and their recommended runs: `[{name, title, purpose, story, world,
+/// features, settings}]`, in menu order (choosing one starts its run: `restartWith`).
+#[wasm_bindgen]
+pub fn worlds() -> Result<JsValue, JsError> {
+    view::to_js(&view::worlds())
+}
+
 /// The knob table, for building controls: `[{name, key, label, help, live, kind, choices,
 /// min, max, openMin, whole, slider, default}]`.
 #[wasm_bindgen]
@@ -235,34 +242,34 @@ impl Simulation {
             .map_or(0.0, |r| r.remaining(self.inner.clock()) as f64)
     }
 
-    /// A new run from theta = 0 with this run's current settings, and `name` (`world` or
-    /// `features`) set to `value`: what changing the world or the features means, since
-    /// both fix the number of parameters.
+    /// A new run from theta = 0 with `name` (`world` or `features`) set to `value`: what
+    /// changing the world or the features means, since both fix the number of parameters.
+    /// New features keep this run's current settings; a built-in world brings its
+    /// recommended run (features, settings, no preset), a world of its own (JSON) keeps them.
     #[wasm_bindgen(js_name = restartWith)]
     pub fn restart_with(&self, name: JsValue, value: JsValue) -> Result<Simulation, JsError> {
         let name = text("the setting", &name, MAX_NAME)?;
         let value = text(&name, &value, MAX_TEXT)?;
-        let mut r = self.inner.recipe();
-        r.start = *self.shown().settings();
-        r.changes.clear();
-        r.steps = 0;
-        match name.as_str() {
-            "world" => {
-                r.world = if value.starts_with('{') {
-                    core::WorldSpec::from_json(&value)
-                } else {
-                    core::WorldSpec::builtin(&value)
-                }
-                .map_err(js_err)?
-            }
-            "features" => r.features = core::FeatureSet::from_name(&value).map_err(js_err)?,
+        let now = *self.shown().settings();
+        let r = match name.as_str() {
+            // A built-in world brings its recommended run; a world of its own keeps the
+            // settings (the core decides: Recipe::with_world).
+            "world" => self
+                .inner
+                .recipe()
+                .with_world(now, &value)
+                .map_err(js_err)?,
+            "features" => core::Recipe {
+                features: core::FeatureSet::from_name(&value).map_err(js_err)?,
+                ..self.inner.recipe().restarted(now)
+            },
             other => {
                 return Err(JsError::new(&format!(
                     "restartWith takes world or features, got \"{}\"",
                     core::json::clip(other)
                 )))
             }
-        }
+        };
         core::Simulation::from_recipe(&r).map(wrap).map_err(js_err)
     }
 

@@ -156,6 +156,24 @@ pub fn presets() -> J {
     })
 }
 
+/// The built-in worlds with their recommended runs, shaped like the presets so the page
+/// reads both alike: `[{name, title, purpose, story, world, features, settings}]`, `title`
+/// the World menu's label and `world` the name again.
+pub fn worlds() -> J {
+    list(&core::world::BUILTIN_WORLDS, |&(name, label)| {
+        let rec = core::world::recommended(name);
+        obj(vec![
+            ("name", text(name)),
+            ("title", text(label)),
+            ("purpose", core::world::purpose(name).map_or(J::Null, text)),
+            ("story", rec.map_or(J::Null, |r| text(r.story))),
+            ("world", text(name)),
+            ("features", rec.map_or(J::Null, |r| text(r.features.name()))),
+            ("settings", rec.map_or(J::Null, |r| settings(&r.settings))),
+        ])
+    })
+}
+
 /// The knob table: `[{name, key, label, help, live, kind, choices, min, max, openMin, whole,
 /// slider, when, default, expected}]`; `slider` is `[min, max, step]`, step 0 meaning
 /// logarithmic; `when` is `{knob, values}` (it matters only when that knob has one of those
@@ -167,10 +185,12 @@ pub fn knobs() -> J {
                 "choice",
                 list(c, |&(v, l)| {
                     let group = core::settings::choice_group(k.name, v);
+                    let note = core::settings::choice_note(k.name, v);
                     obj(vec![
                         ("value", text(v)),
                         ("label", text(l)),
                         ("group", group.map_or(J::Null, text)),
+                        ("note", note.map_or(J::Null, text)),
                     ])
                 }),
                 None,

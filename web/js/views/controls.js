@@ -57,7 +57,8 @@ export function departs(p, view) {
 /** A menu's options, in `<optgroup>`s where the core groups its choices (the critic's
  * estimators apart from the value-based learners). */
 function choiceOptions(choices) {
-  const option = (c) => h('option', { value: c.value }, c.label);
+  // A choice's note (what each built-in world is for) is its tooltip.
+  const option = (c) => h('option', { value: c.value, title: c.note ?? null }, c.label);
   if (!choices.some((c) => c.group)) return choices.map(option);
   const groups = [];
   for (const c of choices) {
