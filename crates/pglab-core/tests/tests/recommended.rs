@@ -4,7 +4,8 @@
 
 use pglab_core::world::{recommended, BUILTIN_WORLDS};
 use pglab_core::{
-    optimal_return, Critic, FeatureSet, Recipe, Settings, Simulation, World, WorldSpec,
+    optimal_return, AscentOptions, Critic, FeatureSet, PolicyClass, Recipe, Settings, Simulation,
+    World, WorldSpec,
 };
 
 /// The window the issue gives: 90% of the way within this many steps.
@@ -48,6 +49,14 @@ fn run(name: &str, steps: u64) -> Progress {
     let recipe = Recipe::recommended(name).unwrap();
     let mut sim = Simulation::from_recipe(&recipe).unwrap();
     let (j0, best) = (sim.ret(), class_best(name, recipe.features));
+    // The core's class best (the return curve's line) is the same figure.
+    let class = PolicyClass::of_run(recipe.start.critic, recipe.features, recipe.start.epsilon);
+    let core = pglab_core::class_best(sim.world(), class, AscentOptions::default()).unwrap();
+    assert!(
+        (core.value - best).abs() < 1e-9 * best.abs().max(1.0),
+        "{name}: the core's class best {} vs {best}",
+        core.value
+    );
     assert!(
         best > j0,
         "{name}: the class best {best} is above J(theta_0) {j0}"
