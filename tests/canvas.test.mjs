@@ -65,8 +65,9 @@ test('the 100 x 100 field is drawn on the canvas, the classic world and the 20 x
   const toggle = page.getByRole('checkbox', { name: 'Show the step' });
   assert.equal(await toggle.isDisabled(), true);
   assert.match(await toggle.getAttribute('title'), /cannot be read/);
-  // The permalink names the built-in world.
-  assert.equal(await page.evaluate(() => window.pglab.widget.model.link()), 'preset=true-gradient&world=field&steps=0');
+  // The permalink names the built-in world and its recommended run (the natural gradient,
+  // alpha 30, cut 1000: `pglab run --world field`), every setting that is not a default.
+  assert.equal(await page.evaluate(() => window.pglab.widget.model.link()), 'world=field&critic=natural&alpha=30&h=1000&steps=0');
   await control(page, 'World').selectOption({ label: 'Classic 5 x 5' });
   await waitFor(async () => (await page.locator('.pg-grid .pg-cell').count()) === 25, 'the classic world on SVG again');
   assert.equal(await page.locator('.pg-canvas-grid').count(), 0);

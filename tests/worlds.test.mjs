@@ -91,7 +91,7 @@ test('a custom world in a link replays bit for bit, page and native alike, and i
 
 test('choosing the cliff in the World menu starts its recommended run, the native one, under a story it keeps', async () => {
   // The native binary's recommended run: `pglab run --world cliff` with no other flag.
-  const native = cli('--world', 'cliff', '--steps', '31');
+  const native = cli('--world', 'cliff', '--steps', '81');
   const { context, page, problems } = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 } }, { handle: true });
   const view = () => page.evaluate(() => {
     const v = window.pglab.widget.lastView;
@@ -120,17 +120,19 @@ test('choosing the cliff in the World menu starts its recommended run, the nativ
     // (round the cliff one row clear of the edge, J = -15) is where the run goes.
     assert.doesNotMatch(chosen.story, /climbs to optimal/);
     assert.match(chosen.story, /J = -15/);
-    await stepTo(30);
+    // (Past -17 at step 8, one row clear of the edge from step 62.)
+    await stepTo(80);
     const ran = await view();
-    assert.ok(Object.is(ran.ret, native[30].return), `J at step 30: ${ran.ret} vs native ${native[30].return}`);
+    assert.ok(Object.is(ran.ret, native[80].return), `J at step 80: ${ran.ret} vs native ${native[80].return}`);
     assert.ok(Math.abs(ran.ret + 15) < 1e-3, `J ${ran.ret} is the story's -15`);
     assert.equal(ran.story, chosen.story);
     // The true gradient on the same world: into the cliff (-101), under a story that says
     // what the estimator is and that the run departs from the recommendation, not the cliff's.
     await page.evaluate(() => window.pglab.widget.dispatch({ type: 'set', name: 'critic', value: 'true' }));
     await page.evaluate(() => window.pglab.widget.dispatch({ type: 'reset' }));
-    await page.waitForFunction(() => window.pglab.widget.lastView.clock === 0 && window.pglab.widget.lastView.settings.critic === 'true', null, { timeout: 20000 });
-    await stepTo(30);
+    // A reset keeps the clock (the timeline goes on) and starts theta and the step count over.
+    await page.waitForFunction(() => window.pglab.widget.lastView.step === 0 && window.pglab.widget.lastView.settings.critic === 'true', null, { timeout: 20000 });
+    await stepTo(110);
     const fell = await view();
     assert.ok(Math.abs(fell.ret + 101) < 0.01, `the true gradient falls in: J ${fell.ret}`);
     assert.doesNotMatch(fell.story, /optimal|J = -15/);
