@@ -477,7 +477,12 @@ test('the figures the article cites are what the core computes', () => {
   near(uw[80].return, 0.24, 0.005, 'unweighted J(theta_80)');
   near(uw[80].alignment, -0.86, 0.005, 'unweighted alignment of step 80');
   assert.ok(uw.slice(81).every((r) => Math.abs(r.return) < 1e-4));
-  near(uw.at(-1).critic_error, 3, 0.1, 'unweighted critic error at step 2,000');
+  cites('passes 100% at step 42 (its fit is then worse than guessing zero), peaks at 156% at step 80 and is still 106% at step 2,000');
+  assert.equal(uw.findIndex((r) => r.critic_error > 1), 42, 'unweighted critic error first past 100%');
+  const uwPeak = uw.reduce((m, r) => (r.critic_error > m.critic_error ? r : m));
+  assert.equal(uwPeak.step, 80);
+  near(uwPeak.critic_error, 1.56, 0.005, 'unweighted critic error at its peak');
+  near(uw.at(-1).critic_error, 1.06, 0.005, 'unweighted critic error at step 2,000');
 
   // The natural gradient: alignment 0.76 at the start, 0.09 to 0.53 over steps 10 to 50;
   // 0.99, 0.999, 0.9999 of J* at steps 63, 106, 152.

@@ -192,6 +192,33 @@ describe('the simulation page', () => {
     assert.ok(Math.max(...A.map((x, a) => Math.abs(x - f[a]))) > 1e-6, `f_w ${f} equals A ${A}`);
   });
 
+  test('actor-critic after 140 steps: a bounded critic error, and every readout inside its card', async () => {
+    // The native run: the critic error of step 139 relative to the larger of |f_w| and |A| is
+    // 100% (the policy has settled; A is near 0 where it acts, f_w is not), where relative to
+    // |A| alone it was 8e90.
+    const ref = cli('--preset', 'actor-critic', '--steps', '140');
+    assert.ok(ref.every((r) => r.critic_error >= 0 && r.critic_error <= 2), 'bounded by 200%');
+    const page = await open('/?preset=actor-critic&steps=140');
+    assert.equal(num(await readout(page, 'Step count')), 140);
+    assert.equal(await readout(page, 'Critic error'), pct(ref[139].critic_error));
+    const outside = await page.evaluate(() =>
+      [...document.querySelectorAll('.pg-readouts .pg-card')].flatMap((card) => {
+        const box = card.getBoundingClientRect();
+        return [...card.querySelectorAll('output, .pg-sub, .pg-note, .pg-k')]
+          .filter((el) => {
+            const r = el.getBoundingClientRect();
+            const range = document.createRange();
+            range.selectNodeContents(el);
+            const t = range.getBoundingClientRect();
+            const inside = (b) => b.width === 0 || (b.left >= box.left - 0.5 && b.right <= box.right + 0.5 && b.top >= box.top - 0.5 && b.bottom <= box.bottom + 0.5);
+            return !inside(r) || !inside(t) || el.scrollWidth > el.clientWidth + 1;
+          })
+          .map((el) => `${el.getAttribute('aria-label') ?? el.className}: ${el.textContent}`);
+      }),
+    );
+    assert.deepEqual(outside, []);
+  });
+
   test('the inspector shows f_w for a critic and hides it for the true gradient', async () => {
     const page = await open();
     await choosePreset(page, 'compatible-critic');
@@ -234,8 +261,22 @@ describe('the simulation page', () => {
     assert.match(legend, /moves reversed/);
     assert.match(legend, /every move pays \u22121/);
     assert.doesNotMatch(legend, /trap/);
-    // J* = -3 (three steps right, were the cells told apart): no "% of optimal", J* plainly.
-    assert.equal(await page.locator('.pg-readouts .pg-sub').first().textContent(), 'optimal J* = \u22123.000');
+    // J* = -3 (three steps right, were the cells told apart), but one distribution for every
+    // cell can reach only the best right share 2 - sqrt 2: J = -(6 + 4 sqrt 2) = -11.657
+    // (CORRIDOR.J, the closed form by hand). The return card names that line, not J*, and
+    // the curve draws both, the class best labelled with how it was found.
+    const classBest = CORRIDOR.J(CORRIDOR.pStar);
+    assert.ok(Math.abs(classBest - -11.66) < 0.01);
+    assert.equal(await page.locator('.pg-readouts .pg-sub').first().textContent(), `best for these features ${fix(classBest, 3)}`);
+    const bestLabel = page.locator('.pg-best-label');
+    assert.equal(await bestLabel.getAttribute('visibility'), 'visible');
+    assert.ok(Math.abs(Number(await bestLabel.getAttribute('data-value')) - -11.66) < 0.01, 'the class-best line at -11.66');
+    assert.ok(Math.abs(Number(await bestLabel.getAttribute('data-value')) - classBest) < 1e-9);
+    assert.match(await bestLabel.textContent(), /^best for these features = \u221211\.657 \(closed form\)/);
+    assert.equal(await page.locator('.pg-opt-label').textContent(), 'optimal J* = \u22123.000');
+    // The line lies where the axis puts -11.657, below J*'s.
+    const [yb, yo] = [await page.locator('.pg-best-line').getAttribute('y1'), await page.locator('.pg-opt-line').first().getAttribute('y1')].map(Number);
+    assert.ok(yb > yo, `class best at y ${yb}, J* at y ${yo}`);
     // The uniform policy: half the moves stay put, so V2 = -2 + V1/2, V0 = V1 - 4 and
     // V1 = -1 + V1/2 + V0/4 + V2/4 give V1 = -20 and J = V0 = -24.
     assert.equal(await readout(page, 'Return'), fix(-24, 4));
@@ -326,7 +367,7 @@ describe('the simulation page', () => {
     await page.mouse.move(plot.x + plot.width * 0.3, plot.y + plot.height / 2);
     assert.match(await page.locator('.pg-tip').textContent(), /^step \d+ {2}\u00b7 {2}J = \u2212?\d\.\d{4} {2}\u00b7 {2}alignment \u2212?\d\.\d{2}$/);
     assert.equal(await page.locator('.pg-opt-label').textContent(), 'optimal J* = 0.478');
-    assert.match(await page.locator('.pg-readouts .pg-sub').first().textContent(), /^\d+\.\d% of optimal$/);
+    assert.match(await page.locator('.pg-readouts .pg-sub').first().textContent(), /^\d+\.\d% of optimal J\*$/);
     // The compatible critic moves identically (Theorem 2).
     await choosePreset(page, 'compatible-critic');
     await steps(page, 25);

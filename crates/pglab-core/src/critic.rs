@@ -421,18 +421,31 @@ fn centre(world: &World, policy: &Policy, f: &mut [f64]) {
     }
 }
 
-/// sqrt(sum d pi (f - A)^2 / sum d pi A^2), `None` when the denominator is 0.
+/// The critic's error: |f_w - A| / max(|A|, |f_w|), norms in the on-policy weighting
+/// |x|^2 = sum_s d(s) sum_a pi(a|s) x(s, a)^2; `None` when both norms are 0.
+///
+/// Relative to the larger of the two, so it is bounded: 0 is exact, 1 (100%) is as far as
+/// guessing f = 0 (or as A = 0 from a critic that is not 0), and it never passes 2 (f = -A),
+/// by the triangle inequality |f - A| <= |f| + |A|. For every compatible critic fitted to the
+/// exact Q in this weighting f_w is the orthogonal projection of A (psi is centred, so V drops
+/// out: Theorem 2's fit), |f_w| <= |A|, and this is the usual relative error |f_w - A| / |A|.
+/// It differs where f_w is not that projection: the unweighted fit, and the critics fitted to
+/// sampled returns, whose f_w on a move almost never taken is of the order of V / pi(a|s) while
+/// A there tends to 0 as the policy settles (|f_w - A| / |A| then grows without bound).
 pub fn relative_error(world: &World, policy: &Policy, eval: &Evaluation, f: &[f64]) -> Option<f64> {
-    let (mut num, mut den) = (0.0, 0.0);
+    let (mut num, mut aa, mut ff) = (0.0, 0.0, 0.0);
     for &s in world.live_states() {
         for a in 0..N_ACTIONS {
             let k = s * N_ACTIONS + a;
             let c = eval.d[s] * policy.prob(s, a);
             num += c * (f[k] - eval.adv[k]) * (f[k] - eval.adv[k]);
-            den += c * eval.adv[k] * eval.adv[k];
+            aa += c * eval.adv[k] * eval.adv[k];
+            ff += c * f[k] * f[k];
         }
     }
-    let e = (num / den).sqrt();
+    let den = aa.max(ff);
+    // The ratio of the square roots, clamped to the triangle inequality's 2 against rounding.
+    let e = (num.sqrt() / den.sqrt()).min(2.0);
     (den > 0.0 && e.is_finite()).then_some(e)
 }
 

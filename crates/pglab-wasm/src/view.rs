@@ -386,11 +386,62 @@ fn terminals(world: &core::World) -> J {
     })
 }
 
+/// Most cells of a world whose class best the page finds by ascent on its thread (a few
+/// tens of ms on the built-in grids of up to 400 cells); above, the curve draws J* alone.
+const ASCENT_MAX_CELLS: usize = 400;
+
+thread_local! {
+    /// Class bests found so far, per world and policy class (a world's class best never
+    /// changes, and the ascent is the dear part of a view).
+    static CLASS_BESTS: std::cell::RefCell<Vec<(String, Option<core::ClassBest>)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The curve's second reference line: `{value, method, key, reachesOptimal, bound}` of the
+/// run's policy class ([`core::class_best`]), or null when it is not found here (an ascent on
+/// a world above [`ASCENT_MAX_CELLS`] cells, or a class whose search failed).
+fn class_best(sim: &core::Simulation) -> J {
+    let s = sim.settings();
+    let class = core::PolicyClass::of_run(s.critic, sim.features().set(), s.epsilon);
+    let world = sim.world();
+    let key = format!("{}|{class:?}", core::json::write(&world.spec().to_value()));
+    let found = CLASS_BESTS.with(|cache| {
+        if let Some((_, b)) = cache.borrow().iter().find(|(k, _)| *k == key) {
+            return b.clone();
+        }
+        let dear =
+            core::class_best::needs_ascent(world, class) && world.n_states() > ASCENT_MAX_CELLS;
+        let b = if dear {
+            None
+        } else {
+            core::class_best(world, class, core::AscentOptions::default()).ok()
+        };
+        let mut cache = cache.borrow_mut();
+        if cache.len() >= 64 {
+            cache.remove(0);
+        }
+        cache.push((key, b.clone()));
+        b
+    });
+    found.map_or(J::Null, |b| {
+        J::Object(vec![
+            ("value".into(), num(b.value)),
+            ("method".into(), text(&b.method())),
+            ("key".into(), text(b.method_key())),
+            ("reachesOptimal".into(), J::Bool(b.reaches_optimal)),
+            (
+                "bound".into(),
+                J::Bool(b.found == core::Found::EpsilonSoftBound),
+            ),
+        ])
+    })
+}
+
 /// Everything the page draws: rows, cols, start, gamma, stepReward, world, terminals,
 /// cells (each a [`cell_view`], or empty when `with_cells` is false), cell (the selected
 /// one's, or null), dMax (the largest d over the live cells), features,
 /// parameters, selected, selectedFw, criticFeatures, scales, lastStep, step, clock, ret,
-/// optimal, reachedOptimal, alignment, criticError, stepSize, gradNorm, lastCritic,
+/// optimal, reachedOptimal, classBest ([`class_best`]), alignment, criticError, stepSize, gradNorm, lastCritic,
 /// settings, preset, history, events (`{step, kind, message, setting, merges}`),
 /// eventsTotal, and the instruments' downhill, recorded and marks.
 ///
@@ -499,6 +550,7 @@ pub(crate) fn snapshot(
         ("ret", num(sim.ret())),
         ("optimal", num(sim.optimal_return())),
         ("reachedOptimal", J::Bool(sim.reached_optimal())),
+        ("classBest", class_best(sim)),
         ("alignment", opt(last.and_then(|r| r.alignment))),
         ("criticError", opt(last.and_then(|r| r.critic_error))),
         (

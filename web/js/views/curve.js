@@ -142,6 +142,26 @@ export function stepAxis(lastStep, log, left, width) {
   return { x, ticks: ticks(0, max, Math.max(2, Math.round(width / 90))), max };
 }
 
+/** How each kind of class best was found, in a few words (the core's `method` is the hover). */
+const BEST_HOW = {
+  'closed-form': 'closed form',
+  ascent: 'by ascent from 8 starts',
+  'dynamic-programming': 'best \u03b5-greedy, by dynamic programming',
+  'greedy-moves': 'best \u03b5-greedy, 4 greedy moves tried',
+  'upper-bound': '\u03b5-greedy, at most',
+};
+
+/**
+ * The class-best line of a view, or null when the class reaches J* (J*'s line is then the
+ * only one) or the core did not find it: `{value, label, method}`.
+ */
+export function classBestLine(view) {
+  const b = view.classBest;
+  if (!b || b.reachesOptimal || !Number.isFinite(b.value)) return null;
+  const how = BEST_HOW[b.key] ?? b.key;
+  return { value: b.value, label: `best for these features = ${fixed(b.value, 3)} (${how})`, method: b.method };
+}
+
 /**
  * `onLogSteps(on)`: the log-axis box was toggled. `markLabel(mark)`: the words for a change
  * mark of the snapshot (`{clock, kind, knob, value}`), in the knob table's labels.
@@ -162,6 +182,12 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   const markLines = s('g', { class: 'pg-mark-lines' });
   const optLine = s('line', { class: 'pg-opt-line' });
   const optLabel = s('text', { class: 'pg-opt-label', 'text-anchor': 'end' });
+  // The best return of the run's policy class, when it cannot reach J* (the core's class best).
+  const bestLine = s('line', { class: 'pg-opt-line pg-best-line', visibility: 'hidden' });
+  const bestTitle = s('title');
+  const bestText = document.createTextNode('');
+  const bestLabel = s('text', { class: 'pg-best-label', 'text-anchor': 'end', visibility: 'hidden' }, bestTitle);
+  bestLabel.prepend(bestText);
   const area = s('path', { class: 'pg-area', fill: `url(#${fillId})` });
   const line = s('path', { class: 'pg-line' });
   // The curves before the last resets (the run keeps a few), fainter.
@@ -177,7 +203,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   const cursorLine = s('line', { class: 'pg-cursor-line' });
   const cursorDot = s('circle', { class: 'pg-cursor-dot', r: 4.5 });
   const cursor = s('g', { class: 'pg-cursor', visibility: 'hidden' }, cursorLine, cursorDot);
-  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, area, band.el, oldLine, line, head, empty, cursor, hover, hit);
+  svg.append(s('defs', null, gradient), gridY, gridX, titleY, titleX, markLines, optLine, optLabel, bestLine, bestLabel, area, band.el, oldLine, line, head, empty, cursor, hover, hit);
 
   // The alignment strip: -1 to 1, the zero line, the area below zero shaded.
   const strip = s('svg', { class: 'pg-strip-svg', role: 'img', 'aria-label': 'Alignment per step; below zero the step went downhill' });
@@ -291,7 +317,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     const ih = height - M.top - M.bottom;
     const axis = stepAxis(endClock, Boolean(opts.logSteps), M.left, iw);
     // J*, the current J and everything drawn, with 0 when it is near; a little headroom.
-    let lo = Math.min(view.optimal, endRet);
+    const best = classBestLine(view);
+    let lo = Math.min(view.optimal, endRet, best?.value ?? Infinity);
     let hi = Math.max(view.optimal, endRet);
     for (const p of pts) {
       if (p[1] < lo) lo = p[1];
@@ -312,11 +339,11 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     const sy = (a) => STRIP.top + ((1 - a) / 2) * (sh - STRIP.top - STRIP.bottom);
     scale = { x, y, sy, log: Boolean(opts.logSteps), max: axis.max, end: endClock, resets };
 
-    const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}|${resets}`;
+    const key = `${width}|${height}|${sh}|${axis.max}|${scale.log}|${yLo}|${yHi}|${view.optimal}|${resets}|${best?.value}|${best?.label}`;
     if (key !== axesKey) {
       axesKey = key;
       marksKey = '';
-      drawAxes(axis, y, yLo, yHi, view.optimal, sh);
+      drawAxes(axis, y, yLo, yHi, view.optimal, sh, best);
       for (const r of [hit, stripHit]) {
         setAttr(r, 'x', M.left);
         setAttr(r, 'width', iw);
@@ -437,7 +464,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     return Math.max(0, Math.min(scale.end, Math.round(k)));
   }
 
-  function drawAxes(axis, y, yLo, yHi, optimal, sh) {
+  function drawAxes(axis, y, yLo, yHi, optimal, sh, best) {
     drawGrid({ gridY, gridX }, axis, y, yLo, yHi, M, width, height);
     const midY = M.top + (height - M.top - M.bottom) / 2;
     setAttr(titleY, 'transform', `translate(13 ${midY.toFixed(1)}) rotate(-90)`);
@@ -454,6 +481,22 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     optLabel.setAttribute('x', width - M.right - 2);
     optLabel.setAttribute('y', yo - 6);
     setText(optLabel, `optimal J* = ${fixed(optimal, 3)}`);
+    const show = best ? 'visible' : 'hidden';
+    setAttr(bestLine, 'visibility', show);
+    setAttr(bestLabel, 'visibility', show);
+    if (best) {
+      const yb = y(best.value);
+      setAttr(bestLine, 'x1', M.left);
+      setAttr(bestLine, 'x2', width - M.right);
+      setAttr(bestLine, 'y1', yb);
+      setAttr(bestLine, 'y2', yb);
+      setAttr(bestLabel, 'x', width - M.right - 2);
+      // Under its line when J* is close above it, so the two labels do not overlap.
+      setAttr(bestLabel, 'y', yo - yb > -16 && yo - yb < 16 ? yb + 14 : yb - 6);
+      setAttr(bestLabel, 'data-value', best.value);
+      if (bestText.data !== best.label) bestText.data = best.label;
+      setText(bestTitle, best.method);
+    }
 
     drawStripFrame({ strip, stripAxis, belowBand, stripTitle }, scale, M, width, sh);
     setText(stripTitle, sh >= 70 ? 'alignment' : 'cos');

@@ -12,6 +12,42 @@ export function lampColour(cos) {
   return `hsl(${hue.toFixed(0)} 72% 48%)`;
 }
 
+/** Past this a readout shows "diverged" (as it does for a value that is not finite). */
+export const DIVERGED = 1e12;
+/** From this on a readout shows scientific notation, so it fits its card. */
+export const SCIENTIFIC = 1e6;
+
+/**
+ * A readout's text that always fits its card: `plain(x)` below 1e6 in magnitude, three
+ * significant digits and a power of ten ("4.18e7") up to 1e12, "diverged" past that or when
+ * `x` is a number that is not finite; a dash for no value (null or undefined).
+ */
+export function boundedText(x, plain) {
+  if (x === null || x === undefined || typeof x !== 'number') return '\u2014';
+  if (!Number.isFinite(x) || Math.abs(x) > DIVERGED) return 'diverged';
+  if (Math.abs(x) < SCIENTIFIC) return plain(x);
+  const [m, e] = x.toExponential(2).split('e');
+  return `${m.replace('-', '\u2212')}e${Number(e)}`;
+}
+
+function isDiverged(x) {
+  return typeof x === 'number' && (!Number.isFinite(x) || Math.abs(x) > DIVERGED);
+}
+
+/**
+ * The return card's second line: the share of the reference line it is measured against,
+ * named ("of J*", or "of the best for these features" when the class cannot reach J*); a
+ * share reads only when that line is above 0, otherwise the line's value plainly.
+ */
+export function referenceText(view) {
+  const best = view.classBest;
+  const useBest = best && !best.reachesOptimal && Number.isFinite(best.value);
+  const line = useBest ? best.value : view.optimal;
+  const name = useBest ? (best.bound ? 'of the bound for these features' : 'of the best for these features') : 'of optimal J*';
+  if (line > 0) return `${boundedText((100 * view.ret) / line, (x) => fixed(x, 1))}% ${name}`;
+  return useBest ? `best for these features ${boundedText(line, (x) => fixed(x, 3))}` : `optimal J* = ${boundedText(line, (x) => fixed(x, 3))}`;
+}
+
 export function createReadouts({ core }) {
   const glowId = uniqueId('pg-glow');
   const explainId = uniqueId('pg-explain');
@@ -52,12 +88,18 @@ export function createReadouts({ core }) {
 
   const errExplainId = uniqueId('pg-explain');
   const criticError = h('output', { class: 'pg-big', 'aria-label': 'Critic error', 'aria-live': 'off', 'aria-describedby': errExplainId }, '\u2014');
+  const errSub = h('div', { class: 'pg-note' });
   const errCard = h(
     'div',
     { class: 'pg-card pg-error-card' },
     h('div', { class: 'pg-k' }, 'Critic error'),
     criticError,
-    h('p', { class: 'pg-explain', id: errExplainId }, 'How far the critic\u2019s f_w was from the true advantage A in the last step, weighted by d(s) \u03c0(a|s); 0% is exact.'),
+    errSub,
+    h(
+      'p',
+      { class: 'pg-explain', id: errExplainId },
+      'How far the critic\u2019s values f_w were from the true advantage A in the last step, relative to the larger of the two (each move counted by d(s) \u03c0(a|s)): 0% is exact, 100% no better than guessing 0, at most 200%.',
+    ),
   );
 
   const ret = h('output', { class: 'pg-big', 'aria-label': 'Return', 'aria-live': 'off' }, '\u2014');
@@ -69,25 +111,40 @@ export function createReadouts({ core }) {
   const el = h('div', { class: 'pg-readouts' }, lamp, errCard, retCard, stepCard);
 
   let lastColour = '';
+  // The step at which each readout first diverged in this run (cleared when the run goes back).
+  const divergedAt = { alignment: null, criticError: null, ret: null };
+  function track(key, x, step) {
+    const at = divergedAt[key];
+    if (at !== null && step < at) divergedAt[key] = null;
+    if (isDiverged(x) && divergedAt[key] === null) divergedAt[key] = step;
+    if (!isDiverged(x) && divergedAt[key] !== null && step <= divergedAt[key]) divergedAt[key] = null;
+    return isDiverged(x) ? `diverged at step ${count(divergedAt[key])}` : '';
+  }
   function update(view) {
+    // The alignment and the critic error are of the last step taken (step - 1); J of the
+    // current theta (step).
+    const taken = Math.max(0, (view.step ?? 0) - 1);
     const a = view.alignment;
-    setText(alignment, fixed(a, 2));
+    setText(alignment, boundedText(a, (x) => fixed(x, 2)));
+    const alignDiverged = track('alignment', a, taken);
     const colour = lampColour(a) ?? 'var(--pg-lamp-off)';
     if (colour !== lastColour) {
       lamp.style.setProperty('--pg-lamp', colour);
       lastColour = colour;
     }
     lamp.classList.toggle('pg-lamp-on', a !== null && Number.isFinite(a));
-    setText(criticError, percent(view.criticError));
+    setText(criticError, boundedText(view.criticError, percent));
+    setText(errSub, track('criticError', view.criticError, taken));
     errCard.classList.toggle('pg-none', view.criticError === null || view.criticError === undefined);
     setAttr(criticError, 'data-value', view.criticError ?? '');
-    setText(ret, fixed(view.ret, 4));
-    // A share of J* reads only when J* > 0; otherwise (a world of costs) J* plainly.
-    setText(retSub, view.optimal > 0 ? `${fixed((100 * view.ret) / view.optimal, 1)}% of optimal` : `optimal J* = ${fixed(view.optimal, 3)}`);
+    setText(ret, boundedText(view.ret, (x) => fixed(x, 4)));
+    const retDiverged = track('ret', view.ret, view.step ?? 0);
+    setText(retSub, retDiverged || referenceText(view));
     retCard.classList.toggle('pg-reached', Boolean(view.reachedOptimal));
     setText(steps, count(view.step));
     setText(stepsSub, `${core.choiceLabel('critic', view.lastCritic)}, \u03b1 ${valueText(view.stepSize)}`);
     setAttr(lamp, 'data-critic', view.lastCritic);
+    setAttr(lamp, 'data-diverged', alignDiverged);
   }
 
   return { el, update };

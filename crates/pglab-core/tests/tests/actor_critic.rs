@@ -176,3 +176,63 @@ fn an_actor_critic_sees_no_exact_value() {
         assert!(a.g_hat.iter().any(|x| *x != 0.0));
     }
 }
+
+/// sqrt(sum d pi x^2) over the live pairs, written out here apart from the crate's measure.
+fn weighted_norm(at: &At, x: &[f64]) -> f64 {
+    let mut sum = 0.0;
+    for &s in at.world.live_states() {
+        for a in 0..pglab_core::N_ACTIONS {
+            let k = s * pglab_core::N_ACTIONS + a;
+            sum += at.eval.d[s] * at.policy.prob(s, a) * x[k] * x[k];
+        }
+    }
+    sum.sqrt()
+}
+
+#[test]
+fn critic_error_is_the_plain_relative_error_for_projections_and_bounded_for_samples() {
+    // The exact compatible fit is the d pi projection of A: |f_w| <= |A|, so the error is the
+    // plain |f_w - A| / |A|, computed here from the fit's values and the exact A.
+    for set in [FeatureSet::RowCol, FeatureSet::Coords, FeatureSet::Aliased] {
+        for seed in [21, 22, 23] {
+            let at = At::random(&World::classic(), set, seed, 1.0);
+            let fit = pglab_core::critic::fit_critic(
+                Basis::Score(&at.features),
+                pglab_core::critic::Weighting::OnPolicy,
+                &at.world,
+                &at.policy,
+                &at.eval,
+            );
+            let diff: Vec<f64> = fit.f.iter().zip(&at.eval.adv).map(|(f, a)| f - a).collect();
+            let (nf, na) = (weighted_norm(&at, &fit.f), weighted_norm(&at, &at.eval.adv));
+            assert!(
+                nf <= na * (1.0 + 1e-9),
+                "{set:?} {seed}: |f| {nf} > |A| {na}"
+            );
+            let plain = weighted_norm(&at, &diff) / na;
+            let e = fit.error.unwrap();
+            assert!(
+                (e - plain).abs() <= 1e-9 * plain.max(1e-12),
+                "{e} vs {plain}"
+            );
+        }
+    }
+    // The actor-critic preset settles on a nearly deterministic policy: A tends to 0 where the
+    // policy acts, while a critic fitted to sampled returns keeps values of the order of V /
+    // pi(a|s) on moves it almost never takes. The error stays within [0, 2] every step (it was
+    // 8e90 relative to |A| alone at step 139), and reads 100% once the run has settled at J*.
+    let mut sim = pglab_core::Simulation::from_preset("actor-critic", None).unwrap();
+    let mut last = 0.0;
+    for _ in 0..140 {
+        let r = sim.step().unwrap().record;
+        let e = r.critic_error.unwrap();
+        assert!((0.0..=2.0).contains(&e), "step {}: {e}", r.step);
+        last = e;
+    }
+    assert!(
+        (sim.ret() - sim.optimal_return()).abs() < 1e-6,
+        "J = {}",
+        sim.ret()
+    );
+    assert!((last - 1.0).abs() < 1e-6, "settled error {last}");
+}
