@@ -77,7 +77,7 @@ for (const colorScheme of ['light', 'dark']) {
 
   test(`the minimal embed with its title and Critic menu (${colorScheme})`, async () => {
     const page = await open('/embed.html?preset=incompatible-critic&controls=minimal&steps=3', '.pg-grid .pg-cell', { colorScheme });
-    await page.getByLabel('Critic', { exact: true }).selectOption('compatible');
+    await page.getByLabel('Gradient estimate', { exact: true }).selectOption('compatible');
     assert.deepEqual(await audit(page), []);
   });
 }

@@ -135,7 +135,7 @@ describe('the side-by-side view', () => {
     await waitFor(async () => (await control(a, 'Value baseline').isDisabled()) === false, 'the baseline matters for sampled returns');
     await control(a, 'Value baseline').uncheck();
     assert.equal(await control(b, 'Value baseline').isDisabled(), true, 'not for the compatible critic');
-    await control(b, 'Critic').selectOption('natural');
+    await control(b, 'Gradient estimate').selectOption('natural');
     await control(b, 'Policy features').selectOption('rowcol');
     // Features start a new run in panel 2, so both are at step 0 again.
     await waitFor(async () => (await allSteps(panels)).join() === '0,0', 'both at step 0');
@@ -162,14 +162,14 @@ describe('the side-by-side view', () => {
     await waitFor(async () => (await panels.count()) === 3, 'a third panel');
     await control(panels.nth(0), 'Preset').selectOption('reinforce');
     await control(panels.nth(0), 'Value baseline').uncheck();
-    await control(panels.nth(1), 'Critic').selectOption('incompatible');
+    await control(panels.nth(1), 'Gradient estimate').selectOption('incompatible');
     await control(panels.nth(2), 'Preset').selectOption('stochastic-optimum');
     await control(panels.nth(2), 'Policy features').selectOption('rowcol');
     const want = async (p) => {
       const out = [];
       for (let i = 0; i < (await p.count()); i++) {
         const x = p.nth(i);
-        out.push([await control(x, 'Preset').inputValue(), await control(x, 'Critic').inputValue(), await control(x, 'Value baseline').isChecked(), await control(x, 'Policy features').inputValue()]);
+        out.push([await control(x, 'Preset').inputValue(), await control(x, 'Gradient estimate').inputValue(), await control(x, 'Value baseline').isChecked(), await control(x, 'Policy features').inputValue()]);
       }
       return out;
     };
@@ -206,7 +206,7 @@ describe('the side-by-side view', () => {
     assert.equal(await b.panels.count(), 2);
     assert.match(await bad.locator('.cmp-notice').textContent(), /panel 1: \u201cnope\u201d is not a preset/);
     assert.match(await b.panels.nth(1).locator('.pg-notice').textContent(), /ignored critic=oracle/);
-    assert.equal(await control(b.panels.nth(1), 'Critic').inputValue(), 'true');
+    assert.equal(await control(b.panels.nth(1), 'Gradient estimate').inputValue(), 'true');
   });
 
   test("one clock: a panel's Play is Play together, the page's simulation pauses, and Play there pauses the panels", async () => {
@@ -334,7 +334,7 @@ describe('embeds', () => {
     const title = page.locator('h1.embed-title');
     assert.equal(await title.locator('.embed-title-text').textContent(), await titleFromCore(page, 'incompatible-critic'));
     assert.equal(await title.locator('.embed-modified').isHidden(), true);
-    const critic = control(page, 'Critic');
+    const critic = control(page, 'Gradient estimate');
     assert.equal(await critic.inputValue(), 'incompatible');
     // Three steps with the incompatible critic, then the repair, then three more.
     for (let i = 0; i < 3; i++) await button(page, 'Step').click();
@@ -359,7 +359,7 @@ describe('embeds', () => {
   test('<pglab-sim controls="minimal"> has the Critic menu too', async () => {
     const page = await open('/examples/', { ready: '#demo-incompatible .pg-grid .pg-cell' });
     const el = page.locator('#demo-incompatible');
-    await control(el, 'Critic').selectOption('compatible');
+    await control(el, 'Gradient estimate').selectOption('compatible');
     for (let i = 0; i < 4; i++) await button(el, 'Step').click();
     await waitFor(async () => (await steps(el)) === 4, 'step 4');
     const ref = cli('--preset', 'incompatible-critic', '--critic', 'compatible', '--steps', '5');

@@ -79,10 +79,10 @@ describe('exports', () => {
     await stepTimes(sim, 9);
     await control(sim, 'Value baseline').uncheck();
     await stepTimes(sim, 6);
-    await control(sim, 'Critic').selectOption('compatible');
+    await control(sim, 'Gradient estimate').selectOption('compatible');
     await stepTimes(sim, 4);
     await button(sim, 'Reset').click();
-    await control(sim, 'Critic').selectOption('sampled');
+    await control(sim, 'Gradient estimate').selectOption('sampled');
     await stepTimes(sim, 5);
 
     const run = await download(sim, 'Download run');
@@ -218,8 +218,8 @@ describe('the curve and the alignment history', () => {
 describe('controls that tell the truth', () => {
   test('knobs that do nothing are disabled with their reason; New sample only where sampling happens', async () => {
     const sim = await open('/');
-    const reason = /Used only when Critic is \u201cSampled returns \(REINFORCE\)\u201d/;
-    for (const name of ['Value baseline', 'Episodes', 'Episode cut']) {
+    const reason = /Used only when Gradient estimate is \u201cSampled returns \(REINFORCE\)\u201d/;
+    for (const name of ['Value baseline', 'Episodes', 'Longest episode']) {
       const c = control(sim, name);
       assert.equal(await c.isDisabled(), true, name);
       const ids = (await c.getAttribute('aria-describedby')).split(' ');
@@ -227,8 +227,10 @@ describe('controls that tell the truth', () => {
       assert.match(text, reason, `${name}'s description`);
     }
     assert.equal(await button(sim, 'New sample').count(), 0);
-    await control(sim, 'Critic').selectOption('sampled');
-    for (const name of ['Value baseline', 'Episodes', 'Episode cut']) assert.equal(await control(sim, name).isDisabled(), false, name);
+    await control(sim, 'Gradient estimate').selectOption('sampled');
+    for (const name of ['Value baseline', 'Episodes', 'Longest episode']) assert.equal(await control(sim, name).isDisabled(), false, name);
+    // New sample sits with the seed in More settings.
+    await button(sim, 'More settings').click();
     assert.equal(await button(sim, 'New sample').isVisible(), true);
     // The seed in short, its full value on hover; the log has it whole.
     await button(sim, 'New sample').click();
@@ -250,7 +252,7 @@ describe('controls that tell the truth', () => {
     assert.equal(await selected(), 'Sampled returns (REINFORCE)');
     const story = sim.locator('.pg-story');
     const before = await story.textContent();
-    await control(sim, 'Critic').selectOption('natural');
+    await control(sim, 'Gradient estimate').selectOption('natural');
     assert.equal(await selected(), 'Sampled returns (REINFORCE) (modified)');
     const after = await story.textContent();
     assert.notEqual(after, before);
@@ -345,7 +347,8 @@ describe('the keyboard', () => {
     assert.equal(await list.isVisible(), false);
     // Typing in a field: the keys are the field's.
     await stepTimes(sim, 1);
-    const cut = control(sim, 'Episode cut');
+    const cut = control(sim, 'Longest episode');
+    await button(sim, 'More settings').click();
     await cut.focus();
     await page.keyboard.type(' r?');
     await page.keyboard.press('ArrowRight');
@@ -353,7 +356,7 @@ describe('the keyboard', () => {
     assert.equal(await button(sim, 'Play').count(), 1);
     assert.equal(await list.isVisible(), false);
     // A menu keeps its arrows; a button keeps Space (it presses the button: Step).
-    await control(sim, 'Critic').focus();
+    await control(sim, 'Gradient estimate').focus();
     await page.keyboard.press('r');
     assert.equal(await count(), 1);
     await button(sim, 'Step').focus();

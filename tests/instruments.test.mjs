@@ -198,7 +198,7 @@ describe('the sampled episodes behind a step', () => {
     const [o0, o1] = await page.locator('.pg-episode').evaluateAll((els) => els.slice(0, 2).map((x) => Number(x.getAttribute('stroke-opacity'))));
     assert.ok(o1 < o0);
     // An exact estimator samples nothing.
-    await page.getByLabel('Critic', { exact: true }).selectOption('true');
+    await page.getByLabel('Gradient estimate', { exact: true }).selectOption('true');
     await page.getByRole('button', { name: 'Step', exact: true }).click();
     await page.waitForFunction(() => document.querySelector('.pg-episode[data-age="0"]')?.dataset.episodes === '0');
     e = await episodes(page);

@@ -55,7 +55,7 @@ describe('the tour', () => {
       }
       assert.equal(await page.locator('#simulation').isVisible(), true, 'the simulation is back for a step of its own');
       if (d.tourPreset) assert.equal(await preset.inputValue(), d.tourPreset);
-      if (d.tourCritic) assert.equal(await page.locator('#simulation').getByLabel('Critic', { exact: true }).inputValue(), d.tourCritic);
+      if (d.tourCritic) assert.equal(await page.locator('#simulation').getByLabel('Gradient estimate', { exact: true }).inputValue(), d.tourCritic);
       if (d.tourBaseline) assert.equal(await page.locator('#simulation').getByLabel('Value baseline', { exact: true }).isChecked(), d.tourBaseline === 'on');
       if (d.tourSpeed) assert.equal(await page.locator('#simulation').getByLabel('Speed', { exact: true }).inputValue(), d.tourSpeed);
       // It plays, then pauses by itself at the step it names.
@@ -219,10 +219,12 @@ describe('permalinks', () => {
     await clickSteps(sim, 'Step', 12);
     await sim.getByLabel('Value baseline', { exact: true }).uncheck();
     await clickSteps(sim, 'Step', 6);
+    await button(sim, 'More settings').click();
     await button(sim, 'New sample').click();
-    await sim.getByLabel('Critic', { exact: true }).selectOption('compatible');
+    await button(sim, 'More settings').click();
+    await sim.getByLabel('Gradient estimate', { exact: true }).selectOption('compatible');
     await clickSteps(sim, 'Step', 5);
-    await sim.getByLabel('Critic', { exact: true }).selectOption('sampled');
+    await sim.getByLabel('Gradient estimate', { exact: true }).selectOption('sampled');
     await clickSteps(sim, 'Step', 4);
     const before = await runState(page);
     assert.equal(before.step, 27);
@@ -261,11 +263,11 @@ describe('permalinks', () => {
     await sim.getByLabel('Policy features', { exact: true }).selectOption('rowcol');
     await waitFor(async () => (await readout(sim, 'Step count')) === '0', 'a new run');
     await clickSteps(sim, 'Step', 6);
-    await sim.getByLabel('Critic', { exact: true }).selectOption('compatible');
+    await sim.getByLabel('Gradient estimate', { exact: true }).selectOption('compatible');
     await clickSteps(sim, 'Step', 5);
     await button(sim, 'Reset').click();
     await clickSteps(sim, 'Step', 4);
-    await sim.getByLabel('Critic', { exact: true }).selectOption('natural');
+    await sim.getByLabel('Gradient estimate', { exact: true }).selectOption('natural');
     await sim.getByLabel('Step size', { exact: true }).evaluate((el) => {
       // One drag: several positions, then the release; one change in the link.
       for (const v of [60, 70, 80]) {
@@ -296,7 +298,7 @@ describe('permalinks', () => {
     assert.deepEqual(bitDiff(after.theta, before.theta), []);
     assert.deepEqual(after, before);
     assert.equal(await again.getByLabel('Policy features', { exact: true }).inputValue(), 'rowcol');
-    assert.equal(await again.getByLabel('Critic', { exact: true }).inputValue(), 'natural');
+    assert.equal(await again.getByLabel('Gradient estimate', { exact: true }).inputValue(), 'natural');
     // The native binary, reading the same query with the same codec, ends on the same bits.
     const native = cliLink(new URL(link).search);
     assert.deepEqual(bitDiff(after.theta, native.theta), []);
@@ -484,7 +486,7 @@ describe('embedding', () => {
     await replayDone(good);
     assert.equal(await readout(good, 'Step count'), '10');
     assert.equal(await readout(good, 'Return'), fix(ref[10].return, 4));
-    assert.equal(await good.getByLabel('Critic', { exact: true }).count(), 1, 'controls="full" has the settings');
+    assert.equal(await good.getByLabel('Gradient estimate', { exact: true }).count(), 1, 'controls="full" has the settings');
     const bad = page.locator('#x-bad');
     await bad.locator('.pg-grid .pg-cell').first().waitFor();
     const badText = await bad.locator('.pg-notice').textContent();
@@ -518,7 +520,7 @@ describe('embedding', () => {
     await page.waitForTimeout(200);
     assert.equal(await readout(good, 'Step count'), '3', 'a class change keeps the run');
     await page.evaluate(() => document.getElementById('x-good').setAttribute('critic', 'natural'));
-    await waitFor(async () => (await good.getByLabel('Critic', { exact: true }).inputValue()) === 'natural', 'a knob attribute to rebuild');
+    await waitFor(async () => (await good.getByLabel('Gradient estimate', { exact: true }).inputValue()) === 'natural', 'a knob attribute to rebuild');
   });
 
   test('embed.html reads permalink parameters and reports bad ones', async () => {
@@ -530,7 +532,7 @@ describe('embedding', () => {
     assert.match(notice, /ignored alpha=zero/);
     assert.doesNotMatch(notice, /controls/, 'the page reads controls itself');
     // Minimal controls: Play, Step, Reset and the Critic menu, no other setting.
-    assert.equal(await page.getByLabel('Critic', { exact: true }).count(), 1, 'minimal controls keep the Critic menu');
+    assert.equal(await page.getByLabel('Gradient estimate', { exact: true }).count(), 1, 'minimal controls keep the Critic menu');
     assert.deepEqual(await page.locator('.pg-settings [data-knob]').evaluateAll((fs) => fs.map((f) => f.dataset.knob)), ['critic']);
     assert.equal(await page.getByLabel('Step size', { exact: true }).count(), 0, 'minimal controls');
     assert.equal(await page.evaluate(() => 'pglab' in window), false, 'no debugging handle unless asked for');

@@ -87,11 +87,14 @@ describe('the simulation page', () => {
     for (const name of ['Play', 'Step', 'Reset', 'Copy link']) assert.equal(await button(page, name).count(), 1, name);
     // New sample only where episodes are sampled.
     assert.equal(await button(page, 'New sample').count(), 0, 'New sample under the true gradient');
-    for (const name of ['Preset', 'World', 'Policy features', 'Critic', 'Critic features', 'Step sizes']) {
+    // The rare settings wait in More settings (out of the accessibility tree until it opens).
+    await button(page, 'More settings').click();
+    for (const name of ['Preset', 'World', 'Policy features', 'Gradient estimate', 'Critic features', 'Step sizes']) {
       assert.equal(await page.getByRole('combobox', { name, exact: true }).count(), 1, name);
     }
     assert.equal(await page.getByRole('checkbox', { name: 'Value baseline', exact: true }).count(), 1);
     for (const name of ['Step size', 'Shrink after', 'Episodes', 'Speed']) assert.equal(await page.getByRole('slider', { name, exact: true }).count(), 1, name);
+    await button(page, 'More settings').click();
     assert.equal(await page.getByLabel('Cell inspector', { exact: true }).count(), 1);
     assert.equal(await page.getByLabel('Event log', { exact: true }).count(), 1);
     assert.deepEqual(await control(page, 'Preset').locator('option:not([hidden])').allTextContents(), Object.values(TITLES));
@@ -109,7 +112,7 @@ describe('the simulation page', () => {
       'Coordinates',
       'Aliased: every state looks the same',
     ]);
-    assert.deepEqual(await control(page, 'Critic').locator('option').evaluateAll((os) => os.map((o) => o.value)), [
+    assert.deepEqual(await control(page, 'Gradient estimate').locator('option').evaluateAll((os) => os.map((o) => o.value)), [
       'true',
       'compatible',
       'incompatible',
@@ -122,7 +125,7 @@ describe('the simulation page', () => {
       'q-learning',
     ]);
     // The value-based learners sit apart from the policy-gradient estimators.
-    assert.deepEqual(await control(page, 'Critic').locator('optgroup').evaluateAll((gs) => gs.map((g) => [g.label, g.children.length])), [
+    assert.deepEqual(await control(page, 'Gradient estimate').locator('optgroup').evaluateAll((gs) => gs.map((g) => [g.label, g.children.length])), [
       ['Policy-gradient estimators', 8],
       ['Value-based learners (no policy gradient)', 2],
     ]);
@@ -231,7 +234,7 @@ describe('the simulation page', () => {
     const [A, f] = [await column(page, 'adv'), await column(page, 'fw')];
     assert.ok(Math.max(...A.map((x, a) => Math.abs(x - f[a]))) < 1e-9, `A ${A} f_w ${f}`);
     assert.ok(num(await readout(page, 'Critic error')) < 0.1);
-    await control(page, 'Critic').selectOption('true');
+    await control(page, 'Gradient estimate').selectOption('true');
     await steps(page, 1);
     assert.equal(await fwHead.isVisible(), false, 'no f_w column without a critic');
     assert.ok((await column(page, 'fw')).every((x) => x === null));
@@ -307,7 +310,7 @@ describe('the simulation page', () => {
     await waitForStep(page, (k) => k === 0);
     assert.match(await readout(page, 'Parameters'), /\b40 parameters/);
     assert.equal(await control(page, 'Policy features').inputValue(), 'rowcol');
-    assert.equal(await control(page, 'Critic').inputValue(), 'true', 'the settings carry over');
+    assert.equal(await control(page, 'Gradient estimate').inputValue(), 'true', 'the settings carry over');
     assert.match(await logText(page), /Loaded/);
     assert.doesNotMatch(await logText(page), /step 4/, 'the log starts over with the new run');
     assert.match(await page.locator('.pg-story').textContent(), /departs from the preset: Policy features: Rows and columns/);
@@ -326,20 +329,21 @@ describe('the simulation page', () => {
     const page = await open();
     const field = (name) => page.locator('.pg-settings .pg-field').filter({ has: page.getByLabel(name, { exact: true }) }).last();
     assert.match(await field('Critic features').getAttribute('class'), /pg-idle/);
-    assert.match(await field('Critic features').textContent(), /Used only when Critic is \u201cIncompatible critic\u201d/);
+    assert.match(await field('Critic features').textContent(), /Used only when Gradient estimate is \u201cIncompatible critic\u201d/);
     assert.match(await page.locator('[data-group]').getAttribute('class'), /pg-idle/, 'the sampling box');
     assert.match(await field('Shrink after').getAttribute('class'), /pg-idle/);
-    await control(page, 'Critic').selectOption('incompatible');
+    await control(page, 'Gradient estimate').selectOption('incompatible');
     assert.doesNotMatch(await field('Critic features').getAttribute('class'), /pg-idle/);
-    assert.match(await field('Critic features').textContent(), /What the incompatible critic is fit on/);
+    assert.match(await field('Critic features').textContent(), /The features the incompatible critic is fitted on/);
     // The basis reaches the core: the run is the native one with the same flags.
+    await button(page, 'More settings').click();
     await control(page, 'Critic features').selectOption('tabular');
     await steps(page, 3);
     const fitted = cli('--critic', 'incompatible', '--critic-features', 'tabular', '--steps', '4');
     assert.equal(await readout(page, 'Return'), fix(fitted[3].return, 4));
     assert.equal(await readout(page, 'Critic error'), pct(fitted[2].critic_error));
     assert.notEqual(fitted[3].return, cli('--critic', 'incompatible', '--steps', '4')[3].return, 'the basis matters');
-    await control(page, 'Critic').selectOption('sampled');
+    await control(page, 'Gradient estimate').selectOption('sampled');
     assert.doesNotMatch(await page.locator('[data-group]').getAttribute('class'), /pg-idle/);
     await choosePreset(page, 'shrinking-steps');
     assert.equal(await control(page, 'Step sizes').inputValue(), 'shrinking');
@@ -380,7 +384,7 @@ describe('the simulation page', () => {
     await button(page, 'Play').click();
     const k0 = await waitForStep(page, (k) => k >= 3);
     assert.ok(num(await readout(page, 'Alignment')) < 0.99);
-    await control(page, 'Critic').selectOption('compatible');
+    await control(page, 'Gradient estimate').selectOption('compatible');
     assert.equal(await button(page, 'Pause').count(), 1, 'still playing after the switch');
     await waitForStep(page, (k) => k >= k0 + 4);
     await button(page, 'Pause').click();
@@ -468,7 +472,7 @@ describe('the simulation page', () => {
     // ... and pauses by itself at step 80, as its text says.
     await waitForStep(page, (k) => k === 80);
     await waitFor(async () => (await button(page, 'Play').count()) === 1, 'the tour step to pause at step 80');
-    assert.equal(await control(page, 'Critic').inputValue(), 'compatible');
+    assert.equal(await control(page, 'Gradient estimate').inputValue(), 'compatible');
     assert.equal(await readout(page, 'Alignment'), '1.00');
     assert.match(await logText(page), /Critic: incompatible \u2192 compatible/);
   });

@@ -172,6 +172,8 @@ function start(host) {
     linkExtra: () => compareView?.link() ?? '',
     copyLink: true,
     spread: true,
+    pinBar: true,
+    glossary: '',
   })
     .then((widget) => whenParsed(() => {
       mainWidget = widget;

@@ -28,6 +28,8 @@ export { MAX_LINK_CHANGES, MAX_LINK_CHARS } from './sim/saving.js';
 
 /** Render-time samples kept for `stats()`. */
 const STATS_KEEP = 600;
+/** Screens this narrow pin a bar with the light, J, the step and Play while the widget is away. */
+const PIN_BELOW = '(max-width: 720px)';
 
 /** Load the core (once per page) and mount a widget into `container`. */
 export async function mountSimulation(container, options = {}) {
@@ -48,8 +50,11 @@ export class SimulationWidget {
    * in the replay's messages: "the link" by default), `knobs` (with minimal controls, the few
    * settings to show anyway), `transport` (`{playing(), play(), pause()}`: Play, Pause and
    * Space drive someone else's clock, the compare view's, and the Play button shows its
-   * state) and `pauseOffscreen` (true by default: Play takes no steps while the widget is
-   * scrolled out of view, and goes on when it is back).
+   * state), `pauseOffscreen` (true by default: Play takes no steps while the widget is
+   * scrolled out of view, and goes on when it is back), `pinBar` (on a narrow screen, a bar
+   * pinned to the screen's foot keeps the light, J, the step and Play while the widget is
+   * scrolled away; Play then goes on) and `glossary` (the address of a page with the
+   * glossary's `#term-...` entries: the tooltips link there).
    */
   constructor(container, core, options = {}) {
     this.container = container;
@@ -95,7 +100,8 @@ export class SimulationWidget {
     this.editorGeneration = -1;
     if (this.editor) {
       const stage = this.root.querySelector('.pg-stage');
-      this.controls.bar.querySelector('.pg-transport').after(h('span', { class: 'pg-edit' }, this.editor.toggle));
+      // Edit world heads the share and export buttons, under the instruments.
+      (this.controls.tools ?? this.controls.bar).prepend(h('span', { class: 'pg-edit' }, this.editor.toggle));
       this.editor.connect({
         onToggle: (open) => {
           stage.classList.toggle('pg-editing', open);
@@ -125,6 +131,23 @@ export class SimulationWidget {
       performance.mark('pglab:first-grid');
       requestAnimationFrame(() => requestAnimationFrame(() => performance.mark('pglab:first-grid-painted')));
     }
+  }
+
+  /**
+   * Whether the widget is watched, given whether its root is in view: on a narrow screen its
+   * pinned bar (options.pinBar) shows it while it is scrolled away, so Play goes on.
+   */
+  seen(inView) {
+    const pin = this.views.pinBar;
+    const pinned = Boolean(pin) && !inView && matchMedia(PIN_BELOW).matches;
+    pin?.pin(pinned);
+    if (pinned && this.lastView) pin.update(this.lastView, this.state);
+    return inView || pinned;
+  }
+
+  /** Open or close "More settings" (the full widget's panel); returns whether it is open. */
+  moreSettings(open = true) {
+    return this.controls.more(open);
   }
 
   /** The frame loop's animator (Play and the steps asked for). */
@@ -367,6 +390,7 @@ export class SimulationWidget {
       this.log.add({ step: 0, kind: 'changed', message: mark.label });
     }
     this.views.keys.update(view, page);
+    this.views.pinBar?.update(view, page);
     this.views.status.update(view, page);
     this.views.notice.update(view, page);
     // The story follows the preset, the estimator and the run's world and features.

@@ -15,7 +15,7 @@ use crate::policy::Policy;
 use crate::rng::uniform01;
 use crate::world::{World, N_ACTIONS};
 
-/// Which estimator produces the step (the page's "Critic" control).
+/// Which estimator produces the step (the page's "Gradient estimate" menu).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Critic {
     /// The exact gradient of Theorem 1.

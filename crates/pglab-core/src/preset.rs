@@ -119,7 +119,7 @@ pub static PRESETS: [Preset; 12] = [
     classic(
         "natural-gradient",
         "Natural gradient",
-        "The compatible critic's own weights w = F^+ g* as the step: the natural gradient, which rescales every direction by how much it changes the policy.",
+        "The compatible critic's own weights w as the step (the exact gradient with the Fisher information F undone, w = F\u{207a} g*): the natural gradient, which rescales every direction by how much it changes the policy.",
         FeatureSet::RowCol,
         settings(Critic::Natural, NATURAL_ALPHA, 1, 1),
     ),

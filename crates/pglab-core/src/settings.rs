@@ -323,10 +323,10 @@ pub static FEATURE_CHOICES: &[(&str, &str)] = &[
 /// The incompatible critic's bases, for menus.
 pub static CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
     ("axes", "Axes (up = down, left = right)"),
-    ("tabular", "Tabular, uncentred"),
-    ("rowcol", "Rows and columns, uncentred"),
-    ("coords", "Coordinates, uncentred"),
-    ("aliased", "Aliased, uncentred"),
+    ("tabular", "Tabular, not centred"),
+    ("rowcol", "Rows and columns, not centred"),
+    ("coords", "Coordinates, not centred"),
+    ("aliased", "Aliased, not centred"),
 ];
 /// The built-in worlds the page's menu offers: all of them (the 100 x 100 field is drawn on
 /// the page's canvas grid, issue 10).
@@ -344,7 +344,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "world",
         key: "world",
         label: "World",
-        help: "The gridworld; a run description may also carry a world of its own.",
+        help: "The gridworld the agent walks in. Changing it starts a new run; a run file may also bring a world of its own.",
         accepts: Accepts::Choice(WORLD_CHOICES),
         default: Value::Name("classic"),
         live: false,
@@ -354,7 +354,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "features",
         key: "features",
         label: "Policy features",
-        help: "phi(s, a): what the policy can tell apart. Changing it starts a new run.",
+        help: "What the policy can tell apart: Tabular gives every cell and move a parameter of its own, Rows and columns one per row and one per column, Coordinates a few numbers per move, Aliased one set for every cell. Changing it starts a new run.",
         accepts: Accepts::Choice(FEATURE_CHOICES),
         default: Value::Name("tabular"),
         live: false,
@@ -363,8 +363,8 @@ pub static KNOBS: [KnobSpec; 13] = [
     KnobSpec {
         name: "critic",
         key: "critic",
-        label: "Critic",
-        help: "What makes each step: an estimate of the gradient, or a value-based learner's episode of TD updates.",
+        label: "Gradient estimate",
+        help: "How each step finds its direction: the exact gradient, a critic's estimate of it (Theorem 2), sampled episodes, or, apart, a value-based learner that is no policy gradient at all.",
         accepts: Accepts::Choice(CRITIC_CHOICES),
         default: Value::Name("true"),
         live: true,
@@ -374,7 +374,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "critic_features",
         key: "cf",
         label: "Critic features",
-        help: "What the incompatible critic is fit on.",
+        help: "The features the incompatible critic is fitted on. Not centred: the policy's average feature is not subtracted, so the critic is not compatible with the policy and its gradient can point the wrong way.",
         accepts: Accepts::Choice(CRITIC_FEATURE_CHOICES),
         default: Value::Name("axes"),
         live: true,
@@ -384,7 +384,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "baseline",
         key: "baseline",
         label: "Value baseline",
-        help: "Sampled returns: subtract V(s) from each return.",
+        help: "Sampled returns: subtract the value V(s) of the cell from each return. The mean step stays the same; it varies less from step to step.",
         accepts: Accepts::Switch,
         default: Value::Switch(true),
         live: true,
@@ -394,7 +394,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "alpha",
         key: "alpha",
         label: "Step size",
-        help: "alpha: how far each step moves theta.",
+        help: "How far each step moves the policy's parameters \u{3b8} along the estimate (\u{3b1}): too small crawls, too large overshoots.",
         accepts: Accepts::Number {
             min: MIN_ALPHA,
             max: MAX_ALPHA,
@@ -410,7 +410,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "schedule",
         key: "schedule",
         label: "Step sizes",
-        help: "Constant, or shrinking as Theorem 3 asks (alpha_k -> 0, sum alpha_k = infinity).",
+        help: "The same step size every step, or one that shrinks as Theorem 3 asks: smaller and smaller, yet adding up to no limit.",
         accepts: Accepts::Choice(SCHEDULE_CHOICES),
         default: Value::Name("constant"),
         live: true,
@@ -420,7 +420,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "tau",
         key: "tau",
         label: "Shrink after",
-        help: "tau: the step size has halved after tau steps.",
+        help: "When the shrinking step size is down to half: after this many steps (\u{3c4}).",
         accepts: Accepts::Number {
             min: 0.0,
             max: 1e9,
@@ -436,7 +436,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "episodes",
         key: "k",
         label: "Episodes",
-        help: "Sampled returns and the actor-critics: K episodes per step.",
+        help: "Sampled returns and the actor-critics: how many episodes each step samples (K). More episodes, a steadier step that costs more.",
         accepts: Accepts::Number {
             min: 1.0,
             max: MAX_EPISODES as f64,
@@ -451,8 +451,8 @@ pub static KNOBS: [KnobSpec; 13] = [
     KnobSpec {
         name: "horizon",
         key: "h",
-        label: "Episode cut",
-        help: "Sampled returns and the actor-critics: an episode stops after H steps.",
+        label: "Longest episode",
+        help: "Sampled episodes stop after this many moves (H) if they have not ended: a cap that keeps a wandering policy's episodes finite.",
         accepts: Accepts::Number {
             min: 1.0,
             max: MAX_HORIZON as f64,
@@ -468,7 +468,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "seed",
         key: "seed",
         label: "Episode seed",
-        help: "The seed of the sampled episodes.",
+        help: "The number the sampled episodes' random draws start from: the same seed gives the same episodes, so a run replays exactly.",
         accepts: Accepts::Number {
             min: 0.0,
             max: MAX_SEED as f64,
@@ -483,8 +483,8 @@ pub static KNOBS: [KnobSpec; 13] = [
     KnobSpec {
         name: "discount_score",
         key: "ds",
-        label: "Discount the score (\u{3b3}^t)",
-        help: "Sampled returns: weigh step t by gamma^t, as Theorem 1 asks; off is the paper's REINFORCE line, whose mean is not g*.",
+        label: "Discount later moves",
+        help: "Sampled returns: weigh the move made t steps into an episode by \u{3b3}^t, as Theorem 1 asks. Off is the paper's REINFORCE line, whose average is not the true gradient.",
         accepts: Accepts::Switch,
         default: Value::Switch(true),
         live: true,
@@ -494,7 +494,7 @@ pub static KNOBS: [KnobSpec; 13] = [
         name: "epsilon",
         key: "eps",
         label: "Exploration (\u{3b5})",
-        help: "The learners: each move gets epsilon / 4, the greedy ones share the rest.",
+        help: "The value-based learners: how often a move is random. Each move gets \u{3b5} / 4; the best-looking moves share the rest.",
         accepts: Accepts::Number {
             min: 0.0,
             max: 1.0,

@@ -5,7 +5,8 @@
 // frames in slices of whole episodes, with its progress in the page state (`stepping`: the
 // Step button marked busy, "Sampling episode 3 200 of 10 000"). Pause (during Play), Cancel
 // step or any change of the run drops a step under way, which the log says, and the run is
-// exactly as before it. Out of view, Play takes no steps (the button still says Pause).
+// exactly as before it. Out of view, Play takes no steps (the button still says Pause),
+// unless the widget's pinned bar shows it (a phone's, while the article scrolls).
 
 import { createAnimator } from '../animation.js';
 import { count, stepCost } from '../format.js';
@@ -33,7 +34,8 @@ export class FrameLoop {
     this.viewWatch =
       pauseOffscreen && typeof IntersectionObserver === 'function'
         ? new IntersectionObserver((entries) => {
-            const seen = entries[entries.length - 1].isIntersecting;
+            // A widget pinned to the screen (the phone's pinned bar) is still watched.
+            const seen = w.seen(entries[entries.length - 1].isIntersecting);
             if (seen === this.inView) return;
             this.inView = seen;
             w.root.dataset.offscreen = String(!seen);

@@ -16,6 +16,8 @@ import { createReadouts } from '../views/readouts.js';
 import { createSpreadPanel } from '../views/spread.js';
 import { createTimeline } from '../views/timeline.js';
 import { embedCode } from './saving.js';
+import { attachTip } from '../views/tip.js';
+import { createPinBar } from './pinbar.js';
 
 /** The key list ("?"): every shortcut, shown while the page state's `keysOpen`. */
 function createKeyList() {
@@ -85,6 +87,7 @@ export function buildViews(w, options, send) {
     presetMenu: options.presetMenu ?? !minimal,
     copyLink: Boolean(options.copyLink),
     knobs: options.knobs ?? [],
+    glossary: options.glossary ?? null,
   });
   // "Show an episode" (views/episode.js) on the full widget's grid.
   const grid = createBoard({ onSelect: (cell) => send({ type: 'select', value: cell }), onEpisode: minimal ? null : () => send({ type: 'showEpisode' }) });
@@ -140,15 +143,82 @@ export function buildViews(w, options, send) {
       onDismiss: () => send({ type: 'dismissReplay' }),
     }),
     notice: createNotice({ lead: options.noticeLead ?? 'Some of this link was not used, so those settings keep their defaults', onDismiss: () => w.showNotices([]) }),
+    // On a phone, while the article scrolls, a bar pinned to the screen's foot keeps the light,
+    // J, the step and Play (the page's widget: options.pinBar).
+    pinBar: options.pinBar && !minimal ? createPinBar({ onToggle: () => send({ type: 'toggle' }) }) : null,
+    glossary: options.glossary ?? null,
   };
 }
 
-/** Put the views in the widget's root: the toolbar, then the grid beside the instruments. */
+/** The readouts' and the curve's words, one tooltip each (their cards take no focus: an "i" button does). */
+const READOUT_HELP = [
+  ['Alignment', 'How well the step just taken points uphill: the cosine between it and the exact gradient. 1.00 is straight uphill, 0 sideways, below 0 downhill. The light shows it in colour, green for uphill.', null],
+  ['Critic error', 'How far the critic\u2019s guess f_w of each move\u2019s advantage was from the true advantage A in the last step, as a share of A\u2019s size, counting each state and move as often as the policy meets it. 0% is exact; a wrong critic can still give the exact gradient (Theorem 2). A dash: this estimator has no critic.', ['advantage', 'advantage']],
+  ['Return', 'J(\u03b8): the return the policy expects from the start cell, discounted and computed exactly (no sampling). The line under it compares it with the best return there is.', null],
+  ['Step count', 'Steps of gradient ascent taken since the start or the last reset, and the estimator and step size of the last one.', null],
+];
+
+/** Tooltips for the readout cards, the curve and the strip, each with an "i" button to reach it. */
+function tipReadouts(v) {
+  const link = (entry) => (v.glossary === null || v.glossary === undefined ? null : entry ? { href: `${v.glossary}#term-${entry[0]}`, term: entry[1] } : null);
+  for (const [name, text, entry] of READOUT_HELP) {
+    const out = v.readouts.el.querySelector(`[aria-label="${name}"]`);
+    const card = out?.closest('.pg-card');
+    if (!card) continue;
+    const key = card.querySelector('.pg-k');
+    const tip = attachTip(card, { text, glossary: link(entry), describe: [], trigger: key?.textContent ?? name });
+    (key ?? card).append(tip.button);
+  }
+}
+
+/** The curve's figure: its heading and what it shows, with one tooltip for the curve and one for the strip. */
+function curveFigure(v) {
+  const head = h('h3', { class: 'pg-h' }, 'Return per step');
+  const fig = h(
+    'figure',
+    { class: 'pg-panel pg-curve' },
+    h('figcaption', { class: 'pg-panel-head' }, head, h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell')),
+    v.curve.el,
+    v.minimal ? null : v.timeline.el,
+  );
+  const curveTip = attachTip(fig.querySelector('.pg-panel-head'), {
+    text: 'The return J(\u03b8) after every step. The dashed line is the best return J*; a flag marks each change of a setting (hover it); click the curve to look back at that step.',
+    describe: [],
+    trigger: 'the return curve',
+  });
+  head.append(curveTip.button);
+  const downhill = v.curve.el.querySelector('.pg-downhill-count');
+  const foot = downhill?.parentElement;
+  if (foot) {
+    const spot = h('span', { class: 'pg-tip-spot pg-strip-spot' });
+    downhill.replaceWith(spot);
+    spot.append(downhill);
+    const stripTip = attachTip(spot, {
+      text: 'The strip under the curve is the alignment of every step; red below the zero line marks a step that went downhill. The count says how many did, of all the steps taken.',
+      describe: [downhill],
+      trigger: 'the alignment strip',
+    });
+    spot.append(stripTip.button);
+  }
+  return fig;
+}
+
+/**
+ * Put the views in the widget's root. The full widget is an instrument: the bar of knobs on
+ * top, the grid (with its story and legend) beside the light, the readouts and the curve, the
+ * share and export buttons under those, then the inspector, the log and the spread panel;
+ * "More settings" opens over the instruments (absolutely placed: nothing moves). A minimal
+ * widget: its bar and few settings, the grid, the readouts and the curve.
+ */
 export function arrange(v) {
   const { minimal } = v;
+  tipReadouts(v);
+  // "More settings" hangs from the bar (absolutely placed under it), right after its button
+  // in the focus order.
+  if (!minimal && v.controls.settings) v.controls.bar.append(v.controls.settings);
   const root = h(
     'div',
-    { class: `pg${minimal ? ' pg-minimal' : ''}` },
+    { class: `pg${minimal ? ' pg-minimal' : ' pg-full'}` },
     v.progress.el,
     v.notice.el,
     v.controls.bar,
@@ -156,28 +226,15 @@ export function arrange(v) {
     // A minimal widget's few settings sit under its toolbar, in reach of Play.
     minimal ? v.controls.settings : null,
     v.keys.el,
-    minimal ? null : v.story,
     h(
       'div',
       { class: 'pg-main' },
-      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.episode?.el ?? null, v.grid.legend),
-      h(
-        'div',
-        { class: 'pg-side' },
-        v.readouts.el,
-        h(
-          'figure',
-          { class: 'pg-panel pg-curve' },
-          h('figcaption', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h' }, 'Return per step'), h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell')),
-          v.curve.el,
-          minimal ? null : v.timeline.el,
-        ),
-        v.spread?.el ?? null,
-        minimal ? null : v.controls.settings,
-      ),
+      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.episode?.el ?? null, minimal ? null : v.story, v.grid.legend),
+      h('div', { class: 'pg-side' }, v.readouts.el, curveFigure(v), minimal ? null : v.controls.tools, v.spread?.el ?? null),
       minimal ? null : v.inspector.el,
       minimal ? null : v.log.el,
     ),
+    v.pinBar?.el ?? null,
     v.status.el,
   );
   return root;

@@ -1,8 +1,15 @@
 // The controls, built from the core's knob table (STYLE 14): each knob's label, choices,
 // range, slider, help and when it matters (`when`: the knob counts only while another knob
 // has one of some values; otherwise its control is disabled, with the reason in the table's
-// words beside it and in its description) come from `core.knobs`, so a knob is added in one
-// place. The controls say what is true: the preset's name gains "(modified)" once a setting
+// words in its tooltip and description) come from `core.knobs`, so a knob is added in one
+// place.
+//
+// The full widget lays them out as an instrument (issue 22): one compact bar holds the knobs
+// that matter (Play, Step, Reset, Preset, World, the estimator, Value baseline, Policy
+// features, Step size) above the picture, and the rest (critic features, episodes and their
+// length, the schedule, epsilon, the score's discount, the seed, the speed) wait one click away
+// in "More settings", a panel that opens over the instruments without moving them. Each
+// control's help is a tooltip (tip.js) shown on hover and keyboard focus, not a paragraph. The controls say what is true: the preset's name gains "(modified)" once a setting
 // differs from it, New sample shows only where episodes are sampled, and a slider sends its
 // value once per drag or key-repeat (on release), so one gesture is one change of the run. Each control reports an intent through `send(action)`;
 // `update(view, page)` keeps them in step with the core's snapshot (the settings) and the
@@ -13,15 +20,33 @@
 import { h, setAttr, setText, uniqueId } from '../dom.js';
 import { count, valueText } from '../format.js';
 import { SPEEDS } from '../state.js';
+import { attachTip } from './tip.js';
 
+/** The knobs in the bar, in its order: the ones a student turns while the run goes on. */
+const IN_BAR = ['world', 'critic', 'baseline', 'features', 'alpha'];
 /**
- * Where the settings go: knob names in panel order, an inner list being one box of knobs
- * that matter together. Knobs of the table not named here follow at the end; `speed` is the
- * page's own control.
+ * "More settings", in panel order: knob names, an inner list being one box of knobs that
+ * matter together. Knobs of the table in neither list follow at the end; `seed` is shown as
+ * text with New sample (which changes it), `speed` is the page's own control.
  */
-const ORDER = ['world', 'features', 'critic', 'critic_features', ['baseline', 'episodes', 'horizon'], 'alpha', 'schedule', 'tau', 'speed'];
-/** Shown in the toolbar as text (New sample changes it), not as a control. */
-const IN_TOOLBAR = 'seed';
+const IN_PANEL = ['critic_features', ['episodes', 'horizon'], 'discount_score', 'epsilon', 'schedule', 'tau', 'seed', 'speed'];
+/** Shown as text (New sample changes it), not as a control. */
+const SEED = 'seed';
+/** The article's glossary entry for a knob, where it has one (`#term-...`). */
+const GLOSSARY = {
+  critic: ['compatible', 'compatible critic'],
+  critic_features: ['compatible', 'compatible critic'],
+  baseline: ['baseline', 'baseline'],
+  features: ['score', 'score'],
+};
+/** The transport's tooltips (the buttons' names say what they are; these say what they do). */
+const TRANSPORT_HELP = {
+  play: 'Take steps one after another at the chosen speed (Space). Pause stops where the run is.',
+  step: 'Take one step of gradient ascent: estimate the gradient, move θ by the step size (→).',
+  reset: 'Put θ back to 0, the uniform random policy, keeping every setting (R).',
+  preset: 'A ready-made run from the paper’s story: a world, features, an estimator and a step size.',
+  more: 'The settings a run rarely needs: the critic’s features, the episodes sampled, the schedule, exploration, the seed and the speed.',
+};
 
 /** Positions per decade of a logarithmic slider. */
 const LOG_STEPS = 50;
@@ -68,20 +93,20 @@ function choiceOptions(choices) {
   return groups.map((g) => h('optgroup', { label: g.label }, g.items.map(option)));
 }
 
-/** One knob's control: `{ el, wrap, set(value), note }`, sending `{type: 'set', name, value}`. */
-function knobControl(knob, send, { placeholder } = {}) {
+/**
+ * One knob's control: `{ el, wrap, set(value), tip }`, sending `{type: 'set', name, value}`.
+ * Its help is the tooltip `tip` (its text the control's description).
+ */
+function knobControl(knob, send, { placeholder, glossary } = {}) {
   const id = uniqueId('pg-f');
-  const helpId = uniqueId('pg-help');
   const emit = (value) => send({ type: 'set', name: knob.name, value });
-  const helpText = h('span', null, knob.help);
-  const help = h('p', { class: 'pg-help', id: helpId }, helpText);
   let control;
   let set;
   let body;
   if (knob.kind === 'choice') {
     control = h(
       'select',
-      { class: 'pg-select', id, 'aria-describedby': helpId, onchange: () => emit(control.value) },
+      { class: 'pg-select', id, onchange: () => emit(control.value) },
       placeholder ? h('option', { value: '', disabled: true, hidden: true }, placeholder) : null,
       choiceOptions(knob.choices),
     );
@@ -91,7 +116,7 @@ function knobControl(knob, send, { placeholder } = {}) {
     };
     body = [h('label', { for: id }, knob.label), control];
   } else if (knob.kind === 'switch') {
-    control = h('input', { type: 'checkbox', id, 'aria-describedby': helpId, onchange: () => emit(control.checked) });
+    control = h('input', { type: 'checkbox', id, onchange: () => emit(control.checked) });
     set = (v) => {
       if (control.checked !== Boolean(v)) control.checked = Boolean(v);
     };
@@ -120,7 +145,6 @@ function knobControl(knob, send, { placeholder } = {}) {
     control = h('input', {
       type: 'range',
       id,
-      'aria-describedby': helpId,
       min: log ? 0 : lo,
       max: log ? log.n : hi,
       step: log ? 1 : step,
@@ -155,7 +179,6 @@ function knobControl(knob, send, { placeholder } = {}) {
       type: 'number',
       class: 'pg-number',
       id,
-      'aria-describedby': helpId,
       min: knob.min ?? undefined,
       max: knob.max ?? undefined,
       step: knob.whole ? 1 : 'any',
@@ -167,16 +190,37 @@ function knobControl(knob, send, { placeholder } = {}) {
     };
     body = [h('label', { for: id }, knob.label), control];
   }
-  const wrap = h('div', { class: 'pg-field', 'data-knob': knob.name }, body, help);
-  return { knob, el: control, wrap, set, help, helpText };
+  const wrap = h('div', { class: 'pg-field', 'data-knob': knob.name }, body);
+  const tip = attachTip(wrap, { text: knob.help, glossary: glossaryLink(glossary, knob.name), describe: [control] });
+  return { knob, el: control, wrap, set, tip };
+}
+
+/** The glossary link of knob `name` on a page whose glossary is at `base` (null: none). */
+function glossaryLink(base, name) {
+  if (base === null || base === undefined) return null;
+  const entry = GLOSSARY[name];
+  return entry ? { href: `${base}#term-${entry[0]}`, term: entry[1] } : { href: `${base}#glossary`, term: 'every term' };
+}
+
+/** A labelled field of the page's own (Preset, Speed): its control, label and tooltip. */
+function pageField(cls, label, control, help, extra = null) {
+  const wrap = h('div', { class: `pg-field ${cls}` }, h('label', { for: control.id }, label), extra ?? control);
+  attachTip(wrap, { text: help, describe: [control] });
+  return wrap;
 }
 
 /**
  * `knobs`: with `minimal`, the few settings to show anyway (knob names, e.g. the compare
  * panels' critic, baseline and features, an embed's critic), each a control of its own in a
- * compact box; without `minimal` every knob is shown and `knobs` is not read.
+ * compact box; without `minimal` every knob is shown (the bar's and the panel's) and `knobs`
+ * is not read. `glossary`: where the page's glossary is (an address the `#term-...` entries
+ * follow; null: the tips link to none).
+ *
+ * Returns `{bar, settings, tools, update(view, page), offerDownload()}`: `bar` the toolbar,
+ * `settings` the panel of the rest (full) or the few settings' box (minimal), `tools` the
+ * share and export buttons (null without `copyLink` and for a minimal widget).
  */
-export function createControls({ core, send, minimal = false, presetMenu = !minimal, copyLink = false, knobs: few = [] }) {
+export function createControls({ core, send, minimal = false, presetMenu = !minimal, copyLink = false, knobs: few = [], glossary = null }) {
   const presetId = uniqueId('pg-f');
   const preset = h(
     'select',
@@ -187,9 +231,15 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   const play = h('button', { type: 'button', class: 'pg-btn pg-primary pg-play', onclick: () => send({ type: 'toggle' }) }, 'Play');
   const step = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'step' }) }, 'Step');
   const reset = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'reset' }) }, 'Reset');
-  const sample = h('button', { type: 'button', class: 'pg-btn', onclick: () => send({ type: 'newSample' }) }, 'New sample');
-  // The seed in short (a new sample's is ten digits); its full value on hover and in the
-  // abbreviation's title.
+  const sample = h('button', { type: 'button', class: 'pg-btn pg-sample', onclick: () => send({ type: 'newSample' }) }, 'New sample');
+  const transport = h('div', { class: 'pg-transport' }, play, step, reset);
+  for (const [b, help] of [[play, TRANSPORT_HELP.play], [step, TRANSPORT_HELP.step], [reset, TRANSPORT_HELP.reset]]) {
+    const spot = h('span', { class: 'pg-tip-spot' });
+    b.replaceWith(spot);
+    spot.append(b);
+    attachTip(spot, { text: help, describe: [b] });
+  }
+  // The seed in short (a new sample's is ten digits); its full value in the abbreviation's title.
   const seed = h('abbr', { class: 'pg-seed' });
   const copied = h('span', { class: 'pg-copied', role: 'status', 'aria-live': 'polite' });
   const copy = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link') : null;
@@ -234,19 +284,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   const stepBar = h('progress', { class: 'pg-step-bar', max: 1, value: 0, 'aria-label': 'Step progress' });
   const stepCancel = h('button', { type: 'button', class: 'pg-btn pg-step-cancel', onclick: () => send({ type: 'cancelStep' }) }, 'Cancel step');
   const stepBox = h('span', { class: 'pg-stepping', hidden: true }, stepText, stepBar, stepCancel);
-  const seedKnob = core.knob(IN_TOOLBAR);
-  const seedNote = minimal || !seedKnob ? null : h('span', { class: 'pg-seed-note', title: seedKnob.help }, `${seedKnob.label.toLowerCase()} `, seed);
-
-  const bar = h(
-    'div',
-    { class: 'pg-toolbar' },
-    presetMenu ? h('div', { class: 'pg-field pg-preset' }, h('label', { for: presetId }, 'Preset'), preset) : null,
-    h('div', { class: 'pg-transport' }, play, step, reset, minimal ? null : sample),
-    seedNote,
-    copy ? h('span', { class: 'pg-share' }, copy, open, keys, file, saves, copied) : keys,
-    stepBox,
-    pace,
-  );
+  const seedKnob = core.knob(SEED);
 
   const knobs = []; // every knob control, with its `box` (the element greyed when it does not matter)
   let busy = false; // a replay runs: every control is disabled
@@ -254,75 +292,131 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   let speedOut = null;
   let params = null;
   let settings = null;
+  let seedNote = null;
+  let seedTip = null;
+  let moreButton = null;
+  let moreTip = null;
+  let tools = null;
+  const barKnobs = [];
   if (!minimal) {
-    const placed = new Set(ORDER.flat());
-    const order = [...ORDER];
-    for (const k of core.knobs) if (!placed.has(k.name) && k.name !== IN_TOOLBAR) order.splice(order.indexOf('speed'), 0, k.name);
+    // The bar's knobs, then the panel's boxes.
+    for (const name of IN_BAR) {
+      const knob = core.knob(name);
+      if (!knob) continue;
+      const c = knobControl(knob, send, { placeholder: name === 'world' ? 'A world of its own' : undefined, glossary });
+      c.box = c.wrap;
+      if (!knob.live) {
+        // Run-level: a change starts afresh; the features say how many parameters they give.
+        c.wrap.classList.add('pg-run-level');
+        if (name === 'features') {
+          params = h('output', { class: 'pg-params', 'aria-label': 'Parameters' });
+          c.wrap.querySelector('label').append(' ', params);
+        }
+      }
+      knobs.push(c);
+      barKnobs.push(c.wrap);
+    }
+    const placed = new Set([...IN_BAR, ...IN_PANEL.flat()]);
+    const order = [...IN_PANEL];
+    for (const k of core.knobs) if (!placed.has(k.name)) order.splice(order.indexOf('seed'), 0, k.name);
     const boxes = [];
     for (const entry of order) {
       if (entry === 'speed') {
         const id = uniqueId('pg-f');
         speed = h('input', { type: 'range', id, min: 1, max: SPEEDS.length, step: 1, oninput: () => send({ type: 'speed', value: Number(speed.value) }) });
         speedOut = h('span', { class: 'pg-val', 'aria-hidden': 'true' });
-        boxes.push(
-          h(
-            'div',
-            { class: 'pg-field', 'data-knob': 'speed' },
-            h('label', { for: id }, 'Speed'),
-            h('div', { class: 'pg-range' }, speed, speedOut),
-            h('p', { class: 'pg-help' }, 'Steps per second while playing: pacing only, never the mathematics.'),
-          ),
-        );
+        const wrap = h('div', { class: 'pg-field', 'data-knob': 'speed' }, h('label', { for: id }, 'Speed'), h('div', { class: 'pg-range' }, speed, speedOut));
+        attachTip(wrap, { text: 'Steps per second while playing: pacing only, never the mathematics.', describe: [speed] });
+        boxes.push(wrap);
+        continue;
+      }
+      if (entry === SEED) {
+        if (!seedKnob) continue;
+        // The seed as text, and New sample, which draws a new one (only where episodes are sampled).
+        seedNote = h('div', { class: 'pg-field pg-seed-note', 'data-knob': SEED }, h('span', { class: 'pg-k' }, seedKnob.label), h('div', { class: 'pg-seed-row' }, seed, sample));
+        seedTip = attachTip(seedNote, { text: seedKnob.help, describe: [sample] });
+        boxes.push(seedNote);
         continue;
       }
       const names = (Array.isArray(entry) ? entry : [entry]).filter((n) => core.knob(n));
       if (!names.length) continue;
-      const group = names.map((n) => knobControl(core.knob(n), send, { placeholder: n === 'world' ? 'A world of its own' : undefined }));
+      const group = names.map((n) => knobControl(core.knob(n), send, { glossary }));
       if (group.length === 1) {
         const c = group[0];
         c.box = c.wrap;
-        if (!c.knob.live) {
-          // Run-level: the number of parameters it gives, and that a change starts afresh.
-          if (c.knob.name === 'features') {
-            params = h('output', { class: 'pg-params', 'aria-label': 'Parameters' });
-            c.help.prepend(params, ' ');
-          }
-          c.wrap.classList.add('pg-run-level');
-        }
         knobs.push(c);
         boxes.push(c.wrap);
         continue;
       }
-      // A box of knobs that matter together: inline, one note for all (their own help is
-      // their accessible description and tooltip).
-      const note = h('p', { class: 'pg-help pg-group-note', id: uniqueId('pg-note') });
-      const box = h('div', { class: 'pg-field pg-group', 'data-group': names.join(' ') }, h('div', { class: 'pg-inline' }, group.map((c) => c.wrap)), note);
+      // A box of knobs that matter together: one line, greyed together.
+      const box = h('div', { class: 'pg-field pg-group', 'data-group': names.join(' ') }, h('div', { class: 'pg-inline' }, group.map((c) => c.wrap)));
       for (const c of group) {
-        c.help.hidden = true;
-        c.el.setAttribute('aria-describedby', `${c.help.id} ${note.id}`);
-        c.wrap.title = c.knob.help;
         c.box = box;
-        c.groupNote = note;
         knobs.push(c);
       }
-      note.textContent = group.map((c) => c.knob.help).join(' ');
       boxes.push(box);
     }
-    settings = h('div', { class: 'pg-settings' }, boxes);
+    const panelId = uniqueId('pg-more');
+    const close = h('button', { type: 'button', class: 'pg-btn pg-more-close', onclick: () => closePanel(true) }, 'Close');
+    settings = h(
+      'div',
+      { class: 'pg-settings pg-more', id: panelId, role: 'group', 'aria-label': 'More settings', hidden: true },
+      h('div', { class: 'pg-more-head' }, h('h3', { class: 'pg-h' }, 'More settings'), close),
+      h('div', { class: 'pg-more-body' }, boxes),
+    );
+    moreButton = h('button', { type: 'button', class: 'pg-btn pg-more-btn', 'aria-expanded': 'false', 'aria-controls': panelId, onclick: () => (settings.hidden ? openPanel() : closePanel(false)) }, 'More settings');
+    const moreSpot = h('span', { class: 'pg-tip-spot pg-more-spot' }, moreButton);
+    moreTip = attachTip(moreSpot, { text: TRANSPORT_HELP.more, describe: [moreButton] });
+    barKnobs.push(moreSpot);
+    // Escape in the panel closes it (the focus goes back to its button); so does a click
+    // anywhere outside it.
+    settings.addEventListener('keydown', (e) => {
+      if (e.key === 'Escape' && !e.defaultPrevented) {
+        e.preventDefault();
+        closePanel(true);
+      }
+    });
+    tools = copy ? h('div', { class: 'pg-share' }, copy, open, file, saves, keys, copied) : h('div', { class: 'pg-share' }, keys);
   } else if (few.length) {
-    // The few settings a minimal widget shows: one control each, its help its description.
+    // The few settings a minimal widget shows: one control each, its help its tooltip.
     const boxes = [];
     for (const name of few) {
       const knob = core.knob(name);
       if (!knob) continue;
       const c = knobControl(knob, send);
       c.box = c.wrap;
-      c.help.classList.add('pg-help-short');
       knobs.push(c);
       boxes.push(c.wrap);
     }
     settings = h('div', { class: 'pg-settings pg-settings-few' }, boxes);
   }
+
+  const onOutside = (e) => {
+    if (!settings || settings.hidden) return;
+    const path = e.composedPath();
+    if (path.includes(settings) || path.includes(moreButton)) return;
+    closePanel(false);
+  };
+  function openPanel() {
+    settings.hidden = false;
+    // The button's tip would cover the panel's head.
+    moreTip?.hide();
+    setAttr(moreButton, 'aria-expanded', 'true');
+    settings.getRootNode().addEventListener('pointerdown', onOutside, true);
+  }
+  function closePanel(refocus) {
+    if (!settings || settings.hidden) return;
+    const had = settings.contains(settings.getRootNode().activeElement);
+    settings.hidden = true;
+    setAttr(moreButton, 'aria-expanded', 'false');
+    settings.getRootNode().removeEventListener('pointerdown', onOutside, true);
+    if (refocus || had) moreButton.focus();
+  }
+
+  const presetField = presetMenu ? pageField('pg-preset', 'Preset', preset, TRANSPORT_HELP.preset) : null;
+  // The full bar starts with the transport, as an instrument's does; a minimal widget (a
+  // side-by-side panel, an embed) keeps its Preset menu first, over its own grid.
+  const bar = h('div', { class: 'pg-toolbar' }, minimal ? [presetField, transport] : [transport, presetField, ...barKnobs], stepBox, pace);
 
   /** The value of knob `name` in a snapshot (run-level knobs are fields of their own). */
   const valueIn = (view, name) => (core.knob(name)?.live === false ? view[name] : view.settings[name]);
@@ -358,15 +452,16 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
     showPreset(view);
     setText(play, state.showPlaying ? 'Pause' : 'Play');
     setAttr(play, 'data-playing', state.showPlaying);
-    const full = String(view.settings[IN_TOOLBAR] ?? '');
+    const full = String(view.settings[SEED] ?? '');
     setText(seed, shortSeed(full));
     setAttr(seed, 'title', full);
     const seedIdle = seedKnob ? idleNote(seedKnob, view) : null;
     // New sample draws a new seed for the episodes: only where episodes are sampled.
     if (!minimal && sample.hidden !== (seedIdle !== null)) sample.hidden = seedIdle !== null;
-    if (seedNote) {
+    if (seedNote && seedNote.dataset.reason !== (seedIdle ?? '')) {
       seedNote.classList.toggle('pg-idle', seedIdle !== null);
-      setAttr(seedNote, 'title', seedIdle ? `${seedKnob.help} ${seedIdle}` : seedKnob.help);
+      seedNote.dataset.reason = seedIdle ?? '';
+      seedTip.setText(seedIdle ? `${seedKnob.help} ${seedIdle}` : seedKnob.help);
     }
     const idleBoxes = new Map();
     for (const c of knobs) {
@@ -374,31 +469,21 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       // fields of the snapshot under their own names.
       c.set(valueIn(view, c.knob.name));
       const note = idleNote(c.knob, view);
-      // A knob that does nothing now is disabled, its reason beside it (and in its title,
-      // shown on hover even though a disabled control takes no focus).
+      // A knob that does nothing now is disabled, its reason in its tooltip (shown on hover
+      // even though a disabled control takes no focus) and its data-reason.
       // Written only when it changes: render runs every frame.
       if (c.note !== note) {
         c.note = note;
         c.idle = note !== null;
-        setAttr(c.wrap, 'title', note ? `${c.knob.help} ${note}` : c.knob.help);
+        c.tip.setText(note ? `${c.knob.help} ${note}` : c.knob.help);
         setAttr(c.wrap, 'data-reason', note ?? '');
       }
       if (c.el.disabled !== (busy || c.idle)) c.el.disabled = busy || c.idle;
       // A box of several knobs is idle when any of them is (they matter together).
       if (!idleBoxes.has(c.box) || note !== null) idleBoxes.set(c.box, note);
-      // Its own help says its own reason (for a knob in a box, the hidden part of its
-      // description, beside the box's note).
-      setText(c.helpText, note ?? c.knob.help);
     }
-    for (const [box, note] of idleBoxes) {
-      box.classList.toggle('pg-idle', note !== null);
-      const groupNote = box.querySelector(':scope > .pg-group-note');
-      if (groupNote) {
-        const text = note ?? knobs.filter((c) => c.box === box).map((c) => c.knob.help).join(' ');
-        setText(groupNote, text);
-      }
-    }
-    if (params) setText(params, `\u03b8 has ${view.parameters} parameters.`);
+    for (const [box, note] of idleBoxes) box.classList.toggle('pg-idle', note !== null);
+    if (params) setText(params, `(${view.parameters} parameters)`);
     if (speed) {
       if (Number(speed.value) !== state.speed) speed.value = String(state.speed);
       setText(speedOut, speedText(state.speed));
@@ -428,7 +513,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
       if (busy) setAttr(step, name, 'true');
       else step.removeAttribute(name);
     }
-    stepBox.hidden = !p;
+    if (stepBox.hidden !== !p) stepBox.hidden = !p;
     if (!p) return;
     const of = Math.max(p.of, 1);
     const text = `Sampling episode ${count(p.episodes)} of ${count(p.of)}`;
@@ -446,11 +531,27 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   function setBusy(on) {
     busy = on;
     const idle = new Set(knobs.filter((c) => c.idle).map((c) => c.el));
-    for (const el of [bar, settings]) {
+    for (const el of [bar, settings, tools]) {
       if (!el) continue;
-      for (const c of el.querySelectorAll('button, input, select')) c.disabled = busy || idle.has(c);
+      for (const c of el.querySelectorAll('button, input, select')) {
+        if (c === moreButton || c.classList.contains('pg-more-close')) continue;
+        c.disabled = busy || idle.has(c);
+      }
     }
   }
 
-  return { bar, settings, update, offerDownload };
+  return {
+    bar,
+    settings,
+    tools,
+    update,
+    offerDownload,
+    /** Open or close "More settings" (`open`: true, false); returns whether it is open. */
+    more(open) {
+      if (!settings || minimal) return false;
+      if (open) openPanel();
+      else closePanel(false);
+      return !settings.hidden;
+    },
+  };
 }

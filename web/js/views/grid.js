@@ -209,10 +209,11 @@ export function createGrid({ onSelect }) {
     if (move) cells[i].g.focus();
   }
 
-  // Arrow keys move between cells (one tab stop for the whole grid); Enter or Space selects.
+  // Arrow keys move the selection between cells (one tab stop for the whole grid); Enter
+  // selects the cell the focus is on. Space is left to the widget (Play: keys.js).
   svg.addEventListener('keydown', (e) => {
     const next = cellAfterKey(e.key, focusIndex, cells.length / cols, cols);
-    if (next === null && e.key !== 'Enter' && e.key !== ' ') return;
+    if (next === null && e.key !== 'Enter') return;
     e.preventDefault();
     choose(next ?? focusIndex, true);
   });

@@ -8,6 +8,7 @@
 import { h, s, setAttr, setText } from '../dom.js';
 import { fixed, rewardText, signed, terminalText } from '../format.js';
 import { favoured } from './favour.js';
+import { attachTip } from './tip.js';
 
 const MOVES = [
   ['up', '\u2191'],
@@ -42,7 +43,22 @@ export function createInspector() {
   const facts = h('dl', { class: 'pg-facts' });
   const dVal = h('dd', { 'data-field': 'd' });
   const vVal = h('dd', { 'data-field': 'v' });
-  facts.append(h('div', null, h('dt', null, 'visits d(s)'), dVal), h('div', null, h('dt', null, 'value V(s)'), vVal));
+  // d(s) is a count, not a share: its tip says so (it can exceed 1).
+  const dFact = h('div', null, h('dt', null, 'visits d(s)'), dVal);
+  const vFact = h('div', null, h('dt', null, 'value V(s)'), vVal);
+  facts.append(dFact, vFact);
+  const dTip = attachTip(dFact.querySelector('dt'), {
+    text: 'Expected discounted visits: how often an episode from the start is expected to be in this cell, a visit t moves in counting \u03b3^t. A count, not a probability: a cell the policy passes through again and again has more than 1.',
+    describe: [],
+    trigger: 'visits d(s)',
+  });
+  dTip.el.before(dTip.button);
+  const vTip = attachTip(vFact.querySelector('dt'), {
+    text: 'The return the policy expects from this cell on, discounted: the average of Q(s, a) over its moves, weighed by \u03c0(a|s).',
+    describe: [],
+    trigger: 'value V(s)',
+  });
+  vTip.el.before(vTip.button);
   const rows = MOVES.map(([name, glyph]) => {
     const cols = {
       prob: valueCell('prob'),
