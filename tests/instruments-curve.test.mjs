@@ -257,7 +257,7 @@ describe('controls that tell the truth', () => {
     const after = await story.textContent();
     assert.notEqual(after, before);
     assert.match(after, /natural gradient/);
-    assert.match(after, /departs from the preset: Critic: Natural gradient/);
+    assert.match(after, /departs from the preset: Gradient estimate: Natural gradient/);
     const play = sim.locator('.pg-play');
     const w0 = (await play.boundingBox()).width;
     await play.click();

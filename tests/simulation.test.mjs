@@ -389,7 +389,7 @@ describe('the simulation page', () => {
     await waitForStep(page, (k) => k >= k0 + 4);
     await button(page, 'Pause').click();
     assert.equal(await readout(page, 'Alignment'), '1.00');
-    assert.match(await logText(page), /Critic: incompatible \u2192 compatible/);
+    assert.match(await logText(page), /Gradient estimate: incompatible \u2192 compatible/);
   });
 
   test('a clicked cell shows probabilities that sum to 1, and d and V', async () => {
@@ -474,7 +474,7 @@ describe('the simulation page', () => {
     await waitFor(async () => (await button(page, 'Play').count()) === 1, 'the tour step to pause at step 80');
     assert.equal(await control(page, 'Gradient estimate').inputValue(), 'compatible');
     assert.equal(await readout(page, 'Alignment'), '1.00');
-    assert.match(await logText(page), /Critic: incompatible \u2192 compatible/);
+    assert.match(await logText(page), /Gradient estimate: incompatible \u2192 compatible/);
   });
 
   test('bad input is refused with a message and the run keeps its last good state', async () => {

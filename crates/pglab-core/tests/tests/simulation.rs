@@ -275,7 +275,10 @@ fn switching_is_logged_and_takes_effect_next_step() {
         .skip(sim.events().count() - 3)
         .map(|e| e.message())
         .collect();
-    assert!(labels[0].starts_with("Critic: incompatible"), "{labels:?}");
+    assert!(
+        labels[0].starts_with("Gradient estimate: incompatible"),
+        "{labels:?}"
+    );
     assert!(
         labels[2].starts_with(Knob::Episodes.spec().label),
         "{labels:?}"
