@@ -121,7 +121,7 @@ export function buildViews(w, options, send) {
       : null;
   // "Copy embed code" beside Copy link, its panel under the toolbar.
   const embed = options.copyLink ? createEmbedPanel({ code: () => embedCode(w) }) : null;
-  if (embed) controls.bar.querySelector('.pg-copy')?.after(embed.button);
+  if (embed) (controls.tools?.querySelector('.pg-copy') ?? controls.bar.querySelector('.pg-copy'))?.after(embed.button);
   return {
     minimal,
     controls,
