@@ -317,11 +317,13 @@ describe('the simulation page', () => {
     await steps(page, 3);
     const ref = cli('--preset', 'true-gradient', '--features', 'rowcol', '--steps', '4');
     assert.equal(await readout(page, 'Return'), fix(ref[3].return, 4));
-    // The world: the corridor, 1 x 4, with rowcol features over 1 row and 4 columns: 4 x 5 = 20.
+    // The world: the corridor, 1 x 4, started with its recommended run (issue 22 item 3): the
+    // aliased features, one feature for every cell times 4 moves = 4 parameters, not rowcol's 20.
     await control(page, 'World').selectOption({ label: 'Short corridor' });
     await waitForStep(page, (k) => k === 0);
     assert.equal(await page.locator('.pg-grid .pg-cell').count(), 4);
-    assert.match(await readout(page, 'Parameters'), /\b20 parameters/);
+    assert.equal(await control(page, 'Policy features').inputValue(), 'aliased');
+    assert.match(await readout(page, 'Parameters'), /\b4 parameters/);
     assert.equal(await page.getByLabel('Cell inspector', { exact: true }).locator('.pg-where').textContent(), '(0, 0) \u00b7 start');
   });
 
