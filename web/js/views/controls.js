@@ -32,6 +32,8 @@ const IN_BAR = ['world', 'critic', 'baseline', 'features', 'alpha'];
 const IN_PANEL = ['critic_features', ['episodes', 'horizon'], 'discount_score', 'epsilon', 'schedule', 'tau', 'seed', 'speed'];
 /** Shown as text (New sample changes it), not as a control. */
 const SEED = 'seed';
+/** Ids for the parameter counts (one per simulation on the page). */
+let paramsCount = 0;
 /** The article's glossary entry for a knob, where it has one (`#term-...`). */
 const GLOSSARY = {
   critic: ['compatible', 'compatible critic'],
@@ -309,8 +311,14 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
         // Run-level: a change starts afresh; the features say how many parameters they give.
         c.wrap.classList.add('pg-run-level');
         if (name === 'features') {
-          params = h('output', { class: 'pg-params', 'aria-label': 'Parameters' });
+          // Shown inside the label but not part of the menu's name (a name that would change
+          // with every run): the menu is named by the knob alone and described by the count.
+          const paramsId = `pg-params-${++paramsCount}`;
+          params = h('output', { class: 'pg-params', id: paramsId, 'aria-label': 'Parameters' });
           c.wrap.querySelector('label').append(' ', params);
+          c.el.setAttribute('aria-label', knob.label);
+          const was = c.el.getAttribute('aria-describedby');
+          c.el.setAttribute('aria-describedby', was ? `${was} ${paramsId}` : paramsId);
         }
       }
       knobs.push(c);
