@@ -4,15 +4,19 @@
 // panel at step 0; one clock, shown on every panel's Play; the setups in the permalink; the
 // page's simulation paused while the panels play; Play standing still out of view) and the
 // embeds (the preset's title from the core, the Critic menu of a minimal embed, no sideways
-// scroll at 390 px). Expected numbers come from the native `pglab` command line.
+// scroll at 390 px). Issue 22 item 6: the link follows every panel change and replays to the
+// same panels bit for bit, each panel named by what sets it apart (legend and image), the
+// theta difference only between thetas of one kind, Add panel at the panels' step. Expected
+// numbers come from the native `pglab` command line.
 //
 //   bash scripts/build.sh && node --test --test-concurrency=1 tests/compare.test.mjs
 
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
 import { describe, test } from 'node:test';
 
 import { button, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
-import { cli, cliLink, fix, num } from './helpers/reference.mjs';
+import { bitDiff, cli, cliLink, fix, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
@@ -207,6 +211,132 @@ describe('the side-by-side view', () => {
     assert.match(await bad.locator('.cmp-notice').textContent(), /panel 1: \u201cnope\u201d is not a preset/);
     assert.match(await b.panels.nth(1).locator('.pg-notice').textContent(), /ignored critic=oracle/);
     assert.equal(await control(b.panels.nth(1), 'Gradient estimate').inputValue(), 'true');
+  });
+
+  test("the compare link follows every panel change, and replays to the same panels, bit for bit (issue 22 item 6)", async () => {
+    const page = await open('/', { handle: true });
+    const { cmp, panels } = await openCompare(page);
+    const compareOfUrl = () => new URL(page.url()).searchParams.get('compare');
+    // Each panel's theta and J, read through the page's handle.
+    const runs = (p) => p.evaluate(async () => (await window.pglab.compare()).panels.map((x) => ({ step: x.widget.stepCount, ret: x.widget.lastView.ret, theta: Array.from(x.widget.model.theta()) })));
+    // A baseline switch at step 0, and nothing else: the address follows it.
+    await control(panels.nth(0), 'Preset').selectOption('reinforce');
+    await waitFor(async () => compareOfUrl() === 'reinforce,compatible-critic', 'the preset in the address');
+    await control(panels.nth(0), 'Value baseline').uncheck();
+    await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off,compatible-critic', 'the baseline in the address');
+    // Ten steps, then panel 2's critic mid-run, then five more: the steps and the change.
+    await stepTogether(cmp, panels, 10, 10);
+    await control(panels.nth(1), 'Critic').selectOption('incompatible');
+    await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off~steps:10,compatible-critic~steps:10~changes:10:critic=incompatible', `the critic switch in the address (${compareOfUrl()})`);
+    await stepTogether(cmp, panels, 5, 15);
+    const link = await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off~steps:15,compatible-critic~steps:15~changes:10:critic=incompatible' && page.url(), `the steps in the address (${compareOfUrl()})`);
+    const before = await runs(page);
+    // Each panel is what the native core replays from the panel's own link.
+    const native = [cliLink('preset=reinforce&baseline=off&steps=15'), cliLink('preset=compatible-critic&steps=15&changes=10:critic=incompatible')];
+    for (let i = 0; i < 2; i++) {
+      assert.equal(before[i].step, 15);
+      assert.deepEqual(bitDiff(before[i].theta, native[i].theta), [], `panel ${i + 1}'s theta is the native run's`);
+      assert.ok(Object.is(before[i].ret, native[i].ret), `panel ${i + 1}: J ${before[i].ret}, natively ${native[i].ret}`);
+    }
+    // The same address in a fresh page: the same panels, at the same step, bit for bit.
+    const again = await open(new URL(link).pathname + new URL(link).search, { handle: true });
+    const view = await compareOf(again);
+    await waitFor(async () => (await allSteps(view.panels)).join() === '15,15', 'the panels replayed to step 15');
+    const after = await runs(again);
+    for (let i = 0; i < 2; i++) {
+      assert.deepEqual(bitDiff(after[i].theta, before[i].theta), [], `panel ${i + 1}: theta bit for bit`);
+      assert.ok(Object.is(after[i].ret, before[i].ret), `panel ${i + 1}: J bit for bit`);
+    }
+    assert.equal(await control(view.panels.nth(1), 'Critic').inputValue(), 'incompatible');
+    assert.equal(await control(view.panels.nth(0), 'Value baseline').isChecked(), false);
+    assert.equal(await again.locator('.cmp-notice').isHidden(), true, 'nothing of the link was refused');
+    // And stepping on from there stays the native run.
+    await stepTogether(view.cmp, view.panels, 1, 16);
+    const next = cliLink('preset=compatible-critic&steps=16&changes=10:critic=incompatible');
+    assert.deepEqual(bitDiff((await runs(again))[1].theta, next.theta), [], 'one step on');
+  });
+
+  test('the legend and the exported image name each panel by what sets it apart', async () => {
+    const page = await open('/?compare=reinforce,reinforce~baseline:off', { handle: true });
+    const { cmp, panels } = await compareOf(page);
+    const legend = () => cmp.locator('.cmp-legend .cmp-key').allTextContents();
+    await waitFor(async () => (await legend()).length === 2, 'two legend entries');
+    assert.deepEqual(await legend(), ['Panel 1: Value baseline on', 'Panel 2: Value baseline off']);
+    assert.equal(await cmp.locator('.cmp-common').textContent(), 'All panels: Sampled returns (REINFORCE)');
+    assert.equal(await panels.nth(1).getAttribute('aria-label'), 'Panel 2: Sampled returns (REINFORCE): Value baseline off');
+    await stepTogether(cmp, panels, 3, 3);
+    // The image: a PNG at 2x of both charts, with the caption and the legend above them.
+    const sizes = await cmp.evaluate((root) => ['.cmp-chart-svg', '.cmp-strip-svg'].map((sel) => root.querySelector(sel).getBoundingClientRect()).map((r) => [r.width, r.height]));
+    const [file] = await Promise.all([page.waitForEvent('download'), button(cmp, 'Download image').click()]);
+    const png = readFileSync(await file.path());
+    assert.match(file.suggestedFilename(), /^pglab-side-by-side-step-3\.png$/);
+    assert.deepEqual([...png.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], 'a PNG signature');
+    const drawn = await page.evaluate(async () => (await window.pglab.compare()).lastImage);
+    assert.equal(drawn.caption, 'pglab \u00b7 side by side \u00b7 Sampled returns (REINFORCE) \u00b7 step 3');
+    assert.deepEqual(drawn.legend.map((r) => r.text), ['Panel 1: Value baseline on', 'Panel 2: Value baseline off']);
+    const colours = await cmp.locator('.cmp-chart-svg .cmp-series').evaluateAll((ps) => ps.map((p) => getComputedStyle(p).stroke));
+    assert.deepEqual(drawn.legend.map((r) => r.color), colours, 'each row in its line\'s colour');
+    const height = png.readUInt32BE(20);
+    const charts = sizes[0][1] + sizes[1][1];
+    assert.ok(height >= 2 * (charts + 28 + 2 * 20), `room for the caption and two legend rows: ${height} px for ${charts} px of charts`);
+    // Presets apart: each by its title, with what a panel changed from its preset.
+    const other = await open('/?compare=true-gradient,compatible-critic,true-gradient~alpha:5,true-gradient');
+    const o = await compareOf(other);
+    await waitFor(async () => (await o.cmp.locator('.cmp-legend .cmp-key').count()) === 4, 'four legend entries');
+    assert.deepEqual(await o.cmp.locator('.cmp-legend .cmp-key').allTextContents(), [
+      'Panel 1: Follow the true gradient, Step size 20',
+      'Panel 2: Swap in a compatible critic',
+      'Panel 3: Follow the true gradient, Step size 5',
+      'Panel 4: Follow the true gradient, Step size 20 (same setup as panel 1)',
+    ]);
+    assert.equal(await o.cmp.locator('.cmp-common').isHidden(), true, 'nothing shared to name');
+  });
+
+  test('the theta difference only between panels whose thetas mean the same thing: not SARSA against a gradient', async () => {
+    const page = await open('/?compare=value-methods,stochastic-optimum', { handle: true });
+    const { cmp, panels } = await compareOf(page);
+    await stepTogether(cmp, panels, 5, 5);
+    const sizes = await page.evaluate(async () => (await window.pglab.compare()).panels.map((p) => p.widget.model.theta().length));
+    assert.equal(sizes[0], sizes[1], `as many parameters (${sizes}): only their meaning differs`);
+    const diff = cmp.getByLabel('Largest theta difference', { exact: true });
+    assert.equal(await diff.textContent(), 'not comparable');
+    assert.equal(await diff.getAttribute('data-value'), '');
+    assert.equal(await cmp.locator('.cmp-diff-sub').textContent(), 'panel 1\u2019s are action-value weights of a value-based learner, the others\u2019 a policy\u2019s preferences');
+    // Two gradient runs beside the learner: they compare, and it is left out.
+    const three = await open('/?compare=value-methods,stochastic-optimum,stochastic-optimum~alpha:0.12', { handle: true });
+    const t = await compareOf(three);
+    await waitFor(async () => (await t.panels.count()) === 3, 'three panels');
+    await stepTogether(t.cmp, t.panels, 5, 5);
+    const d = Number(await t.cmp.getByLabel('Largest theta difference', { exact: true }).getAttribute('data-value'));
+    const direct = await three.evaluate(async () => {
+      const [, a, b] = (await window.pglab.compare()).panels.map((p) => p.widget.model.theta());
+      return Math.max(...a.map((x, i) => Math.abs(x - b[i])));
+    });
+    assert.equal(d, direct, 'panels 2 and 3 only');
+    assert.ok(d > 0);
+    assert.match(await t.cmp.locator('.cmp-diff-sub').textContent(), /^panels 2 and 3 at step 5; .*; panel 1 left out \(another kind of \u03b8\)$/);
+  });
+
+  test('Add panel replays the new panel to the panels\' step, or restarts them all, and says which', async () => {
+    const page = await open('/', { handle: true });
+    const { cmp, panels } = await openCompare(page);
+    const status = cmp.locator('.cmp-status');
+    await stepTogether(cmp, panels, 12, 12);
+    await button(cmp, 'Add panel').click();
+    await waitFor(async () => (await panels.count()) === 3, 'a third panel');
+    await waitFor(async () => (await allSteps(panels)).join() === '12,12,12', 'the new panel at step 12 too');
+    assert.equal(await control(panels.nth(2), 'Preset').inputValue(), 'incompatible-critic');
+    assert.equal(await status.textContent(), 'Panel 3 (\u201cAn incompatible critic biases it\u201d) was replayed from step 0 to step 12, the other panels\u2019 step, so all are at one step.');
+    const theta = await page.evaluate(async () => Array.from((await window.pglab.compare()).panels[2].widget.model.theta()));
+    assert.deepEqual(bitDiff(theta, cliLink('preset=incompatible-critic&steps=12').theta), [], 'the native run at step 12');
+    assert.equal(await cmp.getByLabel('Largest theta difference', { exact: true }).textContent() !== 'not comparable', true, 'comparable at once');
+    // One panel a step ahead: a fourth panel restarts them all at step 0.
+    await button(panels.nth(0), 'Step').click();
+    await waitFor(async () => (await allSteps(panels)).join() === '13,12,12', 'panel 1 a step ahead');
+    await button(cmp, 'Add panel').click();
+    await waitFor(async () => (await panels.count()) === 4, 'a fourth panel');
+    await waitFor(async () => (await allSteps(panels)).join() === '0,0,0,0', 'every panel at step 0');
+    assert.equal(await status.textContent(), 'Panel 4 (\u201cSampled returns (REINFORCE)\u201d) was added and, as the panels were at steps 13, 12, every panel restarted at step 0.');
   });
 
   test("one clock: a panel's Play is Play together, the page's simulation pauses, and Play there pauses the panels", async () => {

@@ -136,12 +136,12 @@ describe('the side-by-side view', () => {
     const panelTheta = await page.evaluate(async () => Array.from((await window.pglab.compare()).panels[0].widget.model.theta()));
     assert.deepEqual(bitDiff(panelTheta, nativeTheta), []);
 
-    // A third panel at step 0 is not comparable; Reset all makes it so again.
+    // A third panel joins at step 200 (replayed there): the incompatible critic is far off.
     await button(cmp, 'Add panel').click();
     await waitFor(async () => (await panels.count()) === 3, 'a third panel');
     assert.equal(await panels.nth(2).getByLabel('Preset', { exact: true }).inputValue(), 'incompatible-critic');
-    await waitFor(async () => (await diff.textContent()) === 'not comparable', 'not comparable');
-    assert.equal(await diff.getAttribute('data-value'), '');
+    await waitFor(async () => (await readout(panels.nth(2), 'Step count')) === '200', 'the third panel at step 200');
+    await waitFor(async () => Number(await diff.getAttribute('data-value')) > 1e-3, 'a real gap at step 200');
     await button(cmp, 'Reset all').click();
     assert.equal(await diff.getAttribute('data-value'), '0');
     for (let i = 0; i < 5; i++) await button(cmp, 'Step together').click();

@@ -4,7 +4,8 @@
 // drawn widest and each later panel narrower on top, so two identical runs draw one line
 // whose edges show both colours, and the legend names the panels whose curves coincide.
 // Hovering (or touching) a step shows every panel's value at that step, linked across the
-// two charts.
+// two charts. The legend names each panel by what sets it apart (compare.js's panelLabels),
+// under a line naming what all of them share, and is drawn into the exported image too.
 //
 // Series come from the panels' snapshots (the core's decimated history, the same steps for
 // runs of the same length), so identical runs give identical path data, bit for bit.
@@ -44,6 +45,7 @@ export function createOverlay() {
   const stripHit = s('rect', { class: 'pg-strip-hit' });
   strip.append(belowBand, stripAxis, stripTitle, stripLines, stripHover, stripHit);
 
+  const commonLine = h('p', { class: 'cmp-common' });
   const legend = h('ul', { class: 'cmp-legend', 'aria-label': 'Panels on the charts' });
   const same = h('p', { class: 'cmp-same', role: 'status' });
   // The values at the step hovered: a list beside the charts (read by the tests, too).
@@ -53,6 +55,7 @@ export function createOverlay() {
     { class: 'cmp-chart' },
     h('figcaption', { class: 'pg-panel-head' }, h('h3', { class: 'pg-h' }, 'Return and alignment, every panel'), h('span', { class: 'pg-where' }, 'J(\u03b8) from the start cell; cos(\u011d, g*) per step')),
     h('div', { class: 'cmp-chart-box' }, svg, h('div', { class: 'pg-strip-box' }, strip), tip),
+    commonLine,
     legend,
     same,
   );
@@ -314,6 +317,20 @@ export function createOverlay() {
       update(list);
       setText(same, coincide());
     },
+    /** Name what every panel shares ("" when the panels run different presets). */
+    setCommon(text) {
+      setText(commonLine, text ? `All panels: ${text}` : '');
+    },
+    /** What every panel shares, as setCommon was given it. */
+    common: () => commonLine.textContent.replace(/^All panels: /, ''),
+    /** The charts' SVGs, top to bottom (for an image). */
+    svgs: () => [svg, strip],
+    /** The legend as the image draws it: `[{text, color}]`, each panel's line colour. */
+    legendRows: () =>
+      [...legend.children].map((li) => ({
+        text: li.textContent,
+        color: getComputedStyle(li.querySelector('.cmp-swatch')).backgroundColor,
+      })),
     /** The x in the chart of step `k` (for a test's pointer, and a script's). */
     xOf: (k) => (scale ? scale.x(k) : null),
     destroy() {

@@ -4,18 +4,27 @@
 // one overlaid return chart and one alignment chart (compare-chart.js), with a live readout
 // of the largest difference between the panels' thetas (Theorem 2 made visible: the true
 // gradient and a compatible critic stay at rounding level for thousands of steps). Thetas
-// compare only when the panels are at one step and have the same number of parameters.
+// compare only between panels at one step whose thetas mean the same thing: the same number
+// of parameters, and the same parameterization (a softmax policy's preferences for the
+// policy-gradient estimators, action-value weights for the value-based learners).
 //
 // The panels stay in step: a new run in one panel (its preset, its features) starts every
-// panel afresh at step 0, from its setup. A panel's setup is its preset and the settings that
-// depart from it; the setups are the `compare` part of the page's permalink (`setupsLink`,
-// `readSetups`), and each is rebuilt through the core's own link codec, which judges it as it
-// judges any link. While the panels play the page's own simulation pauses (`onPlay`), and
+// panel afresh at step 0, from its setup; Add panel replays the new panel to the others'
+// step, or (when they are not at one step) restarts them all, and says which. A panel's
+// setup is its preset and the rest of its link, written by the core's own link codec (the
+// settings that depart from the preset, the steps and the changes timed during the run);
+// the setups are the `compare` part of the page's permalink (`setupsLink`, `readSetups`),
+// which follows every change of a panel, and each is rebuilt through the same codec, which
+// judges it as it judges any link, so the panels a link opens are those it was copied from,
+// bit for bit. The legend and the exported image name each panel by what sets it apart
+// (`panelLabels`). While the panels play the page's own simulation pauses (`onPlay`), and
 // when the view is scrolled out of sight they stand still until it is back.
 
 import { createAnimator } from './animation.js';
 import { createOverlay } from './compare-chart.js';
 import { h, setAttr, setText } from './dom.js';
+import { imageOf } from './export-image.js';
+import { count } from './format.js';
 import { loadCore } from './model.js';
 import { FRAME_MS } from './pacing.js';
 import { SimulationWidget } from './widget.js';
@@ -84,7 +93,80 @@ export function setupOf(core, view) {
   return { preset: view.preset ?? '', knobs };
 }
 
-/** A setup as a permalink query for the core's codec: `preset=...&critic=...` (step 0). */
+/**
+ * A panel's link (the core's codec: `preset=reinforce&baseline=off&steps=40&changes=...`) as
+ * a setup: its preset, and the rest of its parts in order as `[key, text]`; `steps=0` is left
+ * out (a setup without steps starts at step 0).
+ */
+export function setupOfLink(query) {
+  const decode = (x) => {
+    try {
+      return decodeURIComponent(x);
+    } catch {
+      return x;
+    }
+  };
+  let preset = '';
+  const knobs = [];
+  for (const item of query.split('&').filter(Boolean)) {
+    const at = item.indexOf('=');
+    const k = decode(at < 0 ? item : item.slice(0, at));
+    const v = at < 0 ? '' : decode(item.slice(at + 1));
+    if (k === 'preset' && !preset) preset = v;
+    else if (!(k === 'steps' && v === '0')) knobs.push([k, v]);
+  }
+  return { preset, knobs };
+}
+
+/** A knob's value in plain words for a label: "Value baseline off", "Step size 5", "Natural gradient". */
+function knobWords(core, knob, v) {
+  if (knob.name === 'world' && typeof v === 'string' && v.startsWith('{')) return 'a world of its own';
+  if (knob.kind === 'switch') return `${knob.label} ${v ? 'on' : 'off'}`;
+  // The estimator's own name says what it is; any other choice with its menu's name.
+  if (knob.kind === 'choice') return knob.name === 'critic' ? core.choiceLabel(knob.name, v) : `${knob.label}: ${core.choiceLabel(knob.name, v)}`;
+  return `${knob.label} ${v}`;
+}
+
+/**
+ * Each panel's name by what sets it apart, from the panels' views (snapshots): `{labels,
+ * common}`. When every panel runs one preset, a label is the settings that differ between
+ * the panels ("Value baseline on" / "Value baseline off") and `common` names the preset (and
+ * the settings all of them changed alike); otherwise a label is the panel's preset title, with
+ * the settings that differ from the panels of the same preset and those the panel changed
+ * from its preset. Panels set up alike say so ("same setup as panel 1").
+ */
+export function panelLabels(core, views) {
+  const presets = views.map((v) => v.preset ?? '');
+  const onePreset = new Set(presets).size === 1;
+  const title = (i) => (presets[i] ? core.preset(presets[i])?.title : null) ?? 'A run of its own';
+  const valueOf = (v, knob) => (knob.live === false ? v[knob.name] : v.settings?.[knob.name]);
+  const baseOf = (i, knob) => {
+    const p = presets[i] ? core.preset(presets[i]) : null;
+    if (!p) return undefined;
+    return knob.live === false ? p[knob.name] : p.settings[knob.name];
+  };
+  const parts = views.map(() => []);
+  const common = [];
+  for (const knob of core.knobs) {
+    const vals = views.map((v) => valueOf(v, knob));
+    if (vals.every((x) => x === undefined || x === null)) continue;
+    views.forEach((_, i) => {
+      if (vals[i] === undefined || vals[i] === null) return;
+      const apart = vals.some((x, j) => presets[j] === presets[i] && x !== vals[i]);
+      const departs = baseOf(i, knob) !== undefined && baseOf(i, knob) !== vals[i];
+      if (apart || (!onePreset && departs)) parts[i].push(knobWords(core, knob, vals[i]));
+    });
+    if (onePreset && vals.every((x) => x === vals[0]) && baseOf(0, knob) !== undefined && baseOf(0, knob) !== vals[0]) common.push(knobWords(core, knob, vals[0]));
+  }
+  const labels = views.map((_, i) => [...(onePreset ? [] : [title(i)]), ...parts[i]].join(', ') || title(i));
+  const named = labels.map((l, i) => {
+    const twin = labels.findIndex((m, j) => j < i && m === l);
+    return twin < 0 ? l : `${l} (same setup as panel ${twin + 1})`;
+  });
+  return { labels: named, common: onePreset ? [title(0), ...common].join(', ') : '' };
+}
+
+/** A setup as a permalink query for the core's codec: `preset=...&critic=...` (step 0 unless it names steps). */
 export function setupQuery(setup) {
   const parts = setup.preset ? [`preset=${encodeURIComponent(setup.preset)}`] : [];
   for (const [k, v] of setup.knobs) parts.push(`${encodeURIComponent(k)}=${encodeURIComponent(v)}`);
@@ -168,18 +250,22 @@ export class CompareView {
     this.stepBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.stepTogether(1) }, 'Step together');
     this.playBtn = h('button', { type: 'button', class: 'pg-btn pg-primary', onclick: () => (this.playing ? this.pause() : this.play()) }, 'Play together');
     this.resetBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.resetAll() }, 'Reset all');
-    this.addBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.add({ preset: this.nextPreset(), knobs: [] }) }, 'Add panel');
+    this.addBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.addPanel() }, 'Add panel');
+    this.imageBtn = h('button', { type: 'button', class: 'pg-btn', onclick: () => this.downloadImage() }, 'Download image');
     this.diff = h('output', { 'aria-label': 'Largest theta difference', 'aria-live': 'off' }, '\u2014');
     this.diffSub = h('span', { class: 'cmp-diff-sub' });
     this.diffBox = h('div', { class: 'cmp-diff' }, h('span', { class: 'cmp-diff-k', 'aria-hidden': 'true' }, 'Largest \u03b8 difference'), this.diff, this.diffSub);
     this.notice = h('p', { class: 'pg-notice cmp-notice', role: 'status', hidden: true });
+    /** What Add panel did (replayed the new panel to the others' step, or restarted them all). */
+    this.status = h('p', { class: 'cmp-status', role: 'status' });
     this.chart = createOverlay();
     this.grid = h('div', { class: 'cmp-panels' });
     this.root = h(
       'div',
       { class: 'cmp' },
-      h('div', { class: 'cmp-bar', role: 'group', 'aria-label': 'Compare controls' }, this.stepBtn, this.playBtn, this.resetBtn, this.addBtn, this.diffBox),
+      h('div', { class: 'cmp-bar', role: 'group', 'aria-label': 'Compare controls' }, this.stepBtn, this.playBtn, this.resetBtn, this.addBtn, this.imageBtn, this.diffBox),
       this.notice,
+      this.status,
       this.chart.el,
       this.grid,
     );
@@ -219,6 +305,7 @@ export class CompareView {
    */
   setSetups(setups, notices = []) {
     this.pause();
+    setText(this.status, '');
     for (const p of this.panels.splice(0)) this.drop(p);
     this.grid.replaceChildren();
     const told = [...notices];
@@ -261,7 +348,8 @@ export class CompareView {
       preset: setup.preset,
       noticeLead: 'Some of this panel\u2019s setup was not used, so those settings keep their defaults',
     });
-    const panel = { el, title, remove, widget, generation: widget.model.generation };
+    // `setup`: what the panel was started from, its link while it replays there.
+    const panel = { el, title, remove, widget, generation: widget.model.generation, setup };
     widget.onChange(() => this.panelChanged(panel));
     this.panels.push(panel);
     this.watch?.observe(el);
@@ -269,6 +357,32 @@ export class CompareView {
     this.changed();
     // What the codec did not use is the panel's own notice; a preset given up is said here.
     return { panel, notices: own };
+  }
+
+  /**
+   * Add panel: a run of a preset not shown yet, beside the others at their step. At step 0 it
+   * simply joins; when the panels are at one later step it is replayed there from its setup
+   * (its link with those steps); when they are not at one step, every panel restarts at step
+   * 0 with it. The status line says which.
+   */
+  addPanel() {
+    if (this.panels.length >= MAX_PANELS) return;
+    this.pause();
+    const at = [...new Set(this.panels.map((p) => p.widget.stepCount))];
+    const preset = this.nextPreset();
+    const name = `\u201c${this.core.preset(preset)?.title ?? preset}\u201d`;
+    const n = this.panels.length + 1;
+    if (at.length === 1 && at[0] > 0) {
+      this.add({ preset, knobs: [['steps', String(at[0])]] });
+      setText(this.status, `Panel ${n} (${name}) was replayed from step 0 to step ${count(at[0])}, the other panels\u2019 step, so all are at one step.`);
+    } else if (at.length > 1) {
+      this.add({ preset, knobs: [] });
+      this.restartAll();
+      setText(this.status, `Panel ${n} (${name}) was added and, as the panels were at steps ${at.map(count).join(', ')}, every panel restarted at step 0.`);
+    } else {
+      this.add({ preset, knobs: [] });
+      setText(this.status, `Panel ${n} (${name}) was added at step 0, with the others.`);
+    }
   }
 
   remove(panel) {
@@ -298,6 +412,9 @@ export class CompareView {
       this.restartAll([panel]);
     }
     this.scheduleUpdate();
+    // Any change (a setting, a step, a reset) is in the panel's link: the page rewrites its
+    // address (throttled) from link().
+    this.changed();
   }
 
   /** Every panel but those in `keep` afresh from its setup, at step 0. */
@@ -306,7 +423,8 @@ export class CompareView {
     try {
       for (const p of this.panels) {
         if (keep.includes(p) || !p.widget.lastView) continue;
-        p.widget.restart(setupQuery(setupOf(this.core, p.widget.lastView)));
+        p.setup = setupOf(this.core, p.widget.lastView);
+        p.widget.restart(setupQuery(p.setup));
         p.generation = p.widget.model.generation;
       }
     } finally {
@@ -316,9 +434,15 @@ export class CompareView {
     this.changed();
   }
 
-  /** The panels' setups, in order. */
+  /**
+   * The panels' setups, in order: each panel's own link (the core's), so the panels a setup
+   * opens are these runs, bit for bit; while a panel replays to its setup, that setup.
+   */
   setups() {
-    return this.panels.filter((p) => p.widget.lastView).map((p) => setupOf(this.core, p.widget.lastView));
+    return this.panels.map((p) => {
+      const q = p.widget.replaying || !p.widget.lastView ? '' : p.widget.query();
+      return q ? setupOfLink(q) : p.setup;
+    });
   }
 
   /** The `compare=...` part of the page's permalink. */
@@ -347,6 +471,11 @@ export class CompareView {
   /** True while a panel still has steps to take. */
   get stepping() {
     return this.panels.some((p) => p.widget.stepping);
+  }
+
+  /** True while a panel replays its setup (a link, or Add panel's catching up). */
+  get replaying() {
+    return this.panels.some((p) => p.widget.replaying);
   }
 
   /** Every panel afresh from its setup at step 0 (the setups stay as they are). */
@@ -397,7 +526,7 @@ export class CompareView {
       this.noteWork(now, performance.now() - t0);
       return this.playing;
     }
-    if (this.stepping) {
+    if (this.stepping || this.replaying) {
       this.carry = Math.min(this.carry, 1);
       return this.playing;
     }
@@ -464,20 +593,35 @@ export class CompareView {
   }
 
   /**
-   * The readout: max |theta_i - theta_j| over all pairs, when every panel is at the same step
-   * count (all presets, and every reset, start from theta = 0) and has the same number of
-   * parameters K (a theta of 100 entries is no measure of one of 40); otherwise "not comparable".
+   * What a panel's theta is (`parameterizationOf`): the core groups the Critic menu's choices
+   * into the policy-gradient estimators (theta: a softmax policy's preferences theta . phi(s,
+   * a)) and the value-based learners (theta: action-value weights w . phi(s, a), acted on
+   * epsilon-greedily), and theta's length K is the features'.
+   */
+  parameterizationOf(p) {
+    const critic = p.widget.lastView?.settings?.critic;
+    const group = this.core.knob('critic')?.choices.find((c) => c.value === critic)?.group ?? '';
+    return { group, learner: /value-based/i.test(group), size: p.widget.model.theta().length };
+  }
+
+  /**
+   * The readout: max_{i<j} max_k |theta_i[k] - theta_j[k]| over the pairs of panels whose
+   * thetas mean the same thing (the same parameterization and number of parameters K: a
+   * theta of 100 entries is no measure of one of 40, nor action values of policy preferences),
+   * when every panel is at the same step count (all presets, and every reset, start from
+   * theta = 0); otherwise "not comparable", and why.
    */
   comparison() {
     const steps = this.panels.map((p) => p.widget.stepCount);
     if (new Set(steps).size > 1) return { comparable: false, why: `the panels are at steps ${steps.join(', ')}` };
+    const kinds = this.panels.map((p) => this.parameterizationOf(p));
     const thetas = this.panels.map((p) => p.widget.model.theta());
-    const sizes = thetas.map((t) => t.length);
-    if (new Set(sizes).size > 1) return { comparable: false, why: `the panels have ${sizes.join(', ')} parameters` };
+    const alike = (i, j) => kinds[i].learner === kinds[j].learner && kinds[i].size === kinds[j].size;
     let best = 0;
     let pair = null;
     for (let i = 0; i < this.panels.length; i++) {
       for (let j = i + 1; j < this.panels.length; j++) {
+        if (!alike(i, j)) continue;
         const d = this.panels[i].widget.model.maxThetaDiff(this.panels[j].widget.model);
         if (d === null) continue;
         if (pair === null || d > best) {
@@ -486,18 +630,36 @@ export class CompareView {
         }
       }
     }
-    // The scale of theta, so a difference can be read against it.
+    if (pair === null) {
+      const learners = kinds.map((k, i) => (k.learner ? i + 1 : 0)).filter(Boolean);
+      if (learners.length && learners.length < kinds.length) {
+        const which = learners.length === 1 ? `panel ${learners[0]}\u2019s are` : `panels ${learners.join(', ')}\u2019 are`;
+        return { comparable: false, why: `${which} action-value weights of a value-based learner, the others\u2019 a policy\u2019s preferences` };
+      }
+      return { comparable: false, why: `the panels have ${kinds.map((k) => k.size).join(', ')} parameters` };
+    }
+    // Panels left out of every pair: their thetas are another kind.
+    const apart = kinds.map((_, i) => i).filter((i) => !kinds.some((_, j) => j !== i && alike(i, j)));
+    // The scale of theta over the panels compared, so a difference can be read against it.
     let scale = 0;
-    for (const t of thetas) for (const x of t) scale = Math.max(scale, Math.abs(x));
-    return { comparable: true, steps, value: best, pair, scale };
+    thetas.forEach((t, i) => {
+      if (apart.includes(i)) return;
+      for (const x of t) scale = Math.max(scale, Math.abs(x));
+    });
+    return { comparable: true, steps, value: best, pair, scale, apart: apart.map((i) => i + 1) };
   }
 
   update() {
     const n = this.panels.length;
     this.shownViews = this.panels.map((p) => p.widget.lastView);
     const series = [];
+    const shown = this.panels.filter((p) => p.widget.lastView);
+    const { labels, common } = panelLabels(this.core, shown.map((p) => p.widget.lastView));
+    this.chart.setCommon(common);
     this.panels.forEach((p, i) => {
-      const t = this.core.preset(p.widget.preset)?.title ?? 'a run of its own';
+      const at = shown.indexOf(p);
+      const title = this.core.preset(p.widget.preset)?.title ?? 'a run of its own';
+      const t = at < 0 ? title : common ? `${common}: ${labels[at]}` : labels[at];
       setText(p.title, `Panel ${i + 1}`);
       setAttr(p.el, 'aria-label', `Panel ${i + 1}: ${t}`);
       setAttr(p.el, 'data-panel', i + 1);
@@ -506,7 +668,7 @@ export class CompareView {
       setAttr(p.remove, 'aria-label', `Remove panel ${i + 1}`);
       p.remove.disabled = n <= MIN_PANELS;
       const v = p.widget.lastView;
-      if (v) series.push(seriesOf(v, i + 1, t));
+      if (v) series.push(seriesOf(v, i + 1, labels[at]));
     });
     this.chart.update(series);
     this.addBtn.disabled = n >= MAX_PANELS;
@@ -517,12 +679,42 @@ export class CompareView {
       setText(this.diff, diffText(c.value));
       setAttr(this.diff, 'data-value', String(c.value));
       setAttr(this.diffBox, 'data-state', 'comparable');
-      setText(this.diffSub, c.pair ? `panels ${c.pair[0]} and ${c.pair[1]} at step ${c.steps[0]}; largest |\u03b8| ${c.scale === 0 ? '0' : c.scale.toPrecision(3)}` : '');
+      const left = c.apart.length ? `; panel${c.apart.length > 1 ? 's' : ''} ${c.apart.join(', ')} left out (another kind of \u03b8)` : '';
+      setText(this.diffSub, `panels ${c.pair[0]} and ${c.pair[1]} at step ${c.steps[0]}; largest |\u03b8| ${c.scale === 0 ? '0' : c.scale.toPrecision(3)}${left}`);
     } else {
       setText(this.diff, 'not comparable');
       setAttr(this.diff, 'data-value', '');
       setAttr(this.diffBox, 'data-state', 'apart');
       setText(this.diffSub, c.why);
+    }
+  }
+
+  /**
+   * Save a PNG of the two charts at 2x, its caption the panels' common setup and step, and
+   * under it the legend: each panel's colour and its name by what sets it apart.
+   */
+  async downloadImage() {
+    const cs = getComputedStyle(this.root);
+    const steps = [...new Set(this.panels.map((p) => p.widget.stepCount))];
+    const common = this.chart.common();
+    const caption = `pglab \u00b7 side by side${common ? ` \u00b7 ${common}` : ''} \u00b7 step ${steps.map(count).join(', ')}`;
+    try {
+      const png = await imageOf([this.chart.svgs()], {
+        caption,
+        legend: this.chart.legendRows(),
+        background: cs.getPropertyValue('--panel').trim() || '#fff',
+        ink: cs.getPropertyValue('--ink').trim() || '#000',
+        font: cs.getPropertyValue('--sans').trim() || 'sans-serif',
+      });
+      this.lastImage = { caption, legend: this.chart.legendRows(), bytes: png.size };
+      const url = URL.createObjectURL(png);
+      const a = h('a', { href: url, download: `pglab-side-by-side-step-${steps[0] ?? 0}.png` });
+      document.body.append(a);
+      a.click();
+      a.remove();
+      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+    } catch (e) {
+      setText(this.status, `Download image: ${e instanceof Error ? e.message : e}`);
     }
   }
 

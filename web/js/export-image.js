@@ -71,12 +71,14 @@ function load(text) {
 
 /**
  * A PNG (Blob) of `columns`: an array of columns, each an array of SVGs stacked top to
- * bottom, the columns side by side; `caption` above them; `scale` pixels per CSS pixel.
+ * bottom, the columns side by side; `caption` above them, and `legend` rows under the caption
+ * (`[{text, color}]`: a swatch in `color`, then the text); `scale` pixels per CSS pixel.
  */
-export async function imageOf(columns, { caption = '', scale = 2, background = '#fff', ink = '#000', font = 'sans-serif' } = {}) {
+export async function imageOf(columns, { caption = '', legend = [], scale = 2, background = '#fff', ink = '#000', font = 'sans-serif' } = {}) {
   const pad = 16;
   const gap = 16;
-  const head = caption ? 28 : 0;
+  const row = 20;
+  const head = (caption ? 28 : 0) + legend.length * row + (legend.length ? 6 : 0);
   const laid = [];
   let x = pad;
   let height = 0;
@@ -93,7 +95,16 @@ export async function imageOf(columns, { caption = '', scale = 2, background = '
     height = Math.max(height, y - 8 + pad);
     x += w + gap;
   }
-  const width = x - gap + pad;
+  // Wide enough for the caption and the legend's longest row too.
+  const measure = document.createElement('canvas').getContext('2d');
+  let text = 0;
+  if (measure) {
+    measure.font = `600 14px ${font}`;
+    text = caption ? measure.measureText(caption).width : 0;
+    measure.font = `13px ${font}`;
+    for (const r of legend) text = Math.max(text, 26 + measure.measureText(r.text).width);
+  }
+  const width = Math.ceil(Math.max(x - gap + pad, text + 2 * pad));
   const canvas = document.createElement('canvas');
   canvas.width = Math.round(width * scale);
   canvas.height = Math.round(height * scale);
@@ -107,6 +118,14 @@ export async function imageOf(columns, { caption = '', scale = 2, background = '
     g.font = `600 14px ${font}`;
     g.fillText(caption, pad, pad + 14);
   }
+  legend.forEach((r, i) => {
+    const y = pad + (caption ? 28 : 0) + i * row;
+    g.fillStyle = r.color || ink;
+    g.fillRect(pad, y + 6, 18, 5);
+    g.fillStyle = ink;
+    g.font = `13px ${font}`;
+    g.fillText(r.text, pad + 26, y + 13);
+  });
   for (const l of laid) g.drawImage(l.img, l.x, l.y, l.width, l.height);
   return new Promise((resolve, reject) => canvas.toBlob((b) => (b ? resolve(b) : reject(new Error('the image could not be encoded'))), 'image/png'));
 }
