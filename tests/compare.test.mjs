@@ -202,7 +202,7 @@ describe('the side-by-side view', () => {
     for (let i = 0; i < 3; i++) assert.equal(await readout(view.panels.nth(i), 'Return'), fix(refs[i][8].return, 4), `panel ${i + 1}`);
     // Copy link carries the setups too.
     await button(again.locator('#simulation'), 'Copy link').click();
-    await waitFor(async () => (await again.locator('#simulation .pg-copy').getAttribute('data-link'))?.includes('compare=reinforce~baseline:off,'), 'Copy link with the setups');
+    await waitFor(async () => (await again.locator('#simulation .pg-copy').getAttribute('data-link'))?.includes('compare=reinforce~baseline:off~steps:8,'), 'Copy link with the setups');
 
     // A bad setup: the core's codec names the bad value in the panel, an unknown preset is replaced.
     const bad = await open('/?compare=nope,true-gradient~critic:oracle');
