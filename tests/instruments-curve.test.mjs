@@ -150,6 +150,26 @@ describe('the curve and the alignment history', () => {
     assert.equal(lamp.colour, lamp.want);
   });
 
+  test("the natural gradient's light is green while it climbs, and says why its cosine is below 1", async () => {
+    // pglab run --preset natural-gradient: J climbs from -0.051 to 0.472 by step 60 while the
+    // cosine of its step with g* falls to 0.08 (F^-1 g* turns away from g* by design).
+    const lines = cli('--preset', 'natural-gradient', '--steps', '60');
+    assert.ok(lines[59].return > 0.47 && lines[59].alignment < 0.1, JSON.stringify(lines[59]));
+    const sim = await open('/?preset=natural-gradient&steps=60');
+    const lamp = await sim.evaluate((root) => ({
+      colour: getComputedStyle(root.querySelector('.pg-lamp-card')).getPropertyValue('--pg-lamp').trim(),
+      text: root.querySelector('[aria-label="Alignment"]').textContent,
+      explain: root.querySelector('.pg-lamp-card .pg-explain').textContent,
+    }));
+    assert.equal(Number(lamp.text), Number(lines[59].alignment.toFixed(2)));
+    const hue = Number(/^hsl\((\d+)/.exec(lamp.colour)?.[1]);
+    assert.ok(hue >= 90, `a climbing natural gradient is lit green (hue >= 90), not as a warning: ${lamp.colour}`);
+    assert.match(lamp.explain, /by design/);
+    // The same cosine from the true gradient's menu entry would be a warning: red-amber.
+    const plain = await sim.evaluate(async (root) => (await import('/js/views/readouts.js')).lampColour(0.08, 'true'));
+    assert.ok(Number(/^hsl\((\d+)/.exec(plain)[1]) < 30, plain);
+  });
+
   test('change marks sit at the steps of the run description, labelled on hover and focus', async () => {
     const sim = await open('/?preset=reinforce&steps=40&changes=10:baseline=off;20:critic=compatible;25:alpha=8;25:k=3');
     const marks = sim.locator('.pg-mark');
@@ -186,6 +206,27 @@ describe('the curve and the alignment history', () => {
     await waitFor(async () => (await marks.count()) === 1 && (await marks.first().getAttribute('data-step')) === '0', 'the world mark');
     assert.match(await marks.first().getAttribute('aria-label'), /World: Classic 5 x 5 \u2192 Short corridor/);
     assert.match((await logLines(sim))[0], /^World: Classic 5 x 5 \u2192 Short corridor/);
+  });
+
+  test("shrinking steps: the curve's hover reads alpha_k, the native run's step size at that step", async () => {
+    const lines = cli('--preset', 'shrinking-steps', '--steps', '300');
+    const sim = await open('/?preset=shrinking-steps&steps=300');
+    const hit = sim.locator('.pg-curve-svg .pg-hit');
+    const box = await hit.boundingBox();
+    for (const at of [0.3, 0.7]) {
+      await hit.hover({ position: { x: box.width * at, y: box.height / 2 } });
+      const tip = await sim.locator('.pg-tip').textContent();
+      const k = num(tip.match(/^step ([\d\u2009]+)/)[1]);
+      const alpha = Number(tip.match(/\u03b1_k = ([\d.]+)/)?.[1]);
+      assert.ok(k > 0 && k < 300, tip);
+      assert.equal(alpha, Number(lines[k].step_size.toFixed(2)), `${tip} vs pglab run's step_size ${lines[k].step_size} at step ${k}`);
+    }
+    // A constant step size adds nothing to the hover.
+    const plain = await open('/?preset=true-gradient&steps=30');
+    const h2 = plain.locator('.pg-curve-svg .pg-hit');
+    const b2 = await h2.boundingBox();
+    await h2.hover({ position: { x: b2.width / 2, y: b2.height / 2 } });
+    assert.doesNotMatch(await plain.locator('.pg-tip').textContent(), /\u03b1_k/);
   });
 
   test('a log step axis keeps the early climb of a 20,000-step run; axis titles and J* are drawn', { timeout: 120_000 }, async () => {

@@ -24,8 +24,8 @@ const showStep = (page) => page.getByRole('checkbox', { name: 'Show the step', e
 const stepCount = async (page) => Number((await page.getByLabel('Step count', { exact: true }).textContent()).replace(/\D/g, ''));
 
 /** The drawing's constants (web/js/views/step.js): where a step arrow starts, its longest length. */
-const S0 = 12;
-const SMAX = 34;
+const S0 = 6;
+const SMAX = 42;
 
 /** Every drawn step arrow: {row, col, move, kind ('gstar' | 'ghat'), value, width, tip, against}. */
 function stepArrows(page) {
@@ -81,6 +81,10 @@ function checkArrows(arrows, expect) {
       against += opposed;
     }
   }
+  // The longest arrow fills half a cell (a cell is 100 units, its centre 50 from the edge):
+  // it reaches at least 44 units out and stays inside the cell.
+  const reach = Math.max(...arrows.filter((a) => a.width > 0).map((a) => S0 + a.width));
+  assert.ok(reach >= 44 && reach <= 50, `the longest arrow reaches ${reach} of the 50 units to the cell's edge`);
   return { drawn, against };
 }
 

@@ -34,7 +34,7 @@ export function createPinBar({ onToggle }) {
     update(view, page) {
       if (el.hidden) return;
       setText(align, fixed(view.alignment, 2));
-      const c = lampColour(view.alignment) ?? 'var(--pg-lamp-off)';
+      const c = lampColour(view.alignment, view.lastCritic) ?? 'var(--pg-lamp-off)';
       if (c !== colour) {
         lamp.style.setProperty('--pg-lamp', c);
         colour = c;

@@ -142,6 +142,17 @@ export function stepAxis(lastStep, log, left, width) {
   return { x, ticks: ticks(0, max, Math.max(2, Math.round(width / 90))), max };
 }
 
+/**
+ * The hover's step size for step `k` of a shrinking schedule, alpha_k = alpha / (1 + k / tau)
+ * at the run's alpha and tau ('' for a constant step size, where alpha_k = alpha is in the
+ * Steps card already).
+ */
+export function stepSizeAt(settings, k) {
+  if (!settings || settings.schedule !== 'shrinking' || typeof k !== 'number') return '';
+  const a = settings.alpha / (1 + k / settings.tau);
+  return Number.isFinite(a) ? `  \u00b7  \u03b1_k = ${fixed(a, a >= 1 ? 2 : 4)}` : '';
+}
+
 /** How each kind of class best was found, in a few words (the core's `method` is the hover). */
 const BEST_HOW = {
   'closed-form': 'closed form',
@@ -569,7 +580,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     stripHover.setAttribute('visibility', 'visible');
     const al = typeof p[2] === 'number' ? `  \u00b7  alignment ${fixed(p[2], 2)}` : '';
     const since = scale.resets ? ` (k = ${count(p[3])})` : '';
-    showTip(`step ${count(p[0])}${since}  \u00b7  J = ${fixed(p[1], 4)}${al}`, cx, cy);
+    showTip(`step ${count(p[0])}${since}  \u00b7  J = ${fixed(p[1], 4)}${al}${stepSizeAt(last?.settings, p[3])}`, cx, cy);
   }
   function hideHover() {
     hovering = null;

@@ -4,10 +4,22 @@
 import { h, s, setAttr, setText, uniqueId } from '../dom.js';
 import { count, fixed, percent, valueText } from '../format.js';
 
-/** The lamp's colour for a cosine: red at or below 0, amber near 0.5, green at 1. */
-export function lampColour(cos) {
+/**
+ * The estimators whose step leaves g*'s direction by design: the natural gradient F^-1 g*
+ * (exact or from samples) is the steepest ascent in the policy's own geometry, and for a
+ * positive definite F it is uphill whenever its cosine with g* is above 0.
+ */
+export const NATURAL = new Set(['natural', 'sampled-natural']);
+
+/**
+ * The lamp's colour for a cosine: red at or below 0, amber near 0.5, green at 1. For a
+ * natural gradient (`critic` in NATURAL) any uphill step is green (yellow-green just above
+ * 0): a cosine below 1 is its design, not a warning.
+ */
+export function lampColour(cos, critic) {
   if (cos === null || !Number.isFinite(cos)) return null;
-  const t = Math.max(0, Math.min(1, cos));
+  const c = NATURAL.has(critic) && cos > 0 ? 0.75 + 0.25 * Math.min(1, cos) : cos;
+  const t = Math.max(0, Math.min(1, c));
   const hue = t < 0.5 ? 8 + (t / 0.5) * 34 : 42 + ((t - 0.5) / 0.5) * 100;
   return `hsl(${hue.toFixed(0)} 72% 48%)`;
 }
@@ -48,6 +60,13 @@ export function referenceText(view) {
   return useBest ? `best for these features ${boundedText(line, (x) => fixed(x, 3))}` : `optimal J* = ${boundedText(line, (x) => fixed(x, 3))}`;
 }
 
+/** What the alignment means: for most estimators, and for a natural gradient. */
+export const ALIGN_TEXT = {
+  plain: 'Cosine between the step just taken and the exact gradient: 1.00 is straight uphill.',
+  natural:
+    'Cosine between the step just taken and the exact gradient g*. A natural gradient turns away from g* by design (F\u207b\u00b9g*, steepest in the policy\u2019s own geometry), so below 1.00 is expected: above 0 it still climbs, and the light stays green.',
+};
+
 export function createReadouts({ core }) {
   const glowId = uniqueId('pg-glow');
   const explainId = uniqueId('pg-explain');
@@ -68,6 +87,7 @@ export function createReadouts({ core }) {
     s('circle', { class: 'pg-lamp-bulb', cx: 20, cy: 20, r: 13 }),
     s('circle', { cx: 20, cy: 20, r: 13, fill: `url(#${glowId})` }),
   );
+  const explain = h('p', { class: 'pg-explain', id: explainId }, ALIGN_TEXT.plain);
   const alignment = h('output', { class: 'pg-big', 'aria-label': 'Alignment', 'aria-live': 'off', 'aria-describedby': explainId }, '\u2014');
   const lamp = h(
     'div',
@@ -78,11 +98,7 @@ export function createReadouts({ core }) {
       { class: 'pg-lamp-text' },
       h('div', { class: 'pg-k' }, 'Alignment'),
       alignment,
-      h(
-        'p',
-        { class: 'pg-explain', id: explainId },
-        'Cosine between the step just taken and the exact gradient: 1.00 is straight uphill.',
-      ),
+      explain,
     ),
   );
 
@@ -127,7 +143,8 @@ export function createReadouts({ core }) {
     const a = view.alignment;
     setText(alignment, boundedText(a, (x) => fixed(x, 2)));
     const alignDiverged = track('alignment', a, taken);
-    const colour = lampColour(a) ?? 'var(--pg-lamp-off)';
+    const colour = lampColour(a, view.lastCritic) ?? 'var(--pg-lamp-off)';
+    setText(explain, NATURAL.has(view.lastCritic) ? ALIGN_TEXT.natural : ALIGN_TEXT.plain);
     if (colour !== lastColour) {
       lamp.style.setProperty('--pg-lamp', colour);
       lastColour = colour;

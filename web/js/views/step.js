@@ -19,9 +19,11 @@ import { h, s } from '../dom.js';
 import { fixed } from '../format.js';
 
 const ANGLE = [-90, 0, 90, 180];
-const S0 = 12; // step arrows start this far out along the move's ray
+// The largest |value| fills half a cell: from S0 out to S0 + SMAX = 48 of the 50 from the
+// centre to the cell's edge (a third of a cell read as "tiny triangles").
+const S0 = 6; // step arrows start this far out along the move's ray
 const OFF = 14; // and this far to its clockwise side
-const SMAX = 34; // the drawn length of the largest |value|
+const SMAX = 42; // the drawn length of the largest |value|
 const HALF = 3; // shaft half width
 const HEAD_W = 6.5; // head half width
 const HEAD_L = 8; // head length

@@ -131,6 +131,42 @@ fn unweighted_natural_and_shrinking_presets() {
     assert!((at_99 - s.alpha / (1.0 + 99.0 / s.tau)).abs() < 1e-12);
 }
 
+/// The shrinking-steps story's flat start: after the first step J is about 0 and |g*| tiny,
+/// J stays below 0.01 through step 400, and it is past 0.47 by step 500.
+#[test]
+fn shrinking_steps_flat_start_is_a_plateau_then_a_climb() {
+    let mut sim = Simulation::from_preset("shrinking-steps", None).unwrap();
+    let j0 = sim.ret();
+    let first = sim.step().unwrap().record;
+    assert!(
+        first.grad_norm > 0.05,
+        "at theta = 0 the gradient is not small: {}",
+        first.grad_norm
+    );
+    assert!(
+        j0 < -0.05 && sim.ret().abs() < 1e-4,
+        "the first step lands near J = 0: {j0} -> {}",
+        sim.ret()
+    );
+    for k in 1..400 {
+        let r = sim.step().unwrap().record;
+        assert!(
+            sim.ret() >= 0.0 && sim.ret() < 0.01,
+            "flat at step {k}: J = {}",
+            sim.ret()
+        );
+        if k < 100 {
+            assert!(
+                r.grad_norm < 1e-4,
+                "the plateau's gradient at step {k}: {}",
+                r.grad_norm
+            );
+        }
+    }
+    sim.run(100).unwrap();
+    assert!(sim.ret() > 0.47, "climbed by step 500: J = {}", sim.ret());
+}
+
 #[test]
 fn reinforce_passes_half_of_optimal_within_1000_steps() {
     let mut sim = Simulation::from_preset("reinforce", None).unwrap();
