@@ -198,7 +198,7 @@ test('every tour button names a known action with a real preset or critic', () =
     assert.equal(at.type, 'button');
     assert.ok(label.trim().length > 5, 'button has a readable label');
     const keys = Object.keys(at).filter((k) => k.startsWith('data-tour-'));
-    for (const k of keys) assert.ok(['data-tour-preset', 'data-tour-advance', 'data-tour-critic', 'data-tour-baseline', 'data-tour-compare', 'data-tour-select', 'data-tour-speed', 'data-tour-until', 'data-tour-play'].includes(k), `known attribute ${k}`);
+    for (const k of keys) assert.ok(['data-tour-preset', 'data-tour-advance', 'data-tour-critic', 'data-tour-baseline', 'data-tour-compare', 'data-tour-select', 'data-tour-speed', 'data-tour-until', 'data-tour-play', 'data-tour-cite'].includes(k), `known attribute ${k}`);
     assert.ok(keys.some((k) => k !== 'data-tour-play'), 'at least one action besides play');
     // Every step sets up its own run (a preset or a compare pair) and pauses at a named step.
     assert.ok('data-tour-preset' in at || 'data-tour-compare' in at, `${label}: sets up its run`);

@@ -226,7 +226,7 @@ describe('the side-by-side view', () => {
     await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off,compatible-critic', 'the baseline in the address');
     // Ten steps, then panel 2's critic mid-run, then five more: the steps and the change.
     await stepTogether(cmp, panels, 10, 10);
-    await control(panels.nth(1), 'Critic').selectOption('incompatible');
+    await control(panels.nth(1), 'Gradient estimate').selectOption('incompatible');
     await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off~steps:10,compatible-critic~steps:10~changes:10:critic=incompatible', `the critic switch in the address (${compareOfUrl()})`);
     await stepTogether(cmp, panels, 5, 15);
     const link = await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off~steps:15,compatible-critic~steps:15~changes:10:critic=incompatible' && page.url(), `the steps in the address (${compareOfUrl()})`);
@@ -247,7 +247,7 @@ describe('the side-by-side view', () => {
       assert.deepEqual(bitDiff(after[i].theta, before[i].theta), [], `panel ${i + 1}: theta bit for bit`);
       assert.ok(Object.is(after[i].ret, before[i].ret), `panel ${i + 1}: J bit for bit`);
     }
-    assert.equal(await control(view.panels.nth(1), 'Critic').inputValue(), 'incompatible');
+    assert.equal(await control(view.panels.nth(1), 'Gradient estimate').inputValue(), 'incompatible');
     assert.equal(await control(view.panels.nth(0), 'Value baseline').isChecked(), false);
     assert.equal(await again.locator('.cmp-notice').isHidden(), true, 'nothing of the link was refused');
     // And stepping on from there stays the native run.

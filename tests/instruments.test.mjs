@@ -179,6 +179,33 @@ async function assertLegend(page, re) {
   assert.match(await page.getByRole('list', { name: 'Key to the step', exact: true }).textContent(), re);
 }
 
+describe("the selected cell's numbers", () => {
+  test("the start cell's pi(a|s) beside its arrows at step 10 are the softmax of pglab's theta there (they lean into the walls)", async () => {
+    const line = cli('--preset', 'true-gradient', '--steps', '11', '--trace')[10];
+    assert.equal(line.step, 10);
+    // Tabular features: the start cell (4, 0) is state 20, its four logits theta[20].
+    const logits = line.theta[20];
+    const z = logits.reduce((a, x) => a + Math.exp(x), 0);
+    const pi = logits.map((x) => Math.exp(x) / z);
+    // Down and left bump into the edge (stay put), and they are the likelier moves here.
+    assert.ok(pi[2] > pi[0] + 0.03 && pi[3] > pi[1] + 0.03, String(pi));
+    const page = await open('preset=true-gradient&steps=10');
+    const sim = page.locator('#simulation');
+    await sim.getByRole('button', { name: /^Cell \(4, 0\)/ }).click();
+    const shown = await sim.locator('.pg-probs .pg-prob-text').evaluateAll((ts) => ts.map((t) => ({ move: Number(t.dataset.move), text: t.textContent })));
+    assert.deepEqual(shown, pi.map((p, a) => ({ move: a, text: p.toFixed(2) })));
+    // They sit in the selected cell, each on its own side of the hub.
+    const boxes = await sim.evaluate((root) => {
+      const cell = root.querySelector('.pg-cell.pg-selected').getBoundingClientRect();
+      return { cell: [cell.left, cell.top, cell.right, cell.bottom], texts: [...root.querySelectorAll('.pg-prob-text')].map((t) => { const r = t.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; }) };
+    });
+    const [l, t, r, b] = boxes.cell;
+    for (const [x0, y0, x1, y1] of boxes.texts) assert.ok(x0 >= l - 1 && x1 <= r + 1 && y0 >= t - 1 && y1 <= b + 1, `a number outside its cell: ${[x0, y0, x1, y1]} in ${boxes.cell}`);
+    const [up, right, down, left] = boxes.texts;
+    assert.ok(up[3] < down[1] && left[2] < right[0], 'up above down, left of right, apart');
+  });
+});
+
 describe('the sampled episodes behind a step', () => {
   const episodes = (page) =>
     page.locator('.pg-episode').evaluateAll((els) => els.map((e) => ({ age: Number(e.dataset.age), n: Number(e.dataset.episodes), subpaths: (e.getAttribute('d').match(/M/g) ?? []).length, d: e.getAttribute('d') })));

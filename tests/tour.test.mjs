@@ -147,6 +147,43 @@ for (const viewport of [DESKTOP, PHONE]) {
       // The simulation (or the panels) and the step are both in view.
       for (const s of scopes) assert.ok((await onScreen(page, `${plan.tourCompare ? '.lab-compare' : '#simulation'} .pg-grid`)).seen, `step ${i + 1}: the grid is in view`);
       assert.ok((await onScreen(page, '.tour-step:not([hidden])')).seen, `step ${i + 1}: its text is in view`);
+      // The evidence the step cites, wholly on screen (issue 22 item 5): on a wide screen a
+      // side-by-side step's overlaid chart and strip and each panel's readouts; on a phone a
+      // step citing the curve shows the pinned curve, its strip and the downhill count, and
+      // the step's text starts below the pinned simulation.
+      if (plan.tourCompare && viewport === DESKTOP) {
+        for (const part of ['.lab-compare .cmp-chart-svg', '.lab-compare .cmp-strip-svg']) {
+          const { seen, box } = await onScreen(page, part, true);
+          assert.ok(seen, `step ${i + 1}: ${part} at ${box} is not wholly inside 1280 x 800`);
+        }
+        for (let j = 0; j < keys.length; j++) {
+          for (const name of ['Alignment', 'Critic error', 'Return', 'Step count']) {
+            const inside = await scopes[j].getByLabel(name, { exact: true }).evaluate((el) => {
+              const r = el.getBoundingClientRect();
+              return r.height > 0 && r.top >= 0 && r.bottom <= innerHeight && r.left >= 0 && r.right <= innerWidth;
+            });
+            assert.ok(inside, `step ${i + 1}: panel ${j + 1}'s ${name} is not wholly on screen`);
+          }
+        }
+      }
+      if (plan.tourCite === 'curve') {
+        for (const part of ['#simulation .pg-curve-svg', '#simulation .pg-strip-svg', '#simulation .pg-strip-foot']) {
+          const { seen, box } = await onScreen(page, part, true);
+          assert.ok(seen, `step ${i + 1}: ${part} at ${box} is not wholly inside ${viewport.width} x ${viewport.height}`);
+        }
+        // The count the step's text gives ("59 steps have negative alignment") is the one shown.
+        const shown = await page.locator('#simulation .pg-strip-foot').textContent();
+        const said = /(\d+) steps have negative alignment/.exec(await page.locator('.tour-step:not([hidden])').textContent())?.[1];
+        assert.ok(said && shown.includes(`steps downhill: ${said} of ${plan.named}`), `step ${i + 1}: the text's ${said} downhill steps vs "${shown}"`);
+      }
+      if (viewport === PHONE) {
+        const covered = await page.evaluate(() => {
+          const stage = document.querySelector('.lab-stage').getBoundingClientRect();
+          const text = document.querySelector('.tour-step:not([hidden]) p').getBoundingClientRect();
+          return { stage: stage.bottom, text: text.top, vh: innerHeight };
+        });
+        assert.ok(covered.text >= covered.stage && covered.text < covered.vh - 100, `step ${i + 1}: the step's text starts at ${covered.text}, the pinned view ends at ${covered.stage}`);
+      }
       if (plan.tourSelect === 'start') {
         const selected = await page.locator('#simulation .pg-grid .pg-selected').evaluate((g) => g.querySelector('.pg-start-text') !== null);
         assert.ok(selected, `step ${i + 1}: the start cell is selected`);

@@ -25,7 +25,7 @@ const PRESETS = [
 ];
 const CRITICS = ['true', 'compatible', 'incompatible', 'sampled'];
 /** The data-tour-* attributes a button may carry (their dataset names). */
-const TOUR_KEYS = ['tourPreset', 'tourAdvance', 'tourCritic', 'tourBaseline', 'tourCompare', 'tourSelect', 'tourSpeed', 'tourUntil', 'tourPlay'];
+const TOUR_KEYS = ['tourPreset', 'tourAdvance', 'tourCritic', 'tourBaseline', 'tourCompare', 'tourSelect', 'tourSpeed', 'tourUntil', 'tourPlay', 'tourCite'];
 /** The page's playback speeds are positions 1 to 10 of its Speed slider (web/js/state.js). */
 const SPEED_POSITIONS = 10;
 /** Most steps a tour button may ask for (a step's run must stay short). */
@@ -178,6 +178,12 @@ export function tourDetail(button) {
     const v = Number(d.tourSpeed);
     if (!/^\d+$/.test(d.tourSpeed) || v < 1 || v > SPEED_POSITIONS) throw new Error(`speed must be a position from 1 to ${SPEED_POSITIONS}, not "${d.tourSpeed}"`);
     detail.speed = v;
+  }
+  if (d.tourCite !== undefined) {
+    // What the step's text points at beyond the grid and the light, so a compact pinned
+    // simulation (a phone) shows it too.
+    if (d.tourCite !== 'curve') throw new Error(`cite must be "curve", not "${d.tourCite}"`);
+    detail.cite = 'curve';
   }
   if (d.tourSelect !== undefined) {
     if (d.tourSelect !== 'start') throw new Error(`select must be "start", not "${d.tourSelect}"`);

@@ -115,6 +115,8 @@ export function createTour({ widget, lab, compareHost, mountCompare }) {
       stopDriving();
       touring(true);
       const mine = run;
+      if (detail.cite) lab.dataset.cite = detail.cite;
+      else delete lab.dataset.cite;
       const done = detail.compare ? runCompare(detail, mine) : runSimulation(detail, mine);
       done.catch((e) => {
         compareHost.textContent = `The side-by-side view could not start: ${e instanceof Error ? e.message : e}`;
@@ -127,6 +129,7 @@ export function createTour({ widget, lab, compareHost, mountCompare }) {
       stopDriving();
       if (compare) compare.then((view) => view.pause());
       stage('sim');
+      delete lab.dataset.cite;
       touring(false);
     },
   };

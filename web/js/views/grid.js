@@ -53,6 +53,9 @@ export function createGrid({ onSelect }) {
   const layer = createStepLayer();
   // "Show an episode" on top of everything (board.js walks it; a rebuild keeps it on top).
   const episode = createEpisodeSvg(CELL);
+  // The selected cell's pi(a|s) as numbers beside its arrows, so a difference the text names
+  // ("lean into the walls": 0.274 against 0.226) is read, not guessed from arrow lengths.
+  const probs = createProbLabels();
   const toggle = h('input', { type: 'checkbox', class: 'pg-step-toggle' });
   // The toggle is the page's own state (what to draw), so it lives here, not in the core.
   toggle.addEventListener('change', () => {
@@ -178,6 +181,7 @@ export function createGrid({ onSelect }) {
       return { g, shade, arrows, sel, kind: c.kind, row: c.row, col: c.col, lastP: [-1, -1, -1, -1], lastFav: '', lastShade: '' };
     });
     layer.build(view, svg, cells);
+    svg.append(probs.el);
     svg.append(episode.el);
     buildLegend(view);
   }
@@ -275,11 +279,42 @@ export function createGrid({ onSelect }) {
     if (selected >= 0 && selected !== focusIndex && document.activeElement?.closest?.('.pg-grid') !== svg) {
       setFocus(selected, false);
     }
+    probs.update(selected >= 0 ? view.cells[selected] : null);
     layer.update(view, toggle.checked);
     lastView = view;
   }
 
   return { el: svg, legend, update, drawEpisode: episode.draw };
+}
+
+/** Where each move's number sits in a cell: up, right, down, left, clear of the hub. */
+const PROB_AT = [
+  [50, 15, 'middle'],
+  [96, 55, 'end'],
+  [50, 97, 'middle'],
+  [4, 55, 'start'],
+];
+
+/** The four pi(a|s) of the selected cell, drawn over it (hidden without a live selection). */
+function createProbLabels() {
+  const texts = PROB_AT.map(([x, y, anchor], a) => s('text', { class: 'pg-prob-text', x, y, 'text-anchor': anchor, 'data-move': a }));
+  const el = s('g', { class: 'pg-probs', 'aria-hidden': 'true', visibility: 'hidden' }, texts);
+  let lastKey = '';
+  return {
+    el,
+    update(c) {
+      const live = c && c.probs.length === 4;
+      const key = live ? `${c.row},${c.col}|${c.probs.map((p) => p.toFixed(2)).join(',')}` : '';
+      if (key === lastKey) return;
+      lastKey = key;
+      el.setAttribute('visibility', live ? 'visible' : 'hidden');
+      if (!live) return;
+      el.setAttribute('transform', `translate(${c.col * CELL} ${c.row * CELL})`);
+      texts.forEach((t, a) => {
+        t.textContent = fixed(c.probs[a], 2);
+      });
+    },
+  };
 }
 
 function cellLabel(c, view) {
