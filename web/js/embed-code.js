@@ -65,7 +65,7 @@ export function createEmbedPanel({ code }) {
     part('iframe', 'Iframe', 'For sites that cannot load modules; the two script lines make the frame as tall as its content.'),
     status,
   );
-  const button = h('button', { type: 'button', class: 'pg-btn pg-embed-btn', 'aria-expanded': 'false', onclick: () => toggle() }, 'Copy embed code');
+  const button = h('button', { type: 'button', class: 'pg-btn pg-embed-btn', 'aria-expanded': 'false', title: 'HTML for another page that shows this run: a <pglab-sim> element or an iframe.', onclick: () => toggle() }, 'Copy embed code');
 
   /** Fill the fields with the run's code now; false (and the reason shown) when there is none. */
   function fill() {

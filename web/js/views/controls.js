@@ -244,10 +244,10 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
   // The seed in short (a new sample's is ten digits); its full value in the abbreviation's title.
   const seed = h('abbr', { class: 'pg-seed' });
   const copied = h('span', { class: 'pg-copied', role: 'status', 'aria-live': 'polite' });
-  const copy = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-copy', onclick: () => send({ type: 'copyLink' }) }, 'Copy link') : null;
+  const copy = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-copy', title: 'Copy this page\u2019s address: it replays this run, step for step, for anyone who opens it.', onclick: () => send({ type: 'copyLink' }) }, 'Copy link') : null;
   // A run whose link is too long to share goes to a file instead (`pglab run --recipe FILE`
   // replays it too), and a file opens here again through the same budgeted replay.
-  const download = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-download', onclick: () => send({ type: 'downloadRun' }) }, 'Download run') : null;
+  const download = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-download', title: 'Save the run as a file (its settings, changes and steps): Open run, or pglab run --recipe, replays it bit for bit.', onclick: () => send({ type: 'downloadRun' }) }, 'Download run') : null;
   // The exports: every step as CSV (the core replays the run), the run file, a 2x picture.
   const saves = copyLink
     ? h(
@@ -257,9 +257,9 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
         h(
           'span',
           { class: 'pg-saves-list' },
-          h('button', { type: 'button', class: 'pg-btn pg-csv', onclick: () => send({ type: 'downloadCsv' }) }, 'Download CSV'),
+          h('button', { type: 'button', class: 'pg-btn pg-csv', title: 'Every step of the run as a CSV row: step, return J, alignment, |g*|, estimator, critic error, step size.', onclick: () => send({ type: 'downloadCsv' }) }, 'Download CSV'),
           download,
-          h('button', { type: 'button', class: 'pg-btn pg-image', onclick: () => send({ type: 'downloadImage' }) }, 'Download image'),
+          h('button', { type: 'button', class: 'pg-btn pg-image', title: 'A PNG of the grid, the readouts and the curve, captioned with the run.', onclick: () => send({ type: 'downloadImage' }) }, 'Download image'),
         ),
       )
     : null;
@@ -276,7 +276,7 @@ export function createControls({ core, send, minimal = false, presetMenu = !mini
         },
       })
     : null;
-  const open = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-open', onclick: () => file.click() }, 'Open run') : null;
+  const open = copyLink ? h('button', { type: 'button', class: 'pg-btn pg-open', title: 'Load a run file saved with Download run, and replay it.', onclick: () => file.click() }, 'Open run') : null;
   const keys = minimal ? null : h('button', { type: 'button', class: 'pg-btn pg-keys-btn', 'aria-label': 'Keyboard shortcuts', title: 'Keyboard shortcuts (?)', onclick: () => send({ type: 'keys' }) }, '?');
   // Why Play takes fewer steps than asked (a step that costs more than a frame).
   const pace = h('span', { class: 'pg-pace', role: 'status' });

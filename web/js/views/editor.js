@@ -43,7 +43,7 @@ export function createEditor({ core, onWorld, onFail, onSave }) {
   let cursor = 0;
   let stroke = null; // {before, last} while the pointer paints
 
-  const toggle = h('button', { type: 'button', class: 'pg-btn pg-edit-toggle', 'aria-pressed': 'false', onclick: () => setOpen(!open) }, 'Edit world');
+  const toggle = h('button', { type: 'button', class: 'pg-btn pg-edit-toggle', 'aria-pressed': 'false', title: 'Draw your own world: walls, terminals, swapped cells, the start; it runs at once.', onclick: () => setOpen(!open) }, 'Edit world');
 
   const toolButtons = TOOLS.map((t) =>
     h('button', { type: 'button', class: 'pg-btn pg-tool', 'data-tool': t.name, 'aria-pressed': String(t.name === tool), onclick: () => pick(t.name) }, t.label),

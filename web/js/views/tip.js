@@ -27,7 +27,9 @@ export function attachTip(host, { text, glossary = null, describe = null, trigge
   const id = uniqueId('pg-tip');
   const words = h('span', { class: 'pg-tip-words' }, text);
   const more = glossary ? h('a', { class: 'pg-tip-more', href: glossary.href }, `Glossary: ${glossary.term}`) : null;
-  const el = h('span', { class: 'pg-tipbox', role: 'tooltip', id, hidden: true }, words, more ? ' ' : null, more);
+  // A tip without a link takes no pointer events: shown over a neighbouring control (the
+  // Step button's over Value baseline), it must not swallow the click meant for it.
+  const el = h('span', { class: more ? 'pg-tipbox' : 'pg-tipbox pg-tip-passive', role: 'tooltip', id, hidden: true }, words, more ? ' ' : null, more);
   host.classList.add('pg-has-tip');
   let button = null;
   if (trigger) {
