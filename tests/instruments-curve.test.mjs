@@ -176,12 +176,12 @@ describe('the curve and the alignment history', () => {
     assert.deepEqual(await marks.evaluateAll((ms) => ms.map((m) => Number(m.dataset.step))), [10, 20, 25]);
     const labels = await marks.evaluateAll((ms) => ms.map((m) => m.getAttribute('aria-label')));
     assert.equal(labels[0], 'Change at step 10: Value baseline \u2192 off');
-    assert.equal(labels[1], 'Change at step 20: Critic \u2192 Compatible critic');
+    assert.equal(labels[1], 'Change at step 20: Gradient estimate \u2192 Compatible critic');
     assert.equal(labels[2], 'Change at step 25: Step size \u2192 8; Episodes \u2192 3');
     await marks.nth(1).focus();
     const tip = sim.locator('.pg-tip');
     assert.equal(await tip.isVisible(), true);
-    assert.equal(await tip.textContent(), 'step 20: Critic \u2192 Compatible critic');
+    assert.equal(await tip.textContent(), 'step 20: Gradient estimate \u2192 Compatible critic');
     await marks.nth(0).hover();
     assert.equal(await tip.textContent(), 'step 10: Value baseline \u2192 off');
     // The marks' lines are at the same x as the curve's points of those steps.
@@ -197,7 +197,7 @@ describe('the curve and the alignment history', () => {
     await stepTimes(sim, 3);
     assert.deepEqual(await marks.evaluateAll((ms) => ms.map((m) => m.getAttribute('aria-label'))), [
       'Change at step 10: Value baseline \u2192 off',
-      'Change at step 20: Critic \u2192 Compatible critic',
+      'Change at step 20: Gradient estimate \u2192 Compatible critic',
       'Change at step 25: Step size \u2192 8; Episodes \u2192 3',
       'Change at step 40: Reset: \u03b8 back to 0',
     ]);
