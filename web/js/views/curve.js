@@ -364,6 +364,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
       setAttr(stripHit, 'y', 0);
       setAttr(stripHit, 'height', sh);
       setAttr(empty, 'x', M.left + iw / 2);
+      // The hint stays inside the plot: a narrow one gets the short words.
+      setText(empty, iw < 290 ? 'Press Play or Step.' : 'Press Play or Step and the curve starts here.');
       setAttr(empty, 'y', M.top + ih * 0.62);
     }
 

@@ -288,11 +288,13 @@ export function createGrid({ onSelect }) {
 }
 
 /** Where each move's number sits in a cell: up, right, down, left, clear of the hub. */
+// Right of the up and down arrows' heads (x 39-61 at p = 1) and below the left and right
+// shafts, clear of the "start" corner (x < 38, y < 17).
 const PROB_AT = [
-  [50, 15, 'middle'],
-  [96, 55, 'end'],
-  [50, 97, 'middle'],
-  [4, 55, 'start'],
+  [72, 16, 'middle'],
+  [96, 73, 'end'],
+  [72, 96, 'middle'],
+  [4, 73, 'start'],
 ];
 
 /** The four pi(a|s) of the selected cell, drawn over it (hidden without a live selection). */
