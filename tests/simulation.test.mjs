@@ -435,6 +435,8 @@ describe('the simulation page', () => {
     await choosePreset(page, 'reinforce');
     assert.deepEqual(await run(), first, 'reloading the preset replays it');
     await button(page, 'Reset').click();
+    // New sample sits with the seed in More settings.
+    await button(page, 'More settings').click();
     await button(page, 'New sample').click();
     assert.match(await logText(page), /New sample: seed \d+/);
     const other = await run();
@@ -589,7 +591,9 @@ describe('the simulation page', () => {
           );
           assert.deepEqual(clipped, []);
           if (name === 'true-gradient') await fullPageShot(page, `${ARTIFACTS}page-${width}x${height}-${scheme}.png`);
-          await page.locator('#simulation').screenshot({ path: `${ARTIFACTS}simulation-${name}-${width}x${height}-${scheme}.png` });
+          // A 1,600 px element at 2x takes 20-30 s to capture on a busy CI machine: past the
+          // default 30 s twice there (few-features, 1280 dark and 390 dark).
+          await page.locator('#simulation').screenshot({ path: `${ARTIFACTS}simulation-${name}-${width}x${height}-${scheme}.png`, timeout: 120_000 });
         });
       }
     }

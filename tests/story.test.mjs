@@ -110,6 +110,8 @@ describe('touch targets on a phone', () => {
   test('the checkboxes, sliders, buttons and tabs are at least 44 x 44 px at 390 x 844', async () => {
     const page = await open('/', { viewport: PHONE });
     const sim = '#simulation';
+    // The rare knobs (the schedule's tau, the speed) are measured too, in More settings.
+    await button(page.locator(sim), 'More settings').click();
     const boxes = {
       checkboxes: await hitBoxes(page, `${sim} input[type="checkbox"]`),
       sliders: await hitBoxes(page, `${sim} input[type="range"]`),
