@@ -8,6 +8,9 @@
 //   node --test tests/canvas.test.mjs      (after scripts/build.sh)
 
 import assert from 'node:assert/strict';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { test } from 'node:test';
 
 import { button, control, LIVE_GRID, pageOpener, waitFor } from './helpers/page.mjs';
@@ -72,6 +75,36 @@ test('the 100 x 100 field is drawn on the canvas, the classic world and the 20 x
   await waitFor(async () => (await page.locator('.pg-grid .pg-cell').count()) === 25, 'the classic world on SVG again');
   assert.equal(await page.locator('.pg-canvas-grid').count(), 0);
   assert.equal(await page.getByRole('checkbox', { name: 'Show the step' }).isDisabled(), false);
+});
+
+test('a large world\'s best for its features is found off the page\'s thread, as pglab world finds it, and the return is measured against it', async () => {
+  // One distribution for every cell (aliased features) cannot go right under the walls and
+  // then up: its best is well below J*. 576 cells: above what the page searches on its thread.
+  const page = await open(`/?preset=true-gradient&world=${encodeURIComponent(JSON.stringify(WALLED))}&features=aliased&steps=0`);
+  const dir = mkdtempSync(join(tmpdir(), 'pglab-best-'));
+  const file = join(dir, 'walled.json');
+  writeFileSync(file, JSON.stringify(WALLED));
+  const world = cliWorld('--world', file, '--features', 'aliased');
+  assert.equal(world.class_best_method, 'best for these features, by ascent from 8 starts');
+  // The core's snapshot does not run that ascent on the page's thread: it names the class
+  // instead, and the worker finds it.
+  const first = await page.evaluate(() => {
+    const v = window.pglab.widget.model.view({ cells: false });
+    return { best: v.classBest, wanted: v.classBestWanted };
+  });
+  assert.equal(first.best, null);
+  assert.match(first.wanted, /\|Gibbs\(Aliased\)$/);
+  const label = page.locator('.pg-best-label');
+  await waitFor(async () => (await label.getAttribute('visibility')) === 'visible', 'the class-best line', 60_000);
+  const value = Number(await label.getAttribute('data-value'));
+  assert.ok(Math.abs(value - world.class_best) < 1e-9, `the page's ${value}, pglab world's ${world.class_best}`);
+  assert.match(await label.textContent(), /^best for these features = 0\.046 \(by ascent/);
+  // Below J*, above the uniform start, and above every return the run reaches.
+  const run = cli('--link', `preset=true-gradient&world=${encodeURIComponent(JSON.stringify(WALLED))}&features=aliased&steps=0`, '--steps', '300');
+  assert.ok(run[0].return < value && value < world.optimal_return - 0.01, `J(0) ${run[0].return} < ${value} < J* - 0.01 = ${world.optimal_return - 0.01}`);
+  for (const r of run) assert.ok(r.return <= value + 1e-9, `step ${r.step}: J ${r.return} above the class best ${value}`);
+  assert.equal(await page.locator('.pg-opt-label').textContent(), `optimal J* = ${world.optimal_return.toFixed(3)}`);
+  assert.match(await page.locator('.pg-readouts .pg-sub').first().textContent(), /% of the best for these features$/);
 });
 
 test('a click selects the cell under it, at the full view and after zooming and panning; a drag does not select', async () => {

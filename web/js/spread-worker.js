@@ -1,17 +1,20 @@
-// The spread of estimates, off the page's thread: a module worker with its own instance of
-// the core (the one place besides model.js that loads pkg/, since a worker cannot share the
-// page's). It draws REINFORCE estimates at one theta (the binding's `Spread`, with and
-// without the value baseline) or replays a run over several seeds (`Seeds`), a chunk at a
-// time, posting progress between chunks. It never waits: the page cancels by terminating it.
+// The page's dear work, off its thread: a module worker with its own instance of the core
+// (the one place besides model.js that loads pkg/, since a worker cannot share the page's).
+// It draws REINFORCE estimates at one theta (the binding's `Spread`, with and without the
+// value baseline) or replays a run over several seeds (`Seeds`), a chunk at a time, posting
+// progress between chunks, or finds the class best of a large world (`classBestFor`, one
+// call of seconds). It never waits: the page cancels by terminating it.
 //
 // Messages in:  {id, type: 'sample', recipe, theta (Float64Array), samples}
 //               {id, type: 'seeds', recipe, count}
+//               {id, type: 'classBest', recipe}
 // Messages out: {id, type: 'progress', done, of}
 //               {id, type: 'sampled', arms: [{baseline, alignments, summary}], options}
 //               {id, type: 'band', band, count}
+//               {id, type: 'classBest', key, best}
 //               {id, type: 'error', message}
 
-import init, { Spread, Seeds } from '../pkg/pglab_wasm.js';
+import init, { Spread, Seeds, classBestFor } from '../pkg/pglab_wasm.js';
 
 const ready = init({ module_or_path: new URL('../pkg/pglab_wasm_bg.wasm', import.meta.url) });
 /** Progress is posted at most this often (ms). */
@@ -79,6 +82,7 @@ self.onmessage = async (e) => {
     await ready;
     if (job.type === 'sample') sample(job);
     else if (job.type === 'seeds') seeds(job);
+    else if (job.type === 'classBest') postMessage({ id: job.id, type: 'classBest', ...classBestFor(job.recipe) });
     else throw new Error(`unknown job ${job.type}`);
   } catch (err) {
     postMessage({ id: job.id, type: 'error', message: message(err) });

@@ -12,6 +12,7 @@
 // - sim/saving.js: the permalink, Copy link, downloads and Open run;
 // - sim/story.js: the story line and the curve marks' words.
 
+import { classBestOf, classBestSearching } from './class-best.js';
 import { h } from './dom.js';
 import { bindKeys } from './keys.js';
 import { loadCore } from './model.js';
@@ -69,6 +70,10 @@ export class SimulationWidget {
     this.tooLong = null; // {generation, length, changes} once this run's link is too long
     this.destroyed = false;
     this.lastView = null;
+    /** Draw again when a class best found off the page's thread lands (class-best.js). */
+    this.redrawBest = () => {
+      if (!this.destroyed) this.render();
+    };
     this.minimal = options.controls === 'minimal';
     this.linkBase = options.linkBase ?? null;
     this.transport = options.transport ?? null;
@@ -366,6 +371,9 @@ export class SimulationWidget {
     page.showPlaying = this.transport ? this.transport.playing() : page.playing;
     // A large world's grid reads the step's typed arrays, not an object per cell.
     const view = this.model.view(this.grid.wants(this.model.layout()));
+    // A large world's class best comes from the worker, and draws again when it lands.
+    view.classBest = classBestOf(view, () => this.model.recipe(), this.redrawBest);
+    view.classBestSearching = classBestSearching(view);
     this.controls.update(view, page);
     this.grid.update(view, page);
     this.readouts.update(view, page);

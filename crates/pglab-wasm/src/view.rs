@@ -387,7 +387,8 @@ fn terminals(world: &core::World) -> J {
 }
 
 /// Most cells of a world whose class best the page finds by ascent on its thread (a few
-/// tens of ms on the built-in grids of up to 400 cells); above, the curve draws J* alone.
+/// tens of ms on the built-in grids of up to 400 cells); above, the page's worker finds it
+/// ([`class_best_for`]) and the snapshot names it in `classBestWanted`.
 const ASCENT_MAX_CELLS: usize = 400;
 
 thread_local! {
@@ -397,32 +398,13 @@ thread_local! {
         const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// The curve's second reference line: `{value, method, key, reachesOptimal, bound}` of the
-/// run's policy class ([`core::class_best`]), or null when it is not found here (an ascent on
-/// a world above [`ASCENT_MAX_CELLS`] cells, or a class whose search failed).
-fn class_best(sim: &core::Simulation) -> J {
-    let s = sim.settings();
-    let class = core::PolicyClass::of_run(s.critic, sim.features().set(), s.epsilon);
-    let world = sim.world();
-    let key = format!("{}|{class:?}", core::json::write(&world.spec().to_value()));
-    let found = CLASS_BESTS.with(|cache| {
-        if let Some((_, b)) = cache.borrow().iter().find(|(k, _)| *k == key) {
-            return b.clone();
-        }
-        let dear =
-            core::class_best::needs_ascent(world, class) && world.n_states() > ASCENT_MAX_CELLS;
-        let b = if dear {
-            None
-        } else {
-            core::class_best(world, class, core::AscentOptions::default()).ok()
-        };
-        let mut cache = cache.borrow_mut();
-        if cache.len() >= 64 {
-            cache.remove(0);
-        }
-        cache.push((key, b.clone()));
-        b
-    });
+/// The cache's key of a world and policy class: the world's spec and the class.
+fn class_best_key(world: &core::World, class: core::PolicyClass) -> String {
+    format!("{}|{class:?}", core::json::write(&world.spec().to_value()))
+}
+
+/// `{value, method, key, reachesOptimal, bound}` of a class best, or null.
+fn class_best_json(found: Option<core::ClassBest>) -> J {
     found.map_or(J::Null, |b| {
         J::Object(vec![
             ("value".into(), num(b.value)),
@@ -437,11 +419,59 @@ fn class_best(sim: &core::Simulation) -> J {
     })
 }
 
+/// The curve's second reference line ([`class_best_json`] of the run's policy class), and
+/// the class's key when it is left to the worker: `(classBest, classBestWanted)`. The line is
+/// null when the class is one the page does not search on its thread (an ascent on a world
+/// above [`ASCENT_MAX_CELLS`] cells: then the key is given) or whose search failed.
+fn class_best(sim: &core::Simulation) -> (J, J) {
+    let s = sim.settings();
+    let class = core::PolicyClass::of_run(s.critic, sim.features().set(), s.epsilon);
+    let world = sim.world();
+    let key = class_best_key(world, class);
+    let dear = core::class_best::needs_ascent(world, class) && world.n_states() > ASCENT_MAX_CELLS;
+    if dear {
+        return (J::Null, text(&key));
+    }
+    let found = CLASS_BESTS.with(|cache| {
+        if let Some((_, b)) = cache.borrow().iter().find(|(k, _)| *k == key) {
+            return b.clone();
+        }
+        let b = core::class_best(world, class, core::AscentOptions::default()).ok();
+        let mut cache = cache.borrow_mut();
+        if cache.len() >= 64 {
+            cache.remove(0);
+        }
+        cache.push((key, b.clone()));
+        b
+    });
+    (class_best_json(found), J::Null)
+}
+
+/// The class best of a run description's world and policy class (its features, and the
+/// estimator and epsilon it ends with), however large the world: `{key, best}`, `best` as in
+/// a snapshot's `classBest` (null when the search failed), `key` as in `classBestWanted`.
+/// For the page's worker: an ascent on the 100 x 100 field takes seconds. Throws on a bad
+/// description.
+#[wasm_bindgen(js_name = classBestFor)]
+pub fn class_best_for(recipe: JsValue) -> Result<JsValue, JsError> {
+    let json = crate::input::text("the run description", &recipe, crate::MAX_TEXT)?;
+    let recipe = core::Recipe::from_json(&json).map_err(crate::js_err)?;
+    recipe.validate().map_err(crate::js_err)?;
+    let world = core::World::new(recipe.world.clone()).map_err(crate::js_err)?;
+    let s = core::spread::settings_at_end(&recipe);
+    let class = core::PolicyClass::of_run(s.critic, recipe.features, s.epsilon);
+    let best = core::class_best(&world, class, core::AscentOptions::default()).ok();
+    to_js(&obj(vec![
+        ("key", text(&class_best_key(&world, class))),
+        ("best", class_best_json(best)),
+    ]))
+}
+
 /// Everything the page draws: rows, cols, start, gamma, stepReward, world, terminals,
 /// cells (each a [`cell_view`], or empty when `with_cells` is false), cell (the selected
 /// one's, or null), dMax (the largest d over the live cells), features,
 /// parameters, selected, selectedFw, criticFeatures, scales, lastStep, step, clock, ret,
-/// optimal, reachedOptimal, classBest ([`class_best`]), alignment, criticError, stepSize, gradNorm, lastCritic,
+/// optimal, reachedOptimal, classBest and classBestWanted ([`class_best`]), alignment, criticError, stepSize, gradNorm, lastCritic,
 /// settings, preset, history, events (`{step, kind, message, setting, merges}`),
 /// eventsTotal, and the instruments' downhill, recorded and marks.
 ///
@@ -524,6 +554,7 @@ pub(crate) fn snapshot(
     let s = sim.settings();
     let last = sim.last_record();
     let start = world.start();
+    let (best, best_wanted) = class_best(sim);
     let mut fields = vec![
         ("rows", num(world.rows() as f64)),
         ("cols", num(world.cols() as f64)),
@@ -550,7 +581,8 @@ pub(crate) fn snapshot(
         ("ret", num(sim.ret())),
         ("optimal", num(sim.optimal_return())),
         ("reachedOptimal", J::Bool(sim.reached_optimal())),
-        ("classBest", class_best(sim)),
+        ("classBest", best),
+        ("classBestWanted", best_wanted),
         ("alignment", opt(last.and_then(|r| r.alignment))),
         ("criticError", opt(last.and_then(|r| r.critic_error))),
         (

@@ -354,7 +354,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     if (key !== axesKey) {
       axesKey = key;
       marksKey = '';
-      drawAxes(axis, y, yLo, yHi, view.optimal, sh, best);
+      drawAxes(axis, y, yLo, yHi, view.optimal, sh, best, Boolean(view.classBestSearching));
       for (const r of [hit, stripHit]) {
         setAttr(r, 'x', M.left);
         setAttr(r, 'width', iw);
@@ -477,7 +477,7 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     return Math.max(0, Math.min(scale.end, Math.round(k)));
   }
 
-  function drawAxes(axis, y, yLo, yHi, optimal, sh, best) {
+  function drawAxes(axis, y, yLo, yHi, optimal, sh, best, searching) {
     drawGrid({ gridY, gridX }, axis, y, yLo, yHi, M, width, height);
     const midY = M.top + (height - M.top - M.bottom) / 2;
     setAttr(titleY, 'transform', `translate(13 ${midY.toFixed(1)}) rotate(-90)`);
@@ -493,7 +493,8 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
     optLine.setAttribute('y2', yo);
     optLabel.setAttribute('x', width - M.right - 2);
     optLabel.setAttribute('y', yo - 6);
-    setText(optLabel, `optimal J* = ${fixed(optimal, 3)}`);
+    // A large world's class best is found off the page's thread, in seconds (class-best.js).
+    setText(optLabel, `optimal J* = ${fixed(optimal, 3)}${searching ? ' (finding the best for these features\u2026)' : ''}`);
     const show = best ? 'visible' : 'hidden';
     setAttr(bestLine, 'visibility', show);
     setAttr(bestLabel, 'visibility', show);
