@@ -152,6 +152,11 @@ describe('the step on the grid', () => {
     assert.ok(drawn > 40, `${drawn} arrows drawn`);
     assert.ok(against > 0, 'the biased critic turns some moves the wrong way, marked');
     await assertLegend(page, /the step from step 4 \(critic: incompatible\)/);
+    // The key sits right under the grid, the two on a 1280 x 800 screen as it opens, together.
+    const grid = await page.locator('#simulation .pg-grid').boundingBox();
+    const key = await page.getByRole('list', { name: 'Key to the step', exact: true }).boundingBox();
+    const below = key.y - (grid.y + grid.height);
+    assert.ok(grid.y >= 0 && below >= 0 && below < 60 && key.y + key.height <= 800, `grid ${JSON.stringify(grid)}, key ${JSON.stringify(key)}`);
   });
 
   test('rowcol: per move phi(s, a) . g of the trace, for the unweighted critic', async () => {

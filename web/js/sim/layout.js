@@ -205,7 +205,7 @@ function curveFigure(v) {
 
 /**
  * Put the views in the widget's root. The full widget is an instrument: the bar of knobs on
- * top, the grid (with its story and legend) beside the light, the readouts and the curve, the
+ * top, the grid (its legend and the step's key right under it, then its story) beside the light, the readouts and the curve, the
  * share and export buttons under those, then the inspector, the log and the spread panel;
  * "More settings" opens over the instruments (absolutely placed: nothing moves). A minimal
  * widget: its bar and few settings, the grid, the readouts and the curve.
@@ -229,7 +229,7 @@ export function arrange(v) {
     h(
       'div',
       { class: 'pg-main' },
-      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.episode?.el ?? null, minimal ? null : v.story, v.grid.legend),
+      h('div', { class: 'pg-stage' }, v.editor?.el ?? null, v.grid.el, v.grid.legend, v.grid.episode?.el ?? null, minimal ? null : v.story),
       h('div', { class: 'pg-side' }, v.readouts.el, curveFigure(v), minimal ? null : v.controls.tools, v.spread?.el ?? null),
       minimal ? null : v.inspector.el,
       minimal ? null : v.log.el,

@@ -67,8 +67,9 @@ export function createGrid({ onSelect }) {
     'div',
     { class: 'pg-legend-box' },
     h('label', { class: 'pg-check pg-step-check' }, toggle, 'Show the step'),
-    list,
+    // The step's key first, right under the grid it explains; the world's legend after it.
     layer.key,
+    list,
   );
   layer.key.hidden = true;
   let cells = []; // per state: { g, shade, arrows, sel, kind, row, col, lastP }

@@ -54,10 +54,10 @@ export function createStepLayer() {
     'ul',
     { class: 'pg-legend pg-step-key', 'aria-label': 'Key to the step' },
     statusText,
-    h('li', null, sw('pg-sw-gstar'), 'g*, the exact gradient'),
-    h('li', null, sw('pg-sw-ghat'), estimateText),
-    h('li', null, sw('pg-sw-against'), 'g\u0302 turns a move the other way'),
-    h('li', { class: 'pg-step-def' }, h('span', null, 'per move, \u03c6(s,a)\u00b7g: how far the step turns that move\u2019s logit up (arrow out) or down (arrow in); one scale for all cells, the longest = ', scaleText, '; fainter where d(s) is small')),
+    h('li', { title: 'g*, the exact gradient of J(\u03b8) (Theorem 1), as a ghost outline' }, sw('pg-sw-gstar'), 'g*, exact'),
+    h('li', { title: 'g\u0302, the estimate the step followed, solid' }, sw('pg-sw-ghat'), estimateText),
+    h('li', { title: 'where g\u0302 turns a move the other way from g*' }, sw('pg-sw-against'), 'g\u0302 the other way'),
+    h('li', { class: 'pg-step-def' }, h('span', null, 'per move \u03c6(s,a)\u00b7g: out turns the move up, in down; longest = ', scaleText, '; faint where d(s) is small')),
     episodesItem,
   );
   let steps = []; // per state: null or { g, ghost[4], solid[4], last: {...} }
@@ -140,7 +140,7 @@ export function createStepLayer() {
     if (k !== lastKey) {
       lastKey = k;
       statusText.textContent = last ? `the step from step ${last.step} (critic: ${last.critic})` : 'take a step to see it';
-      estimateText.textContent = last ? `g\u0302, the ${last.critic} estimate` : 'g\u0302, the estimate';
+      estimateText.textContent = last ? `g\u0302, ${last.critic}` : 'g\u0302, the estimate';
       scaleText.textContent = fixed(scale, scale >= 0.01 ? 4 : 6);
       episodesItem.hidden = !(last && last.of > 0);
       if (last && last.of > 0) {
