@@ -151,8 +151,11 @@ for (const viewport of [DESKTOP, PHONE]) {
       // side-by-side step's overlaid chart and strip and each panel's readouts; on a phone a
       // step citing the curve shows the pinned curve, its strip and the downhill count, and
       // the step's text starts below the pinned simulation.
-      if (plan.tourCompare && viewport === DESKTOP) {
-        for (const part of ['.lab-compare .cmp-chart-svg', '.lab-compare .cmp-strip-svg']) {
+      if (plan.tourCompare) {
+        // The overlaid chart on a wide screen; on a phone each panel's readouts, compact rows
+        // under its grid, are what the step's text cites.
+        const parts = viewport === DESKTOP ? ['.lab-compare .cmp-chart-svg', '.lab-compare .cmp-strip-svg'] : [];
+        for (const part of parts) {
           const { seen, box } = await onScreen(page, part, true);
           assert.ok(seen, `step ${i + 1}: ${part} at ${box} is not wholly inside 1280 x 800`);
         }
@@ -160,9 +163,10 @@ for (const viewport of [DESKTOP, PHONE]) {
           for (const name of ['Alignment', 'Critic error', 'Return', 'Step count']) {
             const inside = await scopes[j].getByLabel(name, { exact: true }).evaluate((el) => {
               const r = el.getBoundingClientRect();
-              return r.height > 0 && r.top >= 0 && r.bottom <= innerHeight && r.left >= 0 && r.right <= innerWidth;
+              const card = el.closest('.pg-card').getBoundingClientRect();
+              return r.height > 0 && r.top >= 0 && r.bottom <= innerHeight && r.left >= 0 && r.right <= innerWidth && r.left >= card.left && r.right <= card.right + 0.5;
             });
-            assert.ok(inside, `step ${i + 1}: panel ${j + 1}'s ${name} is not wholly on screen`);
+            assert.ok(inside, `step ${i + 1}: panel ${j + 1}'s ${name} is not wholly on screen at ${viewport.width} x ${viewport.height}`);
           }
         }
       }
