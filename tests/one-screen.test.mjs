@@ -140,6 +140,10 @@ describe('one screen at the desktop sizes', () => {
 describe('the phone', () => {
   test('390 x 844: the first screen holds the grid, the light, Play, Step and the estimator menu, for every preset', async () => {
     const first = await open('/', { viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
+    // The page as a student opens it, unscrolled, under the paper's title and idea.
+    assert.equal(await first.evaluate(() => scrollY), 0);
+    const b0 = await boxes(first, PHONE_PARTS);
+    assert.deepEqual(outside(b0.parts, b0.view), [], 'the page as it opens, on the first screen');
     const presets = await presetNames(first);
     await open.close(first);
     for (const preset of presets) {
