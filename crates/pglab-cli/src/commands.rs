@@ -70,7 +70,7 @@ fn world(args: WorldArgs, out: Out<'_>) -> Result<(), Failure> {
 }
 
 /// The flag of a knob.
-fn flag_of(knob: Knob) -> &'static str {
+pub(crate) fn flag_of(knob: Knob) -> &'static str {
     match knob {
         Knob::Critic => "--critic",
         Knob::CriticFeatures => "--critic-features",

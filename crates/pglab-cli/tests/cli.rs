@@ -1130,6 +1130,15 @@ fn bad_input_is_one_short_line_exit_2_and_no_stdout() {
             with(&["run", "--link", "steps=1"], &["--world", "corridor"]),
             "cannot be used",
         ),
+        // The learner's epsilon and the learner itself too: a replay's settings are its own.
+        (
+            with(&["run", "--recipe", &bad_recipe], &["--epsilon", "0.5"]),
+            "cannot be used",
+        ),
+        (
+            with(&["run", "--link", "steps=1"], &["--learner", "sarsa"]),
+            "cannot be used",
+        ),
         (
             with(&["run", "--link", "steps=1"], &["--recipe", &bad_recipe]),
             "cannot be used",
