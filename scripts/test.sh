@@ -17,8 +17,8 @@ cargo check --quiet -p pglab-core --target wasm32-unknown-unknown
 cargo clippy --quiet -p pglab-wasm --target wasm32-unknown-unknown -- -D warnings
 step "cargo doc (-D warnings)"
 RUSTDOCFLAGS="-D warnings" cargo doc --quiet --workspace --no-deps
-step "cargo test"
-cargo test --workspace --release
+step "cargo test (the ci-test profile: optimised, no LTO)"
+cargo test --workspace --profile ci-test
 step "build the site"
 bash scripts/build.sh
 if [ -d tests ] && ls tests/*.test.mjs >/dev/null 2>&1; then

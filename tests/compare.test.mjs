@@ -15,6 +15,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { button, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, fix, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -438,7 +439,7 @@ describe('the side-by-side view', () => {
     [768, 1024],
     [390, 844],
   ]) {
-    test(`at ${width}x${height}: no sideways scroll, and a screenshot (light and dark)`, async () => {
+    test(`at ${width}x${height}: no sideways scroll (light and dark)`, async () => {
       for (const colorScheme of ['light', 'dark']) {
         const page = await open('/?compare=true-gradient,compatible-critic,incompatible-critic', { viewport: { width, height }, deviceScaleFactor: 1, colorScheme });
         const { cmp, panels } = await compareOf(page);
@@ -449,7 +450,7 @@ describe('the side-by-side view', () => {
         await cmp.locator('.cmp-chart-svg').scrollIntoViewIfNeeded();
         const b = await cmp.locator('.cmp-chart-svg').boundingBox();
         await page.mouse.move(b.x + b.width * 0.45, b.y + box.height / 2);
-        await page.locator('#compare').screenshot({ path: `${ARTIFACTS}side-by-side-${width}x${height}-${colorScheme}.png` });
+        await shot(page.locator('#compare'), { path: `${ARTIFACTS}side-by-side-${width}x${height}-${colorScheme}.png` });
       }
     });
   }

@@ -11,6 +11,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { button, pageOpener, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliWorld } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -254,7 +255,7 @@ for (const [width, height] of [
   [1280, 800],
   [390, 844],
 ]) {
-  test(`the editor fits at ${width}x${height} (screenshot in tests/artifacts)`, async () => {
+  test(`the editor fits at ${width}x${height}`, async () => {
     const page = await editing('/', { viewport: { width, height }, deviceScaleFactor: 1 });
     await button(page, 'Terminal').click();
     await clickCell(page, 4, 4);
@@ -270,7 +271,7 @@ for (const [width, height] of [
     // Every cell of the editor is on the page and a usable target (at least 24 px).
     const box = await page.locator('.pg-ed-grid [data-row="0"][data-col="0"]').boundingBox();
     assert.ok(box.width >= 24, `cells are ${box.width}px wide`);
-    await page.locator('.pg-editor').screenshot({ path: `${ARTIFACTS}editor-${width}x${height}.png` });
+    await shot(page.locator('.pg-editor'), { path: `${ARTIFACTS}editor-${width}x${height}.png` });
   });
 }
 

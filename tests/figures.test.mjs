@@ -1,6 +1,6 @@
 // The article's figures, fonts and reading aids, in the built page:
 //   - each figure's caption numbers and SVG marks are the core's, computed here again by the
-//     CLI (target/debug/pglab, a second build of the core) and formatted independently;
+//     CLI (target/release/pglab, a second build of the core) and formatted independently;
 //   - every formula is set in the shipped STIX Two Math, which has a glyph for each character
 //     the formulas use, and no displayed formula at 390 px overflows without a scroll cue;
 //   - the table of contents reaches every section, citations link to the references and back,

@@ -11,6 +11,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { addElements, button, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliRecipe, flat, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
@@ -637,7 +638,7 @@ function fuzzQueries(seed, n) {
   return out;
 }
 
-describe('screenshots', () => {
+describe('the replay box on screen', () => {
   // What a visitor sees of a heavy link: stopped at once with the reason, then replaying with
   // progress and Stop, on a desktop and a phone, light and dark.
   for (const [width, height] of [
@@ -654,7 +655,7 @@ describe('screenshots', () => {
           const b = await sim.boundingBox();
           return { x: 0, y: Math.max(0, b.y), width, height: Math.min(width < 500 ? 620 : 420, height) };
         };
-        await page.screenshot({ path: `${ARTIFACTS}replay-stopped-${width}x${height}-${scheme}.png`, clip: await top() });
+        await shot(page, { path: `${ARTIFACTS}replay-stopped-${width}x${height}-${scheme}.png`, clip: await top() });
         await button(box, 'Continue replay').click();
         await waitFor(async () => (await box.getAttribute('data-state')) === 'running', 'the replay to run');
         await page.waitForTimeout(1000);
@@ -669,7 +670,7 @@ describe('screenshots', () => {
           });
         });
         assert.ok(inside, 'the progress, its text and Stop fit the box');
-        await page.screenshot({ path: `${ARTIFACTS}replay-running-${width}x${height}-${scheme}.png`, clip: await top() });
+        await shot(page, { path: `${ARTIFACTS}replay-running-${width}x${height}-${scheme}.png`, clip: await top() });
         await button(box, 'Stop').click();
         await waitFor(async () => (await box.getAttribute('data-state')) === 'stopped', 'Stop');
       });

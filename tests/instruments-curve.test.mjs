@@ -10,6 +10,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { button, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { cli, num, PGLAB } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -407,7 +408,7 @@ describe('the keyboard', () => {
   });
 });
 
-describe('screenshots', () => {
+describe('no sideways scroll', () => {
   for (const colorScheme of ['light', 'dark']) {
     for (const [width, height] of [
       [1280, 800],
@@ -419,7 +420,7 @@ describe('screenshots', () => {
         assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
         await sim.locator('.pg-saves > summary').click();
         await sim.locator('.pg-mark').nth(1).hover();
-        await sim.screenshot({ path: `${ARTIFACTS}instruments-${width}x${height}-${colorScheme}.png` });
+        await shot(sim, { path: `${ARTIFACTS}instruments-${width}x${height}-${colorScheme}.png` });
       });
     }
   }

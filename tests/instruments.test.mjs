@@ -10,6 +10,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { pageOpener } from './helpers/page.mjs';
 import { cli } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -363,7 +364,7 @@ function writeWorld(world) {
   return file;
 }
 
-describe('screenshots of the instruments', () => {
+describe('the instruments on screen', () => {
   for (const [width, height] of [
     [1280, 800],
     [390, 844],
@@ -377,7 +378,7 @@ describe('screenshots of the instruments', () => {
           const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
           assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
           // The widget, not .pg-main: on a phone the page orders the main area's parts itself (lab.css).
-          await page.locator('#simulation .pg').screenshot({ path: `${ARTIFACTS}instruments-${preset}-${width}x${height}-${colorScheme}.png` });
+          await shot(page.locator('#simulation .pg'), { path: `${ARTIFACTS}instruments-${preset}-${width}x${height}-${colorScheme}.png` });
           assert.deepEqual(await opener.close(page), []);
         }
       });

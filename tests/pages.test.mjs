@@ -8,7 +8,7 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 
-import { fullPageShot } from './helpers/browser.mjs';
+import { fullPageShot, shot } from './helpers/browser.mjs';
 import { addElements, button, clickSteps, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliRecipe, fix, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
@@ -544,7 +544,7 @@ describe('embedding', () => {
   });
 });
 
-describe('screenshots', () => {
+describe('no sideways scroll', () => {
   for (const [width, height] of [
     [1280, 800],
     [390, 844],
@@ -558,7 +558,7 @@ describe('screenshots', () => {
       for (let i = 0; i < 30; i++) await button(cmp, 'Step together').click();
       const overflow = await page.evaluate(() => document.documentElement.scrollWidth - innerWidth);
       assert.ok(overflow <= 0, `the page scrolls sideways by ${overflow}px`);
-      await page.locator('#compare').screenshot({ path: `${ARTIFACTS}compare-${width}x${height}.png` });
+      await shot(page.locator('#compare'), { path: `${ARTIFACTS}compare-${width}x${height}.png` });
       await fullPageShot(page, `${ARTIFACTS}article-${width}x${height}.png`);
       const ex = await open('/examples/', { viewport: { width, height }, ready: '#demo-reinforce .pg-grid .pg-cell' });
       await ex.frameLocator('#demo-frame').locator('.pg-grid .pg-cell').first().waitFor();

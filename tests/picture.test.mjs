@@ -16,7 +16,7 @@ import path from 'node:path';
 import { describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
-import { presentedAt } from './helpers/browser.mjs';
+import { presentedAt, shot } from './helpers/browser.mjs';
 import { onScreen, pageOpener, waitFor } from './helpers/page.mjs';
 import { cli, fix } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -98,7 +98,7 @@ describe('the first screen\'s picture', () => {
       assert.equal(pic.steps, '0');
       assert.equal(pic.ret, fix(cli('--preset', 'true-gradient', '--steps', '1')[0].return, 4), 'J(theta_0) as the native core computes it');
       const before = await boxes(page, '.pg-picture', PARTS);
-      await page.screenshot({ path: `${ARTIFACTS}picture-${viewport.width}.png` });
+      await shot(page, { path: `${ARTIFACTS}picture-${viewport.width}.png` });
       const cellsBefore = await page.locator('.pg-picture .pg-cell').evaluateAll((cells) => cells.map((c) => c.outerHTML));
       const gridBefore = await page.locator('.pg-picture .pg-grid').screenshot({ animations: 'disabled' });
       page.release();

@@ -8,7 +8,7 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 
-import { fullPageShot } from './helpers/browser.mjs';
+import { fullPageShot, shot } from './helpers/browser.mjs';
 import { button, clickSteps, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { CORRIDOR, cli, fix, num, pct } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -577,7 +577,7 @@ describe('the simulation page', () => {
         ['few-features', 40, 'Cell (2, 2)'],
         ['stochastic-optimum', 300, 'Cell (0, 1), moves reversed here'],
       ]) {
-        test(`screenshot ${name} ${width}x${height} ${scheme}`, async () => {
+        test(`${name} at ${width}x${height} ${scheme}: no sideways scroll, every setting inside its box`, async () => {
           const page = await open(`/?preset=${name}&steps=${n}`, { viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: 2 });
           await page.getByRole('button', { name: cell, exact: true }).click();
           // Nothing may stick out sideways on a phone.
@@ -593,7 +593,7 @@ describe('the simulation page', () => {
           if (name === 'true-gradient') await fullPageShot(page, `${ARTIFACTS}page-${width}x${height}-${scheme}.png`);
           // A 1,600 px element at 2x takes 20-30 s to capture on a busy CI machine: past the
           // default 30 s twice there (few-features, 1280 dark and 390 dark).
-          await page.locator('#simulation').screenshot({ path: `${ARTIFACTS}simulation-${name}-${width}x${height}-${scheme}.png`, timeout: 120_000 });
+          await shot(page.locator('#simulation'), { path: `${ARTIFACTS}simulation-${name}-${width}x${height}-${scheme}.png`, timeout: 120_000 });
         });
       }
     }

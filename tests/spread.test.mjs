@@ -12,6 +12,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { button, control, pageOpener, runState, waitFor } from './helpers/page.mjs';
 import { cli, cliLink, fix, PGLAB } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -228,7 +229,7 @@ for (const [width, height] of [
   [390, 844],
 ]) {
   for (const colorScheme of ['light', 'dark']) {
-    test(`screenshot of the panel with its histograms and the band, ${width}x${height} ${colorScheme}`, async () => {
+    test(`the panel with its histograms and the band lays out at ${width}x${height} ${colorScheme}`, async () => {
       const page = await open('/?preset=reinforce&steps=60', { viewport: { width, height }, colorScheme });
       const panel = page.locator('.pg-spread');
       await sampleOnPage(page);
@@ -245,8 +246,8 @@ for (const [width, height] of [
       const over = await panel.evaluate((el) => el.scrollWidth - el.clientWidth);
       assert.ok(over <= 0, `the panel overflows by ${over}px`);
       await page.locator('.pg-curve').scrollIntoViewIfNeeded();
-      await page.screenshot({ path: `${ARTIFACTS}spread-${width}x${height}-${colorScheme}.png`, fullPage: false });
-      await panel.screenshot({ path: `${ARTIFACTS}spread-panel-${width}x${height}-${colorScheme}.png` });
+      await shot(page, { path: `${ARTIFACTS}spread-${width}x${height}-${colorScheme}.png`, fullPage: false });
+      await shot(panel, { path: `${ARTIFACTS}spread-panel-${width}x${height}-${colorScheme}.png` });
     });
   }
 }

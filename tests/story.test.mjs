@@ -9,6 +9,7 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { button, pageOpener, waitFor } from './helpers/page.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
@@ -121,7 +122,7 @@ describe('touch targets on a phone', () => {
     assert.ok(boxes.checkboxes.length >= 3, `${boxes.checkboxes.length} checkboxes`);
     assert.ok(boxes.sliders.length >= 3, `${boxes.sliders.length} sliders`);
     for (const [what, list] of Object.entries(boxes)) assertBig(list, what);
-    await page.screenshot({ path: `${ARTIFACTS}story-390-first-screen.png` });
+    await shot(page, { path: `${ARTIFACTS}story-390-first-screen.png` });
   });
 
   test('side by side, the Remove buttons and each panel\'s controls are at least 44 x 44 px', async () => {
@@ -135,7 +136,7 @@ describe('touch targets on a phone', () => {
     assertBig(remove, 'Remove buttons');
     assertBig(await hitBoxes(page, '.cmp button, .cmp input[type="checkbox"], .cmp input[type="range"]'), 'side-by-side controls');
     await page.locator('.cmp-panel').first().scrollIntoViewIfNeeded();
-    await page.screenshot({ path: `${ARTIFACTS}story-390-side-by-side.png` });
+    await shot(page, { path: `${ARTIFACTS}story-390-side-by-side.png` });
   });
 });
 
@@ -165,7 +166,7 @@ describe('reading aids', () => {
       assert.ok(lines <= (/[ -]/.test(b.name) ? 2 : 1), `"${b.name}" on ${lines} lines`);
     }
     await tabs.first().scrollIntoViewIfNeeded();
-    await page.screenshot({ path: `${ARTIFACTS}story-390-level-tabs.png` });
+    await shot(page, { path: `${ARTIFACTS}story-390-level-tabs.png` });
   });
 
   test('heading anchors are hidden until their heading is hovered or the anchor is focused', async () => {

@@ -10,6 +10,7 @@ import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { button, clickSteps, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, fix, flat, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
@@ -316,7 +317,7 @@ describe('the timeline', () => {
         await scrubTo(page, 70);
         await waitFor(async () => (await where(page)) === 'Viewing step 70 of 100', 'viewing step 70');
         await page.locator('.pg-curve').scrollIntoViewIfNeeded();
-        await page.screenshot({ path: `${ARTIFACTS}timeline-${w}x${hgt}-${scheme}.png` });
+        await shot(page, { path: `${ARTIFACTS}timeline-${w}x${hgt}-${scheme}.png` });
         assert.deepEqual(await audit(page), [], `axe at ${w}x${hgt}, ${scheme}`);
         await open.close(page);
       }

@@ -12,6 +12,7 @@ import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { describe, test } from 'node:test';
 
+import { shot } from './helpers/browser.mjs';
 import { onScreen, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { cli, fix, num, pct } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -43,7 +44,7 @@ describe('the first screen', () => {
       assert.ok(h1.size <= 16, `the title is a kicker line (font size ${h1.size} px)`);
       const idea = await page.locator('.idea').textContent();
       assert.equal(idea.trim().split(/[.!?](\s|$)/).filter((s) => s && s.trim()).length, 1, `one sentence: ${idea}`);
-      await page.screenshot({ path: `${ARTIFACTS}tour-first-screen-${viewport.width}.png` });
+      await shot(page, { path: `${ARTIFACTS}tour-first-screen-${viewport.width}.png` });
     });
   }
 });
@@ -192,7 +193,7 @@ for (const viewport of [DESKTOP, PHONE]) {
         const selected = await page.locator('#simulation .pg-grid .pg-selected').evaluate((g) => g.querySelector('.pg-start-text') !== null);
         assert.ok(selected, `step ${i + 1}: the start cell is selected`);
       }
-      if (i === 0 || i === 3) await page.screenshot({ path: `${ARTIFACTS}tour-step${i + 1}-${viewport.width}.png` });
+      if (i === 0 || i === 3) await shot(page, { path: `${ARTIFACTS}tour-step${i + 1}-${viewport.width}.png` });
     }
     // Back runs the step before, again from its start.
     await page.getByRole('button', { name: 'Back', exact: true }).click();

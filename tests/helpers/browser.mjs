@@ -5,6 +5,18 @@ import { chromium } from 'playwright-core';
 
 export const CHROMIUM = process.env.PGLAB_CHROMIUM ?? '/usr/bin/chromium';
 
+/**
+ * Whether the tests write their screenshots into tests/artifacts/ (`PGLAB_SHOTS=1`): for a
+ * person to look at; nothing compares them, so the suite skips the capture by default (a
+ * 1,600 px element at 2x took 20-30 s). The tests' assertions run either way.
+ */
+export const SHOTS = process.env.PGLAB_SHOTS === '1';
+
+/** `target.screenshot(options)` (a page or a locator) when SHOTS is on. */
+export async function shot(target, options) {
+  if (SHOTS) await target.screenshot(options);
+}
+
 export function launch() {
   return chromium.launch({
     executablePath: CHROMIUM,
@@ -100,6 +112,7 @@ export async function showDeferred(page) {
  * viewport (`content-visibility: auto`), which a full-page capture would otherwise show blank.
  */
 export async function fullPageShot(page, path) {
+  if (!SHOTS) return;
   const shown = await showDeferred(page);
   // A tall page at 2x takes a while to capture on a loaded machine (a minute seen at load 10).
   await page.screenshot({ path, fullPage: true, timeout: 180_000 });

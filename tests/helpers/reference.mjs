@@ -8,11 +8,12 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 export const ROOT = fileURLToPath(new URL('../..', import.meta.url));
-export const PGLAB = `${ROOT}target/debug/pglab`;
+/** The release build scripts/build.sh makes for the article's figures: no second build of the core. */
+export const PGLAB = `${ROOT}target/release/pglab`;
 
-/** Build the native `pglab` binary the references come from. */
+/** Build the native `pglab` binary the references come from (a no-op after scripts/build.sh). */
 export function buildCli() {
-  execFileSync('cargo', ['build', '--quiet', '-p', 'pglab-cli'], { cwd: ROOT, stdio: 'inherit' });
+  execFileSync('cargo', ['build', '--quiet', '--release', '-p', 'pglab-cli'], { cwd: ROOT, stdio: 'inherit' });
 }
 
 /** `pglab ARGS` as parsed JSON lines (stderr, e.g. a link's warnings, is kept out of the way). */
