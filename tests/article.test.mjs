@@ -594,7 +594,7 @@ test('the figures the article cites are what the core computes', () => {
 
 test('the README\'s compatible-critic row gives its horizon, and the core agrees', () => {
   buildCli();
-  const readme = readFileSync(path.join(ROOT, 'README.md'), 'utf8');
+  const readme = readFileSync(path.join(ROOT, 'docs/page.md'), 'utf8');
   assert.ok(readme.includes('| theta within 1e-9 of `true-gradient` for 698 steps (1e-8 for 2,000) |'), 'the README states the horizon');
   // Line k of a trace holds theta_k, the parameters after k steps.
   const theta = (k) => cli('--preset', k, '--steps', '2001', '--trace').map((r) => r.theta.flat());

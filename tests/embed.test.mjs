@@ -1,10 +1,10 @@
 // Browser tests of issue 22 item 11, embedding that works anywhere: a host page on one origin
 // embeds pglab served from another (dist/ by scripts/serve.py, as scripts/serve.sh serves it,
-// on a second port), under a Content-Security-Policy of its own that allows exactly what the
-// README says a host needs. The element renders and steps as `pglab` does, bit for bit; with
-// its module blocked the host's fallback content shows, styled by the README's rule; with the
-// wasm blocked the element says why; the iframe takes its height from the frame's messages
-// through the README's two host lines.
+// on a second port), under a Content-Security-Policy of its own that allows exactly what
+// docs/embedding.md says a host needs. The element renders and steps as `pglab` does, bit for
+// bit; with its module blocked the host's fallback content shows, styled by the page's rule;
+// with the wasm blocked the element says why; the iframe takes its height from the frame's
+// messages through the page's two host lines.
 //
 //   bash scripts/build.sh && node --test tests/embed.test.mjs
 
@@ -21,9 +21,9 @@ import { bitDiff, buildCli, cli, cliLink, fix, ROOT } from './helpers/reference.
 import { replayDone } from './helpers/replay.mjs';
 import { DIST, serveStatic } from './helpers/server.mjs';
 
-/** The README's text between its "## Embedding" heading and the next heading. */
+/** docs/embedding.md's text between its "## Embedding" heading and the next heading. */
 function readmeEmbedding() {
-  const text = readFileSync(join(ROOT, 'README.md'), 'utf8');
+  const text = readFileSync(join(ROOT, 'docs/embedding.md'), 'utf8');
   const from = text.indexOf('\n## Embedding\n');
   assert.ok(from >= 0, 'the README has an Embedding section');
   const to = text.indexOf('\n## ', from + 5);
@@ -68,7 +68,7 @@ before(async () => {
   suite.dist = await servePy();
   const d = suite.dist.origin;
   const readme = readmeEmbedding();
-  // The host's policy: its own origin, and pglab's where the README says a host needs it.
+  // The host's policy: its own origin, and pglab's where docs/embedding.md says a host needs it.
   assert.match(readme, /for the element, pglab's origin in\s+`script-src` \(with `'wasm-unsafe-eval'`\), `style-src` and `connect-src`; for the iframe, in\s+`frame-src`/);
   const csp = `default-src 'self'; script-src 'self' ${d} 'wasm-unsafe-eval'; style-src 'self' ${d}; connect-src ${d}; frame-src ${d}; img-src 'self' data:; object-src 'none'; base-uri 'none'`;
   const [fallbackRule] = blocks(readme, 'css');

@@ -5,7 +5,7 @@
 // critic's stall, then the compatible critic's climb.
 //
 // In a frame, the page posts its height to the host whenever it changes (one message,
-// `{type: 'pglab-height', height}` in CSS pixels), so the host's two lines in the README
+// `{type: 'pglab-height', height}` in CSS pixels), so the host's two lines in docs/embedding.md
 // ("Embedding") size the iframe to fit at any width. Only the height crosses: the message
 // carries nothing of the run. The page sizes itself by its content, never by the frame's
 // height (no vh units), so the frame following it cannot grow without end. Chromium does not

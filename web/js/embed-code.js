@@ -1,9 +1,9 @@
-// "Copy embed code": the two ways to put the current run on another page (README,
+// "Copy embed code": the two ways to put the current run on another page (docs/embedding.md,
 // "Embedding"), each rebuilding it from its permalink query as the page's link does:
 //
 //   - the element: the module script and a <pglab-sim link="QUERY"> tag, with fallback
 //     content that shows (styled by `pglab-sim:not(:defined)`) if the module cannot load;
-//   - the iframe: embed.html?QUERY&controls=minimal, and the README's two host lines that
+//   - the iframe: embed.html?QUERY&controls=minimal, and docs/embedding.md's two host lines that
 //     size the frame to its content from the height it posts.
 //
 // `site` is the address pglab is served from (the directory of embed/ and embed.html); the
@@ -16,7 +16,7 @@ export function escapeHtml(text) {
   return String(text).replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 }
 
-/** The two lines a host page needs to size pglab's iframes (the README's, word for word). */
+/** The two lines a host page needs to size pglab's iframes (docs/embedding.md's, word for word). */
 export const RESIZE_LINES = [
   "addEventListener('message', (e) => { if (e.data?.type !== 'pglab-height') return;",
   "  for (const f of document.querySelectorAll('iframe')) if (f.contentWindow === e.source) f.style.height = `${Number(e.data.height)}px`; });",

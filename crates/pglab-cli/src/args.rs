@@ -70,7 +70,8 @@ writes it.
 
 Flags override the preset (default true-gradient). With --world naming a built-in world \
 and no --preset, the run starts from that world's recommended settings instead (what the \
-page's World menu starts; see the README's Built-in worlds), and flags override those. --recipe and --link print one line per \
+page's World menu starts; see docs/page.md, Built-in worlds), and flags override those. \
+--recipe and --link print one line per \
 step of the run they describe (timed edits applied at their steps), then --steps N more; no \
 other flag but --trace or --csv may come with them. A step that would make theta non-finite stops the \
 run: the lines before it stay printed, one line on stderr, exit 1.

@@ -1,7 +1,7 @@
 // Which grid draws the run: the SVG grid (grid.js: an element per cell, each a button with
 // its own accessible name, "Show the step") for worlds of up to CANVAS_ABOVE cells, the
 // canvas grid (canvas-grid.js) above. Measured in headless Chromium on open n x n worlds
-// (tests/artifacts scratch runs, see README "Performance"): the SVG grid's frame is the
+// (tests/artifacts scratch runs, see docs/performance.md): the SVG grid's frame is the
 // per-cell snapshot plus an attribute pass over every cell, ~11 ms at 20 x 20 and ~45 ms at
 // 40 x 40 for the snapshot alone, and opening a 100 x 100 world took ~30 s; so the 20 x 20
 // maze (400 cells) keeps the SVG grid and anything larger is drawn on the canvas.

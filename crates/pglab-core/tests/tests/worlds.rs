@@ -110,7 +110,7 @@ fn a_world_code_reads_back_as_the_same_world() {
         let spec = WorldSpec::builtin(name).unwrap();
         assert_eq!(decode(&encode(&spec)).unwrap(), canonical(spec));
     }
-    // The format as the README and the module documentation write it.
+    // The format as docs/links.md (World codes) and the module documentation write it.
     assert_eq!(
         encode(&WorldSpec::classic()),
         "W1_5x5_4,0_0.9_0_0,4,1,676f616c~1,3,-1,74726170__"
@@ -125,7 +125,7 @@ fn a_link_to_a_100_by_100_maze_stays_under_2000_characters_and_replays_its_run()
     recipe.world = spec.clone();
     recipe.steps = 2;
     let query = recipe.to_query();
-    // The README says "1,800": the bitmap alone is 1,667 characters.
+    // docs/links.md says "1,800": the bitmap alone is 1,667 characters.
     assert!(
         (1667..1800).contains(&query.len()),
         "{} characters",
