@@ -55,7 +55,7 @@ export function failureText(e) {
   return (
     `This pglab simulation could not start: its WebAssembly module could not be loaded or run from ${from}. ` +
     'On a page of another site, the site serving pglab must send its files with Access-Control-Allow-Origin, ' +
-    "and this page's Content-Security-Policy, if it has one, must allow that site (see Embedding in pglab's README). " +
+    "and this page's Content-Security-Policy, if it has one, must allow that site (see docs/embedding.md in pglab's sources). " +
     `The browser said: ${said}`
   );
 }
