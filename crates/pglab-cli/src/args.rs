@@ -170,7 +170,7 @@ pub struct WorldArgs {
 /// Flags that describe a run; none of them may come with --recipe or --link (a replay's
 /// settings are its own): the run's preset, world, features and learner, and every knob's
 /// flag (checked against the knob table by a test).
-const RUN_SETTINGS: [&str; 15] = [
+pub(crate) const RUN_SETTINGS: [&str; 15] = [
     "preset",
     "world",
     "features",
@@ -389,15 +389,5 @@ mod tests {
         assert!(line.starts_with("invalid value 'xxx"));
         assert!(line.ends_with("for '--steps <N>'"));
         assert_eq!(clip_quoted("a 'b' c 'd"), "a 'b' c 'd");
-    }
-
-    /// Every knob's flag is refused beside --recipe and --link (none is silently ignored).
-    #[test]
-    fn every_knob_flag_is_a_run_setting() {
-        for knob in pglab_core::settings::LIVE_KNOBS {
-            let flag = crate::commands::flag_of(knob);
-            let id = flag.trim_start_matches("--").replace('-', "_");
-            assert!(RUN_SETTINGS.contains(&id.as_str()), "{flag} is missing");
-        }
     }
 }

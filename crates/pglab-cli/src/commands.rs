@@ -70,7 +70,7 @@ fn world(args: WorldArgs, out: Out<'_>) -> Result<(), Failure> {
 }
 
 /// The flag of a knob.
-pub(crate) fn flag_of(knob: Knob) -> &'static str {
+fn flag_of(knob: Knob) -> &'static str {
     match knob {
         Knob::Critic => "--critic",
         Knob::CriticFeatures => "--critic-features",
@@ -350,3 +350,21 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
 
 /// The learner's TD step size unless --alpha says (the gradient's default, 20, diverges).
 const LEARNER_ALPHA: f64 = 0.1;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every knob's flag is refused beside --recipe and --link (none is silently ignored).
+    #[test]
+    fn every_knob_flag_is_a_run_setting() {
+        for knob in pglab_core::settings::LIVE_KNOBS {
+            let flag = flag_of(knob);
+            let id = flag.trim_start_matches("--").replace('-', "_");
+            assert!(
+                crate::args::RUN_SETTINGS.contains(&id.as_str()),
+                "{flag} is missing"
+            );
+        }
+    }
+}

@@ -43,7 +43,12 @@ pub enum Error {
         why: String,
     },
     /// No preset has this name.
-    UnknownPreset(String),
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+        /// The presets there are (the message lists them).
+        known: &'static [&'static str],
+    },
     /// A linear system had a (numerically) zero pivot: with gamma = 1, a policy that almost never ends.
     Singular,
     /// A step would have put NaN or infinity into theta; the simulation kept its last good state.
@@ -81,11 +86,11 @@ impl fmt::Display for Error {
                 expected,
                 got,
             } => write!(f, "{what} needs {expected} values for this world, got {got}"),
-            Error::UnknownPreset(name) => write!(
+            Error::UnknownPreset { name, known } => write!(
                 f,
                 "unknown preset '{}'; use one of: {}",
-                crate::json::clip(name),
-                crate::preset::PRESET_NAMES.join(", ")
+                clip(name),
+                known.join(", ")
             ),
             Error::Singular => write!(
                 f,
@@ -133,6 +138,18 @@ pub(crate) fn by_name<T: Copy>(
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-            got: format!("'{}'", crate::json::clip(name)),
+            got: format!("'{}'", clip(name)),
         })
+}
+
+/// At most 60 characters of a string, for quoting user input in a message.
+pub fn clip(s: &str) -> String {
+    const MAX: usize = 60;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        let mut t: String = s.chars().take(MAX).collect();
+        t.push('\u{2026}');
+        t
+    }
 }

@@ -11,8 +11,9 @@ use crate::critic::{fit_critic, fit_from_samples, Basis, CriticFit, Weighting};
 use crate::error::Result;
 use crate::exact::Evaluation;
 use crate::features::Features;
+/// The draw of a move from pi(.|s), where it is defined ([`crate::policy`]).
+pub use crate::policy::sample_action;
 use crate::policy::Policy;
-use crate::rng::uniform01;
 use crate::world::{World, N_ACTIONS};
 
 /// Which estimator produces the step (the page's "Gradient estimate" menu).
@@ -553,24 +554,6 @@ impl Episodes {
             .zip(self.ends.iter().copied())
             .map(|(a, b)| &self.cells[a as usize..b as usize])
     }
-}
-
-/// Draw an action from pi(.|s) by inverting the cumulative distribution; an action of
-/// probability 0 is never drawn.
-pub fn sample_action(pi_s: &[f64; N_ACTIONS], rng: &mut impl RngCore) -> usize {
-    let u = uniform01(rng);
-    let mut acc = 0.0;
-    let mut last = 0;
-    for (a, &p) in pi_s.iter().enumerate() {
-        if p > 0.0 {
-            acc += p;
-            last = a;
-            if u < acc {
-                return a;
-            }
-        }
-    }
-    last
 }
 
 /// cos(x, y), or `None` when either vector is zero (the alignment is then undefined).

@@ -79,9 +79,7 @@ pub fn evaluate_with(world: &World, policy: &Policy, method: Method) -> Result<E
             let mut e = vec![0.0; n];
             e[world.start_index()] = 1.0;
             let (mut v, mut d) = (vec![0.0; n], vec![0.0; n]);
-            world
-                .solver()
-                .solve(world, policy, &r, &e, &mut v, &mut d)?;
+            crate::sparse::cache(world).solve(world, policy, &r, &e, &mut v, &mut d)?;
             (v, d)
         }
     };

@@ -273,17 +273,8 @@ impl Parser<'_> {
     }
 }
 
-/// At most 60 characters of a string, for quoting user input in a message.
-pub fn clip(s: &str) -> String {
-    const MAX: usize = 60;
-    if s.chars().count() <= MAX {
-        s.to_string()
-    } else {
-        let mut t: String = s.chars().take(MAX).collect();
-        t.push('\u{2026}');
-        t
-    }
-}
+/// Clip a quoted value for a message ([`crate::error::clip`]).
+pub use crate::error::clip;
 
 /// Write a value as compact JSON (a non-finite number as `null`).
 pub fn write(v: &Value) -> String {
@@ -359,6 +350,41 @@ impl std::fmt::Display for Num {
             write!(f, "{x}")
         }
     }
+}
+
+/// A decimal number: `-?digits(.digits)?(e[+-]?digits)?`, finite.
+pub fn parse_decimal(text: &str) -> Option<f64> {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    let digits = |i: &mut usize| {
+        let s = *i;
+        while b.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i - s
+    };
+    if digits(&mut i) == 0 || text.len() > 40 {
+        return None;
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        if digits(&mut i) == 0 {
+            return None;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if digits(&mut i) == 0 {
+            return None;
+        }
+    }
+    if i != b.len() {
+        return None;
+    }
+    text.parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
 #[cfg(test)]

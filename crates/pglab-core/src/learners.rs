@@ -9,8 +9,8 @@
 use rand_core::RngCore;
 
 use crate::error::{Error, Result};
-use crate::estimators::sample_action;
 use crate::features::Features;
+use crate::policy::sample_action;
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};
 

@@ -3,8 +3,11 @@
 //! theta lives in R^K, K set by the features ([`crate::features`]); with `tabular` features
 //! it is the table `theta[s * 4 + a]`, one entry per cell and action.
 
+use rand_core::RngCore;
+
 use crate::error::Result;
 use crate::features::Features;
+use crate::rng::uniform01;
 use crate::world::{World, N_ACTIONS};
 
 /// Softmax of one row, computed stably by subtracting the row max first.
@@ -75,6 +78,24 @@ impl Policy {
     pub fn probs(&self) -> &[f64] {
         &self.probs
     }
+}
+
+/// Draw an action from pi(.|s) by inverting the cumulative distribution; an action of
+/// probability 0 is never drawn.
+pub fn sample_action(pi_s: &[f64; N_ACTIONS], rng: &mut impl RngCore) -> usize {
+    let u = uniform01(rng);
+    let mut acc = 0.0;
+    let mut last = 0;
+    for (a, &p) in pi_s.iter().enumerate() {
+        if p > 0.0 {
+            acc += p;
+            last = a;
+            if u < acc {
+                return a;
+            }
+        }
+    }
+    last
 }
 
 #[cfg(test)]

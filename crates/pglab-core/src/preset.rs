@@ -189,5 +189,8 @@ pub fn preset(name: &str) -> Result<&'static Preset> {
     PRESETS
         .iter()
         .find(|p| p.name == name)
-        .ok_or_else(|| Error::UnknownPreset(name.to_string()))
+        .ok_or_else(|| Error::UnknownPreset {
+            name: name.to_string(),
+            known: &PRESET_NAMES,
+        })
 }

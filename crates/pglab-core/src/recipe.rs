@@ -94,13 +94,13 @@ impl Recipe {
         }
     }
 
-    /// The recommended run of built-in world `name` ([`crate::world::Recommended`]), no
+    /// The recommended run of built-in world `name` ([`crate::gallery::Recommended`]), no
     /// steps and no preset: what choosing that world starts (the page's World menu,
     /// `pglab run --world NAME` without `--preset`). Its link names the world and every
     /// setting that differs from the defaults, so it replays the same anywhere.
     pub fn recommended(name: &str) -> Result<Self> {
         let world = WorldSpec::builtin(name)?;
-        let rec = crate::world::recommended(name).ok_or_else(|| Error::InvalidSetting {
+        let rec = crate::gallery::recommended(name).ok_or_else(|| Error::InvalidSetting {
             name: "world",
             expected: "a built-in world",
             got: format!("'{}'", json::clip(name)),
@@ -109,7 +109,7 @@ impl Recipe {
             preset: None,
             world,
             features: rec.features,
-            start: rec.settings,
+            start: rec.settings(),
             changes: Vec::new(),
             steps: 0,
         })

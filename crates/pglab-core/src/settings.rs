@@ -298,7 +298,7 @@ pub fn choice_group(knob: &str, value: &str) -> Option<&'static str> {
 /// beside the label: what each built-in world is for.
 pub fn choice_note(knob: &str, value: &str) -> Option<&'static str> {
     match knob {
-        "world" => crate::world::purpose(value),
+        "world" => crate::gallery::purpose(value),
         _ => None,
     }
 }
@@ -330,7 +330,7 @@ pub static CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
 ];
 /// The built-in worlds the page's menu offers: all of them (the 100 x 100 field is drawn on
 /// the page's canvas grid, issue 10).
-pub static WORLD_CHOICES: &[(&str, &str)] = &crate::world::BUILTIN_WORLDS;
+pub static WORLD_CHOICES: &[(&str, &str)] = &crate::gallery::BUILTIN_WORLDS;
 /// The step-size schedules, for menus.
 pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
     ("constant", "Constant"),
@@ -609,7 +609,7 @@ impl KnobSpec {
                 let x = if whole {
                     parse_whole(text)
                 } else {
-                    parse_decimal(text)
+                    crate::json::parse_decimal(text)
                 };
                 Value::Number(x.ok_or_else(|| self.refuse(format!("'{text}'")))?)
             }
@@ -625,41 +625,6 @@ pub fn parse_whole(text: &str) -> Option<f64> {
     }
     let n: u64 = text.parse().ok()?;
     (n <= MAX_SEED).then_some(n as f64)
-}
-
-/// A decimal number: `-?digits(.digits)?(e[+-]?digits)?`, finite.
-pub fn parse_decimal(text: &str) -> Option<f64> {
-    let b = text.as_bytes();
-    let mut i = usize::from(b.first() == Some(&b'-'));
-    let digits = |i: &mut usize| {
-        let s = *i;
-        while b.get(*i).is_some_and(u8::is_ascii_digit) {
-            *i += 1;
-        }
-        *i - s
-    };
-    if digits(&mut i) == 0 || text.len() > 40 {
-        return None;
-    }
-    if b.get(i) == Some(&b'.') {
-        i += 1;
-        if digits(&mut i) == 0 {
-            return None;
-        }
-    }
-    if matches!(b.get(i), Some(b'e' | b'E')) {
-        i += 1;
-        if matches!(b.get(i), Some(b'+' | b'-')) {
-            i += 1;
-        }
-        if digits(&mut i) == 0 {
-            return None;
-        }
-    }
-    if i != b.len() {
-        return None;
-    }
-    text.parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
 /// One knob set to one value: what the page's controls send and run descriptions record.
@@ -764,5 +729,19 @@ pub fn value_text(v: Value) -> String {
         Value::Name(n) => n.to_string(),
         Value::Switch(b) => if b { "on" } else { "off" }.to_string(),
         Value::Number(x) => json::Num(x).to_string(),
+    }
+}
+
+impl crate::gallery::Recommended {
+    /// Every live setting of the recommended run: the defaults with its estimator, step
+    /// size and episode cut.
+    pub fn settings(&self) -> Settings {
+        let mut s = Settings::DEFAULT;
+        s.critic = self.critic;
+        s.alpha = self.alpha;
+        if let Some(h) = self.horizon {
+            s.horizon = h;
+        }
+        s
     }
 }

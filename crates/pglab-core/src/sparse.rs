@@ -899,16 +899,25 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
-/// The sparse solver's state kept inside a [`World`]: the symbolic analysis, built on the
-/// first sparse solve (a world that is only validated, or solved by the band, never pays
-/// for it) and shared by clones, and the numeric buffers, reused from step to step.
-///
-/// It is a cache of a function of the world, so it takes no part in equality, and a clone
-/// gets its own (empty) buffers.
+/// The sparse solver's state for one [`World`], kept in its slot ([`cache`]): the symbolic
+/// analysis, built on the first sparse solve (a world that is only validated, or solved by
+/// the band, never pays for it), and the numeric buffers, reused from step to step. A
+/// world's clones share it; a solve that finds the buffers in use takes fresh ones.
 #[derive(Default)]
 pub(crate) struct Cache {
     symbolic: OnceLock<Arc<Symbolic>>,
     numeric: Mutex<Option<Numeric>>,
+}
+
+/// The sparse solver's state for `world`, made on first use.
+pub(crate) fn cache(world: &World) -> &Cache {
+    let slot = world
+        .solver_slot()
+        .0
+        .get_or_init(|| Arc::new(Cache::default()));
+    // Only this module fills the slot, always with a Cache.
+    slot.downcast_ref::<Cache>()
+        .unwrap_or_else(|| unreachable!("the solver slot holds a sparse::Cache"))
 }
 
 impl Cache {
@@ -935,32 +944,6 @@ impl Cache {
             Ok(mut slot) => run(slot.get_or_insert_with(|| Numeric::new(sym))),
             Err(_) => run(&mut Numeric::new(sym)),
         }
-    }
-}
-
-impl Clone for Cache {
-    fn clone(&self) -> Self {
-        let symbolic = OnceLock::new();
-        if let Some(s) = self.symbolic.get() {
-            let _ = symbolic.set(Arc::clone(s));
-        }
-        Cache {
-            symbolic,
-            numeric: Mutex::new(None),
-        }
-    }
-}
-
-impl PartialEq for Cache {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
-impl std::fmt::Debug for Cache {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let built = self.symbolic.get().is_some();
-        write!(f, "sparse::Cache {{ built: {built} }}")
     }
 }
 

@@ -11,8 +11,8 @@
 //! is [`episode_seed`] of the run's seed and k, so the same clicks draw the same paths on
 //! every machine.
 
-use crate::estimators::sample_action;
 use crate::json::Value;
+use crate::policy::sample_action;
 use crate::policy::Policy;
 use crate::rng::generator;
 use crate::settings::MAX_SEED;

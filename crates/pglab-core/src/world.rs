@@ -6,10 +6,7 @@
 //! is one JSON object (see [`WorldSpec::from_json`]).
 
 use crate::error::{Error, Result};
-use crate::estimators::Critic;
-use crate::features::FeatureSet;
 use crate::json::{self, Value};
-use crate::settings::{Settings, DEFAULT_HORIZON};
 
 /// The four moves, always in this order: up, right, down, left.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -101,175 +98,6 @@ pub struct WorldSpec {
     pub swapped: Vec<Cell>,
 }
 
-/// A built-in world: its name (the command line's, the links' and the page's), its label,
-/// what it is for (the World menu says it), its size (to rule most out without building
-/// them), how it is built and the run it recommends.
-struct Builtin {
-    name: &'static str,
-    label: &'static str,
-    purpose: &'static str,
-    size: (usize, usize),
-    build: fn() -> WorldSpec,
-    recommended: Recommended,
-}
-
-/// A built-in world's recommended run: the features and settings under which a run from
-/// theta = 0 visibly learns there (at least 90% of the way from J(theta_0) to the best
-/// return of its policy class within 2,000 steps; a test per world checks it), and what
-/// that run shows.
-///
-/// Choosing a built-in world (the page's World menu, `pglab run --world NAME` without a
-/// preset) starts this run: [`crate::Recipe::recommended`]. A world's definition and the
-/// presets never change with it: a link or a run file carries every setting that differs
-/// from the defaults, so it replays as it always did.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Recommended {
-    /// The policy's features.
-    pub features: FeatureSet,
-    /// Every live setting (the estimator included: on the cliff and the field the true
-    /// gradient from the uniform policy falls into a local optimum, see their stories).
-    pub settings: Settings,
-    /// What the run shows, true of these settings (tests check each claim).
-    pub story: &'static str,
-}
-
-/// The defaults with these features, this estimator, step size and episode cut.
-const fn recommend(
-    features: FeatureSet,
-    critic: Critic,
-    alpha: f64,
-    horizon: usize,
-    story: &'static str,
-) -> Recommended {
-    let mut settings = Settings::DEFAULT;
-    settings.critic = critic;
-    settings.alpha = alpha;
-    settings.horizon = horizon;
-    Recommended {
-        features,
-        settings,
-        story,
-    }
-}
-
-/// The episode cut where gamma = 0.99: gamma^1000 = 4e-5, where the default cut (200) would
-/// drop gamma^200 = 13% of a sampled return's weight. Only the samplers and learners use it.
-const LONG_HORIZON: usize = 1000;
-
-/// The built-in worlds, in menu order.
-const BUILTINS: [Builtin; 6] = [
-    Builtin {
-        name: "classic",
-        label: "Classic 5 x 5",
-        purpose: "a goal and a trap: every theorem",
-        size: (5, 5),
-        build: WorldSpec::classic,
-        recommended: recommend(
-            FeatureSet::Tabular,
-            Critic::True,
-            20.0,
-            DEFAULT_HORIZON,
-            "The classic 5 x 5 world, a goal (+1) and a trap (-1), one parameter per cell and move: the exact gradient of Theorem 1 climbs to J* = 0.478, past 90% of the way in 28 steps, its alignment 1.00 throughout.",
-        ),
-    },
-    Builtin {
-        name: "corridor",
-        label: "Short corridor",
-        purpose: "the best policy is stochastic",
-        size: (1, 4),
-        build: WorldSpec::corridor,
-        recommended: recommend(
-            FeatureSet::Aliased,
-            Critic::True,
-            0.1,
-            DEFAULT_HORIZON,
-            "Sutton and Barto's short corridor, its second cell reversing the moves, seen through features that cannot tell the cells apart: no deterministic policy ever finishes, and the exact gradient finds the best mix of right and left, J = -(6 + 4\u{221a}2) = -11.66, short of J* = -3, which needs to see the cells.",
-        ),
-    },
-    Builtin {
-        name: "cliff",
-        label: "Cliff walk 4 x 12",
-        purpose: "where the plain gradient falls",
-        size: (4, 12),
-        build: crate::gallery::cliff,
-        recommended: recommend(
-            FeatureSet::Tabular,
-            Critic::Natural,
-            1.0,
-            DEFAULT_HORIZON,
-            "Sutton and Barto's cliff walk, every move -1 and the cliff -100. From the uniform policy the exact gradient walks into the cliff and stays (J = -101: falling at once beats the uniform walk's -110.7, and the cells past the start, no longer visited, stop learning). The natural gradient improves every cell by its own advantage, visited or not: it goes round, one row clear of the edge (J = -15; along the edge, -13, is best).",
-        ),
-    },
-    Builtin {
-        name: "four-rooms",
-        label: "Four rooms 11 x 11",
-        purpose: "through the doorways",
-        size: (11, 11),
-        build: crate::gallery::four_rooms,
-        recommended: recommend(
-            FeatureSet::Tabular,
-            Critic::True,
-            20.0,
-            LONG_HORIZON,
-            "The four rooms of Sutton, Precup and Singh, joined by one-cell doorways, the goal in the far corner: the exact gradient finds the way through two doorways, past 90% of the way to J* = 0.826 in 17 steps.",
-        ),
-    },
-    Builtin {
-        name: "maze",
-        label: "Maze 20 x 20",
-        purpose: "one long way round",
-        size: (20, 20),
-        build: crate::gallery::gallery_maze,
-        recommended: recommend(
-            FeatureSet::Tabular,
-            Critic::True,
-            20.0,
-            LONG_HORIZON,
-            "A 20 x 20 maze, the goal (+1) in the far room, a trap (-1) in a middle one, -0.01 a move: the exact gradient learns the one way through, past 90% of the way to J* = 0.345 in 19 steps.",
-        ),
-    },
-    Builtin {
-        name: "field",
-        label: "Open field 100 x 100",
-        purpose: "10,000 cells",
-        size: (100, 100),
-        build: crate::gallery::field,
-        recommended: recommend(
-            FeatureSet::Tabular,
-            Critic::Natural,
-            30.0,
-            LONG_HORIZON,
-            "A 100 x 100 field: a goal (+1) at the far corner, a nearer one (+0.5) at the bottom-right, three traps (-1). From the uniform policy the exact gradient only leans towards staying in its corner, down and left into its walls (J creeps from -0.0004 towards 0: the nearest trap outweighs the distant goals). The natural gradient improves every cell whatever its visits and runs along the bottom row to the nearer goal, J* = 0.187, past 90% of the way in 29 steps.",
-        ),
-    },
-];
-
-/// The built-in worlds' (name, label), in menu order.
-pub const BUILTIN_WORLDS: [(&str, &str); 6] = {
-    let mut out = [("", ""); 6];
-    let mut i = 0;
-    while i < BUILTINS.len() {
-        out[i] = (BUILTINS[i].name, BUILTINS[i].label);
-        i += 1;
-    }
-    out
-};
-
-/// What built-in world `name` is for, in a few words (the World menu shows it beside the
-/// label); `None` for a name that is not one.
-pub fn purpose(name: &str) -> Option<&'static str> {
-    BUILTINS.iter().find(|b| b.name == name).map(|b| b.purpose)
-}
-
-/// The recommended run of built-in world `name` (see [`Recommended`]); `None` for a name
-/// that is not one.
-pub fn recommended(name: &str) -> Option<&'static Recommended> {
-    BUILTINS
-        .iter()
-        .find(|b| b.name == name)
-        .map(|b| &b.recommended)
-}
-
 impl PartialEq for WorldSpec {
     fn eq(&self, other: &Self) -> bool {
         let sorted = |cells: &[Cell]| {
@@ -317,27 +145,6 @@ impl WorldSpec {
             walls: Vec::new(),
             swapped: vec![Cell::new(0, 1)],
         }
-    }
-
-    /// A built-in world by name (see [`BUILTIN_WORLDS`]).
-    pub fn builtin(name: &str) -> Result<Self> {
-        match BUILTINS.iter().find(|b| b.name == name) {
-            Some(b) => Ok((b.build)()),
-            None => Err(Error::InvalidSetting {
-                name: "world",
-                expected: "classic, corridor, cliff, four-rooms, maze, field, or a world file",
-                got: format!("'{}'", json::clip(name)),
-            }),
-        }
-    }
-
-    /// The name of the built-in world this is, if it is one.
-    pub fn builtin_name(&self) -> Option<&'static str> {
-        // Most worlds differ in size: skip building those.
-        BUILTINS
-            .iter()
-            .find(|b| b.size == (self.rows, self.cols) && (b.build)() == *self)
-            .map(|b| b.name)
     }
 
     /// Read the file format: one JSON object with `rows`, `cols`, `start`, `gamma`,
@@ -588,7 +395,7 @@ pub struct World {
     live: Vec<usize>,
     /// The sparse exact solver's symbolic analysis and buffers, a function of the fields
     /// above (built on first use, so a world stays immutable to its users).
-    solver: crate::sparse::Cache,
+    solver: SolverSlot,
 }
 
 impl Default for World {
@@ -763,7 +570,7 @@ impl World {
             next,
             rewards,
             live,
-            solver: crate::sparse::Cache::default(),
+            solver: SolverSlot::default(),
         };
         if gamma == 1.0 {
             if let Some(s) = world.stranded_cell() {
@@ -883,8 +690,9 @@ impl World {
     pub fn live_states(&self) -> &[usize] {
         &self.live
     }
-    /// The sparse solver kept with this world (see [`crate::sparse`]).
-    pub(crate) fn solver(&self) -> &crate::sparse::Cache {
+    /// The slot the exact solver keeps its state for this world in (`crate::sparse`
+    /// fills it; the world only carries it).
+    pub(crate) fn solver_slot(&self) -> &SolverSlot {
         &self.solver
     }
 }
@@ -955,5 +763,26 @@ mod tests {
         for spec in [WorldSpec::classic(), WorldSpec::corridor()] {
             assert_eq!(WorldSpec::from_json(&spec.to_json()).unwrap(), spec);
         }
+    }
+}
+
+/// A slot for state an upper layer keeps per world: the sparse solver's symbolic analysis
+/// and buffers (`crate::sparse`), built on the first sparse solve, a function of the world's
+/// fields. The world does not know its type: it carries it, shares it with its clones, and
+/// leaves it out of equality.
+#[derive(Default, Clone)]
+pub(crate) struct SolverSlot(
+    pub(crate) std::sync::OnceLock<std::sync::Arc<dyn std::any::Any + Send + Sync>>,
+);
+
+impl PartialEq for SolverSlot {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for SolverSlot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SolverSlot {{ built: {} }}", self.0.get().is_some())
     }
 }

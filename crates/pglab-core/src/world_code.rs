@@ -91,7 +91,7 @@ pub fn decode(code: &str) -> Result<WorldSpec> {
             .ok_or_else(|| bad(&format!("{what} '{}'", json::clip(t))))
     };
     let number = |t: &str, what: &str| -> Result<f64> {
-        crate::settings::parse_decimal(t)
+        crate::json::parse_decimal(t)
             .filter(|x| x.is_finite())
             .ok_or_else(|| bad(&format!("{what} '{}'", json::clip(t))))
     };

@@ -12,6 +12,7 @@ mod tests {
     mod estimators;
     mod exact;
     mod instruments;
+    mod layers;
     mod learners;
     mod properties;
     mod recommended;

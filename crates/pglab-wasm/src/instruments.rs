@@ -7,7 +7,7 @@ use pglab_core as core;
 use core::json::Value as J;
 use core::Edit;
 
-use crate::view::obj;
+use crate::tree::obj;
 
 /// `downhill` (steps since the last reset whose alignment was below 0), `recorded` (steps
 /// since the last reset, every one, though the curve keeps a decimated few), `segmentStart`

@@ -16,6 +16,7 @@ mod fields;
 mod input;
 mod instruments;
 mod spread;
+mod tree;
 mod view;
 
 use input::{number, text, whole};

@@ -9,20 +9,13 @@ use core::json::Value as J;
 use core::settings::{Accepts, Value, KNOBS, LIVE_KNOBS};
 use core::{CellKind, N_ACTIONS};
 
+use crate::tree::obj;
+
 pub(crate) fn to_js(value: &J) -> Result<JsValue, JsError> {
     js_sys::JSON::parse(&core::json::write(value))
         .map_err(|_| JsError::new("could not build the view model"))
 }
 
-/// A JSON object from (key, value) pairs.
-pub(crate) fn obj(fields: Vec<(&str, J)>) -> J {
-    J::Object(
-        fields
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), v))
-            .collect(),
-    )
-}
 fn num(x: f64) -> J {
     J::Number(x)
 }
@@ -160,16 +153,19 @@ pub fn presets() -> J {
 /// reads both alike: `[{name, title, purpose, story, world, features, settings}]`, `title`
 /// the World menu's label and `world` the name again.
 pub fn worlds() -> J {
-    list(&core::world::BUILTIN_WORLDS, |&(name, label)| {
-        let rec = core::world::recommended(name);
+    list(&core::gallery::BUILTIN_WORLDS, |&(name, label)| {
+        let rec = core::gallery::recommended(name);
         obj(vec![
             ("name", text(name)),
             ("title", text(label)),
-            ("purpose", core::world::purpose(name).map_or(J::Null, text)),
+            (
+                "purpose",
+                core::gallery::purpose(name).map_or(J::Null, text),
+            ),
             ("story", rec.map_or(J::Null, |r| text(r.story))),
             ("world", text(name)),
             ("features", rec.map_or(J::Null, |r| text(r.features.name()))),
-            ("settings", rec.map_or(J::Null, |r| settings(&r.settings))),
+            ("settings", rec.map_or(J::Null, |r| settings(&r.settings()))),
         ])
     })
 }

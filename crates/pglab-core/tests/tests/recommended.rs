@@ -2,7 +2,7 @@
 //! the way from J(theta_0) to the best return of its policy class within 2,000 steps, and
 //! what its story says about the run is what the run does.
 
-use pglab_core::world::{recommended, BUILTIN_WORLDS};
+use pglab_core::gallery::{recommended, BUILTIN_WORLDS};
 use pglab_core::{
     optimal_return, AscentOptions, Critic, FeatureSet, PolicyClass, Recipe, Settings, Simulation,
     World, WorldSpec,
@@ -107,14 +107,14 @@ fn check_passes(name: &str, p: &Progress, by: u64) {
 fn every_built_in_world_has_a_recommended_run_and_a_purpose() {
     for (name, _) in BUILTIN_WORLDS {
         let rec = recommended(name).unwrap_or_else(|| panic!("{name} recommends no run"));
-        rec.settings.validate().unwrap();
+        rec.settings().validate().unwrap();
         assert!(!rec.story.is_empty());
-        assert!(pglab_core::world::purpose(name).is_some_and(|p| p.len() < 40));
+        assert!(pglab_core::gallery::purpose(name).is_some_and(|p| p.len() < 40));
         let r = Recipe::recommended(name).unwrap();
         assert_eq!(r.world.builtin_name(), Some(name));
         assert_eq!(
             (r.preset, r.features, r.start),
-            (None, rec.features, rec.settings)
+            (None, rec.features, rec.settings())
         );
     }
     assert!(recommended("mars").is_none());

@@ -2,7 +2,7 @@
 
 use crate::util::random_world;
 use pglab_core::gallery;
-use pglab_core::world::BUILTIN_WORLDS;
+use pglab_core::gallery::BUILTIN_WORLDS;
 use pglab_core::world_code::{decode, encode};
 use pglab_core::{optimal_return, Cell, Recipe, Simulation, World, WorldSpec};
 

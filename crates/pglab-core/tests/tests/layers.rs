@@ -1,0 +1,188 @@
+//! The core and the binding have no import cycle among their modules: each module's
+//! `crate::m` references (comments left out) are the edges, and a cycle is a strongly
+//! connected set of two or more modules (Tarjan's algorithm). The core's modules also keep
+//! the layering the README draws: a module may use only modules of its own layer or below.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+/// Each top-level module of the crate at `src` (a file `m.rs`, with `m/*.rs` folded in) and
+/// the other modules its code names as `crate::m`.
+fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let mut code: BTreeMap<String, String> = BTreeMap::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
+                continue;
+            }
+            let rel = path.strip_prefix(src).unwrap();
+            let top = rel
+                .components()
+                .next()
+                .unwrap()
+                .as_os_str()
+                .to_str()
+                .unwrap();
+            let top = top.trim_end_matches(".rs").to_string();
+            if top == "lib" || top == "main" {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // Comments (doc links among them) are not uses.
+            let text: String = text
+                .lines()
+                .map(|l| l.split("//").next().unwrap_or(""))
+                .collect::<Vec<_>>()
+                .join("\n");
+            code.entry(top).or_default().push_str(&text);
+        }
+    }
+    let names: BTreeSet<String> = code.keys().cloned().collect();
+    code.iter()
+        .map(|(m, text)| {
+            let mut uses = BTreeSet::new();
+            for (i, _) in text.match_indices("crate::") {
+                let rest = &text[i + "crate::".len()..];
+                let rest = rest.trim_start_matches('{').trim_start();
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                if names.contains(&name) && name != *m {
+                    uses.insert(name);
+                }
+            }
+            // `use crate::{a::x, b::y}`: every module named at the head of a path inside.
+            for (i, _) in text.match_indices("use crate::{") {
+                let group = &text[i..];
+                let group = &group[..group.find(';').unwrap_or(group.len())];
+                for part in group["use crate::{".len()..].split([',', '{', '}']) {
+                    let name = part.trim().split("::").next().unwrap_or("").trim();
+                    if names.contains(name) && name != m {
+                        uses.insert(name.to_string());
+                    }
+                }
+            }
+            (m.clone(), uses)
+        })
+        .collect()
+}
+
+/// The strongly connected sets of two or more modules.
+fn cycles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
+    struct Walk<'a> {
+        edges: &'a BTreeMap<String, BTreeSet<String>>,
+        index: BTreeMap<&'a str, usize>,
+        low: BTreeMap<&'a str, usize>,
+        stack: Vec<&'a str>,
+        out: Vec<Vec<String>>,
+    }
+    fn visit<'a>(w: &mut Walk<'a>, v: &'a str) {
+        let i = w.index.len();
+        w.index.insert(v, i);
+        w.low.insert(v, i);
+        w.stack.push(v);
+        for u in &w.edges[v] {
+            let u = u.as_str();
+            if !w.index.contains_key(u) {
+                visit(w, u);
+                let l = w.low[u].min(w.low[v]);
+                w.low.insert(v, l);
+            } else if w.stack.contains(&u) {
+                let l = w.index[u].min(w.low[v]);
+                w.low.insert(v, l);
+            }
+        }
+        if w.low[v] == w.index[v] {
+            let mut set = Vec::new();
+            loop {
+                let u = w.stack.pop().unwrap();
+                set.push(u.to_string());
+                if u == v {
+                    break;
+                }
+            }
+            if set.len() > 1 {
+                set.sort();
+                w.out.push(set);
+            }
+        }
+    }
+    let mut w = Walk {
+        edges,
+        index: BTreeMap::new(),
+        low: BTreeMap::new(),
+        stack: Vec::new(),
+        out: Vec::new(),
+    };
+    for v in edges.keys() {
+        if !w.index.contains_key(v.as_str()) {
+            visit(&mut w, v);
+        }
+    }
+    w.out
+}
+
+fn crate_src(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(name)
+        .join("src")
+}
+
+#[test]
+fn the_cycle_finder_finds_a_planted_cycle() {
+    let mut e: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (a, b) in [("a", "b"), ("b", "c"), ("c", "a"), ("c", "d"), ("d", "e")] {
+        e.entry(a.into()).or_default().insert(b.into());
+        e.entry(b.into()).or_default();
+    }
+    assert_eq!(
+        cycles(&e),
+        vec![vec!["a".to_string(), "b".into(), "c".into()]]
+    );
+}
+
+#[test]
+fn the_core_and_the_binding_have_no_import_cycle() {
+    for name in ["pglab-core", "pglab-wasm", "pglab-cli"] {
+        let e = edges(&crate_src(name));
+        assert!(e.len() >= 4, "{name}: only {} modules found", e.len());
+        assert_eq!(
+            cycles(&e),
+            Vec::<Vec<String>>::new(),
+            "{name}: import cycles"
+        );
+    }
+}
+
+/// The core's layers, lowest first: a module uses only its own layer's modules and below.
+const LAYERS: [&[&str]; 8] = [
+    &["error", "json", "rng", "linalg", "history"],
+    &["world", "world_code"],
+    &["features", "policy"],
+    &["exact", "sparse", "critic"],
+    &["estimators", "learners"],
+    &["gallery", "settings", "preset", "class_best"],
+    &["recipe", "simulation"],
+    &["spread", "export", "trajectory"],
+];
+
+#[test]
+fn the_core_keeps_its_layers() {
+    let e = edges(&crate_src("pglab-core"));
+    let layer = |m: &str| LAYERS.iter().position(|l| l.contains(&m));
+    for (m, uses) in &e {
+        let lm = layer(m).unwrap_or_else(|| panic!("module {m} is in no layer of LAYERS"));
+        for u in uses {
+            let lu = layer(u).unwrap_or_else(|| panic!("module {u} is in no layer"));
+            assert!(lu <= lm, "{m} (layer {lm}) uses {u} (layer {lu}), above it");
+        }
+    }
+}
