@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 
-step() { printf '\n== %s\n' "$*"; }
+# Each step says when it starts (seconds since the start of the script), so a slow phase shows.
+step() { printf '\n== [%ss] %s\n' "$SECONDS" "$*"; }
 
 step "cargo fmt --check"
 cargo fmt --all --check
@@ -26,4 +27,4 @@ if [ -d tests ] && ls tests/*.test.mjs >/dev/null 2>&1; then
   node --test --test-concurrency=1 tests/
 fi
 echo
-echo "pglab: all suites passed"
+echo "pglab: all suites passed in ${SECONDS}s"

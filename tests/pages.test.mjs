@@ -20,7 +20,8 @@ const open = pageOpener(suite, { replay: true });
 
 describe('the tour', () => {
   test('every "Try it" button is answered, in the article\'s order', async () => {
-    const page = await open();
+    // Played 8 times faster than the steps' speeds (state.js's PACE): it pauses where it would.
+    const page = await open('/', { init: () => { window.pglabPace = 8; } });
     const buttons = page.locator('.tour-step button');
     const n = await buttons.count();
     assert.ok(n > 0, 'the tour has steps');

@@ -116,7 +116,8 @@ async function pausedAt(page, scopes, n) {
 
 for (const viewport of [DESKTOP, PHONE]) {
   test(`at ${viewport.width} x ${viewport.height} each tour step pauses where its text says, matching the native core, without moving the page`, async () => {
-    const page = await open('/', { viewport });
+    // Played 8 times faster than the steps' speeds (state.js's PACE): the same pauses and numbers.
+    const page = await open('/', { viewport, init: () => { window.pglabPace = 8; } });
     const n = await page.locator('.tour-step').count();
     assert.equal(n, 10, 'ten steps');
     // Scrolled to the tour, as a reader would, before the first step.

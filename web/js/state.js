@@ -6,6 +6,15 @@
 
 /** Playback speeds in steps per second; the last is "as fast as a frame allows". */
 export const SPEEDS = [1, 2, 4, 8, 15, 30, 60, 120, 240, Infinity];
+/**
+ * How many times faster than its Speed the page plays: 1, unless a test set `pglabPace` (1 to
+ * 100) on the window before the page loaded, so a walk through the tour does not wait out the
+ * real playback (docs/testing.md). Where Play stops, and every number on the way, are the same.
+ */
+export const PACE = (() => {
+  const p = Number(globalThis.pglabPace);
+  return Number.isFinite(p) && p >= 1 && p <= 100 ? p : 1;
+})();
 export const DEFAULT_SPEED = 6; // 30 steps per second: the climb of true-gradient takes ~5 s
 
 /** Most steps a link (or an element's `steps`) may ask the page to replay at once. */

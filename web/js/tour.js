@@ -4,12 +4,12 @@
 // the lab (web/styles/lab.css) keeps the simulation beside the step on a wide screen, and on a
 // narrow one pins a compact simulation above it while the tour is on (data-touring).
 
-import { SPEEDS } from './state.js';
+import { PACE, SPEEDS } from './state.js';
 
 /** Where the tour covers the page (web/styles/lab.css has the same width). */
 const NARROW = '(max-width: 1099px)';
 /** Steps per second of a speed position (1-based), as the widget's Speed slider has them. */
-const rateOf = (speed) => SPEEDS[(speed ?? 6) - 1] ?? SPEEDS[5];
+const rateOf = (speed) => (SPEEDS[(speed ?? 6) - 1] ?? SPEEDS[5]) * PACE;
 
 /**
  * `lab`: the element holding the simulation and the tour; `compareHost`: where the tour's

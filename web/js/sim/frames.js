@@ -11,7 +11,7 @@
 import { createAnimator } from '../animation.js';
 import { count, stepCost } from '../format.js';
 import { FRAME_MS, FrameBudget } from '../pacing.js';
-import { SPEEDS } from '../state.js';
+import { PACE, SPEEDS } from '../state.js';
 
 /** Most steps one `steps` action or `advance(n)` asks for (the binding's limit a call). */
 export const MAX_STEPS_ASKED = 1_000_000;
@@ -168,7 +168,7 @@ export class FrameLoop {
       if (!this.stepping) return false;
     }
     if (st.playing && this.inView) {
-      rate = SPEEDS[st.speed - 1];
+      rate = SPEEDS[st.speed - 1] * PACE;
       if (rate === Infinity) playWant = Infinity;
       else {
         this.stepCarry += (rate * dt) / 1000;
