@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { describe, test } from 'node:test';
 
-import { shot } from './helpers/browser.mjs';
+import { shot, SHOTS } from './helpers/browser.mjs';
 import { addElements, button, pageOpener, readout, runState, waitFor } from './helpers/page.mjs';
 import { bitDiff, cli, cliLink, cliRecipe, flat, num } from './helpers/reference.mjs';
 import { replayDone } from './helpers/replay.mjs';
@@ -19,9 +19,14 @@ import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
 const URL_FUZZ_SEED = Number(process.env.PGLAB_URL_FUZZ_SEED ?? 424_242);
-/** Queries mounted as widgets inside one page, and how many of them are also real page loads. */
-const URL_FUZZ_QUERIES = 300;
-const URL_FUZZ_LOADS = 24;
+/**
+ * Queries mounted as widgets inside one page, and how many of them are also real page loads.
+ * The codec itself is fuzzed natively with 400 queries of the same kinds a run
+ * (crates/pglab-core/tests/tests/links.rs); here, the page's own path from an address to a
+ * running widget.
+ */
+const URL_FUZZ_QUERIES = 80;
+const URL_FUZZ_LOADS = 8;
 /**
  * The page must answer a click within this long while a replay runs (issue 12). A frame of
  * a replay takes at most ~8 ms, or one step when a single step costs more (~0.1 s at
@@ -647,7 +652,7 @@ describe('the replay box on screen', () => {
   ]) {
     for (const scheme of ['light', 'dark']) {
       test(`a heavy link's replay box ${width}x${height} ${scheme}`, async () => {
-        const page = await open('/?preset=reinforce&k=1000&steps=10000', { viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: 2, ready: '.pg-replay[data-state="stopped"]' });
+        const page = await open('/?preset=reinforce&k=1000&steps=10000', { viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: SHOTS ? 2 : 1, ready: '.pg-replay[data-state="stopped"]' });
         const sim = page.locator('#simulation');
         const box = sim.locator('.pg-replay');
         await box.scrollIntoViewIfNeeded();

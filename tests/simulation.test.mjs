@@ -8,7 +8,7 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 
-import { fullPageShot, shot } from './helpers/browser.mjs';
+import { fullPageShot, shot, SHOTS } from './helpers/browser.mjs';
 import { button, clickSteps, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
 import { CORRIDOR, cli, fix, num, pct } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
@@ -578,7 +578,7 @@ describe('the simulation page', () => {
         ['stochastic-optimum', 300, 'Cell (0, 1), moves reversed here'],
       ]) {
         test(`${name} at ${width}x${height} ${scheme}: no sideways scroll, every setting inside its box`, async () => {
-          const page = await open(`/?preset=${name}&steps=${n}`, { viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: 2 });
+          const page = await open(`/?preset=${name}&steps=${n}`, { viewport: { width, height }, colorScheme: scheme, deviceScaleFactor: SHOTS ? 2 : 1 });
           await page.getByRole('button', { name: cell, exact: true }).click();
           // Nothing may stick out sideways on a phone.
           const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);

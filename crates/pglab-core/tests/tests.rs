@@ -14,6 +14,7 @@ mod tests {
     mod instruments;
     mod layers;
     mod learners;
+    mod links;
     mod properties;
     mod recommended;
     mod simulation;
