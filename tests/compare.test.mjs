@@ -17,7 +17,7 @@ import { describe, test } from 'node:test';
 
 import { shot } from './helpers/browser.mjs';
 import { button, control, pageOpener, readout, waitFor } from './helpers/page.mjs';
-import { bitDiff, cli, cliLink, fix, num } from './helpers/reference.mjs';
+import { bitDiff, cli, cliLink, cliPanel, fix, num } from './helpers/reference.mjs';
 import { ARTIFACTS, browserSuite } from './helpers/suite.mjs';
 
 const suite = browserSuite();
@@ -232,12 +232,17 @@ describe('the side-by-side view', () => {
     await stepTogether(cmp, panels, 5, 15);
     const link = await waitFor(async () => compareOfUrl() === 'reinforce~baseline:off~steps:15,compatible-critic~steps:15~changes:10:critic=incompatible' && page.url(), `the steps in the address (${compareOfUrl()})`);
     const before = await runs(page);
-    // Each panel is what the native core replays from the panel's own link.
+    // Each panel is what the native core replays from the panel's own link, written out by
+    // hand, and what `pglab run --link L --panel N` replays from the page's whole address.
     const native = [cliLink('preset=reinforce&baseline=off&steps=15'), cliLink('preset=compatible-critic&steps=15&changes=10:critic=incompatible')];
+    const query = new URL(link).search;
     for (let i = 0; i < 2; i++) {
       assert.equal(before[i].step, 15);
       assert.deepEqual(bitDiff(before[i].theta, native[i].theta), [], `panel ${i + 1}'s theta is the native run's`);
       assert.ok(Object.is(before[i].ret, native[i].ret), `panel ${i + 1}: J ${before[i].ret}, natively ${native[i].ret}`);
+      const panel = cliPanel(query, i + 1);
+      assert.deepEqual(bitDiff(before[i].theta, panel.theta), [], `pglab run --link --panel ${i + 1}: theta bit for bit`);
+      assert.ok(Object.is(before[i].ret, panel.ret), `pglab run --link --panel ${i + 1}: J bit for bit`);
     }
     // The same address in a fresh page: the same panels, at the same step, bit for bit.
     const again = await open(new URL(link).pathname + new URL(link).search, { handle: true });

@@ -393,9 +393,12 @@ async function fuzzRound({ seed, calls, round }) {
   for (let i = 0; i < calls; i++) {
     const r = rnd();
     if (r < 0.06) {
-      const k = Math.floor(rnd() * 7);
+      const k = Math.floor(rnd() * 10);
       const a = [value(), value(), value()];
       const f = [
+        ['raw.readCompare', () => raw.readCompare(...a)],
+        ['raw.compareLink', () => raw.compareLink(...a)],
+        ['raw.setupQuery', () => raw.setupQuery(...a)],
         ['raw.checkWorld', () => raw.checkWorld(...a)],
         ['raw.presets', () => raw.presets(...a)],
         ['raw.knobs', () => raw.knobs(...a)],
@@ -406,9 +409,10 @@ async function fuzzRound({ seed, calls, round }) {
       ][k];
       call(f[0], f[1]);
     } else if (r < 0.12) {
-      const k = Math.floor(rnd() * 10);
+      const k = Math.floor(rnd() * 11);
       const a = [value(), value(), value()];
       const f = [
+        ['core.readCompare', () => core.readCompare(a[0])],
         ['core.checkWorld', () => core.checkWorld(a[0])],
         ['core.readLink', () => core.readLink(...a)],
         ['core.simulation', () => sims.push(core.simulation(a[0], a[1]))],

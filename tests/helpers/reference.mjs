@@ -40,6 +40,13 @@ export function cliLink(query) {
   return { theta: flat(last.theta), ret: last.return, lines };
 }
 
+/** The state panel `n` (1-based) of a side-by-side link reaches, natively: `pglab run --link QUERY --panel N`. */
+export function cliPanel(query, n) {
+  const lines = cli('--link', query, '--panel', String(n), '--steps', '1', '--trace');
+  const last = lines[lines.length - 1];
+  return { theta: flat(last.theta), ret: last.return, lines };
+}
+
 /** The same for a run description (JSON text), through `--recipe FILE`. */
 export function cliRecipe(json) {
   const dir = mkdtempSync(join(tmpdir(), 'pglab-recipe-'));

@@ -13,7 +13,7 @@
 // step, or (when they are not at one step) restarts them all, and says which. A panel's
 // setup is its preset and the rest of its link, written by the core's own link codec (the
 // settings that depart from the preset, the steps and the changes timed during the run);
-// the setups are the `compare` part of the page's permalink (`setupsLink`, `readSetups`),
+// the setups are the `compare` part of the page's permalink (the core's codec: `readSetups`, `link()`),
 // which follows every change of a panel, and each is rebuilt through the same codec, which
 // judges it as it judges any link, so the panels a link opens are those it was copied from,
 // bit for bit. The legend and the exported image name each panel by what sets it apart
@@ -166,63 +166,15 @@ export function panelLabels(core, views) {
   return { labels: named, common: onePreset ? [title(0), ...common].join(', ') : '' };
 }
 
-/** A setup as a permalink query for the core's codec: `preset=...&critic=...` (step 0 unless it names steps). */
-export function setupQuery(setup) {
-  const parts = setup.preset ? [`preset=${encodeURIComponent(setup.preset)}`] : [];
-  for (const [k, v] of setup.knobs) parts.push(`${encodeURIComponent(k)}=${encodeURIComponent(v)}`);
-  return parts.join('&');
-}
-
-// In the link a setup is `PRESET~KEY:VALUE~KEY:VALUE`, the panels joined by commas:
-// compare=true-gradient,compatible-critic~critic:incompatible. Each part is percent-encoded,
-// and so are the separators inside one (encodeURIComponent leaves `~` alone: it is escaped
-// by hand).
-const part = (x) => encodeURIComponent(x).replace(/~/g, '%7E');
-
-/** The `compare=...` part of a permalink for these setups. */
-export function setupsLink(setups) {
-  return `${LINK_KEY}=${setups.map((st) => [part(st.preset), ...st.knobs.map(([k, v]) => `${part(k)}:${part(v)}`)].join('~')).join(',')}`;
-}
-
 /**
- * The setups a query's `compare` part names (`search` with or without its `?`), or null when
- * it has none. What is not well formed is named in `notices`; the core judges the values.
+ * The setups a query's `compare` part names (`search` with or without its `?`), read by the
+ * core's codec (`pglab run --link L --panel N` replays panel N the same way), or null when it
+ * has none. What is not well formed is named in `notices`; the core judges the values when
+ * each panel's run is read.
  */
-export function readSetups(search) {
-  const raw = search
-    .replace(/^\?/, '')
-    .split('&')
-    .find((p) => p.startsWith(`${LINK_KEY}=`));
-  if (raw === undefined) return null;
-  const notices = [];
-  const decode = (x) => {
-    try {
-      return decodeURIComponent(x);
-    } catch {
-      notices.push(`ignored ${x.slice(0, 40)}: it is not valid percent-encoding`);
-      return null;
-    }
-  };
-  const setups = [];
-  for (const token of raw.slice(LINK_KEY.length + 1).split(',').filter(Boolean)) {
-    const [head, ...rest] = token.split('~');
-    const preset = decode(head);
-    if (preset === null) continue;
-    const knobs = [];
-    for (const item of rest) {
-      const at = item.indexOf(':');
-      const k = at < 0 ? null : decode(item.slice(0, at));
-      const v = at < 0 ? null : decode(item.slice(at + 1));
-      if (k === null || v === null) {
-        if (at < 0) notices.push(`ignored ${item.slice(0, 40)}: a panel's setting is KEY:VALUE`);
-        continue;
-      }
-      knobs.push([k, v]);
-    }
-    setups.push({ preset, knobs });
-  }
-  if (setups.length > MAX_PANELS) notices.push(`the link names ${setups.length} panels; the first ${MAX_PANELS} are shown`);
-  return { setups: setups.slice(0, MAX_PANELS), notices };
+export async function readSetups(search) {
+  const core = await loadCore();
+  return core.readCompare(search);
 }
 
 export class CompareView {
@@ -344,7 +296,7 @@ export class CompareView {
       // One clock for all: a panel's Play is Play together, and says so.
       transport: { playing: () => this.playing, play: () => this.play(), pause: () => this.pause() },
       pauseOffscreen: false,
-      query: setupQuery(setup),
+      query: this.core.setupQuery(setup),
       preset: setup.preset,
       noticeLead: 'Some of this panel\u2019s setup was not used, so those settings keep their defaults',
     });
@@ -424,7 +376,7 @@ export class CompareView {
       for (const p of this.panels) {
         if (keep.includes(p) || !p.widget.lastView) continue;
         p.setup = setupOf(this.core, p.widget.lastView);
-        p.widget.restart(setupQuery(p.setup));
+        p.widget.restart(this.core.setupQuery(p.setup));
         p.generation = p.widget.model.generation;
       }
     } finally {
@@ -447,7 +399,7 @@ export class CompareView {
 
   /** The `compare=...` part of the page's permalink. */
   link() {
-    return setupsLink(this.setups());
+    return this.core.compareLink(this.setups());
   }
 
   /** Tell the page the setups may have changed (it rewrites its address). */

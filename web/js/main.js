@@ -188,8 +188,8 @@ function start(host) {
       });
       // A link with a side-by-side setup opens the view with those panels, and shows it.
       if (COMPARE_IN_LINK.test(location.search)) {
-        import('./compare.js').then((m) => {
-          const read = m.readSetups(location.search);
+        import('./compare.js').then(async (m) => {
+          const read = await m.readSetups(location.search);
           openCompare(undefined, read).then(() => {
             if (!location.hash) compareSection.scrollIntoView({ block: 'start' });
           });

@@ -254,6 +254,30 @@ export class Core {
   }
 
   /**
+   * Read a link's side-by-side part with the core's codec: `{setups: [{preset, knobs}],
+   * notices}` (at most four setups; `knobs` as `[key, value]` pairs), or null when the query
+   * has none. Never throws.
+   */
+  readCompare(query) {
+    if (typeof query !== 'string') return null;
+    try {
+      return this.#mod.readCompare(query);
+    } catch (e) {
+      return { setups: [], notices: [message(e)] };
+    }
+  }
+
+  /** The `compare=...` part of a link for these setups (the core's codec). */
+  compareLink(setups) {
+    return this.#mod.compareLink(JSON.stringify(setups.map(({ preset, knobs }) => ({ preset, knobs }))));
+  }
+
+  /** One setup's run as a link of its own: `preset=P&KEY=VALUE...` (the core's codec). */
+  setupQuery(setup) {
+    return this.#mod.setupQuery(JSON.stringify({ preset: setup.preset, knobs: setup.knobs }));
+  }
+
+  /**
    * Check a world file's text without starting a run: `{ok, message, cell, world}`, `world`
    * the core's text of a world that can run, else `message` (why not) and `cell` (the
    * `[row, col]` it is about, or null). Never throws.

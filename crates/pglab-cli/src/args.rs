@@ -240,6 +240,10 @@ pub struct RunArgs {
     /// Replay a permalink: its query string, with or without '?' and the address before it.
     #[arg(long, value_name = "QUERY", conflicts_with_all = RUN_SETTINGS, conflicts_with = "recipe", allow_hyphen_values = true)]
     pub link: Option<String>,
+    /// With --link: replay panel N (1 to 4) of the link's side-by-side part
+    /// (compare=SETUP,SETUP,...) instead of the page's own simulation.
+    #[arg(long, value_name = "N", requires = "link", allow_hyphen_values = true)]
+    pub panel: Option<String>,
 }
 
 #[derive(Debug, Args)]

@@ -117,7 +117,7 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
         return Ok((recipe, extra.unwrap_or(0)));
     }
     if let Some(link) = &args.link {
-        return Ok((read_link(link)?, extra.unwrap_or(0)));
+        return Ok((read_link(link, args.panel.as_deref())?, extra.unwrap_or(0)));
     }
     let world = input::world("--world", args.world.as_deref())?;
     let builtin = args.world.as_deref().and_then(input::builtin_name);
@@ -154,9 +154,39 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
 
 /// A permalink's query (the address before '?' and a '#' fragment are dropped); each part
 /// the core ignored becomes a warning on stderr.
-fn read_link(link: &str) -> Result<Recipe, Failure> {
+fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
     let query = link.split_once('?').map_or(link, |(_, q)| q);
     let query = query.split_once('#').map_or(query, |(q, _)| q);
+    let panel_query;
+    let query = match panel {
+        None => query,
+        // Panel N of the side-by-side part: the link of its own setup.
+        Some(text) => {
+            let read = pglab_core::compare::read(query).ok_or_else(|| {
+                usage(
+                    "--panel",
+                    format!(
+                        "'{}' has no side-by-side part (compare=SETUP,SETUP,...)",
+                        pglab_core::json::clip(link)
+                    ),
+                )
+            })?;
+            let n = read.setups.len();
+            let i = input::whole("--panel", text, 1)?;
+            if i as usize > n {
+                return Err(usage(
+                    "--panel",
+                    format!("the link has {n} panels; --panel must be from 1 to {n}"),
+                ));
+            }
+            let mut err = std::io::stderr().lock();
+            for notice in &read.notices {
+                let _ = writeln!(err, "pglab: warning: {notice}");
+            }
+            panel_query = read.setups[i as usize - 1].query();
+            panel_query.as_str()
+        }
+    };
     let read = Recipe::from_query(query, &[], MAX_REPLAY_STEPS);
     let Some(recipe) = read.recipe else {
         let keys: Vec<&str> = ["preset", "world", "features", "steps", "changes"]
@@ -246,7 +276,7 @@ fn episodes(args: EpisodeArgs, out: Out<'_>) -> Result<(), Failure> {
             format!("at most {MAX_EPISODES} paths are printed at once, got {count}"),
         ));
     }
-    let recipe = read_link(&args.link)?;
+    let recipe = read_link(&args.link, None)?;
     recipe.validate().map_err(|e| usage("--link", e))?;
     let sim = Simulation::from_recipe(&recipe).map_err(|e| usage("--link", e))?;
     for k in 0..count {

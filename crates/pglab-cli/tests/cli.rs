@@ -1472,3 +1472,44 @@ fn world_prints_the_class_best_of_features() {
         "--critic",
     );
 }
+
+#[test]
+fn panel_n_of_a_side_by_side_link_replays_as_its_own_link() {
+    // The page's link after two panels were stepped to 15, panel 2's critic switched at 10
+    // (tests/compare.test.mjs makes the same one in the browser).
+    let link = "?preset=true-gradient&compare=reinforce~baseline:off~steps:15,compatible-critic~steps:15~changes:10:critic=incompatible";
+    // Each panel's run, written out by hand as a link of its own.
+    let own = [
+        "preset=reinforce&baseline=off&steps=15",
+        "preset=compatible-critic&steps=15&changes=10:critic=incompatible",
+    ];
+    for (i, own) in own.iter().enumerate() {
+        let n = (i + 1).to_string();
+        let panel = pglab(&[
+            "run", "--link", link, "--panel", &n, "--steps", "3", "--trace",
+        ]);
+        assert!(
+            panel.status.success(),
+            "{}",
+            String::from_utf8_lossy(&panel.stderr)
+        );
+        let direct = pglab(&["run", "--link", own, "--steps", "3", "--trace"]);
+        assert_eq!(stdout_text(&panel), stdout_text(&direct), "panel {n}");
+        assert_eq!(lines(&panel).len(), 15 + 3);
+    }
+    // Without --panel the link is the page's own simulation (the true gradient at step 0).
+    let page = lines(&pglab(&["run", "--link", link, "--steps", "1"]));
+    assert_eq!(page.len(), 1);
+    assert_eq!(page[0]["critic"], "true");
+    for (args, needle) in [
+        (vec!["run", "--link", link, "--panel", "3"], "from 1 to 2"),
+        (vec!["run", "--link", link, "--panel", "0"], "--panel"),
+        (
+            vec!["run", "--link", "preset=reinforce", "--panel", "1"],
+            "no side-by-side part",
+        ),
+        (vec!["run", "--panel", "1"], "--link"),
+    ] {
+        assert_usage_error(&args, needle);
+    }
+}

@@ -27,6 +27,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod class_best;
+pub mod compare;
 pub mod critic;
 pub mod error;
 pub mod estimators;

@@ -105,6 +105,49 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
     view::to_js(&view::link(read.recipe.map(|r| r.to_json()), &read.notices))
 }
 
+/// Read a link's side-by-side part (`compare=SETUP,SETUP,...`, the core's codec):
+/// `{setups: [{preset, knobs: [[key, value], ...]}], notices}`, at most four setups, or `null`
+/// when the query has no such part. Never throws on a bad query.
+#[wasm_bindgen(js_name = readCompare)]
+pub fn read_compare(query: JsValue) -> Result<JsValue, JsError> {
+    let query = text("the link", &query, MAX_TEXT)?;
+    let Some(read) = core::compare::read(&query) else {
+        return Ok(JsValue::NULL);
+    };
+    let setups = core::json::Value::Array(read.setups.iter().map(|s| s.to_value()).collect());
+    let notices = core::json::Value::Array(
+        read.notices
+            .into_iter()
+            .map(core::json::Value::String)
+            .collect(),
+    );
+    view::to_js(&core::json::Value::Object(vec![
+        ("setups".into(), setups),
+        ("notices".into(), notices),
+    ]))
+}
+
+/// The side-by-side part of a link for these setups (JSON text of readCompare's `setups`):
+/// `compare=...`. Throws on setups of the wrong shape.
+#[wasm_bindgen(js_name = compareLink)]
+pub fn compare_link(setups: JsValue) -> Result<String, JsError> {
+    let json = text("the setups", &setups, MAX_TEXT)?;
+    let setups = core::compare::setups_from_json(&json).map_err(js_err)?;
+    Ok(core::compare::write(&setups))
+}
+
+/// One setup's run as a link of its own (`preset=P&KEY=VALUE...`), from the JSON text of one
+/// of readCompare's `setups`. Throws on a setup of the wrong shape.
+#[wasm_bindgen(js_name = setupQuery)]
+pub fn setup_query(setup: JsValue) -> Result<String, JsError> {
+    let json = text("the setup", &setup, MAX_TEXT)?;
+    let setups = core::compare::setups_from_json(&format!("[{json}]")).map_err(js_err)?;
+    match setups.as_slice() {
+        [one] => Ok(one.query()),
+        _ => Err(JsError::new("the setup must be one object")),
+    }
+}
+
 /// Check a world file's text (the JSON of `pglab world --world FILE`) without starting a
 /// run: `{ok, message, cell, world}` (see the page's editor): `ok` and `world`, the file text
 /// as the core writes it, for a world that can run; else `message`, why not, and `cell`, the

@@ -170,7 +170,7 @@ const LAYERS: [&[&str]; 8] = [
     &["exact", "sparse", "critic"],
     &["estimators", "learners"],
     &["gallery", "settings", "preset", "class_best"],
-    &["recipe", "simulation"],
+    &["recipe", "compare", "simulation"],
     &["spread", "export", "trajectory"],
 ];
 

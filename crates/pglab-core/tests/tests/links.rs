@@ -186,13 +186,20 @@ proptest! {
         }
         // The page runs the defaults when the query names nothing of ours.
         let recipe = read.recipe.unwrap_or_else(|| Recipe::fresh(None));
-        let mut sim = Simulation::from_recipe(&recipe).map_err(|e| TestCaseError::fail(format!("{q}: {e}")))?;
+        // A step too large for the corridor (gamma = 1: a policy that almost never ends) is
+        // refused with its reason, in the replay or in the step after it, and the run stays
+        // as it was; the page says so (preset=stochastic-optimum&alpha=5, or its
+        // critic=unweighted). Any other error is a fault.
+        let refused = |e: &pglab_core::Error| matches!(e, pglab_core::Error::Singular);
+        let mut sim = match Simulation::from_recipe(&recipe) {
+            Ok(sim) => sim,
+            Err(e) if refused(&e) => return Ok(()),
+            Err(e) => return Err(TestCaseError::fail(format!("{q}: {e}"))),
+        };
         let k = sim.step_count();
         match sim.step() {
             Ok(_) => prop_assert_eq!(sim.step_count(), k + 1),
-            // A step too large for the corridor (gamma = 1) is refused with its reason, and
-            // the run stays as it was: the page says so (alpha=5&preset=stochastic-optimum).
-            Err(pglab_core::Error::Singular) => prop_assert_eq!(sim.step_count(), k),
+            Err(e) if refused(&e) => prop_assert_eq!(sim.step_count(), k),
             Err(e) => return Err(TestCaseError::fail(format!("{q}: {e}"))),
         }
     }
