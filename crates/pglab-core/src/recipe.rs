@@ -23,6 +23,38 @@ pub const MAX_CHANGES: usize = 100_000;
 /// Longest link query read.
 pub const MAX_QUERY_BYTES: usize = 1 << 20;
 
+/// Most notices a link read keeps; the rest are counted in one more ("and N more").
+pub const MAX_NOTICES: usize = 20;
+
+/// The notices of one read, kept to [`MAX_NOTICES`] and the rest counted, so a link of a
+/// hundred thousand bad parts costs no more than its length to read and to show.
+#[derive(Default)]
+struct Notices {
+    kept: Vec<String>,
+    more: usize,
+}
+
+impl Notices {
+    fn push(&mut self, notice: String) {
+        if self.kept.len() < MAX_NOTICES {
+            self.kept.push(notice);
+        } else {
+            self.more += 1;
+        }
+    }
+
+    fn finish(mut self) -> Vec<String> {
+        if self.more > 0 {
+            self.kept.push(format!(
+                "and {} more part{} of the link ignored",
+                self.more,
+                if self.more == 1 { "" } else { "s" }
+            ));
+        }
+        self.kept
+    }
+}
+
 /// The keys of a link besides the knobs' own ([`crate::settings::KnobSpec::key`]).
 pub const LINK_KEYS: [&str; 5] = ["preset", "world", "features", "steps", "changes"];
 
@@ -394,7 +426,7 @@ impl Recipe {
     /// the field keeps the preset's value. `known` are keys the host page reads itself;
     /// `max_steps` caps the replay (a notice says so).
     pub fn from_query(query: &str, known: &[&str], max_steps: u64) -> LinkRead {
-        let mut notices = Vec::new();
+        let mut notices = Notices::default();
         let query = query.strip_prefix('?').unwrap_or(query);
         if query.len() > MAX_QUERY_BYTES {
             notices.push(format!(
@@ -403,11 +435,14 @@ impl Recipe {
             ));
             return LinkRead {
                 recipe: None,
-                notices,
+                notices: notices.finish(),
             };
         }
-        // Decode every pair first; the last of a repeated key wins (with a notice).
-        let mut pairs: Vec<(String, String)> = Vec::new();
+        // Decode every pair first; the last of a repeated key wins (with a notice). The pairs
+        // in order, a repeated key's earlier place emptied, and where each key is (a B-tree,
+        // not a hash: no OS entropy in the core): n log n in the number of keys, not n^2.
+        let mut pairs: Vec<Option<(String, String)>> = Vec::new();
+        let mut at: std::collections::BTreeMap<String, usize> = std::collections::BTreeMap::new();
         for part in query.split('&').filter(|p| !p.is_empty()) {
             let (k, v) = part.split_once('=').unwrap_or((part, ""));
             let (Some(k), Some(v)) = (decode(k), decode(v)) else {
@@ -417,15 +452,17 @@ impl Recipe {
                 ));
                 continue;
             };
-            if let Some(i) = pairs.iter().position(|(pk, _)| *pk == k) {
+            if let Some(&i) = at.get(&k) {
                 notices.push(format!(
                     "{} was given twice; the last is used",
                     json::clip(&k)
                 ));
-                pairs.remove(i);
+                pairs[i] = None;
             }
-            pairs.push((k, v));
+            at.insert(k.clone(), pairs.len());
+            pairs.push(Some((k, v)));
         }
+        let pairs: Vec<(String, String)> = pairs.into_iter().flatten().collect();
         let ours = |k: &str| LINK_KEYS.contains(&k) || Knob::from_key(k).is_some();
         for (k, v) in &pairs {
             if !ours(k) && !known.contains(&k.as_str()) {
@@ -439,15 +476,14 @@ impl Recipe {
         if !pairs.iter().any(|(k, _)| ours(k)) {
             return LinkRead {
                 recipe: None,
-                notices,
+                notices: notices.finish(),
             };
         }
-        let get = |key: &str| {
-            pairs
-                .iter()
-                .find(|(k, _)| k == key)
-                .map(|(_, v)| v.as_str())
-        };
+        let by_key: std::collections::BTreeMap<&str, &str> = pairs
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.as_str()))
+            .collect();
+        let get = |key: &str| by_key.get(key).copied();
 
         let preset = match get("preset") {
             None => None,
@@ -538,7 +574,7 @@ impl Recipe {
         }
         LinkRead {
             recipe: Some(r),
-            notices,
+            notices: notices.finish(),
         }
     }
 }

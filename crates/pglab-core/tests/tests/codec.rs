@@ -119,3 +119,39 @@ fn links_are_read_leniently_with_a_notice_per_ignored_part() {
     assert_eq!(capped.recipe.unwrap().steps, 10);
     assert!(capped.notices[0].contains("stopped at 10"));
 }
+
+#[test]
+fn a_link_of_many_bad_parts_keeps_twenty_notices_and_counts_the_rest() {
+    // 140,000 distinct unknown keys (issue 28: read in 20 s and shown as a 6 MB notice).
+    let keys: Vec<String> = (0..140_000).map(|i| format!("q{i}")).collect();
+    let q = format!("preset=reinforce&alpha=3&{}", keys.join("&"));
+    let read = Recipe::from_query(&q, &[], 1_000_000);
+    let r = read.recipe.expect("the link names a run");
+    assert_eq!(r.start.alpha, 3.0, "the good parts are read");
+    assert_eq!(read.notices.len(), pglab_core::recipe::MAX_NOTICES + 1);
+    assert_eq!(read.notices[0], "ignored q0=: not a setting of a pglab run");
+    assert_eq!(
+        read.notices[19],
+        "ignored q19=: not a setting of a pglab run"
+    );
+    assert_eq!(
+        read.notices[20],
+        "and 139980 more parts of the link ignored"
+    );
+    // A key given twice, far apart: the last wins, and the first notice says so.
+    let twice = format!("alpha=2&{}&alpha=5", keys[..1000].join("&"));
+    let read = Recipe::from_query(&twice, &[], 10);
+    assert_eq!(read.recipe.unwrap().start.alpha, 5.0);
+    assert_eq!(read.notices[0], "alpha was given twice; the last is used");
+    // One more than fits: counted in the singular.
+    let q = (0..21)
+        .map(|i| format!("z{i}"))
+        .collect::<Vec<_>>()
+        .join("&")
+        + "&steps=1";
+    let read = Recipe::from_query(&q, &[], 10);
+    assert_eq!(
+        read.notices.last().unwrap(),
+        "and 1 more part of the link ignored"
+    );
+}
