@@ -318,11 +318,11 @@ pub fn parse() -> Result<Cli, ParseOutcome> {
                 let _ = e.print();
                 ParseOutcome::Exit(ExitCode::SUCCESS)
             }
-            // A bare `pglab` prints help to stderr and is a usage error.
-            ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-                let _ = e.print();
-                ParseOutcome::Exit(ExitCode::from(2))
-            }
+            // A bare `pglab` is a usage error, in one line like every other.
+            ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => ParseOutcome::Error(
+                "a command is needed: run, world, estimate or episode (pglab --help explains each)"
+                    .into(),
+            ),
             _ => ParseOutcome::Error(one_line(&e.render().to_string())),
         }
     })

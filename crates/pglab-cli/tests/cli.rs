@@ -1328,10 +1328,15 @@ fn help_explains_each_command_and_flag_with_examples() {
             assert!(text.contains(flag), "{cmd} --help lacks {flag}");
         }
     }
-    // A bare `pglab` is a usage error that shows the help on stderr.
+    // A bare `pglab` is a usage error in one line, naming the commands.
     let bare = pglab(&[]);
     assert_eq!(bare.status.code(), Some(2));
     assert!(bare.stdout.is_empty());
+    let err = String::from_utf8(bare.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    for cmd in ["run", "world", "estimate", "episode"] {
+        assert!(err.contains(cmd), "{err}");
+    }
 }
 
 #[test]

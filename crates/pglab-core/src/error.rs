@@ -98,7 +98,7 @@ impl fmt::Display for Error {
             ),
             Error::NonFinite(what) => write!(
                 f,
-                "{what} is not finite (NaN or infinity); the step was refused and the last good state kept; try a smaller step size"
+                "{what}: not finite (NaN or infinity); the step was refused and the last good state kept; try a smaller step size"
             ),
             Error::OutOfGrid {
                 row,

@@ -72,6 +72,8 @@ pub fn parse(text: &str, what: &str) -> Result<Value> {
             ),
         ));
     }
+    // A UTF-8 byte-order mark (some editors write one) is not part of the value.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut p = Parser {
         s: text.as_bytes(),
         i: 0,
@@ -222,6 +224,8 @@ impl Parser<'_> {
                             let hex = self
                                 .s
                                 .get(self.i + 1..self.i + 5)
+                                // Four hex digits, no sign (from_str_radix takes "+123").
+                                .filter(|h| h.iter().all(u8::is_ascii_hexdigit))
                                 .and_then(|h| std::str::from_utf8(h).ok())
                                 .and_then(|h| u32::from_str_radix(h, 16).ok())
                                 .ok_or_else(|| self.err("a \\u escape needs four hex digits"))?;
@@ -390,6 +394,19 @@ pub fn parse_decimal(text: &str) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_a_signed_escape_refused() {
+        assert_eq!(
+            parse("\u{feff}[1]", "x").unwrap(),
+            Value::Array(vec![Value::Number(1.0)])
+        );
+        assert!(parse(r#""\u+123""#, "x").is_err());
+        assert_eq!(
+            parse(r#""\u0041""#, "x").unwrap(),
+            Value::String("A".into())
+        );
+    }
 
     #[test]
     fn round_trips_and_refuses() {

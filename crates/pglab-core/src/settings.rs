@@ -584,7 +584,7 @@ impl KnobSpec {
                 if x.is_finite() && above && x <= max && (!whole || x.fract() == 0.0) {
                     Ok(Value::Number(x))
                 } else {
-                    Err(self.refuse(x))
+                    Err(self.refuse(number_text(x)))
                 }
             }
             (_, other) => Err(self.refuse(value_text(other))),
@@ -611,10 +611,22 @@ impl KnobSpec {
                 } else {
                     crate::json::parse_decimal(text)
                 };
-                Value::Number(x.ok_or_else(|| self.refuse(format!("'{text}'")))?)
+                let v = Value::Number(x.ok_or_else(|| self.refuse(format!("'{text}'")))?);
+                // Out of range: the text as written ("1e-400", not the 0 it parses to).
+                return self.check(v).map_err(|_| self.refuse(format!("'{text}'")));
             }
         };
         self.check(v)
+    }
+}
+
+/// A number for a message: plain, or in exponent form when very large or small (1e308, not
+/// 309 digits).
+fn number_text(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e9).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -743,5 +755,27 @@ impl crate::gallery::Recommended {
             s.horizon = h;
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_number_is_quoted_as_written_or_in_short() {
+        let alpha = Knob::Alpha.spec();
+        for (text, shown) in [
+            ("1e-400", "'1e-400'"),
+            ("1e308", "'1e308'"),
+            ("5000", "'5000'"),
+        ] {
+            let e = alpha.parse(text).unwrap_err().to_string();
+            assert!(e.ends_with(&format!("got {shown}")), "{e}");
+        }
+        let e = alpha.check(Value::Number(1e308)).unwrap_err().to_string();
+        assert!(e.ends_with("got 1e308"), "{e}");
+        assert_eq!(number_text(0.5), "0.5");
+        assert_eq!(number_text(2e-9), "2e-9");
     }
 }

@@ -121,7 +121,7 @@ impl Sampling {
     ) -> Result<Self> {
         settings.validate()?;
         if theta.iter().any(|x| !x.is_finite()) {
-            return Err(Error::NonFinite("theta must be finite"));
+            return Err(Error::NonFinite("theta"));
         }
         let policy = Policy::new(&world, &features, theta)?;
         let eval = evaluate(&world, &policy)?;
@@ -165,7 +165,7 @@ impl Sampling {
         for _ in 0..n {
             let g_hat = reinforce(sampler, self.settings.sample_options(), &mut self.rng);
             if g_hat.iter().any(|x| !x.is_finite()) {
-                return Err(Error::NonFinite("an estimate is not finite at this theta"));
+                return Err(Error::NonFinite("an estimate at this theta"));
             }
             self.estimates.push(g_hat);
         }
