@@ -97,6 +97,9 @@ before(async () => {
 <body>
 <main>
 <h1>Another site</h1>
+<!-- A host element whose id is the early module's global (DOM clobbering, issue 28 item 4):
+     the element must ignore it. -->
+<div id="__pglabWasm" hidden></div>
 <pglab-sim id="sim" link="${LINK}" controls="minimal">
   <p class="fallback">A pglab simulation loads here. If this stays, its script could not be loaded from ${d}.</p>
 </pglab-sim>

@@ -26,8 +26,11 @@ function message(e) {
 export function loadCore() {
   if (!ready) {
     ready = import('../pkg/pglab_wasm.js').then(async (mod) => {
-      // Compiled since the page's head (js/boot.js), or fetched and compiled here.
-      const early = await globalThis.__pglabWasm?.catch(() => null);
+      // Compiled since the page's head (js/boot.js), or fetched and compiled here. Only
+      // boot.js's own property counts: on a host page an element with id or name
+      // __pglabWasm is reachable as that global too (DOM clobbering), and is ignored.
+      const own = Object.getOwnPropertyDescriptor(globalThis, '__pglabWasm')?.value;
+      const early = own instanceof Promise ? await own.catch(() => null) : null;
       const compiled = early instanceof WebAssembly.Module ? early : null;
       await mod.default({ module_or_path: compiled ?? new URL('../pkg/pglab_wasm_bg.wasm', import.meta.url) });
       return new Core(mod, MINT);
