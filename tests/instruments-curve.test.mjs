@@ -209,6 +209,24 @@ describe('the curve and the alignment history', () => {
     assert.match((await logLines(sim))[0], /^World: Classic 5 x 5 \u2192 Short corridor/);
   });
 
+  test('a run of 3,000 changes: the snapshot carries the latest 120 marks and their count, and the curve draws those', async () => {
+    // Step size 5 and 6 in turn, one change at each of steps 1 to 3,000.
+    const changes = Array.from({ length: 3000 }, (_, i) => `${i + 1}:alpha=${i % 2 ? 6 : 5}`).join(';');
+    const sim = await open(`/?preset=true-gradient&steps=3000&changes=${changes}`, { handle: true });
+    const v = await sim.page().evaluate(() => {
+      const view = window.pglab.widget.model.view({ cells: false });
+      return { n: view.marks.length, total: view.marksTotal, first: view.marks[0], last: view.marks.at(-1) };
+    });
+    assert.equal(v.total, 3000);
+    assert.equal(v.n, 120);
+    // The latest 120, oldest first: steps 2,881 to 3,000 (the run's clock is 3,000).
+    assert.equal(v.first.clock, 2881);
+    assert.equal(v.last.clock, 3000);
+    assert.equal(v.last.value, '6');
+    const steps = await sim.locator('.pg-mark').evaluateAll((ms) => ms.map((m) => Number(m.dataset.step)));
+    assert.deepEqual(steps, Array.from({ length: 120 }, (_, i) => 2881 + i));
+  });
+
   test("shrinking steps: the curve's hover reads alpha_k, the native run's step size at that step", async () => {
     const lines = cli('--preset', 'shrinking-steps', '--steps', '300');
     const sim = await open('/?preset=shrinking-steps&steps=300');

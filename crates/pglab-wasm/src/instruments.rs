@@ -9,18 +9,29 @@ use core::Edit;
 
 use crate::tree::obj;
 
+/// Most change marks a snapshot carries: the return curve draws the latest this many
+/// (beyond, they would be a solid band; web/js/views/curve.js reads them all).
+const MAX_MARKS: usize = 120;
+
 /// `downhill` (steps since the last reset whose alignment was below 0), `recorded` (steps
 /// since the last reset, every one, though the curve keeps a decimated few), `segmentStart`
 /// (the clock the current curve began at), `marks` (`[{clock, kind: "set" | "reset", knob,
 /// value}]`: the run description's edits on the curves drawn, the kept earlier segments' and
-/// the current one's, at the run's clock; `knob` and `value` in the knob table's names and
-/// text form) and `curvesKey` (changes whenever the kept earlier curves do: read them again
+/// the current one's, at the run's clock, up to it, the last [`MAX_MARKS`]; `knob` and
+/// `value` in the knob table's names and text form), `marksTotal` (how many there are) and
+/// `curvesKey` (changes whenever the kept earlier curves do: read them again
 /// with `earlierCurves()`).
 pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
     let h = sim.history();
     let begun = sim.segment_start();
-    let marks = sim
-        .run_marks()
+    // Only the marks the curve draws, so a frame costs the same after 100,000 changes as
+    // after 10: those up to the run's clock (a replay's later edits are not reached yet),
+    // the last MAX_MARKS of them, and how many there are.
+    let end = sim.clock();
+    let reached = || sim.run_marks().filter(move |&(clock, _)| clock <= end);
+    let total = reached().count();
+    let marks = reached()
+        .skip(total.saturating_sub(MAX_MARKS))
         .map(|(clock, edit)| {
             let (kind, knob, value) = match edit {
                 Edit::Set(c) => (
@@ -43,6 +54,7 @@ pub(crate) fn curve_fields(sim: &core::Simulation) -> Vec<(&'static str, J)> {
         ("recorded", J::Number(h.steps() as f64)),
         ("segmentStart", J::Number(begun as f64)),
         ("marks", J::Array(marks)),
+        ("marksTotal", J::Number(total as f64)),
         ("curvesKey", J::String(curves_key(sim))),
     ]
 }

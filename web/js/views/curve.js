@@ -26,7 +26,8 @@ const MARK_BOTTOM = 15;
 /** The alignment strip's own height and margins (its left and right are the curve's). */
 const STRIP = { top: 8, bottom: 8 };
 const NICE = [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10];
-/** Marks drawn at most (the latest): beyond this they would be a solid band anyway. */
+/** Marks drawn at most (the latest): beyond this they would be a solid band anyway (the
+ * snapshot carries as many: MAX_MARKS in crates/pglab-wasm/src/instruments.rs). */
 const MAX_MARKS = 120;
 
 function niceCeil(x) {
@@ -519,9 +520,11 @@ export function createCurve({ onLogSteps, markLabel = (m) => m.kind, onSeek = nu
   /** The change marks: a line each in the plot and a button above it (rebuilt when they change). */
   function drawMarks(view, extra, endClock) {
     // Each at the run's clock (a mark the page adds, the world's, is at the run's start).
+    // The snapshot carries the latest marks up to the run's clock, and how many there are.
     const all = [...extra, ...(view.marks ?? [])].filter((m) => m.clock <= Math.max(endClock, 0));
     const shown = all.slice(-MAX_MARKS);
-    const key = `${axesKey}|${all.length}|${shown.map((m) => `${m.clock}:${m.knob}:${m.value}`).join(',')}`;
+    const total = extra.length + (view.marksTotal ?? view.marks?.length ?? 0);
+    const key = `${axesKey}|${total}|${shown.map((m) => `${m.clock}:${m.knob}:${m.value}`).join(',')}`;
     if (key === marksKey) return;
     marksKey = key;
     markLines.replaceChildren();
