@@ -701,21 +701,20 @@ fn edit_of(item: &Json, i: usize, steps: u64) -> Result<(u64, Edit)> {
 /// Percent-encode what a query value must not hold raw; `:`, `;`, `,` and `=` stay readable
 /// (the reader splits on `&` first, then on the first `=`).
 fn encode(text: &str) -> String {
+    percent_encode(text, |b| {
+        b.is_ascii_alphanumeric()
+            || matches!(b, b'-' | b'_' | b'.' | b'~' | b':' | b';' | b',' | b'=')
+    })
+}
+
+/// Every byte of `text` that `keep` refuses as `%XX` (the link codecs' one encoder).
+pub(crate) fn percent_encode(text: &str, keep: impl Fn(u8) -> bool) -> String {
     let mut out = String::with_capacity(text.len());
     for b in text.bytes() {
-        match b {
-            b'A'..=b'Z'
-            | b'a'..=b'z'
-            | b'0'..=b'9'
-            | b'-'
-            | b'_'
-            | b'.'
-            | b'~'
-            | b':'
-            | b';'
-            | b','
-            | b'=' => out.push(b as char),
-            _ => out.push_str(&format!("%{b:02X}")),
+        if keep(b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
         }
     }
     out
@@ -723,12 +722,19 @@ fn encode(text: &str) -> String {
 
 /// Decode `+` as a space and `%XX` as a byte; `None` on a malformed escape or bad UTF-8.
 fn decode(text: &str) -> Option<String> {
+    percent_decode(text, true)
+}
+
+/// `%XX` as a byte, and `+` as a space when `plus_is_space` (a query value) or as itself (a
+/// `decodeURIComponent` part); `None` on a malformed escape or bad UTF-8 (the link codecs'
+/// one decoder).
+pub(crate) fn percent_decode(text: &str, plus_is_space: bool) -> Option<String> {
     let b = text.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;
     while i < b.len() {
         match b[i] {
-            b'+' => out.push(b' '),
+            b'+' if plus_is_space => out.push(b' '),
             b'%' => {
                 let hex = b.get(i + 1..i + 3)?;
                 let hex = std::str::from_utf8(hex).ok()?;
