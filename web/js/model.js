@@ -7,8 +7,11 @@
 // so no other code can keep it past `free()`, forge one (the generated glue trusts a plain
 // `__wbg_ptr` property), or pass another object where a handle belongs. A call on a freed
 // or replaced handle throws "this simulation was freed"; never the glue's null-pointer error.
-// Arguments go to the binding as they are: it checks their type without coercion, so no
-// `valueOf`, `toString` or getter of the caller runs while a handle is in use.
+// Arguments reach the binding only as plain values (`plain`: numbers, strings, booleans, null,
+// undefined; lists copied out first), so no trap, getter or `valueOf` of the caller's runs, or
+// throws, inside a wasm call; the binding checks their type again, without coercion, and reads
+// anything else through catching imports. An exception that unwound through wasm would leave a
+// handle borrowed and the module's stack moved: a broken handle, then a broken module.
 //
 // `SimModel` is one run for a widget: it swaps handles (freeing the old one) and turns every
 // failure into a returned message, so the run keeps its last good state.
@@ -17,6 +20,33 @@ let ready = null;
 
 /** What a call on a freed (or replaced) handle says. */
 export const FREED = 'this simulation was freed';
+
+/**
+ * An argument for the binding, refused here if it is not a plain value: a number, a string, a
+ * boolean, null or undefined pass as they are (the binding checks their type itself, without
+ * coercion); an object, a function or a Proxy is refused without being touched, so no trap,
+ * getter or `valueOf` of the caller's can run, or throw, inside a wasm call.
+ */
+function plain(what, x) {
+  const t = typeof x;
+  if (x === null || (t !== 'object' && t !== 'function')) return x;
+  throw new TypeError(`${what} must be a number, a string or a boolean, not ${t === 'function' ? 'a function' : 'an object'}`);
+}
+
+/**
+ * A list of names copied out of `xs` into a fresh array (undefined or null: none), inside a
+ * try: an accessor or a Proxy trap of the caller's runs here, never inside a wasm call. At most
+ * 65 entries are copied (the binding reads 64 and refuses more); entries stay as they are.
+ */
+function copiedNames(what, xs) {
+  if (xs === undefined || xs === null) return [];
+  try {
+    if (!Array.isArray(xs)) throw new TypeError();
+    return Array.prototype.slice.call(xs, 0, 65).map((x) => plain(what, x));
+  } catch {
+    throw new TypeError(`${what} must be an array of strings`);
+  }
+}
 
 function message(e) {
   return e instanceof Error ? e.message : String(e);
@@ -76,14 +106,14 @@ export class Simulation {
   }
 
   step(n) {
-    return Simulation.#live(this).step(n);
+    return Simulation.#live(this).step(plain('the number of steps', n));
   }
   /**
    * Work on one step for about `maxTransitions` sampled transitions: `{done, episodes, of,
    * transitions}` (see the binding's `stepPartial`; the step equals `step(1)` bit for bit).
    */
   stepPartial(maxTransitions) {
-    return Simulation.#live(this).stepPartial(maxTransitions);
+    return Simulation.#live(this).stepPartial(plain('the number of transitions', maxTransitions));
   }
   /** Drop the step `stepPartial` began (the run is as before it); true when there was one. */
   cancelStep() {
@@ -91,7 +121,7 @@ export class Simulation {
   }
   /** Take up to `n` more steps of a replay (see `core.startReplay`); returns the steps left. */
   replay(n) {
-    return Simulation.#live(this).replay(n);
+    return Simulation.#live(this).replay(plain('the number of steps', n));
   }
   /**
    * Work on the replay for about `maxTransitions` transitions, at most one step a call:
@@ -99,13 +129,13 @@ export class Simulation {
    * equals `replay(n)` bit for bit).
    */
   replayPartial(maxTransitions) {
-    return Simulation.#live(this).replayPartial(maxTransitions);
+    return Simulation.#live(this).replayPartial(plain('the number of transitions', maxTransitions));
   }
   replayRemaining() {
     return Simulation.#live(this).replayRemaining();
   }
   set(name, value) {
-    return Simulation.#live(this).set(name, value);
+    return Simulation.#live(this).set(plain('the setting', name), plain('its value', value));
   }
   reset() {
     return Simulation.#live(this).reset();
@@ -114,7 +144,7 @@ export class Simulation {
     return Simulation.#live(this).newSample();
   }
   selectCell(row, col) {
-    return Simulation.#live(this).selectCell(row, col);
+    return Simulation.#live(this).selectCell(plain('row', row), plain('column', col));
   }
   clearSelection() {
     return Simulation.#live(this).clearSelection();
@@ -125,15 +155,15 @@ export class Simulation {
   }
   /** A new run from theta = 0 with this run's settings and `name` (world, features) set. */
   restartWith(name, value) {
-    return new Simulation(MINT, Simulation.#live(this).restartWith(name, value));
+    return new Simulation(MINT, Simulation.#live(this).restartWith(plain('the setting', name), plain('its value', value)));
   }
   /** "Show an episode": path `k` from the start under the policy shown (the binding's `episode`); the run is untouched. */
   episode(k) {
-    return Simulation.#live(this).episode(k);
+    return Simulation.#live(this).episode(plain("the episode's number", k));
   }
   /** Show the run as it stood at clock `k` (the run's own clock: the run again); see the binding's `seek`. */
   seek(k) {
-    return Simulation.#live(this).seek(k);
+    return Simulation.#live(this).seek(plain('the step', k));
   }
   /** Make the step shown the run's end, dropping what came after; false at the end already. */
   continueHere() {
@@ -159,7 +189,7 @@ export class Simulation {
   }
   /** The view model; `withCells` false leaves out the object per cell (see `fields`). */
   snapshot(eventsAfter, withCells) {
-    return Simulation.#live(this).snapshot(eventsAfter, withCells);
+    return Simulation.#live(this).snapshot(plain('eventsAfter', eventsAfter), plain('withCells', withCells));
   }
   /** What changes only with the world: `{rows, cols, start, terminals, walls, swapped, ...}`. */
   layout() {
@@ -250,7 +280,7 @@ export class Core {
   readLink(query, knownKeys = [], maxSteps = undefined) {
     if (typeof query !== 'string') return { recipe: null, notices: ['the link must be text'] };
     try {
-      return this.#mod.readLink(query, knownKeys, maxSteps);
+      return this.#mod.readLink(query, copiedNames('known keys', knownKeys), plain('maxSteps', maxSteps));
     } catch (e) {
       return { recipe: null, notices: [message(e)] };
     }
@@ -296,17 +326,17 @@ export class Core {
 
   /** A new run of the named preset (`seed` optional). Throws on a bad name or seed. */
   simulation(preset, seed = undefined) {
-    return new Simulation(MINT, new this.#mod.Simulation(preset, seed));
+    return new Simulation(MINT, new this.#mod.Simulation(plain('preset', preset), plain('seed', seed)));
   }
 
   /** A run rebuilt from its description (JSON text), all steps taken. Throws on a bad one. */
   fromRecipe(json) {
-    return new Simulation(MINT, this.#mod.Simulation.fromRecipe(json));
+    return new Simulation(MINT, this.#mod.Simulation.fromRecipe(plain('the run description', json)));
   }
 
   /** A run at the start of its description, to be replayed with `replay(n)` in chunks. */
   startReplay(json) {
-    return new Simulation(MINT, this.#mod.Simulation.startReplay(json));
+    return new Simulation(MINT, this.#mod.Simulation.startReplay(plain('the run description', json)));
   }
 
   /** A model with no run loaded yet. */

@@ -5,7 +5,6 @@
 
 use pglab_core as core;
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
 
 use crate::input::{text, whole};
 use crate::{js_err, MAX_TEXT};
@@ -17,12 +16,12 @@ const MAX_SEEDS: f64 = 100.0;
 /// Most steps a [`Seeds`] replays per seed (the CSV export's bound).
 const MAX_SEED_STEPS: u64 = crate::MAX_CSV_ROWS;
 
-/// theta: a Float64Array (checked, copied).
+/// Most entries a theta may have (a 100 x 100 tabular policy has 40,000).
+const MAX_THETA: u32 = 1 << 17;
+
+/// theta: a Float64Array (checked, copied; at most [`MAX_THETA`] entries).
 fn theta_of(v: &JsValue) -> Result<Vec<f64>, JsError> {
-    let a = v
-        .dyn_ref::<js_sys::Float64Array>()
-        .ok_or_else(|| crate::input::wrong("theta", "a Float64Array", v))?;
-    Ok(a.to_vec())
+    crate::input::float64s("theta", v, MAX_THETA)
 }
 
 fn recipe_of(v: &JsValue) -> Result<core::Recipe, JsError> {
