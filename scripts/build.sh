@@ -24,7 +24,11 @@ cp -r web/. dist/
 esbuild() { node_modules/.bin/esbuild --log-level=warning "$@"; }
 esbuild web/js/main.js --bundle --format=esm --minify --keep-names --external:'../pkg/*' --outfile=dist/js/main.js --allow-overwrite
 esbuild dist/pkg/pglab_wasm.js --minify --keep-names --format=esm --outfile=dist/pkg/pglab_wasm.js --allow-overwrite
-for css in dist/styles/pglab.css dist/styles/lab.css dist/article/article.css; do
+# The <pglab-sim> element's copy of the widget's sheet: inside a shadow root a rem is the host
+# page's root font size, so every rem becomes px at 16 px (the :host rule's font size).
+sed -E 's/([0-9]*\.?[0-9]+)rem\b/calc(\1 * 16px)/g' dist/styles/pglab.css > dist/styles/pglab-sim.css
+if grep -qE '[0-9.]rem\b' dist/styles/pglab-sim.css; then echo 'pglab-sim.css still has rem units' >&2; exit 1; fi
+for css in dist/styles/pglab.css dist/styles/pglab-sim.css dist/styles/lab.css dist/article/article.css; do
   esbuild "$css" --minify --outfile="$css" --allow-overwrite
 done
 # The article's text face, straight from its npm package (web/fonts/README.md); the math face

@@ -128,7 +128,7 @@ async function openHost({ viewport = { width: 1280, height: 800 }, route = null 
 
 describe('an embed on a second origin', () => {
   test('serve.py sends every file of the embed with Access-Control-Allow-Origin: *, and .wasm as application/wasm', async () => {
-    for (const path of ['/embed/pglab-sim.js', '/js/widget.js', '/js/model.js', '/pkg/pglab_wasm.js', '/pkg/pglab_wasm_bg.wasm', '/styles/pglab.css', '/embed.html']) {
+    for (const path of ['/embed/pglab-sim.js', '/js/widget.js', '/js/model.js', '/pkg/pglab_wasm.js', '/pkg/pglab_wasm_bg.wasm', '/styles/pglab.css', '/styles/pglab-sim.css', '/embed.html']) {
       const r = await fetch(`${suite.dist.origin}${path}`);
       assert.equal(r.status, 200, path);
       assert.equal(r.headers.get('access-control-allow-origin'), '*', path);
@@ -332,5 +332,43 @@ describe('Copy embed code', () => {
       await s.context.close();
     }
     assert.deepEqual(s.problems, []);
+  });
+
+  test("a host's inherited CSS (rtl, uppercase, letter spacing, a 40 px root font) does not reach the element: the same height within 2%, its text as on a plain host", async () => {
+    const d = suite.dist.origin;
+    const page = (name, css) => {
+      writeFileSync(join(suite.dir, `${name}.css`), css);
+      writeFileSync(join(suite.dir, `${name}.html`), `<!doctype html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n<title>${name}</title>\n<link rel="icon" href="data:,">\n<link rel="stylesheet" href="${name}.css">\n<script type="module" src="${d}/embed/pglab-sim.js"></script>\n</head>\n<body>\n<main>\n<pglab-sim link="${LINK}" controls="minimal"></pglab-sim>\n</main>\n</body>\n</html>\n`);
+    };
+    page('plain', 'body { margin: 0; }');
+    page('loud', 'html { font-size: 40px; direction: rtl; text-transform: uppercase; letter-spacing: 4px; word-spacing: 12px; line-height: 3; font-style: italic; font-weight: 700; white-space: pre; text-indent: 30px; cursor: wait; } body { margin: 0; font: 30px/2 Georgia, serif; text-align: right; }');
+    const measure = async (name) => {
+      const s = await openPage(suite.browser, suite.host.origin, { viewport: { width: 1280, height: 800 } }, { allow: [d] });
+      try {
+        await s.page.goto(`${suite.host.origin}/${name}.html`);
+        const sim = s.page.locator('pglab-sim');
+        await sim.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+        await replayDone(sim);
+        const out = await s.page.evaluate(() => {
+          const el = document.querySelector('pglab-sim');
+          const play = [...el.shadowRoot.querySelectorAll('button')].find((b) => b.textContent.trim() === 'Play');
+          const cs = getComputedStyle(play);
+          return {
+            height: el.getBoundingClientRect().height,
+            play: { direction: cs.direction, textTransform: cs.textTransform, letterSpacing: cs.letterSpacing, fontSize: cs.fontSize, fontStyle: cs.fontStyle, text: play.getBoundingClientRect().width },
+          };
+        });
+        assert.deepEqual(s.problems, []);
+        return out;
+      } finally {
+        await s.context.close();
+      }
+    };
+    const plain = await measure('plain');
+    const loud = await measure('loud');
+    assert.ok(plain.height > 300, `the element is drawn (${plain.height} px)`);
+    assert.ok(Math.abs(loud.height - plain.height) <= 0.02 * plain.height, `height ${loud.height} px on the loud host, ${plain.height} px on a plain one`);
+    assert.deepEqual(loud.play, plain.play, "the Play button's text is styled as on a plain host");
+    assert.deepEqual([loud.play.direction, loud.play.textTransform, loud.play.letterSpacing, loud.play.fontStyle], ['ltr', 'none', 'normal', 'normal']);
   });
 });

@@ -14,8 +14,9 @@
 // shows a notice inside the element, never an exception.
 //
 // Every element owns its own wasm Simulation handle; the page loads the wasm module once. The
-// element draws into a shadow root with its own copy of the stylesheet, so the host page's
-// CSS neither breaks it nor is touched by it. Removing the element stops its animation loop
+// element draws into a shadow root with its own copy of the stylesheet, sealed from its host
+// (`:host { all: initial; direction: ltr }`, no rem units), so the host page's CSS neither
+// breaks it nor is touched by it. Removing the element stops its animation loop
 // and frees its handle. `element.widget` is the SimulationWidget (dispatch, play, pause, ...).
 //
 // When something fails: until this module has loaded, the element is not defined, and what
@@ -26,7 +27,8 @@
 import { loadCore } from '../js/model.js';
 import { SimulationWidget } from '../js/widget.js';
 
-const SHEET = new URL('../styles/pglab.css', import.meta.url).href;
+// The page's stylesheet with rem as px (scripts/build.sh): a rem is the host's root font size.
+const SHEET = new URL('../styles/pglab-sim.css', import.meta.url).href;
 /** Attributes the element reads besides the knobs of the core's table. */
 const OWN = ['preset', 'controls', 'steps', 'link'];
 
