@@ -255,6 +255,52 @@ describe('heavy replays', () => {
     assert.deepEqual(bitDiff(state.theta, cliLink(prefix(link, at)).theta), []);
   });
 
+  test('a link whose steps grow dear after cheap ones (issue 28 item 3), loaded 3 times: no task over 250 ms, Stop answered within 100 ms, and the run is that prefix', { timeout: 180_000 }, async (t) => {
+    // 20 cheap steps of one episode (the module's code warm), then K = 1000 and alpha 1000:
+    // the first such step samples 1000 episodes of about two moves (a millisecond), and the
+    // policy then stays put for thousands of moves, so each later step samples up to
+    // 1000 x 10 000 transitions (0.3 s or more). Steps taken whole after the cheap one froze
+    // the page 0.8-3.2 s (the issue's link, without the warm steps, in 7 of 11 loads).
+    const world = '{"rows":1,"cols":3,"start":[0,1],"gamma":0.99,"step_reward":0,"terminals":[{"at":[0,0],"reward":-1,"name":"a"},{"at":[0,2],"reward":-1,"name":"b"}],"walls":[],"swapped":[]}';
+    const link = `world=${encodeURIComponent(world)}&critic=sampled&k=1&h=10000&alpha=1&steps=200&changes=20:k=1000;20:alpha=1000`;
+    // Every task of the page's life is watched, from before its first script.
+    const init = () => {
+      window.__longTasks = [];
+      new PerformanceObserver((list) => window.__longTasks.push(...list.getEntries().map((e) => e.duration))).observe({ type: 'longtask' });
+    };
+    const seen = [];
+    for (let load = 0; load < 3; load++) {
+      const page = await open(`/embed.html?${link}`, { ready: '.pg-replay[data-state]', init });
+      const box = page.locator('.pg-replay');
+      await recordClickDelays(page);
+      await page.waitForTimeout(2500);
+      assert.equal(await box.getAttribute('data-state'), 'running', 'the replay is still under way');
+      await clickNow(page, button(box, 'Stop'));
+      await waitFor(async () => (await box.getAttribute('data-state')) === 'stopped', 'Stop to stop the replay');
+      const { longTasks, stop } = await page.evaluate(() => ({ longTasks: window.__longTasks.slice(), stop: window.__clickDelays.filter((d) => d.on === 'Stop').map((d) => d.ms) }));
+      const at = stoppedAt(await box.textContent());
+      const longest = Math.max(0, ...longTasks);
+      seen.push(`load ${load + 1}: stopped at step ${at}; long tasks ${longTasks.map((x) => x.toFixed(0)).join(', ') || 'none'}; Stop waited ${stop.map((x) => x.toFixed(0)).join(', ')} ms`);
+      assert.ok(longest < 250, `load ${load + 1}: the longest task took ${longest.toFixed(0)} ms`);
+      assert.equal(stop.length, 1);
+      assert.ok(stop[0] < 100, `load ${load + 1}: Stop waited ${stop[0].toFixed(0)} ms`);
+      assert.ok(at >= 21, `the replay got past the cheap steps (${at})`);
+      const state = await runState(page);
+      assert.equal(state.clock, at);
+      assert.deepEqual(bitDiff(state.theta, cliLink(prefix(link, at)).theta), [], 'the run is the first steps of the link, as pglab run takes them');
+      if (load === 0) {
+        // A control of the measure: a task of 400 ms is seen.
+        await page.evaluate(() => setTimeout(() => {
+          const until = performance.now() + 400;
+          while (performance.now() < until);
+        }, 0));
+        await waitFor(() => page.evaluate((n) => window.__longTasks.length > n && window.__longTasks[n] >= 400, longTasks.length), 'the control task to be seen');
+      }
+      await open.close(page);
+    }
+    t.diagnostic(seen.join('; '));
+  });
+
   test('<pglab-sim steps="1000000"> is capped and replayed on the same budget as a link; so is a heavy element', { timeout: 120_000 }, async () => {
     const page = await open('/examples/', { ready: '#demo-incompatible .pg-grid .pg-cell' });
     await addElements(page, [

@@ -115,6 +115,14 @@ export class Simulation {
   stepPartial(maxTransitions) {
     return Simulation.#live(this).stepPartial(plain('the number of transitions', maxTransitions));
   }
+  /**
+   * Up to `n` steps within about `maxTransitions` sampled transitions in all: `{taken,
+   * transitions, done, episodes, of}`, `done` false when the budget ended inside a step (left
+   * under way for `stepPartial`); the steps equal `step(n)`'s bit for bit.
+   */
+  stepWithin(n, maxTransitions) {
+    return Simulation.#live(this).stepWithin(plain('the number of steps', n), plain('the number of transitions', maxTransitions));
+  }
   /** Drop the step `stepPartial` began (the run is as before it); true when there was one. */
   cancelStep() {
     return Simulation.#live(this).cancelStep();
@@ -130,6 +138,10 @@ export class Simulation {
    */
   replayPartial(maxTransitions) {
     return Simulation.#live(this).replayPartial(plain('the number of transitions', maxTransitions));
+  }
+  /** Up to `n` replay steps within about `maxTransitions` transitions, as `stepWithin`: `{..., left}`. */
+  replayWithin(n, maxTransitions) {
+    return Simulation.#live(this).replayWithin(plain('the number of steps', n), plain('the number of transitions', maxTransitions));
   }
   replayRemaining() {
     return Simulation.#live(this).replayRemaining();
@@ -478,6 +490,20 @@ export class SimModel {
    */
   replayPartial(maxTransitions) {
     return this.#progress((sim) => sim.replayPartial(maxTransitions));
+  }
+
+  /**
+   * Up to `n` steps within about `maxTransitions` transitions (see `Simulation.stepWithin`):
+   * `{taken, transitions, done, episodes, of}`, or the message of why not (a string; a refused
+   * step keeps the steps before it).
+   */
+  stepWithin(n, maxTransitions) {
+    return this.#progress((sim) => sim.stepWithin(n, maxTransitions));
+  }
+
+  /** The same for the replay under way (see `Simulation.replayWithin`): `{..., left}`. */
+  replayWithin(n, maxTransitions) {
+    return this.#progress((sim) => sim.replayWithin(n, maxTransitions));
   }
 
   /** `fn(sim)`'s progress object, or the message of why there is none (a string). */

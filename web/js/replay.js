@@ -23,7 +23,7 @@ function changeSteps(json) {
 function replaySteps(changes) {
   let next = 0;
   return {
-    whole: (model, n) => model.replay(n),
+    within: (model, n, maxTransitions) => model.replayWithin(n, maxTransitions),
     partial: (model, maxTransitions) => model.replayPartial(maxTransitions),
     /** The first change after `clock` (the clock only moves forward in a replay). */
     nextChange(clock) {

@@ -1,8 +1,11 @@
 // Steps on a frame budget, however dear a step is. Cheap steps (a measured cost of at most
-// FRAME_MS) are taken whole, as many to a frame as fit (pacing.js). A dearer step, or one
-// whose cost is not known yet (the settings just changed), is taken cooperatively: the core's
-// `stepPartial` samples whole episodes until a slice has simulated about as many
-// transitions as fit the time left, and the step goes on in the next frame. The slices draw
+// FRAME_MS) are taken whole, as many to a frame as fit (pacing.js), and within a budget of
+// sampled transitions (the core's `stepWithin`): a step that grows dear without warning (its
+// episodes lengthen as the policy changes) is stopped inside, not after, and carried on in
+// slices. A dearer step, or one whose cost is not known yet (the settings just changed), is
+// taken cooperatively: the core's `stepPartial` samples whole episodes until a slice has
+// simulated about as many transitions as fit the time left, and the step goes on in the next
+// frame. The slices draw
 // from the core's copy of the generator in episode order, so the step is the same, bit for
 // bit, as one taken whole; until it is done the run shows the state before it.
 //
@@ -23,11 +26,11 @@ const MAX_TRANSITIONS = Number.MAX_SAFE_INTEGER;
 
 /**
  * How a Stepper takes steps: the run's own next steps. A replay (replay.js) passes its own:
- * `replay(n)`, `replayPartial` and the clock of its next change of settings (a chunk of
+ * `replay(n)`, `replayWithin`, `replayPartial` and the clock of its next change of settings (a chunk of
  * whole steps never runs past one, and the cost is measured afresh after it).
  */
 export const RUN_STEPS = {
-  whole: (model, n) => model.step(n),
+  within: (model, n, maxTransitions) => model.stepWithin(n, maxTransitions),
   partial: (model, maxTransitions) => model.stepPartial(maxTransitions),
   nextChange: () => Infinity,
 };
@@ -103,14 +106,24 @@ export class Stepper {
         const n = Math.min(this.pacer.fit(left), want - taken, change - before);
         if (n <= 0) break;
         const c0 = performance.now();
-        error = this.steps.whole(this.model, n);
+        const w = this.steps.within(this.model, n, this.transitionsFor(Math.max(left, TICK_MS)));
         const c1 = performance.now();
         const done = sim && !sim.freed ? sim.clock() - before : 0;
-        if (done > 0) this.pacer.record(done, c1 - c0);
+        if (typeof w === 'string') error = w;
+        else if (w.transitions > 0) {
+          this.perTransition = Math.max(c1 - c0, TICK_MS) / w.transitions;
+          this.lastSlice = w.transitions;
+        }
+        if (typeof w !== 'string' && !w.done) {
+          // The budget ran out inside a step: it was dearer than the ones before. It goes on
+          // in slices, and its cost (this call's, an upper bound) is measured afresh.
+          this.pending = { episodes: w.episodes, of: w.of, workMs: c1 - c0 };
+          this.pacer.reset();
+        } else if (done > 0) this.pacer.record(done, c1 - c0);
         // Past a change of settings a step may cost anything: measure it afresh.
         if (before + done === change) this.pacer.reset();
         taken += done;
-        if (error) break;
+        if (error || this.pending) break;
         // Another chunk while a step fits in what is left.
         if (ms - (c1 - t0) < (this.pacer.perStep ?? 0)) break;
       } else {

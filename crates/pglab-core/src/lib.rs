@@ -62,7 +62,7 @@ pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};
 pub use recipe::{Edit, LinkRead, Recipe};
 pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
 pub use simulation::{
-    Event, EventKind, LastStep, Replay, Simulation, StepRecord, StepReport, CHECKPOINT_EVERY,
-    MAX_SEGMENTS,
+    Event, EventKind, LastStep, Progress, Replay, Simulation, StepRecord, StepReport, StoppedAfter,
+    Within, CHECKPOINT_EVERY, MAX_SEGMENTS,
 };
 pub use world::{Action, Cell, CellKind, Terminal, World, WorldSpec, ACTIONS, N_ACTIONS};

@@ -215,6 +215,52 @@ pub enum Progress {
     },
 }
 
+/// What [`Simulation::step_within`] or [`Simulation::replay_within`] did: whole steps taken,
+/// the transitions simulated in all, and the step left under way, if the budget ended inside
+/// one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Within {
+    /// Steps completed.
+    pub taken: u64,
+    /// Transitions simulated by the whole call.
+    pub transitions: u64,
+    /// The step under way when the budget ran out: `(episodes sampled, K)`.
+    pub pending: Option<(usize, usize)>,
+}
+
+impl Within {
+    /// Count one slice's progress; true when its step was completed.
+    fn add(&mut self, progress: &Progress) -> bool {
+        match *progress {
+            Progress::Done { transitions, .. } => {
+                self.taken += 1;
+                self.transitions += transitions;
+                self.pending = None;
+                true
+            }
+            Progress::Working {
+                episodes,
+                of,
+                transitions,
+            } => {
+                self.transitions += transitions;
+                self.pending = Some((episodes, of));
+                false
+            }
+        }
+    }
+}
+
+/// A step refused inside [`Simulation::step_within`] or [`Simulation::replay_within`]: the
+/// steps completed before it (which stay) and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoppedAfter {
+    /// Steps completed before the refused one.
+    pub taken: u64,
+    /// Why the step was refused.
+    pub error: Error,
+}
+
 /// A sampled step under way: its own copy of the generator and the REINFORCE sum so far.
 /// The run's generator and theta move only when it is done (and not if it is refused).
 #[derive(Debug, Clone)]
@@ -366,6 +412,35 @@ impl Simulation {
                 return Ok(*report);
             }
         }
+    }
+
+    /// Take up to `n` steps within about `max_transitions` simulated transitions in all: whole
+    /// steps while the budget lasts (each slice [`Simulation::step_partial`] with what is
+    /// left), and a step the budget ends inside stays under way, to be carried on by a later
+    /// call. Exact estimators simulate nothing, so only `n` bounds them.
+    ///
+    /// Why: a page takes cheap steps many to a call, and a step may grow dear without warning
+    /// (a sampled estimate whose episodes lengthen as the policy changes); a budget in
+    /// transitions stops the call inside such a step instead of after it. The steps are the
+    /// same, bit for bit, as [`Simulation::step`]'s. On error the steps before the refused one
+    /// stay (and are counted), and nothing of the refused step does.
+    pub fn step_within(
+        &mut self,
+        n: u64,
+        max_transitions: u64,
+    ) -> std::result::Result<Within, StoppedAfter> {
+        let mut within = Within::default();
+        while within.taken < n {
+            let budget = max_transitions.saturating_sub(within.transitions).max(1);
+            let progress = self.step_partial(budget).map_err(|error| StoppedAfter {
+                taken: within.taken,
+                error,
+            })?;
+            if !within.add(&progress) || within.transitions >= max_transitions {
+                break;
+            }
+        }
+        Ok(within)
     }
 
     /// Work on one step for at most about `max_transitions` simulated transitions: a sampled
@@ -828,6 +903,42 @@ impl Simulation {
         let done = run();
         self.muted = false;
         done.map(|()| replay.remaining(self.clock))
+    }
+
+    /// Take up to `n` more steps of a replay within about `max_transitions` simulated
+    /// transitions in all, as [`Simulation::step_within`] takes a run's: each edit at its step,
+    /// whole steps while the budget lasts, the step the budget ends inside left under way. The
+    /// state after the replay equals [`Simulation::replay`]'s, bit for bit, however it is cut.
+    pub fn replay_within(
+        &mut self,
+        replay: &mut Replay,
+        n: u64,
+        max_transitions: u64,
+    ) -> std::result::Result<Within, StoppedAfter> {
+        self.muted = replay.quiet;
+        let mut within = Within::default();
+        let mut run = || -> Result<()> {
+            while within.taken < n {
+                let budget = max_transitions.saturating_sub(within.transitions).max(1);
+                let Some(progress) = self.replay_slice(replay, budget)? else {
+                    break;
+                };
+                let done = within.add(&progress);
+                if done {
+                    self.replayed += 1;
+                }
+                if !done || within.transitions >= max_transitions {
+                    break;
+                }
+            }
+            Ok(())
+        };
+        let done = run();
+        self.muted = false;
+        done.map(|()| within).map_err(|error| StoppedAfter {
+            taken: within.taken,
+            error,
+        })
     }
 
     /// Work on a replay for about `max_transitions` simulated transitions, at most one step

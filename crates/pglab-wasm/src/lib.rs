@@ -52,6 +52,14 @@ fn transitions(max_transitions: &JsValue) -> Result<u64, JsError> {
     )
 }
 
+/// The error of a step refused after `stopped.taken` of `n`.
+fn stopped(stopped: core::StoppedAfter, n: u64) -> JsError {
+    JsError::new(&format!(
+        "stopped after {} of {n} steps: {}",
+        stopped.taken, stopped.error
+    ))
+}
+
 /// The presets, for building menus: `[{name, title, story, world, features, critic, ...}]`.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsError> {
@@ -278,6 +286,33 @@ impl Simulation {
         view::to_js(&view::replay_progress(&self.inner, progress.as_ref(), left))
     }
 
+    /// Take up to `n` more steps of the replay begun by `startReplay` (a whole number, 0 to
+    /// 1000000) within about `maxTransitions` simulated transitions in all, as `stepWithin`
+    /// takes a run's: `{taken, transitions, done, episodes, of, left}`. The replay equals
+    /// `replay(n)`'s, bit for bit, however it is cut. A refused step throws and ends the
+    /// replay where it stopped.
+    #[wasm_bindgen(js_name = replayWithin)]
+    pub fn replay_within(
+        &mut self,
+        n: JsValue,
+        max_transitions: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
+        let max = transitions(&max_transitions)?;
+        let Some(mut replay) = self.replay.take() else {
+            return view::to_js(&view::within(&core::Within::default(), Some(0)));
+        };
+        let within = self
+            .inner
+            .replay_within(&mut replay, n, max)
+            .map_err(|e| stopped(e, n))?;
+        let left = replay.remaining(self.inner.clock());
+        if left > 0 {
+            self.replay = Some(replay);
+        }
+        view::to_js(&view::within(&within, Some(left)))
+    }
+
     /// Steps the replay still has to take (0 when not replaying).
     #[wasm_bindgen(js_name = replayRemaining)]
     pub fn replay_remaining(&self) -> f64 {
@@ -359,6 +394,29 @@ impl Simulation {
             }
         }
         Ok(n as f64)
+    }
+
+    /// Take up to `n` steps (a whole number, 0 to 1000000) within about `maxTransitions`
+    /// simulated transitions in all (a whole number from 1 to 2^53 - 1): whole steps while the
+    /// budget lasts, and a step the budget ends inside stays under way, carried on by
+    /// `stepPartial` or another `stepWithin` (as `stepPartial` leaves one). Returns `{taken,
+    /// transitions, done, episodes, of}`: `done` false when a step is under way, `episodes` of
+    /// `of` sampled. The steps are `step(n)`'s, bit for bit. A refused step throws; the steps
+    /// before it are kept.
+    #[wasm_bindgen(js_name = stepWithin)]
+    pub fn step_within(
+        &mut self,
+        n: JsValue,
+        max_transitions: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
+        let max = transitions(&max_transitions)?;
+        self.replay = None;
+        let within = self
+            .live()?
+            .step_within(n, max)
+            .map_err(|e| stopped(e, n))?;
+        view::to_js(&view::within(&within, None))
     }
 
     /// Work on one step for about `maxTransitions` simulated transitions (a whole number

@@ -116,6 +116,24 @@ pub fn replay_progress(
     obj(fields)
 }
 
+/// What `stepWithin` or `replayWithin` did: `{taken, transitions, done, episodes, of}` (`done`
+/// false when the budget ended inside a step, `episodes` of `of` sampled so far), and `left`,
+/// a replay's steps still to take.
+pub fn within(w: &core::Within, left: Option<u64>) -> J {
+    let (episodes, of) = w.pending.unwrap_or((0, 0));
+    let mut fields = vec![
+        ("taken", num(w.taken as f64)),
+        ("transitions", num(w.transitions as f64)),
+        ("done", J::Bool(w.pending.is_none())),
+        ("episodes", num(episodes as f64)),
+        ("of", num(of as f64)),
+    ];
+    if let Some(left) = left {
+        fields.push(("left", num(left as f64)));
+    }
+    obj(fields)
+}
+
 /// A knob value: a string, a boolean or a number.
 fn value(v: Value) -> J {
     match v {

@@ -440,3 +440,132 @@ fn a_refused_step_in_a_sliced_replay_keeps_the_steps_before_it() {
     assert_eq!(sim.clock(), whole.clock(), "refused at the same step");
     assert_eq!(bits(sim.theta()), bits(whole.theta()));
 }
+
+/// Steps taken `step_within(n, budget)` at a time until `steps` are done; returns the calls
+/// that ended inside a step.
+fn within_steps(sim: &mut Simulation, steps: u64, n: u64, budget: u64) -> usize {
+    let mut inside = 0;
+    while sim.step_count() < steps {
+        let before = sim.step_count();
+        let w = sim.step_within(n.min(steps - before), budget).unwrap();
+        assert_eq!(
+            sim.step_count(),
+            before + w.taken,
+            "taken counts the steps done"
+        );
+        assert!(w.taken <= n);
+        assert_eq!(
+            w.pending,
+            sim.pending_step(),
+            "pending is the step under way"
+        );
+        if w.pending.is_some() {
+            inside += 1;
+        }
+        // A call never simulates more than its budget and one episode (H = 200) past it.
+        assert!(
+            w.transitions <= budget.saturating_add(200),
+            "{} transitions for a budget of {budget}",
+            w.transitions
+        );
+    }
+    inside
+}
+
+#[test]
+fn steps_within_a_budget_are_the_whole_steps_and_stop_inside_a_dear_one() {
+    let world = walled_world();
+    let s = settings(60, 200, true);
+    let mut whole = Simulation::new(world.clone(), FeatureSet::Tabular, s).unwrap();
+    whole.run(6).unwrap();
+    for (n, budget) in [
+        (1, u64::MAX),
+        (6, u64::MAX),
+        (3, 1),
+        (6, 50),
+        (6, 5000),
+        (4, 100_000),
+    ] {
+        let mut sim = Simulation::new(world.clone(), FeatureSet::Tabular, s).unwrap();
+        let inside = within_steps(&mut sim, 6, n, budget);
+        assert_eq!(
+            bits(sim.theta()),
+            bits(whole.theta()),
+            "n {n}, budget {budget}"
+        );
+        assert_eq!(sim.recipe(), whole.recipe());
+        // A budget below a step's transitions (60 episodes) must end calls inside steps.
+        if budget <= 50 {
+            assert!(
+                inside >= 6,
+                "n {n}, budget {budget}: {inside} calls ended inside a step"
+            );
+        }
+        if budget == u64::MAX {
+            assert_eq!(inside, 0);
+        }
+    }
+    // Exact steps simulate nothing: only n bounds them.
+    let mut exact =
+        Simulation::new(world.clone(), FeatureSet::Tabular, Settings::default()).unwrap();
+    let w = exact.step_within(5, 1).unwrap();
+    assert_eq!((w.taken, w.transitions, w.pending), (5, 0, None));
+}
+
+#[test]
+fn a_replay_within_budgets_equals_the_whole_step_replay() {
+    let recipe = edited_recipe();
+    let whole = Simulation::from_recipe(&recipe).unwrap();
+    for (n, budget) in [(1, u64::MAX), (100, u64::MAX), (2, 40), (100, 300), (3, 1)] {
+        let (mut sim, mut replay) = Simulation::start_replay(&recipe).unwrap();
+        let mut inside = 0;
+        let mut calls = 0;
+        while replay.remaining(sim.clock()) > 0 {
+            let before = sim.clock();
+            let w = sim.replay_within(&mut replay, n, budget).unwrap();
+            assert_eq!(sim.clock(), before + w.taken);
+            if w.pending.is_some() {
+                inside += 1;
+            }
+            calls += 1;
+            assert!(calls < 10_000, "the replay ends");
+        }
+        assert_eq!(
+            bits(sim.theta()),
+            bits(whole.theta()),
+            "n {n}, budget {budget}"
+        );
+        assert_eq!(sim.recipe(), whole.recipe());
+        if budget <= 40 {
+            assert!(inside > 0, "budget {budget}: some call ended inside a step");
+        }
+    }
+}
+
+#[test]
+fn a_refused_step_within_a_budget_keeps_and_counts_the_steps_before_it() {
+    // The corridor at alpha 1000: some step of 50 is refused (as above).
+    let mut s = Settings {
+        critic: Critic::Sampled,
+        alpha: 1e3,
+        episodes: 3,
+        seed: 5,
+        ..Settings::default()
+    };
+    s.horizon = 200;
+    let mut whole = Simulation::new(World::corridor(), FeatureSet::Aliased, s).unwrap();
+    let mut refused_at = None;
+    for k in 0..50 {
+        if whole.step().is_err() {
+            refused_at = Some(k);
+            break;
+        }
+    }
+    let refused_at = refused_at.expect("a step is refused");
+    let mut sim = Simulation::new(World::corridor(), FeatureSet::Aliased, s).unwrap();
+    let stopped = sim.step_within(50, u64::MAX).unwrap_err();
+    assert_eq!(stopped.taken, refused_at);
+    assert_eq!(sim.step_count(), refused_at);
+    assert_eq!(bits(sim.theta()), bits(whole.theta()));
+    assert_eq!(sim.pending_step(), None);
+}
