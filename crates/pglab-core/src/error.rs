@@ -142,6 +142,16 @@ pub(crate) fn by_name<T: Copy>(
         })
 }
 
+/// A number for a message: plain, or in exponent form when very large or small (1e308, not
+/// 309 digits).
+pub(crate) fn number_text(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e9).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// At most 60 characters of a string, for quoting user input in a message.
 pub fn clip(s: &str) -> String {
     const MAX: usize = 60;

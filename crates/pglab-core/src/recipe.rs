@@ -622,7 +622,7 @@ fn json_of(v: Value) -> Json {
 
 fn json_text(v: &Json) -> String {
     match v {
-        Json::Number(x) => x.to_string(),
+        Json::Number(x) => crate::error::number_text(*x),
         Json::String(s) => format!("\"{}\"", json::clip(s)),
         other => other.kind().to_string(),
     }
@@ -754,6 +754,19 @@ pub(crate) fn percent_decode(text: &str, plus_is_space: bool) -> Option<String> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A huge number in a run description or its world is quoted in exponent form, not as
+    /// 309 digits.
+    #[test]
+    fn a_huge_number_is_quoted_short() {
+        for text in [
+            r#"{"steps": 1e308}"#,
+            r#"{"world": {"rows": 1e308, "cols": 2, "start": [0, 0], "gamma": 0.9, "terminals": []}}"#,
+        ] {
+            let e = Recipe::from_json(text).unwrap_err().to_string();
+            assert!(e.ends_with("got 1e308"), "{e}");
+        }
+    }
 
     #[test]
     fn percent_decoding_is_strict() {

@@ -584,7 +584,7 @@ impl KnobSpec {
                 if x.is_finite() && above && x <= max && (!whole || x.fract() == 0.0) {
                     Ok(Value::Number(x))
                 } else {
-                    Err(self.refuse(number_text(x)))
+                    Err(self.refuse(crate::error::number_text(x)))
                 }
             }
             (_, other) => Err(self.refuse(value_text(other))),
@@ -617,16 +617,6 @@ impl KnobSpec {
             }
         };
         self.check(v)
-    }
-}
-
-/// A number for a message: plain, or in exponent form when very large or small (1e308, not
-/// 309 digits).
-fn number_text(x: f64) -> String {
-    if x.is_finite() && x != 0.0 && !(1e-6..1e9).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
     }
 }
 
@@ -775,7 +765,7 @@ mod tests {
         }
         let e = alpha.check(Value::Number(1e308)).unwrap_err().to_string();
         assert!(e.ends_with("got 1e308"), "{e}");
-        assert_eq!(number_text(0.5), "0.5");
-        assert_eq!(number_text(2e-9), "2e-9");
+        assert_eq!(crate::error::number_text(0.5), "0.5");
+        assert_eq!(crate::error::number_text(2e-9), "2e-9");
     }
 }

@@ -310,7 +310,7 @@ fn world_err(why: String) -> Error {
 /// A value quoted in a message: short, never the whole input.
 fn show(v: &Value) -> String {
     match v {
-        Value::Number(x) => x.to_string(),
+        Value::Number(x) => crate::error::number_text(*x),
         Value::String(s) => format!("\"{}\"", json::clip(s)),
         other => other.kind().to_string(),
     }
