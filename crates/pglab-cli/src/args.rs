@@ -73,8 +73,11 @@ and no --preset, the run starts from that world's recommended settings instead (
 page's World menu starts; see docs/page.md, Built-in worlds), and flags override those. \
 --recipe and --link print one line per \
 step of the run they describe (timed edits applied at their steps), then --steps N more; no \
-other flag but --trace or --csv may come with them. A step that would make theta non-finite stops the \
-run: the lines before it stay printed, one line on stderr, exit 1.
+other flag but --trace or --csv may come with them. Both are strict: a part of a link the page \
+would leave out with a notice (an unknown key or preset, a bad value, a change that cannot be \
+read) is refused, exit 2, naming the first; the pages' own keys compare and controls pass. A step \
+that would make theta non-finite stops the run: the lines before it stay printed, one line on \
+stderr, exit 1.
 
 Examples:
   pglab run --preset true-gradient --steps 300
@@ -113,7 +116,7 @@ reward, name} or null).
 
 Examples:
   pglab episode --link 'preset=true-gradient&steps=40'
-  pglab episode --link 'preset=cliff&steps=200' --from 3 --count 5"
+  pglab episode --link 'world=cliff&steps=200' --from 3 --count 5"
     )]
     Episode(EpisodeArgs),
 }

@@ -152,14 +152,22 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
     Ok((recipe, extra.unwrap_or(DEFAULT_STEPS)))
 }
 
-/// A permalink's query (the address before '?' and a '#' fragment are dropped); each part
-/// the core ignored becomes a warning on stderr.
+/// The link keys the pages read themselves, which are no setting of a run: the side-by-side
+/// part (`web/js/main.js`) and the embedded page's controls (`web/embed/embed.js`).
+const PAGE_KEYS: [&str; 2] = [pglab_core::compare::LINK_KEY, "controls"];
+
+/// A permalink's query (the address before '?' and a '#' fragment are dropped), read
+/// strictly: a part the core could not apply (an unknown key or preset, a bad value, a change
+/// that cannot be read: what the page shows as a notice and goes on without) is refused, so
+/// what runs is the run the link describes or nothing. The pages' own keys ([`PAGE_KEYS`])
+/// pass. With `--panel N` the run is panel N of the
+/// side-by-side part; that part must be well formed and the panel's setup apply whole.
 fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
     let query = link.split_once('?').map_or(link, |(_, q)| q);
     let query = query.split_once('#').map_or(query, |(q, _)| q);
     let panel_query;
-    let query = match panel {
-        None => query,
+    let (query, lead) = match panel {
+        None => (query, String::new()),
         // Panel N of the side-by-side part: the link of its own setup.
         Some(text) => {
             let read = pglab_core::compare::read(query).ok_or_else(|| {
@@ -171,6 +179,9 @@ fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
                     ),
                 )
             })?;
+            if let Some(first) = read.notices.first() {
+                return Err(refused("compare: ", first, read.notices.len()));
+            }
             let n = read.setups.len();
             let i = input::whole("--panel", text, 1)?;
             if i as usize > n {
@@ -179,34 +190,49 @@ fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
                     format!("the link has {n} panels; --panel must be from 1 to {n}"),
                 ));
             }
-            let mut err = std::io::stderr().lock();
-            for notice in &read.notices {
-                let _ = writeln!(err, "pglab: warning: {notice}");
+            let setup = &read.setups[i as usize - 1];
+            if setup.preset.is_empty() {
+                // The page would show a preset of its own choosing in its place.
+                return Err(usage(
+                    "--link",
+                    format!("panel {i} of the side-by-side part names no preset"),
+                ));
             }
-            panel_query = read.setups[i as usize - 1].query();
-            panel_query.as_str()
+            panel_query = setup.query();
+            (panel_query.as_str(), format!("panel {i}: "))
         }
     };
-    let read = Recipe::from_query(query, &[], MAX_REPLAY_STEPS);
-    let Some(recipe) = read.recipe else {
-        let keys: Vec<&str> = ["preset", "world", "features", "steps", "changes"]
+    let read = Recipe::from_query(query, &PAGE_KEYS, MAX_REPLAY_STEPS);
+    if let Some(first) = read.notices.first() {
+        return Err(refused(&lead, first, read.ignored));
+    }
+    read.recipe.ok_or_else(|| {
+        let keys: Vec<&str> = pglab_core::recipe::LINK_KEYS
             .into_iter()
             .chain(LIVE_KNOBS.iter().map(|k| k.spec().key))
             .collect();
-        return Err(usage(
+        usage(
             "--link",
             format!(
                 "'{}' names no run (it holds none of the keys {})",
                 pglab_core::json::clip(link),
                 keys.join(", ")
             ),
-        ));
+        )
+    })
+}
+
+/// The refusal of a link with `count` parts that cannot be applied: the first, as the page's
+/// notice says it but for the page's going on without it, and how many more.
+fn refused(lead: &str, first: &str, count: usize) -> Failure {
+    let part = first.strip_prefix("ignored ").unwrap_or(first);
+    let part = part.strip_suffix("; the last is used").unwrap_or(part);
+    let more = match count.saturating_sub(1) {
+        0 => String::new(),
+        1 => " (and 1 more part that cannot be applied)".to_string(),
+        n => format!(" (and {n} more parts that cannot be applied)"),
     };
-    let mut err = std::io::stderr().lock();
-    for notice in &read.notices {
-        let _ = writeln!(err, "pglab: warning: {notice}");
-    }
-    Ok(recipe)
+    usage("--link", format!("{lead}{part}{more}"))
 }
 
 /// Replay `recipe` step by step from its start, its timed edits applied at their steps, one

@@ -762,34 +762,199 @@ fn a_recipe_replays_to_the_same_bits_and_a_link_prints_the_same_lines() {
     assert!(plain.iter().all(|r| r.get("theta").is_none()));
 }
 
+/// `pglab run --link L` with `args`: a usage error naming `needle`, and `episode --link L`
+/// refuses the same link in the same line.
+fn assert_link_refused(link: &str, needle: &str) {
+    assert_usage_error(&["run", "--link", link], needle);
+    assert_usage_error(&["run", "--link", link, "--steps", "1", "--trace"], needle);
+    let run = pglab(&["run", "--link", link]);
+    let episode = pglab_within_deadline(&["episode", "--link", link]);
+    assert_eq!(episode.status.code(), Some(2));
+    assert!(episode.stdout.is_empty());
+    assert_eq!(episode.stderr, run.stderr, "{link}");
+}
+
+/// A reproduction tool must not run a different run: every part of a link that the page would
+/// leave out with a notice (and go on) is refused, the first named, the rest counted.
 #[test]
-fn a_link_with_bad_parts_warns_and_goes_on() {
-    let out = pglab(&[
+fn a_link_with_a_part_that_cannot_be_applied_is_refused_in_one_line() {
+    for (link, needle) in [
+        // An unknown preset (the page runs the defaults with a notice).
+        ("preset=nope&steps=3", "preset=nope"),
+        ("preset=nope&steps=3", "true-gradient"),
+        // An unknown key.
+        (
+            "preset=reinforce&steps=3&bogus=1",
+            "bogus=1: not a setting of a pglab run",
+        ),
+        // Bad values, a broken world, bad features, bad steps.
+        ("preset=reinforce&steps=3&alpha=-2", "alpha=-2"),
+        ("preset=reinforce&steps=3&critic=oracle", "critic=oracle"),
+        (
+            "preset=reinforce&steps=3&world=%7B%22rows%22%3A0%7D",
+            "world",
+        ),
+        ("preset=reinforce&steps=3&features=hexes", "features=hexes"),
+        ("preset=reinforce&steps=2000000", "steps=2000000"),
+        ("preset=reinforce&steps=x", "steps=x"),
+        // Changes that cannot be read, out of order, after the last step.
+        ("preset=reinforce&steps=3&changes=2:frob=1", "frob"),
+        ("preset=reinforce&steps=3&changes=2:alpha=-1", "2:alpha=-1"),
+        (
+            "preset=reinforce&steps=3&changes=2:reset;1:reset",
+            "step order",
+        ),
+        (
+            "preset=reinforce&steps=3&changes=9:reset",
+            "after the last step",
+        ),
+        // Malformed percent-encoding; a key given twice.
+        (
+            "preset=reinforce&steps=3&alpha=%zz",
+            "not valid percent-encoding",
+        ),
+        (
+            "preset=reinforce&alpha=3&alpha=4&steps=3",
+            "alpha was given twice",
+        ),
+        // The first part is named, the others counted.
+        (
+            "preset=reinforce&steps=3&bogus=1&world=%7B%22rows%22%3A0%7D&alpha=-2",
+            "bogus=1: not a setting of a pglab run (and 2 more parts that cannot be applied)",
+        ),
+        (
+            "preset=reinforce&steps=3&bogus=1&alpha=-2",
+            "(and 1 more part that",
+        ),
+    ] {
+        assert_link_refused(link, needle);
+    }
+    // The page's wording of what it goes on without is not the refusal's.
+    let err = pglab(&["run", "--link", "preset=reinforce&alpha=3&alpha=4&steps=3"]).stderr;
+    let err = String::from_utf8(err).unwrap();
+    assert!(
+        !err.contains("the last is used") && !err.contains("ignored"),
+        "{err}"
+    );
+    // Thirty bad parts: one line, counting past the twenty notices the core keeps.
+    let many: Vec<String> = (0..30).map(|i| format!("q{i}=1")).collect();
+    let link = format!("preset=reinforce&steps=1&{}", many.join("&"));
+    assert_link_refused(
+        &link,
+        "q0=1: not a setting of a pglab run (and 29 more parts",
+    );
+    // A link of no key of ours but a bad part names the part; one of nothing names the keys.
+    assert_link_refused("utm=1", "utm=1: not a setting");
+    assert_link_refused("", "names no run");
+    // A side-by-side part that is not well formed, a panel that cannot be applied whole, a
+    // panel without a preset (the page would show another in its place).
+    for (link, panel, needle) in [
+        (
+            "compare=reinforce~nokey,true-gradient",
+            "2",
+            "compare: nokey: a panel's setting",
+        ),
+        (
+            "compare=a,b,c,d,true-gradient",
+            "1",
+            "compare: the link names 5 panels",
+        ),
+        (
+            "compare=reinforce~alpha:-2,true-gradient",
+            "1",
+            "panel 1: alpha=-2",
+        ),
+        ("compare=true-gradient,nope", "2", "panel 2: preset=nope"),
+        (
+            "compare=~steps:3,true-gradient",
+            "1",
+            "panel 1 of the side-by-side part names no preset",
+        ),
+    ] {
+        assert_usage_error(&["run", "--link", link, "--panel", panel], needle);
+    }
+}
+
+/// A good link applies whole: no line on stderr, and the run is the one its flags give; the
+/// pages' own keys (compare, the embedded page's controls) are no setting and pass.
+#[test]
+fn a_good_link_runs_as_the_same_run_given_by_flags() {
+    let flags = pglab(&[
+        "run",
+        "--preset",
+        "reinforce",
+        "--baseline",
+        "off",
+        "--alpha",
+        "2.5",
+        "--episodes",
+        "8",
+        "--seed",
+        "99",
+        "--steps",
+        "21",
+        "--trace",
+    ]);
+    let own = "preset=reinforce&baseline=off&alpha=2.5&k=8&seed=99&steps=0";
+    for link in [
+        own.to_string(),
+        format!("https://example.org/?{own}#top"),
+        format!("{own}&compare=reinforce~baseline:off,true-gradient"),
+        format!("{own}&controls=full"),
+    ] {
+        let out = pglab(&["run", "--link", &link, "--steps", "21", "--trace"]);
+        assert!(
+            out.stderr.is_empty(),
+            "{link}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(stdout_text(&out), stdout_text(&flags), "{link}");
+    }
+    // Steps in the link are replayed: 15 of them, then 6 more, are the same 21 lines.
+    let replayed = pglab(&[
         "run",
         "--link",
-        "preset=reinforce&steps=3&bogus=1&world=%7B%22rows%22%3A0%7D&alpha=-2",
+        "preset=reinforce&baseline=off&alpha=2.5&k=8&seed=99&steps=15",
+        "--steps",
+        "6",
+        "--trace",
     ]);
-    let rows = lines(&out);
-    assert_eq!(rows.len(), 3);
-    // The broken world and the bad alpha fall back to the preset's.
-    assert!((f(&rows[0]["return"]) - UNIFORM_CLASSIC).abs() < 5e-8);
-    let alpha = preset_alpha("reinforce");
-    assert!(rows
-        .iter()
-        .all(|r| f(&r["step_size"]) == alpha && r["critic"] == "sampled"));
-    let err = String::from_utf8(out.stderr).unwrap();
-    let warnings: Vec<&str> = err.lines().collect();
-    assert_eq!(warnings.len(), 3, "{err}");
-    for (w, needle) in warnings.iter().zip(["bogus", "world", "alpha"]) {
-        assert!(w.starts_with("pglab: warning: "), "{w}");
-        assert!(w.contains(needle), "'{w}' lacks '{needle}'");
-        assert!(w.len() < 300, "{w}");
+    assert_eq!(stdout_text(&replayed), stdout_text(&flags));
+    let episode = pglab(&[
+        "episode",
+        "--link",
+        &format!("{own}&compare=x,y&controls=minimal"),
+    ]);
+    assert!(episode.stderr.is_empty());
+    assert_eq!(lines(&episode).len(), 1);
+}
+
+/// A refused number is quoted as it was written, in a flag, a link and a run description:
+/// `1e-400` is not "got 0" (the 0 it parses to), `1e308` is not 309 digits.
+#[test]
+fn a_refused_number_is_quoted_as_written() {
+    let scratch = Scratch::new("quoted");
+    let huge_steps = scratch.file("steps.json", r#"{"steps": 1e308}"#);
+    let huge_alpha = scratch.file("alpha.json", r#"{"start": {"alpha": 1e308}}"#);
+    for (args, shown) in [
+        (vec!["run", "--alpha", "1e-400"], "got '1e-400'"),
+        (vec!["run", "--alpha", "1e308"], "got '1e308'"),
+        (vec!["run", "--tau", "1e308"], "got '1e308'"),
+        (
+            vec!["run", "--link", "alpha=1e-400&steps=1"],
+            "got '1e-400'",
+        ),
+        (vec!["run", "--link", "alpha=1e308&steps=1"], "got '1e308'"),
+        (vec!["run", "--recipe", &huge_steps], "got 1e308"),
+        (vec!["run", "--recipe", &huge_alpha], "got 1e308"),
+    ] {
+        assert_usage_error(&args, shown);
+        let err = String::from_utf8(pglab(&args).stderr).unwrap();
+        assert!(
+            !err.contains("got 0") && !err.contains(&"0".repeat(20)),
+            "{err}"
+        );
     }
-    // Bit for bit the preset run of the same length.
-    assert_eq!(
-        out.stdout,
-        pglab(&["run", "--preset", "reinforce", "--steps", "3"]).stdout
-    );
 }
 
 // ---- estimate ----
@@ -1497,6 +1662,10 @@ fn panel_n_of_a_side_by_side_link_replays_as_its_own_link() {
             panel.status.success(),
             "{}",
             String::from_utf8_lossy(&panel.stderr)
+        );
+        assert!(
+            panel.stderr.is_empty(),
+            "panel {n}: nothing refused, nothing said"
         );
         let direct = pglab(&["run", "--link", own, "--steps", "3", "--trace"]);
         assert_eq!(stdout_text(&panel), stdout_text(&direct), "panel {n}");

@@ -43,6 +43,11 @@ impl Notices {
         }
     }
 
+    /// How many notices there were in all, kept or counted.
+    fn total(&self) -> usize {
+        self.kept.len() + self.more
+    }
+
     fn finish(mut self) -> Vec<String> {
         if self.more > 0 {
             self.kept.push(format!(
@@ -91,8 +96,12 @@ pub struct Recipe {
 pub struct LinkRead {
     /// The run description, `None` when the query holds no key of ours.
     pub recipe: Option<Recipe>,
-    /// One sentence per ignored part: what it was and why.
+    /// One sentence per ignored part: what it was and why (the first [`MAX_NOTICES`], then
+    /// one that counts the rest).
     pub notices: Vec<String>,
+    /// How many parts were ignored in all (`notices` keeps the first [`MAX_NOTICES`]): 0 for
+    /// a link that applies whole, which a strict reader such as `pglab run --link` requires.
+    pub ignored: usize,
 }
 
 fn bad(what: &str, why: String) -> Error {
@@ -435,6 +444,7 @@ impl Recipe {
             ));
             return LinkRead {
                 recipe: None,
+                ignored: notices.total(),
                 notices: notices.finish(),
             };
         }
@@ -476,6 +486,7 @@ impl Recipe {
         if !pairs.iter().any(|(k, _)| ours(k)) {
             return LinkRead {
                 recipe: None,
+                ignored: notices.total(),
                 notices: notices.finish(),
             };
         }
@@ -574,6 +585,7 @@ impl Recipe {
         }
         LinkRead {
             recipe: Some(r),
+            ignored: notices.total(),
             notices: notices.finish(),
         }
     }

@@ -118,6 +118,10 @@ fn links_are_read_leniently_with_a_notice_per_ignored_part() {
     let capped = Recipe::from_query("steps=1000000", &[], 10);
     assert_eq!(capped.recipe.unwrap().steps, 10);
     assert!(capped.notices[0].contains("stopped at 10"));
+    assert_eq!(capped.ignored, 1);
+    assert_eq!(read.ignored, read.notices.len());
+    let good = Recipe::from_query("preset=reinforce&compare=a,b&steps=3", &["compare"], 10);
+    assert_eq!((good.ignored, good.notices.len()), (0, 0));
 }
 
 #[test]
@@ -138,6 +142,8 @@ fn a_link_of_many_bad_parts_keeps_twenty_notices_and_counts_the_rest() {
         read.notices[20],
         "and 139980 more parts of the link ignored"
     );
+    // ... and every one is counted, for a reader that refuses them all.
+    assert_eq!(read.ignored, 140_000);
     // A key given twice, far apart: the last wins, and the first notice says so.
     let twice = format!("alpha=2&{}&alpha=5", keys[..1000].join("&"));
     let read = Recipe::from_query(&twice, &[], 10);
