@@ -375,7 +375,10 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
         line(out, &json::theta_line(&theta, set))?;
     }
     let mut rng = generator(settings.seed);
-    let mut kept = Vec::new();
+    // Running sums, not the estimates: memory of one estimate whatever --samples is.
+    let mut summary = args
+        .summary
+        .then(|| pglab_core::spread::Accumulator::new(&grad));
     for i in 0..samples {
         let est = estimate(
             settings.critic,
@@ -393,13 +396,12 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
             out,
             &pglab_core::json::write(&json::layout(&est.g_hat, set)),
         )?;
-        if args.summary {
-            kept.push(est.g_hat);
+        if let Some(acc) = summary.as_mut() {
+            acc.push(&est.g_hat);
         }
     }
-    if args.summary {
-        let summary = pglab_core::spread::summarize(&kept, &grad);
-        line(out, &json::summary_line(&summary))?;
+    if let Some(acc) = &summary {
+        line(out, &json::summary_line(acc))?;
     }
     Ok(())
 }

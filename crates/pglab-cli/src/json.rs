@@ -182,15 +182,15 @@ pub fn parse_theta(text: &str, set: FeatureSet, world: &World) -> Result<Vec<f64
 }
 
 /// The last line of `pglab estimate --summary`.
-pub fn summary_line(s: &pglab_core::spread::Summary) -> String {
+pub fn summary_line(s: &pglab_core::spread::Accumulator) -> String {
     let fields = vec![
-        ("samples".to_string(), Value::Number(s.samples as f64)),
-        ("mean_alignment".to_string(), opt(s.mean_alignment)),
+        ("samples".to_string(), Value::Number(s.samples() as f64)),
+        ("mean_alignment".to_string(), opt(s.mean_alignment())),
         (
             "undefined_alignments".to_string(),
             Value::Number(s.undefined() as f64),
         ),
-        ("total_variance".to_string(), num(s.total_variance)),
+        ("total_variance".to_string(), num(s.total_variance())),
     ];
     pglab_core::json::write(&Value::Object(vec![(
         "summary".to_string(),

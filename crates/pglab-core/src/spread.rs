@@ -46,42 +46,118 @@ impl Summary {
     }
 }
 
-/// Summarise estimates (each as long as `grad`) against the exact gradient g*.
+/// Summarise estimates (each as long as `grad`) against the exact gradient g*: an
+/// [`Accumulator`] fed each in order, and the alignments one by one.
 pub fn summarize(estimates: &[Vec<f64>], grad: &[f64]) -> Summary {
-    let m = estimates.len();
-    let alignments: Vec<Option<f64>> = estimates.iter().map(|g| cosine(g, grad)).collect();
-    let defined: Vec<f64> = alignments.iter().flatten().copied().collect();
-    let mean_alignment =
-        (!defined.is_empty()).then(|| defined.iter().sum::<f64>() / defined.len() as f64);
-    let mut mean = vec![0.0; if m == 0 { 0 } else { grad.len() }];
-    for g in estimates {
-        for (acc, x) in mean.iter_mut().zip(g) {
-            *acc += x;
+    let mut acc = Accumulator::new(grad);
+    let alignments = estimates.iter().map(|g| acc.push(g)).collect();
+    Summary {
+        samples: acc.samples(),
+        alignments,
+        mean_alignment: acc.mean_alignment(),
+        total_variance: acc.total_variance(),
+        mean: acc.mean(),
+    }
+}
+
+/// Running sums of estimates at one theta: what a [`Summary`] says but the alignments one by
+/// one, in the memory of a few estimates however many are pushed (`pglab estimate --summary`
+/// over 200,000 estimates keeps no list of them). [`summarize`] is one fed in order.
+///
+/// The mean is the sum of the estimates over M. The total variance is the sum of squared
+/// distances from the mean by Welford's update (each estimate's distance from the mean of
+/// those before it, times its distance from the mean with it), over M: a sum of terms that
+/// are never negative, so it does not cancel as E|g|^2 - |E g|^2 does when the mean is large
+/// against the spread. The update runs on the estimates less the first one (the distances do
+/// not change), so the running mean it rounds is of the size of the spread, not of the mean.
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    grad: Vec<f64>,
+    samples: usize,
+    undefined: usize,
+    alignment_sum: f64,
+    sum: Vec<f64>,
+    /// The first estimate, which the running mean is taken from.
+    shift: Vec<f64>,
+    /// The mean of the estimates so far less `shift` (Welford's running mean).
+    running: Vec<f64>,
+    /// The sum of squared distances from the mean so far (Welford's M2, over every entry).
+    squares: f64,
+}
+
+impl Accumulator {
+    /// No estimates yet, against the exact gradient `grad`.
+    pub fn new(grad: &[f64]) -> Self {
+        Accumulator {
+            grad: grad.to_vec(),
+            samples: 0,
+            undefined: 0,
+            alignment_sum: 0.0,
+            sum: vec![0.0; grad.len()],
+            shift: vec![0.0; grad.len()],
+            running: vec![0.0; grad.len()],
+            squares: 0.0,
         }
     }
-    for acc in &mut mean {
-        *acc /= m as f64;
+
+    /// Add one estimate (as long as `grad`; entries past its length are not read); returns
+    /// its alignment cos(g_hat, g*), `None` where either has norm 0.
+    pub fn push(&mut self, g: &[f64]) -> Option<f64> {
+        if self.samples == 0 {
+            for (s, x) in self.shift.iter_mut().zip(g) {
+                *s = *x;
+            }
+        }
+        self.samples += 1;
+        let n = self.samples as f64;
+        let entries = g.iter().zip(&self.shift).zip(&mut self.sum);
+        for (((x, s), sum), mean) in entries.zip(&mut self.running) {
+            *sum += x;
+            let x = x - s;
+            let before = x - *mean;
+            *mean += before / n;
+            self.squares += before * (x - *mean);
+        }
+        let alignment = cosine(g, &self.grad);
+        match alignment {
+            Some(a) => self.alignment_sum += a,
+            None => self.undefined += 1,
+        }
+        alignment
     }
-    let total_variance = if m == 0 {
-        0.0
-    } else {
-        estimates
-            .iter()
-            .map(|g| {
-                g.iter()
-                    .zip(&mean)
-                    .map(|(x, b)| (x - b) * (x - b))
-                    .sum::<f64>()
-            })
-            .sum::<f64>()
-            / m as f64
-    };
-    Summary {
-        samples: m,
-        alignments,
-        mean_alignment,
-        total_variance,
-        mean,
+
+    /// M, the number of estimates pushed.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// How many estimates have no alignment (norm 0).
+    pub fn undefined(&self) -> usize {
+        self.undefined
+    }
+
+    /// The mean of the alignments there are (`None` when there is none).
+    pub fn mean_alignment(&self) -> Option<f64> {
+        let defined = self.samples - self.undefined;
+        (defined > 0).then(|| self.alignment_sum / defined as f64)
+    }
+
+    /// (1 / M) sum_i |g_i - g_bar|^2 (0 for M = 0).
+    pub fn total_variance(&self) -> f64 {
+        if self.samples == 0 {
+            0.0
+        } else {
+            self.squares / self.samples as f64
+        }
+    }
+
+    /// g_bar, the mean estimate (empty for M = 0).
+    pub fn mean(&self) -> Vec<f64> {
+        if self.samples == 0 {
+            return Vec::new();
+        }
+        let m = self.samples as f64;
+        self.sum.iter().map(|s| s / m).collect()
     }
 }
 

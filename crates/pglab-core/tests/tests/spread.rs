@@ -4,7 +4,7 @@
 use pglab_core::critic::Basis;
 use pglab_core::estimators::estimate;
 use pglab_core::rng::generator;
-use pglab_core::spread::{quantile, settings_at_end, summarize, Sampling, SeedRuns};
+use pglab_core::spread::{quantile, settings_at_end, summarize, Accumulator, Sampling, SeedRuns};
 use pglab_core::{
     evaluate, policy_gradient, Change, Critic, Edit, Features, Oracle, Policy, Settings,
     Simulation, World,
@@ -38,6 +38,105 @@ fn summary_of_hand_made_estimates() {
         (none.samples, none.mean_alignment, none.total_variance),
         (0, None, 0.0)
     );
+}
+
+/// REINFORCE estimates of the preset, estimates far from the origin with a small spread
+/// (where E|g|^2 - |E g|^2 would lose eleven digits), and a spread set with some of norm 0:
+/// the running sums give what a two-pass computation written here gives, to 1e-12 relative.
+#[test]
+fn the_accumulator_is_a_two_pass_computation_in_one_pass() {
+    let (recipe, theta) = reinforce_at(20);
+    let mut sampling = Sampling::reinforce(&recipe, &theta, false).unwrap();
+    sampling.sample(300).unwrap();
+    let grad = sampling.gradient().to_vec();
+    let k = grad.len();
+    // A deterministic generator of uniforms on [-0.5, 0.5).
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let far: Vec<Vec<f64>> = (0..500)
+        .map(|_| {
+            (0..k)
+                .map(|j| 1e3 * (j as f64 + 1.0) + 1e-2 * next())
+                .collect()
+        })
+        .collect();
+    let with_zeros: Vec<Vec<f64>> = (0..400)
+        .map(|i| {
+            if i % 7 == 3 {
+                vec![0.0; k]
+            } else {
+                (0..k).map(|j| (j % 5) as f64 - 2.0 + next()).collect()
+            }
+        })
+        .collect();
+    let sets = [sampling.estimates().to_vec(), far, with_zeros];
+    for est in &sets {
+        let mut acc = Accumulator::new(&grad);
+        let alignments: Vec<Option<f64>> = est.iter().map(|g| acc.push(g)).collect();
+        // Two passes: the mean, then the squared distances from it; the cosines written out.
+        let m = est.len() as f64;
+        let mean: Vec<f64> = (0..k)
+            .map(|j| est.iter().map(|g| g[j]).sum::<f64>() / m)
+            .collect();
+        let variance = est
+            .iter()
+            .map(|g| {
+                g.iter()
+                    .zip(&mean)
+                    .map(|(x, b)| (x - b) * (x - b))
+                    .sum::<f64>()
+            })
+            .sum::<f64>()
+            / m;
+        let gn = grad.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let cosines: Vec<Option<f64>> = est
+            .iter()
+            .map(|g| {
+                let n = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+                (n > 0.0).then(|| g.iter().zip(&grad).map(|(a, b)| a * b).sum::<f64>() / (n * gn))
+            })
+            .collect();
+        let defined: Vec<f64> = cosines.iter().flatten().copied().collect();
+        let mean_alignment = defined.iter().sum::<f64>() / defined.len() as f64;
+
+        let rel = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        assert_eq!(acc.samples(), est.len());
+        assert_eq!(acc.undefined(), est.len() - defined.len());
+        assert!(
+            rel(acc.total_variance(), variance),
+            "{} vs {variance}",
+            acc.total_variance()
+        );
+        assert!(variance > 0.0);
+        assert!(rel(acc.mean_alignment().unwrap(), mean_alignment));
+        for (a, b) in acc.mean().iter().zip(&mean) {
+            assert!(rel(*a, *b), "{a} vs {b}");
+        }
+        for (a, b) in alignments.iter().zip(&cosines) {
+            assert_eq!(a.is_some(), b.is_some());
+            if let (Some(a), Some(b)) = (a, b) {
+                assert!((a - b).abs() <= 1e-12, "{a} vs {b}");
+            }
+        }
+        // summarize is the same accumulator: the same numbers, bit for bit.
+        let s = summarize(est, &grad);
+        assert_eq!(s.alignments, alignments);
+        assert_eq!(s.total_variance.to_bits(), acc.total_variance().to_bits());
+        assert_eq!(s.mean_alignment, acc.mean_alignment());
+        assert_eq!(s.mean, acc.mean());
+    }
+    // Nothing pushed: M = 0, no mean alignment, no variance, no mean.
+    let none = Accumulator::new(&grad);
+    assert_eq!(
+        (none.samples(), none.mean_alignment(), none.total_variance()),
+        (0, None, 0.0)
+    );
+    assert!(none.mean().is_empty());
 }
 
 /// The reinforce preset after `steps` steps: its description and theta.
