@@ -25,7 +25,7 @@ corridor) or read from a JSON file; policies are tabular or over features (rowco
 aliased). A run description (--recipe) or a page's permalink (--link) replays a run bit for \
 bit. Output is JSON, one object or array per line. Bad input exits 2 with one line on stderr \
 and nothing on stdout; a refused step exits 1 after the lines before it; a closed output pipe \
-(| head) ends quietly with status 0.",
+(| head) ends quietly with status 0; a bug (a panic) exits 70 with one line.",
     after_help = "Examples:
   pglab world --world corridor
   pglab run --preset true-gradient --steps 300
