@@ -43,6 +43,11 @@ impl Notices {
         }
     }
 
+    /// How many notices there were in all, kept or counted.
+    fn total(&self) -> usize {
+        self.kept.len() + self.more
+    }
+
     fn finish(mut self) -> Vec<String> {
         if self.more > 0 {
             self.kept.push(format!(
@@ -91,8 +96,12 @@ pub struct Recipe {
 pub struct LinkRead {
     /// The run description, `None` when the query holds no key of ours.
     pub recipe: Option<Recipe>,
-    /// One sentence per ignored part: what it was and why.
+    /// One sentence per ignored part: what it was and why (the first [`MAX_NOTICES`], then
+    /// one that counts the rest).
     pub notices: Vec<String>,
+    /// How many parts were ignored in all (`notices` keeps the first [`MAX_NOTICES`]): 0 for
+    /// a link that applies whole, which a strict reader such as `pglab run --link` requires.
+    pub ignored: usize,
 }
 
 fn bad(what: &str, why: String) -> Error {
@@ -435,6 +444,7 @@ impl Recipe {
             ));
             return LinkRead {
                 recipe: None,
+                ignored: notices.total(),
                 notices: notices.finish(),
             };
         }
@@ -476,6 +486,7 @@ impl Recipe {
         if !pairs.iter().any(|(k, _)| ours(k)) {
             return LinkRead {
                 recipe: None,
+                ignored: notices.total(),
                 notices: notices.finish(),
             };
         }
@@ -574,6 +585,7 @@ impl Recipe {
         }
         LinkRead {
             recipe: Some(r),
+            ignored: notices.total(),
             notices: notices.finish(),
         }
     }
@@ -622,7 +634,7 @@ fn json_of(v: Value) -> Json {
 
 fn json_text(v: &Json) -> String {
     match v {
-        Json::Number(x) => x.to_string(),
+        Json::Number(x) => crate::error::number_text(*x),
         Json::String(s) => format!("\"{}\"", json::clip(s)),
         other => other.kind().to_string(),
     }
@@ -754,6 +766,19 @@ pub(crate) fn percent_decode(text: &str, plus_is_space: bool) -> Option<String> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A huge number in a run description or its world is quoted in exponent form, not as
+    /// 309 digits.
+    #[test]
+    fn a_huge_number_is_quoted_short() {
+        for text in [
+            r#"{"steps": 1e308}"#,
+            r#"{"world": {"rows": 1e308, "cols": 2, "start": [0, 0], "gamma": 0.9, "terminals": []}}"#,
+        ] {
+            let e = Recipe::from_json(text).unwrap_err().to_string();
+            assert!(e.ends_with("got 1e308"), "{e}");
+        }
+    }
 
     #[test]
     fn percent_decoding_is_strict() {
