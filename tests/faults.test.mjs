@@ -12,6 +12,10 @@
 //     `pglab run` bit for bit; so do a fresh handle and the page's own element,
 //   - no console error (a panic prints one).
 //
+// A second test reads a link of 140,000 distinct keys (932 KB, under the 1 MiB cap; the
+// quadratic reader took 20 s): ten times the keys of a peer link in the same run must take
+// well under a hundred times as long, with 21 notice lines at most.
+//
 //   node --test tests/faults.test.mjs      (after scripts/build.sh)
 
 import assert from 'node:assert/strict';
@@ -261,6 +265,57 @@ test(`${REPEATS} calls of every export with values whose reading throws leave ev
     const element = await page.evaluate(() => Array.from(window.pglab.widget.model.theta()));
     assert.deepEqual(bitDiff(element, cliLink('preset=reinforce&steps=3').theta), [], 'the element after the attack steps as pglab run does');
     assert.deepEqual(problems, [], 'no console error (a panic prints one), page error or failed request');
+  } finally {
+    await context.close();
+  }
+});
+
+test('a link of 140,000 distinct keys (under the 1 MiB cap) is read in linear time, with at most 21 notice lines, in the page and in an element', { timeout: 180_000 }, async (t) => {
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 } });
+  try {
+    await page.goto(`${suite.server.origin}/examples/`);
+    await page.locator('#demo-incompatible .pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    const r = await page.evaluate(async () => {
+      const core = await (await import('/js/model.js')).loadCore();
+      const link = (n) => `preset=reinforce&steps=3&${Array.from({ length: n }, (_, i) => `k${i.toString(36)}=`).join('&')}`;
+      /** The best of three reads (ms) and the notices. */
+      const read = (q) => {
+        let best = Infinity;
+        let out = null;
+        for (let i = 0; i < 3; i++) {
+          const t0 = performance.now();
+          out = core.readLink(q);
+          best = Math.min(best, performance.now() - t0);
+        }
+        return { ms: best, notices: out.notices, recipe: out.recipe !== null, length: q.length };
+      };
+      const small = read(link(14_000));
+      const big = read(link(140_000));
+      // The element's link attribute: the same read, then a run.
+      const el = document.createElement('pglab-sim');
+      el.id = 'x-keys';
+      el.setAttribute('link', link(140_000));
+      const t0 = performance.now();
+      document.querySelector('main').append(el);
+      await el.ready;
+      return { small, big, mountMs: performance.now() - t0 };
+    });
+    t.diagnostic(`14,000 keys (${r.small.length} bytes) ${r.small.ms.toFixed(1)} ms; 140,000 keys (${r.big.length} bytes) ${r.big.ms.toFixed(1)} ms; the element mounted in ${r.mountMs.toFixed(0)} ms`);
+    assert.ok(r.big.length > 900_000 && r.big.length < 1 << 20, `${r.big.length} bytes: under the cap, so it is read`);
+    assert.equal(r.big.recipe, true, 'the run is read (preset and steps)');
+    // Linear: ten times the keys, about ten times the time (quadratic: a hundred times).
+    assert.ok(r.big.ms < 30 * Math.max(r.small.ms, 1), `ten times the keys took ${(r.big.ms / r.small.ms).toFixed(1)} times as long`);
+    for (const x of [r.small, r.big]) {
+      assert.equal(x.notices.length, 21, 'the first 20 notices and a count');
+      assert.match(x.notices[20], /and [\d\u2009,]+ more/);
+    }
+    const el = page.locator('#x-keys');
+    await el.locator('.pg-grid .pg-cell').first().waitFor();
+    const notice = await el.locator('.pg-notice').textContent();
+    assert.ok(notice.length < 4000, `the element's notice is ${notice.length} characters`);
+    await el.getByRole('button', { name: 'Step', exact: true }).click();
+    await page.waitForFunction(() => document.getElementById('x-keys').widget.model.stepCount === 4);
+    assert.deepEqual(problems, []);
   } finally {
     await context.close();
   }
