@@ -19,11 +19,17 @@ cp -r web/. dist/
 # The page's script as one minified module (its imports inlined; compare.js, imported when
 # the side-by-side view opens, too): the first grid waits for one request, not thirty, and
 # the parser is not starved while they stream in. The sources stay in dist/js/ beside it
-# (the spread worker and the embed load them as they are). The wasm glue, imported at run
-# time from pkg/, stays outside; it and the stylesheets are minified in place.
+# (the spread worker and the embed load them as they are); the stylesheets are minified in
+# place.
 esbuild() { node_modules/.bin/esbuild --log-level=warning "$@"; }
-esbuild web/js/main.js --bundle --format=esm --minify --keep-names --external:'../pkg/*' --outfile=dist/js/main.js --allow-overwrite
 esbuild dist/pkg/pglab_wasm.js --minify --keep-names --format=esm --outfile=dist/pkg/pglab_wasm.js --allow-overwrite
+# The wasm glue is bundled into the facade (js/model.js, and so into js/main.js): its raw
+# classes live in that module's scope, never exported to the page, so page code (a host page,
+# the console) cannot reach the page's wasm instance but through the facade. Importing
+# pkg/pglab_wasm.js by its address gives a module of its own, with its own instance once
+# initialised. The spread worker, in a realm of its own, still imports pkg/ as it is.
+esbuild dist/js/model.js --bundle --format=esm --minify --keep-names --outfile=dist/js/model.js --allow-overwrite
+esbuild dist/js/main.js --bundle --format=esm --minify --keep-names --outfile=dist/js/main.js --allow-overwrite
 # The <pglab-sim> element's copy of the widget's sheet: inside a shadow root a rem is the host
 # page's root font size, so every rem becomes px at 16 px (the :host rule's font size).
 sed -E 's/([0-9]*\.?[0-9]+)rem\b/calc(\1 * 16px)/g' dist/styles/pglab.css > dist/styles/pglab-sim.css

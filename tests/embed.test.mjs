@@ -254,6 +254,9 @@ describe('the iframe sizes itself', () => {
       const settled = async () => {
         let last = -1;
         await waitFor(async () => {
+          // Kept in view: the element above may still grow and push the frame off screen,
+          // where Chromium neither lays it out nor lets it post its height.
+          await frameEl.scrollIntoViewIfNeeded();
           const fh = await frameEl.evaluate((f) => f.clientHeight);
           const ch = await inner.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
           const ok = Math.abs(fh - ch) <= 1 && fh === last;

@@ -33,7 +33,8 @@ const AFTER = 'preset=reinforce&steps=30';
 /** Runs inside the page: every export attacked `repeats` times; then the runs after it. */
 async function attack({ repeats, after }) {
   const raw = await import('/pkg/pglab_wasm.js');
-  // Already initialised by the page: this returns the instance's exports.
+  // The raw glue by its address is a module of its own, with an instance of its own (the
+  // page's is bundled into the facade, out of page code's reach): the raw calls go there.
   await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
   const facade = await import('/js/model.js');
   const core = await facade.loadCore();
@@ -315,6 +316,65 @@ test('a link of 140,000 distinct keys (under the 1 MiB cap) is read in linear ti
     assert.ok(notice.length < 4000, `the element's notice is ${notice.length} characters`);
     await el.getByRole('button', { name: 'Step', exact: true }).click();
     await page.waitForFunction(() => document.getElementById('x-keys').widget.model.stepCount === 4);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test("the page's wasm instance is out of page code's reach: the raw glue imported by its address is a module of its own, and breaking it (40,000 calls on a freed raw handle) leaves the page's element stepping as pglab run does", { timeout: 180_000 }, async () => {
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 } }, { handle: true });
+  try {
+    await page.goto(`${suite.server.origin}/?preset=reinforce`);
+    await page.locator('#simulation .pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    const r = await page.evaluate(async () => {
+      const raw = await import('/pkg/pglab_wasm.js');
+      const uninitialised = (() => {
+        try {
+          raw.presets();
+          return false;
+        } catch {
+          return true;
+        }
+      })();
+      await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
+      const a = new raw.Simulation('reinforce');
+      a.free();
+      // The glue's limit: a freed raw handle, called again and again, moves the stack of its
+      // own instance until that instance dies.
+      for (let i = 0; i < 40_000; i++) {
+        try {
+          a.step(1);
+        } catch {
+          // "null pointer passed to rust", then worse
+        }
+      }
+      let rawBroken = false;
+      try {
+        new raw.Simulation('reinforce').step(5);
+      } catch {
+        rawBroken = true;
+      }
+      const facadeTakesRaw = (() => {
+        try {
+          window.pglab.widget.model.sim.maxThetaDiff(new raw.Simulation('reinforce'));
+          return true;
+        } catch {
+          return false;
+        }
+      })();
+      return { uninitialised, rawBroken, facadeTakesRaw };
+    });
+    assert.equal(r.uninitialised, true, 'the raw glue by its address is not the page\'s (it has no instance until initialised)');
+    assert.equal(r.facadeTakesRaw, false, 'the facade takes none of its handles');
+    for (let i = 1; i <= 3; i++) {
+      await page.locator('#simulation').getByRole('button', { name: 'Step', exact: true }).click();
+      await page.waitForFunction((n) => window.pglab.widget.model.stepCount === n, i);
+    }
+    const theta = await page.evaluate(() => Array.from(window.pglab.widget.model.theta()));
+    assert.deepEqual(bitDiff(theta, cliLink('preset=reinforce&steps=3').theta), [], "the page's element steps as pglab run does");
+    // Whether the raw instance itself died is the glue's business; say what happened.
+    if (!r.rawBroken) console.log('(the raw instance survived the freed-handle calls)');
     assert.deepEqual(problems, []);
   } finally {
     await context.close();

@@ -37,7 +37,8 @@ const suite = browserSuite();
 /** Runs inside the page: one round of `calls` fuzz calls from `seed`. */
 async function fuzzRound({ seed, calls, round }) {
   const raw = await import('/pkg/pglab_wasm.js');
-  // Already initialised by the page: this returns the instance's exports (with its memory).
+  // The raw glue by its address is a module of its own, with an instance of its own (the
+  // page's is bundled into the facade, out of page code's reach): the raw calls go there.
   const wasm = await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
   const facade = await import('/js/model.js');
   const core = await facade.loadCore();
@@ -553,6 +554,8 @@ test('what the raw glue does with a freed or forged handle, and what the facade 
     await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
     const r = await page.evaluate(async () => {
       const raw = await import('/pkg/pglab_wasm.js');
+      // The raw glue by its address: a module of its own (the page's is bundled into the facade).
+      await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
       const core = await (await import('/js/model.js')).loadCore();
       const err = (f) => {
         try {

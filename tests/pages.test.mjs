@@ -380,6 +380,8 @@ describe('permalinks', () => {
     assert.equal(await readout(page, 'Step count'), '100\u2009000');
     const errors = await page.evaluate(async () => {
       const raw = await import('/pkg/pglab_wasm.js');
+      // The raw glue by its address: a module of its own (the page's is bundled into the facade).
+      await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
       const cases = {
         notText: 42,
         notJson: '{"preset":',

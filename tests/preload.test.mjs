@@ -1,6 +1,6 @@
 // The first grid waits for the page's script: the build bundles it into one module
-// (scripts/build.sh), so before the grid is drawn the page fetches that module and the wasm
-// glue, and no chain of thirty imports (each found only once the one importing it arrived,
+// (scripts/build.sh), so before the grid is drawn the page fetches that module (the wasm glue
+// inside it), and no chain of thirty imports (each found only once the one importing it arrived,
 // each contending with the parser). The wasm is compiled from the head (js/boot.js), fetched
 // once, and a host that serves it with another type still runs the page. Read from the
 // browser's own resource timing and requests.
@@ -14,7 +14,7 @@ import { browserSuite } from './helpers/suite.mjs';
 const suite = browserSuite();
 const open = pageOpener(suite);
 
-test('before the first grid the page loads its script as one module, beside the wasm glue and the article\'s', async () => {
+test('before the first grid the page loads its script as one module, the wasm glue inside, beside the article\'s', async () => {
   const page = await open('/');
   await page.waitForFunction(() => performance.getEntriesByName('pglab:first-grid').length > 0);
   const r = await page.evaluate(() => {
@@ -26,8 +26,8 @@ test('before the first grid the page loads its script as one module, beside the 
       .sort();
     return { scripts, modules: [...document.querySelectorAll('link[rel=modulepreload]')].map((l) => l.getAttribute('href')) };
   });
-  assert.deepEqual(r.scripts, ['/article/article.js', '/js/boot.js', '/js/main.js', '/pkg/pglab_wasm.js']);
-  assert.deepEqual(r.modules.sort(), ['js/main.js', 'pkg/pglab_wasm.js'], 'both preloaded');
+  assert.deepEqual(r.scripts, ['/article/article.js', '/js/boot.js', '/js/main.js'], 'the wasm glue is inside main.js');
+  assert.deepEqual(r.modules, ['js/main.js'], 'preloaded');
   // The side-by-side view is in the bundle too: opening it fetches no module.
   const before = await page.evaluate(() => performance.getEntriesByType('resource').length);
   await page.locator('[data-compare-open]').first().click();

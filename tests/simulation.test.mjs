@@ -487,8 +487,9 @@ describe('the simulation page', () => {
     const result = await page.evaluate(async () => {
       const { model } = window.pglab.widget;
       const sim = model.sim;
-      // The same module instance the page runs (already initialised).
       const raw = await import('/pkg/pglab_wasm.js');
+      // The raw glue by its address: a module of its own (the page's is bundled into the facade).
+      await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
       const calls = {
         'step(-1)': () => sim.step(-1),
         'step(NaN)': () => sim.step(NaN),
