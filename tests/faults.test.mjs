@@ -380,3 +380,36 @@ test("the page's wasm instance is out of page code's reach: the raw glue importe
     await context.close();
   }
 });
+
+test('refused input does not grow wasm memory: a 3-million-character link, a 10-million-entry theta (issue 28 item 6)', async () => {
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin);
+  try {
+    await page.goto(`${suite.server.origin}/embed.html`);
+    await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    const r = await page.evaluate(async () => {
+      const raw = await import('/pkg/pglab_wasm.js');
+      const wasm = await raw.default({ module_or_path: '/pkg/pglab_wasm_bg.wasm' });
+      const s = new raw.Simulation('reinforce');
+      s.step(2);
+      const recipe = s.recipe();
+      s.free();
+      const before = wasm.memory.buffer.byteLength;
+      const link = `preset=reinforce&steps=3&changes=${'1:alpha=5;'.repeat(300_000)}`;
+      const read = raw.readLink(link, [], 100);
+      let theta = null;
+      try {
+        new raw.Spread(recipe, new Float64Array(1e7), true);
+      } catch (e) {
+        theta = e.message;
+      }
+      return { before, after: wasm.memory.buffer.byteLength, linkLength: link.length, notices: read.notices, recipe: read.recipe, theta };
+    });
+    assert.equal(r.recipe, null);
+    assert.deepEqual(r.notices, [`the link is ${r.linkLength} characters long; links longer than 1048576 are not read`]);
+    assert.match(r.theta, /^theta has 10000000 entries; at most 131072 are read$/);
+    assert.ok(r.after - r.before < 1 << 20, `wasm memory grew by ${r.after - r.before} bytes`);
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});

@@ -98,7 +98,7 @@ describe('hostile addresses', () => {
     const long = `preset=reinforce&steps=3&changes=${'1:reset;'.repeat(190_000)}`;
     assert.ok(long.length > 1.5e6);
     const page = await open(`/?${long}`);
-    assert.match(await page.locator('#simulation .pg-notice').textContent(), /the link is 1\d{6} bytes long; links longer than 1048576 are not read/);
+    assert.match(await page.locator('#simulation .pg-notice').textContent(), /the link is 1\d{6} characters long; links longer than 1048576 are not read/);
     await button(page.locator('#simulation'), 'Step').click();
     await waitFor(async () => (await readout(page, 'Step count')) === '1', 'a step');
     // Too long for an address (Chromium stops at 2 MB), but not for an attribute.
@@ -111,7 +111,7 @@ describe('hostile addresses', () => {
     });
     const el = ex.locator('#x-huge');
     await el.locator('.pg-grid .pg-cell').first().waitFor();
-    assert.match(await el.locator('.pg-notice').textContent(), /the link is 3\d{6} bytes long/);
+    assert.match(await el.locator('.pg-notice').textContent(), /the link is 3\d{6} characters long/);
     await button(el, 'Step').click();
     await waitFor(async () => (await readout(el, 'Step count')) === '1', 'the element steps');
   });

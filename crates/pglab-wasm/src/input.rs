@@ -75,6 +75,13 @@ pub fn wrong(what: &str, expected: &str, got: &JsValue) -> JsError {
     JsError::new(&format!("{what} must be {expected}, got {}", describe(got)))
 }
 
+/// A string's length in UTF-16 units, read without copying it (None for a value that is not
+/// a string).
+pub fn string_length(v: &JsValue) -> Option<u32> {
+    v.dyn_ref::<js_sys::JsString>()
+        .map(js_sys::JsString::length)
+}
+
 /// A string of at most `max` UTF-16 units.
 pub fn text(what: &str, v: &JsValue, max: u32) -> Result<String, JsError> {
     let s = v

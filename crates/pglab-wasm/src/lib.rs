@@ -90,6 +90,15 @@ pub fn critics() -> Result<JsValue, JsError> {
 /// writes longer runs.
 pub const MAX_CSV_ROWS: u64 = 100_000;
 
+/// The length of a link string too long to read (in UTF-16 units, each at least a byte of
+/// UTF-8, so it is over the core's cap in bytes too), found before it is copied into the
+/// module's memory; None for one that may be read (or is not a string).
+fn too_long_link(query: &JsValue) -> Option<u32> {
+    let units = input::string_length(query)?;
+    // One more for the '?' the core strips.
+    (units as usize > core::recipe::MAX_QUERY_BYTES + 1).then_some(units)
+}
+
 /// Read a link's query string (`?` optional): `{recipe, notices}` where `recipe` is the run
 /// description as JSON text (for [`Simulation::from_recipe`]), or `null` when the query holds
 /// no key of ours, and `notices` says what was ignored and why. `known` lists keys the host
@@ -97,6 +106,13 @@ pub const MAX_CSV_ROWS: u64 = 100_000;
 /// query, only on arguments of the wrong type.
 #[wasm_bindgen(js_name = readLink)]
 pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<JsValue, JsError> {
+    if let Some(units) = too_long_link(&query) {
+        let notice = format!(
+            "the link is {units} characters long; links longer than {} are not read",
+            core::recipe::MAX_QUERY_BYTES
+        );
+        return view::to_js(&view::link(None, &[notice]));
+    }
     let query = text("the link", &query, MAX_TEXT)?;
     let known = input::names("known keys", &known)?;
     let known: Vec<&str> = known.iter().map(String::as_str).collect();
@@ -118,6 +134,10 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
 /// when the query has no such part. Never throws on a bad query.
 #[wasm_bindgen(js_name = readCompare)]
 pub fn read_compare(query: JsValue) -> Result<JsValue, JsError> {
+    // Too long to read: readLink says so, once.
+    if too_long_link(&query).is_some() {
+        return Ok(JsValue::NULL);
+    }
     let query = text("the link", &query, MAX_TEXT)?;
     let Some(read) = core::compare::read(&query) else {
         return Ok(JsValue::NULL);
