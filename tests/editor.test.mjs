@@ -296,3 +296,25 @@ test('rows and columns resize the draft, keeping what fits and moving the start 
   await waitFor(async () => (await runWorld(page)).world.rows === 5, 'Undo: 5 x 5 again');
   assert.deepEqual((await runWorld(page)).world, before.world);
 });
+
+test('an empty gamma, or one a number field cannot read, is refused in words; the world stays as it was (issue 28 item 8)', async () => {
+  const page = await editing();
+  const before = await runWorld(page);
+  const gamma = page.getByLabel('Gamma', { exact: true });
+  const note = page.locator('.pg-ed-note');
+  for (const [typed, said] of [
+    ['', 'Gamma is empty; it takes a number, and the world stays as it was'],
+    ['1e400', 'Gamma is not a finite number; it takes a number, and the world stays as it was'],
+  ]) {
+    // From the world's own gamma, so the field's value changes (a change event).
+    await gamma.fill(String(before.world.gamma));
+    await gamma.press('Enter');
+    await gamma.fill(typed);
+    await gamma.press('Enter');
+    await waitFor(async () => (await note.isVisible()) && (await note.textContent()) === said, `the note for "${typed}": ${said}`);
+    assert.doesNotMatch(await note.textContent(), /null/);
+    const now = await runWorld(page);
+    assert.deepEqual(now.world, before.world, 'the world is unchanged');
+    assert.equal(now.generation, before.generation, 'no new run');
+  }
+});

@@ -389,15 +389,23 @@ export function createEditor({ core, onWorld, onFail, onSave }) {
   };
   rowsIn.addEventListener('change', onSize);
   colsIn.addEventListener('change', onSize);
-  const onNumber = (input, key) => () => {
-    // An empty or unreadable field goes to the core as it is (null), which says what it takes.
-    const v = input.value.trim() === '' ? null : Number(input.value);
+  const onNumber = (input, key, label) => () => {
+    // A number goes to the core, which says what range it takes; an empty field, or text a
+    // number field cannot read ("Infinity", "1e400"), is refused here in words (JSON would
+    // carry it as null), and the world stays as it was.
+    const raw = input.value.trim();
+    const v = Number(raw);
+    if (raw === '' || !Number.isFinite(v)) {
+      const what = input.validity?.badInput || raw !== '' ? 'is not a finite number' : 'is empty';
+      fail(`${label} ${what}; it takes a number, and the world stays as it was`);
+      return;
+    }
     edit(() => {
       spec[key] = v;
     });
   };
-  gammaIn.addEventListener('change', onNumber(gammaIn, 'gamma'));
-  stepIn.addEventListener('change', onNumber(stepIn, 'step_reward'));
+  gammaIn.addEventListener('change', onNumber(gammaIn, 'gamma', 'Gamma'));
+  stepIn.addEventListener('change', onNumber(stepIn, 'step_reward', 'Step reward'));
 
   // ---- files --------------------------------------------------------------------------
 
