@@ -270,7 +270,15 @@ impl Parser<'_> {
             }
         }
         let text = std::str::from_utf8(&self.s[start..self.i]).unwrap_or_default();
+        // A literal with a nonzero digit before its exponent that reads as 0 underflowed
+        // (1e-400): refused, or it would be taken, and reported, as 0.
+        let mantissa = text.split(['e', 'E']).next().unwrap_or_default();
+        let nonzero = mantissa.bytes().any(|b| matches!(b, b'1'..=b'9'));
         match text.parse::<f64>() {
+            Ok(x) if x == 0.0 && nonzero => Err(self.err(&format!(
+                "{} too small to represent (it would be 0)",
+                clip(text)
+            ))),
             Ok(x) if x.is_finite() => Ok(Value::Number(x)),
             _ => Err(self.err("a number too large to represent")),
         }
@@ -409,6 +417,15 @@ mod tests {
     }
 
     #[test]
+    fn an_underflowing_number_is_refused_as_written() {
+        let e = parse(r#"{"alpha": 1e-400}"#, "the run description").unwrap_err();
+        assert!(e.to_string().contains("1e-400 too small"), "{e}");
+        for zero in ["0", "0.0", "-0e5", "0e-400"] {
+            assert_eq!(parse(zero, "t").unwrap(), Value::Number(0.0), "{zero}");
+        }
+    }
+
+    #[test]
     fn round_trips_and_refuses() {
         let text = r#"{"a":[1,-2.5,1e-300,true,null,"x\"\n\u00e9"],"b":{}}"#;
         let v = parse(text, "t").unwrap();
@@ -434,6 +451,8 @@ mod tests {
             "[1] x",
             "\"\\q\"",
             "1e999",
+            "1e-400",
+            "-2.5e-999",
             "{1:2}",
         ] {
             assert!(parse(bad, "t").is_err(), "{bad:?} must be refused");
