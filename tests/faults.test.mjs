@@ -413,3 +413,33 @@ test('refused input does not grow wasm memory: a 3-million-character link, a 10-
     await context.close();
   }
 });
+
+test("a host whose crypto throws: New sample says there is no entropy, and the run steps on as pglab run does", async () => {
+  const { context, page, problems } = await openPage(suite.browser, suite.server.origin, { viewport: { width: 1280, height: 800 } }, { handle: true });
+  try {
+    await page.goto(`${suite.server.origin}/embed.html?preset=reinforce&controls=full`);
+    await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    const r = await page.evaluate(() => {
+      const w = window.pglab.widget;
+      Object.defineProperty(globalThis, 'crypto', {
+        configurable: true,
+        get() {
+          throw new Error('the host says no');
+        },
+      });
+      const said = [];
+      for (let i = 0; i < 1000; i++) said.push(w.model.newSample());
+      return { said: [...new Set(said)] };
+    });
+    assert.deepEqual(r.said, ['no entropy for a new sample: the host says no']);
+    for (let i = 1; i <= 3; i++) {
+      await page.getByRole('button', { name: 'Step', exact: true }).click();
+      await page.waitForFunction((n) => window.pglab.widget.model.stepCount === n, i);
+    }
+    const theta = await page.evaluate(() => Array.from(window.pglab.widget.model.theta()));
+    assert.deepEqual(bitDiff(theta, cliLink('preset=reinforce&steps=3').theta), [], 'the run is untouched and steps as pglab run does');
+    assert.deepEqual(problems, []);
+  } finally {
+    await context.close();
+  }
+});

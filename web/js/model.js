@@ -48,6 +48,20 @@ function copiedNames(what, xs) {
   }
 }
 
+/**
+ * A seed from the browser's entropy, drawn here (in a try: a host page may have replaced
+ * `crypto`), so no read of it runs inside a wasm call. Throws when there is none.
+ */
+function entropy() {
+  try {
+    const word = new Uint32Array(1);
+    globalThis.crypto.getRandomValues(word);
+    return word[0];
+  } catch (e) {
+    throw new Error(`no entropy for a new sample: ${message(e)}`);
+  }
+}
+
 function message(e) {
   return e instanceof Error ? e.message : String(e);
 }
@@ -152,8 +166,9 @@ export class Simulation {
   reset() {
     return Simulation.#live(this).reset();
   }
+  /** A fresh seed for the episode stream, from the browser's entropy; returns the seed. */
   newSample() {
-    return Simulation.#live(this).newSample();
+    return Simulation.#live(this).newSample(entropy());
   }
   selectCell(row, col) {
     return Simulation.#live(this).selectCell(plain('row', row), plain('column', col));

@@ -504,13 +504,20 @@ impl Simulation {
         Ok(())
     }
 
-    /// A fresh seed for the episode stream, from the browser's entropy; returns the seed.
+    /// A fresh seed for the episode stream; returns the seed. `seed` (a whole number from 0 to
+    /// 2^32 - 1) is the browser's entropy drawn by the caller (the facade draws it, so no read
+    /// of the host's `crypto` runs inside this call); without one it is drawn here.
     #[wasm_bindgen(js_name = newSample)]
-    pub fn new_sample(&mut self) -> Result<f64, JsError> {
-        let mut bytes = [0u8; 4];
-        getrandom::getrandom(&mut bytes)
-            .map_err(|e| JsError::new(&format!("no entropy for a new sample: {e}")))?;
-        let seed = u64::from(u32::from_le_bytes(bytes));
+    pub fn new_sample(&mut self, seed: JsValue) -> Result<f64, JsError> {
+        let seed = match seed.is_undefined() || seed.is_null() {
+            false => whole("seed", &seed, 0.0, f64::from(u32::MAX))?,
+            true => {
+                let mut bytes = [0u8; 4];
+                getrandom::getrandom(&mut bytes)
+                    .map_err(|e| JsError::new(&format!("no entropy for a new sample: {e}")))?;
+                u64::from(u32::from_le_bytes(bytes))
+            }
+        };
         self.replay = None;
         self.live()?.new_sample(seed).map_err(js_err)?;
         Ok(seed as f64)
