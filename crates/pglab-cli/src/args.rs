@@ -8,7 +8,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Arg, ArgMatches, Args, FromArgMatches, Parser, Subcommand};
+use pglab_core::settings::{Accepts, LIVE_KNOBS};
 use pglab_core::{Knob, PRESET_NAMES};
 
 /// Reproduce the pglab policy-gradient laboratory headlessly, as JSON lines.
@@ -170,26 +171,68 @@ pub struct WorldArgs {
     pub epsilon: Option<String>,
 }
 
-/// Flags that describe a run; none of them may come with --recipe or --link (a replay's
-/// settings are its own): the run's preset, world, features and learner, and every knob's
-/// flag (checked against the knob table by a test).
-pub(crate) const RUN_SETTINGS: [&str; 15] = [
-    "preset",
-    "world",
-    "features",
-    "learner",
-    "epsilon",
-    "critic",
-    "critic_features",
-    "baseline",
-    "alpha",
-    "schedule",
-    "tau",
-    "episodes",
-    "horizon",
-    "seed",
-    "discount_score",
-];
+/// Flags that describe a run besides the knobs' (each knob's flag refuses --recipe and --link
+/// itself, `KnobFlags`); none of them may come with --recipe or --link (a replay's settings
+/// are its own).
+pub(crate) const RUN_SETTINGS: [&str; 4] = ["preset", "world", "features", "learner"];
+
+/// A knob's flag: its run-description name with dashes (`critic_features`: `--critic-features`).
+pub fn flag_of(knob: Knob) -> String {
+    format!("--{}", knob.spec().name.replace('_', "-"))
+}
+
+/// What a knob's flag takes, for its help line.
+fn value_name(knob: Knob) -> &'static str {
+    match knob.spec().accepts {
+        Accepts::Switch => "on|off",
+        Accepts::Choice(_) => "NAME",
+        Accepts::Number { whole: true, .. } => "N",
+        Accepts::Number { .. } => "X",
+    }
+}
+
+/// `run`'s knob flags, one per live knob of the core's table: a knob added there is a flag
+/// here, with the table's help, refused beside --recipe and --link. Each takes text, checked
+/// by the table (`input::knob`).
+#[derive(Debug, Clone, Default)]
+pub struct KnobFlags {
+    /// What each knob's flag was given, in `LIVE_KNOBS` order.
+    pub given: Vec<(Knob, Option<String>)>,
+}
+
+impl FromArgMatches for KnobFlags {
+    fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+        let given = LIVE_KNOBS
+            .iter()
+            .map(|&k| (k, matches.get_one::<String>(k.spec().name).cloned()))
+            .collect();
+        Ok(KnobFlags { given })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+        *self = KnobFlags::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl Args for KnobFlags {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        LIVE_KNOBS.iter().fold(cmd, |cmd, &knob| {
+            cmd.arg(
+                Arg::new(knob.spec().name)
+                    .long(flag_of(knob).trim_start_matches('-').to_string())
+                    .value_name(value_name(knob))
+                    .help(knob_help(knob))
+                    .allow_hyphen_values(true)
+                    .conflicts_with_all(["recipe", "link"]),
+            )
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        KnobFlags::augment_args(cmd)
+    }
+}
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -202,34 +245,15 @@ pub struct RunArgs {
     pub world: Option<PathBuf>,
     #[arg(long, value_name = "F", help = features_help(), allow_hyphen_values = true)]
     pub features: Option<String>,
-    #[arg(long, value_name = "C", help = knob_help(Knob::Critic), allow_hyphen_values = true)]
-    pub critic: Option<String>,
-    #[arg(long, value_name = "B", help = knob_help(Knob::CriticFeatures), allow_hyphen_values = true)]
-    pub critic_features: Option<String>,
-    #[arg(long, value_name = "on|off", help = knob_help(Knob::Baseline), allow_hyphen_values = true)]
-    pub baseline: Option<String>,
-    #[arg(long, value_name = "A", help = knob_help(Knob::Alpha), allow_hyphen_values = true)]
-    pub alpha: Option<String>,
-    #[arg(long, value_name = "constant|shrinking", help = knob_help(Knob::Schedule), allow_hyphen_values = true)]
-    pub schedule: Option<String>,
-    #[arg(long, value_name = "T", help = knob_help(Knob::Tau), allow_hyphen_values = true)]
-    pub tau: Option<String>,
-    #[arg(long, value_name = "K", help = knob_help(Knob::Episodes), allow_hyphen_values = true)]
-    pub episodes: Option<String>,
-    #[arg(long, value_name = "H", help = knob_help(Knob::Horizon), allow_hyphen_values = true)]
-    pub horizon: Option<String>,
-    #[arg(long, value_name = "S", help = knob_help(Knob::Seed), allow_hyphen_values = true)]
-    pub seed: Option<String>,
-    #[arg(long, value_name = "on|off", help = knob_help(Knob::DiscountScore), allow_hyphen_values = true)]
-    pub discount_score: Option<String>,
+    /// Every live knob's flag, from the knob table (`--alpha`, `--critic-features`, ...).
+    #[command(flatten)]
+    pub knobs: KnobFlags,
     /// Instead of a policy gradient, a value-based learner: sarsa or q-learning (epsilon-greedy
     /// in linear action values w . phi(s, a)); the same as --critic sarsa|q-learning with the
     /// learner's step size 0.1 unless --alpha says. A step is one episode of TD updates, and
     /// each line's return the exact J of the epsilon-greedy policy it was drawn from.
     #[arg(long, value_name = "L", conflicts_with_all = ["critic"], allow_hyphen_values = true)]
     pub learner: Option<String>,
-    #[arg(long, value_name = "E", help = knob_help(Knob::Epsilon), allow_hyphen_values = true)]
-    pub epsilon: Option<String>,
     /// Also print theta, grad (g*), estimate (g_hat) and policy (pi) per step.
     #[arg(long)]
     pub trace: bool,

@@ -18,7 +18,7 @@ use pglab_core::{
     Recipe, Settings, Simulation, World, WorldSpec,
 };
 
-use crate::args::{Cli, Command, EpisodeArgs, EstimateArgs, RunArgs, WorldArgs};
+use crate::args::{flag_of, Cli, Command, EpisodeArgs, EstimateArgs, RunArgs, WorldArgs};
 use crate::input::{self, usage, Failure};
 use crate::json;
 
@@ -69,40 +69,6 @@ fn world(args: WorldArgs, out: Out<'_>) -> Result<(), Failure> {
     )
 }
 
-/// The flag of a knob.
-fn flag_of(knob: Knob) -> &'static str {
-    match knob {
-        Knob::Critic => "--critic",
-        Knob::CriticFeatures => "--critic-features",
-        Knob::Baseline => "--baseline",
-        Knob::Alpha => "--alpha",
-        Knob::Schedule => "--schedule",
-        Knob::Tau => "--tau",
-        Knob::Episodes => "--episodes",
-        Knob::Horizon => "--horizon",
-        Knob::Seed => "--seed",
-        Knob::DiscountScore => "--discount-score",
-        Knob::Epsilon => "--epsilon",
-    }
-}
-
-/// The knob flags of `run` with what was given, in the knob table's order.
-fn knob_flags(args: &RunArgs) -> [(Knob, Option<&str>); 11] {
-    [
-        (Knob::Critic, args.critic.as_deref()),
-        (Knob::CriticFeatures, args.critic_features.as_deref()),
-        (Knob::Baseline, args.baseline.as_deref()),
-        (Knob::Alpha, args.alpha.as_deref()),
-        (Knob::Schedule, args.schedule.as_deref()),
-        (Knob::Tau, args.tau.as_deref()),
-        (Knob::Episodes, args.episodes.as_deref()),
-        (Knob::Horizon, args.horizon.as_deref()),
-        (Knob::Seed, args.seed.as_deref()),
-        (Knob::DiscountScore, args.discount_score.as_deref()),
-        (Knob::Epsilon, args.epsilon.as_deref()),
-    ]
-}
-
 /// The run the flags describe: a recipe (replayed, printed) and the steps after it.
 fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
     let extra = args
@@ -144,8 +110,8 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
         recipe.start.apply(Change::Critic(critic));
         recipe.start.apply(Change::Alpha(LEARNER_ALPHA));
     }
-    for (knob, text) in knob_flags(args) {
-        if let Some(change) = input::knob(flag_of(knob), knob, text)? {
+    for (knob, text) in &args.knobs.given {
+        if let Some(change) = input::knob(&flag_of(*knob), *knob, text.as_deref())? {
             recipe.start.apply(change);
         }
     }
@@ -333,7 +299,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
         (Knob::DiscountScore, args.discount_score.as_deref()),
     ];
     for (knob, text) in flags {
-        if let Some(change) = input::knob(flag_of(knob), knob, text)? {
+        if let Some(change) = input::knob(&flag_of(knob), knob, text)? {
             settings.apply(change);
         }
     }
@@ -412,17 +378,26 @@ const LEARNER_ALPHA: f64 = 0.1;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::Parser;
 
-    /// Every knob's flag is refused beside --recipe and --link (none is silently ignored).
+    /// Every knob's flag exists and is refused beside --recipe and --link (none is silently
+    /// ignored), and the run settings too.
     #[test]
-    fn every_knob_flag_is_a_run_setting() {
-        for knob in pglab_core::settings::LIVE_KNOBS {
-            let flag = flag_of(knob);
-            let id = flag.trim_start_matches("--").replace('-', "_");
+    fn every_knob_flag_is_refused_beside_a_replay() {
+        let flags = LIVE_KNOBS
+            .iter()
+            .map(|&k| flag_of(k))
+            .chain(crate::args::RUN_SETTINGS.iter().map(|s| format!("--{s}")));
+        for flag in flags {
             assert!(
-                crate::args::RUN_SETTINGS.contains(&id.as_str()),
-                "{flag} is missing"
+                Cli::try_parse_from(["pglab", "run", &flag, "1"]).is_ok(),
+                "{flag} is a flag of run"
             );
+            for replay in ["--recipe", "--link"] {
+                let e = Cli::try_parse_from(["pglab", "run", replay, "x", &flag, "1"])
+                    .expect_err(&format!("{flag} beside {replay}"));
+                assert_eq!(e.kind(), clap::error::ErrorKind::ArgumentConflict, "{flag}");
+            }
         }
     }
 }

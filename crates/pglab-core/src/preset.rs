@@ -1,11 +1,10 @@
 //! The presets: each a story with a world, a feature set and settings with a fixed seed, so
 //! it replays identically.
 
-use crate::critic::CriticBasis;
 use crate::error::{Error, Result};
 use crate::estimators::Critic;
 use crate::features::FeatureSet;
-use crate::settings::{Schedule, Settings, DEFAULT_HORIZON};
+use crate::settings::{Schedule, Settings};
 
 /// A named starting point for a run from theta = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,19 +39,14 @@ pub const PRESET_NAMES: [&str; 12] = [
     "value-methods",
 ];
 
+/// A preset's settings: its estimator, step size, K and seed, every other knob at its default.
 const fn settings(critic: Critic, alpha: f64, episodes: usize, seed: u64) -> Settings {
     Settings {
         critic,
-        critic_features: CriticBasis::Axes,
-        baseline: true,
         alpha,
-        schedule: Schedule::Constant,
-        tau: 100.0,
         episodes,
-        horizon: DEFAULT_HORIZON,
         seed,
-        discount_score: true,
-        epsilon: crate::settings::DEFAULT_EPSILON,
+        ..Settings::DEFAULT
     }
 }
 

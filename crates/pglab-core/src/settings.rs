@@ -45,33 +45,188 @@ impl Schedule {
     }
 }
 
-/// The current settings of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
-    /// Which estimator makes the step.
-    pub critic: Critic,
-    /// The basis of the incompatible critic.
-    pub critic_features: CriticBasis,
-    /// Subtract V(s) in REINFORCE.
-    pub baseline: bool,
-    /// Step size alpha (alpha_0 under the shrinking schedule).
-    pub alpha: f64,
-    /// Constant or shrinking step sizes.
-    pub schedule: Schedule,
-    /// tau of the shrinking schedule.
-    pub tau: f64,
-    /// K, episodes per sampled estimate.
-    pub episodes: usize,
-    /// H, the episode cut.
-    pub horizon: usize,
-    /// The seed of the episode generator.
-    pub seed: u64,
-    /// REINFORCE weighs step t by gamma^t (Theorem 1 with samples); off is the paper's line
-    /// and most practitioners' code, whose expected direction is not g*.
-    pub discount_score: bool,
-    /// The value-based learners' exploration: each action gets epsilon / 4, the greedy ones
-    /// share the rest.
-    pub epsilon: f64,
+/// A live knob's type as the knob table's [`Value`] holds it: a choice's name, a switch, a
+/// number (whole-number knobs are checked whole before `from_value`).
+trait KnobValue: Sized {
+    fn to_value(self) -> Value;
+    fn from_value(v: Value) -> Option<Self>;
+}
+
+impl KnobValue for Critic {
+    fn to_value(self) -> Value {
+        Value::Name(self.name())
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Name(n) => Critic::from_name(n).ok(),
+            _ => None,
+        }
+    }
+}
+
+impl KnobValue for CriticBasis {
+    fn to_value(self) -> Value {
+        Value::Name(self.name())
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Name(n) => CriticBasis::from_name(n).ok(),
+            _ => None,
+        }
+    }
+}
+
+impl KnobValue for Schedule {
+    fn to_value(self) -> Value {
+        Value::Name(self.name())
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Name("constant") => Some(Schedule::Constant),
+            Value::Name("shrinking") => Some(Schedule::Shrinking),
+            _ => None,
+        }
+    }
+}
+
+impl KnobValue for bool {
+    fn to_value(self) -> Value {
+        Value::Switch(self)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Switch(b) => Some(b),
+            _ => None,
+        }
+    }
+}
+
+impl KnobValue for f64 {
+    fn to_value(self) -> Value {
+        Value::Number(self)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Number(x) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+impl KnobValue for usize {
+    fn to_value(self) -> Value {
+        Value::Number(self as f64)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        f64::from_value(v).map(|x| x as usize)
+    }
+}
+
+impl KnobValue for u64 {
+    fn to_value(self) -> Value {
+        Value::Number(self as f64)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        f64::from_value(v).map(|x| x as u64)
+    }
+}
+
+/// Declares the live knobs once (its one use is below [`KnobSpec`]): from each row come the
+/// field of [`Settings`] with its default, the [`Knob`] and [`Change`] variants,
+/// `Settings::get` and `Settings::apply`, `Change::knob` and the typed value of a checked
+/// change, and the row of [`KNOBS`] (name, link key, label, help, what it accepts, when it
+/// matters).
+macro_rules! live_knobs {
+    ($(
+        $(#[doc = $doc:literal])*
+        $variant:ident($field:ident: $ty:ty = $default:expr) {
+            key: $key:literal,
+            label: $label:literal,
+            help: $help:literal,
+            accepts: $accepts:expr,
+            relevant: $relevant:expr,
+        },
+    )*) => {
+        /// The current settings of a simulation: one field per live knob.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Settings {
+            $( $(#[doc = $doc])* pub $field: $ty, )*
+        }
+
+        impl Settings {
+            /// The settings when nothing (no preset, no world's recommendation) says
+            /// otherwise: every knob at its declared default (the true gradient at alpha 20).
+            pub const DEFAULT: Settings = Settings { $( $field: $default, )* };
+
+            /// The value of one knob.
+            pub fn get(&self, knob: Knob) -> Value {
+                match knob {
+                    $( Knob::$variant => self.$field.to_value(), )*
+                }
+            }
+
+            /// Apply a (validated) change; returns whether anything changed.
+            pub fn apply(&mut self, change: Change) -> bool {
+                let before = *self;
+                match change {
+                    $( Change::$variant(x) => self.$field = x, )*
+                }
+                *self != before
+            }
+        }
+
+        /// A knob that can be turned while a run goes on.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub enum Knob {
+            $( $(#[doc = $doc])* $variant, )*
+        }
+
+        /// How many live knobs there are.
+        const N_LIVE: usize = [$(stringify!($variant)),*].len();
+
+        /// Every live knob, in the order links write them.
+        pub const LIVE_KNOBS: [Knob; N_LIVE] = [$(Knob::$variant),*];
+
+        /// One knob set to one value: what the page's controls send and run descriptions
+        /// record.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub enum Change {
+            $( $(#[doc = $doc])* $variant($ty), )*
+        }
+
+        impl Change {
+            /// Which knob this sets.
+            pub fn knob(self) -> Knob {
+                match self {
+                    $( Change::$variant(_) => Knob::$variant, )*
+                }
+            }
+
+            /// The change of `knob` to `v`, a value its row has checked; None for a name no
+            /// choice has.
+            fn of_checked(knob: Knob, v: Value) -> Option<Change> {
+                Some(match knob {
+                    $( Knob::$variant => Change::$variant(<$ty as KnobValue>::from_value(v)?), )*
+                })
+            }
+        }
+
+        /// The table: the world's and the features' rows, then every live knob's in
+        /// [`LIVE_KNOBS`] order.
+        pub static KNOBS: [KnobSpec; 2 + N_LIVE] = [
+            WORLD_KNOB,
+            FEATURES_KNOB,
+            $( KnobSpec {
+                name: stringify!($field),
+                key: $key,
+                label: $label,
+                help: $help,
+                accepts: $accepts,
+                live: true,
+                relevant: $relevant,
+            }, )*
+        ];
+    };
 }
 
 impl Default for Settings {
@@ -81,22 +236,6 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// The settings when nothing (no preset, no world's recommendation) says otherwise: the
-    /// true gradient at alpha = 20, every other knob at its table default.
-    pub const DEFAULT: Settings = Settings {
-        critic: Critic::True,
-        critic_features: CriticBasis::Axes,
-        baseline: true,
-        alpha: 20.0,
-        schedule: Schedule::Constant,
-        tau: 100.0,
-        episodes: 1,
-        horizon: DEFAULT_HORIZON,
-        seed: 1,
-        discount_score: true,
-        epsilon: DEFAULT_EPSILON,
-    };
-
     /// Check every field against [`KNOBS`].
     pub fn validate(&self) -> Result<()> {
         for knob in LIVE_KNOBS {
@@ -122,85 +261,7 @@ impl Settings {
             Schedule::Shrinking => self.alpha / (1.0 + k as f64 / self.tau),
         }
     }
-
-    /// The value of one knob.
-    pub fn get(&self, knob: Knob) -> Value {
-        match knob {
-            Knob::Critic => Value::Name(self.critic.name()),
-            Knob::CriticFeatures => Value::Name(self.critic_features.name()),
-            Knob::Baseline => Value::Switch(self.baseline),
-            Knob::Alpha => Value::Number(self.alpha),
-            Knob::Schedule => Value::Name(self.schedule.name()),
-            Knob::Tau => Value::Number(self.tau),
-            Knob::Episodes => Value::Number(self.episodes as f64),
-            Knob::Horizon => Value::Number(self.horizon as f64),
-            Knob::Seed => Value::Number(self.seed as f64),
-            Knob::DiscountScore => Value::Switch(self.discount_score),
-            Knob::Epsilon => Value::Number(self.epsilon),
-        }
-    }
-
-    /// Apply a (validated) change; returns whether anything changed.
-    pub fn apply(&mut self, change: Change) -> bool {
-        let before = *self;
-        match change {
-            Change::Critic(c) => self.critic = c,
-            Change::CriticFeatures(b) => self.critic_features = b,
-            Change::Baseline(b) => self.baseline = b,
-            Change::Alpha(a) => self.alpha = a,
-            Change::Schedule(s) => self.schedule = s,
-            Change::Tau(t) => self.tau = t,
-            Change::Episodes(k) => self.episodes = k,
-            Change::Horizon(h) => self.horizon = h,
-            Change::Seed(s) => self.seed = s,
-            Change::DiscountScore(b) => self.discount_score = b,
-            Change::Epsilon(e) => self.epsilon = e,
-        }
-        *self != before
-    }
 }
-
-/// A knob that can be turned while a run goes on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Knob {
-    /// The estimator.
-    Critic,
-    /// The incompatible critic's features.
-    CriticFeatures,
-    /// The value baseline of sampled returns.
-    Baseline,
-    /// The step size alpha.
-    Alpha,
-    /// Constant or shrinking steps.
-    Schedule,
-    /// tau of the shrinking schedule.
-    Tau,
-    /// K, episodes per sampled estimate.
-    Episodes,
-    /// H, the episode cut.
-    Horizon,
-    /// The seed of the episode stream.
-    Seed,
-    /// gamma^t in REINFORCE's sum.
-    DiscountScore,
-    /// epsilon of the value-based learners.
-    Epsilon,
-}
-
-/// Every live knob, in the order links write them.
-pub const LIVE_KNOBS: [Knob; 11] = [
-    Knob::Critic,
-    Knob::CriticFeatures,
-    Knob::Baseline,
-    Knob::Alpha,
-    Knob::Schedule,
-    Knob::Tau,
-    Knob::Episodes,
-    Knob::Horizon,
-    Knob::Seed,
-    Knob::DiscountScore,
-    Knob::Epsilon,
-];
 
 /// A knob's value, as the table and the codecs see it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,8 +309,6 @@ pub struct KnobSpec {
     pub help: &'static str,
     /// What it accepts.
     pub accepts: Accepts,
-    /// Its value when nothing (no preset) says otherwise.
-    pub default: Value,
     /// Can it change while the run goes on? (World and features fix K; the rest do not.)
     pub live: bool,
     /// When it matters: `(knob name, values)`, e.g. episodes only when the critic is
@@ -339,59 +398,58 @@ pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
 
 /// The whole table: the run-level settings (world, features) first, then the live knobs in
 /// [`LIVE_KNOBS`] order.
-pub static KNOBS: [KnobSpec; 13] = [
-    KnobSpec {
-        name: "world",
-        key: "world",
-        label: "World",
-        help: "The gridworld the agent walks in. Changing it starts a new run; a run file may also bring a world of its own.",
-        accepts: Accepts::Choice(WORLD_CHOICES),
-        default: Value::Name("classic"),
-        live: false,
-        relevant: None,
-    },
-    KnobSpec {
-        name: "features",
-        key: "features",
-        label: "Policy features",
-        help: "What the policy can tell apart: Tabular gives every cell and move a parameter of its own, Rows and columns one per row and one per column, Coordinates a few numbers per move, Aliased one set for every cell. Changing it starts a new run.",
-        accepts: Accepts::Choice(FEATURE_CHOICES),
-        default: Value::Name("tabular"),
-        live: false,
-        relevant: None,
-    },
-    KnobSpec {
-        name: "critic",
+/// The world's row of [`KNOBS`]: not live (it fixes the parameters), a new run when changed.
+const WORLD_KNOB: KnobSpec = KnobSpec {
+    name: "world",
+    key: "world",
+    label: "World",
+    help: "The gridworld the agent walks in. Changing it starts a new run; a run file may also bring a world of its own.",
+    accepts: Accepts::Choice(WORLD_CHOICES),
+    live: false,
+    relevant: None,
+};
+
+/// The features' row of [`KNOBS`], likewise.
+const FEATURES_KNOB: KnobSpec = KnobSpec {
+    name: "features",
+    key: "features",
+    label: "Policy features",
+    help: "What the policy can tell apart: Tabular gives every cell and move a parameter of its own, Rows and columns one per row and one per column, Coordinates a few numbers per move, Aliased one set for every cell. Changing it starts a new run.",
+    accepts: Accepts::Choice(FEATURE_CHOICES),
+    live: false,
+    relevant: None,
+};
+
+// Every live knob, declared once: its field of `Settings` (type and default), its `Knob` and
+// `Change` variants and its row of `KNOBS`, in the order links write them. Adding a knob is
+// one row here plus the code that uses it (docs/extending.md).
+live_knobs! {
+    /// The estimator: which one makes the step.
+    Critic(critic: Critic = Critic::True) {
         key: "critic",
         label: "Gradient estimate",
         help: "How each step finds its direction: the exact gradient, a critic's estimate of it (Theorem 2), sampled episodes, or, apart, a value-based learner that is no policy gradient at all.",
         accepts: Accepts::Choice(CRITIC_CHOICES),
-        default: Value::Name("true"),
-        live: true,
         relevant: None,
     },
-    KnobSpec {
-        name: "critic_features",
+    /// The basis of the incompatible critic.
+    CriticFeatures(critic_features: CriticBasis = CriticBasis::Axes) {
         key: "cf",
         label: "Critic features",
         help: "The features the incompatible critic is fitted on. Not centred: the policy's average feature is not subtracted, so the critic is not compatible with the policy and its gradient can point the wrong way.",
         accepts: Accepts::Choice(CRITIC_FEATURE_CHOICES),
-        default: Value::Name("axes"),
-        live: true,
         relevant: Some(("critic", &["incompatible"])),
     },
-    KnobSpec {
-        name: "baseline",
+    /// Subtract V(s) from sampled returns.
+    Baseline(baseline: bool = true) {
         key: "baseline",
         label: "Value baseline",
         help: "Sampled returns: subtract the value V(s) of the cell from each return. The mean step stays the same; it varies less from step to step.",
         accepts: Accepts::Switch,
-        default: Value::Switch(true),
-        live: true,
         relevant: Some(("critic", &["sampled"])),
     },
-    KnobSpec {
-        name: "alpha",
+    /// The step size alpha (alpha_0 under the shrinking schedule).
+    Alpha(alpha: f64 = 20.0) {
         key: "alpha",
         label: "Step size",
         help: "How far each step moves the policy's parameters \u{3b8} along the estimate (\u{3b1}): too small crawls, too large overshoots.",
@@ -402,22 +460,18 @@ pub static KNOBS: [KnobSpec; 13] = [
             whole: false,
             slider: Some((MIN_ALPHA, MAX_ALPHA, 0.0)),
         },
-        default: Value::Number(20.0),
-        live: true,
         relevant: None,
     },
-    KnobSpec {
-        name: "schedule",
+    /// Constant or shrinking step sizes.
+    Schedule(schedule: Schedule = Schedule::Constant) {
         key: "schedule",
         label: "Step sizes",
         help: "The same step size every step, or one that shrinks as Theorem 3 asks: smaller and smaller, yet adding up to no limit.",
         accepts: Accepts::Choice(SCHEDULE_CHOICES),
-        default: Value::Name("constant"),
-        live: true,
         relevant: None,
     },
-    KnobSpec {
-        name: "tau",
+    /// tau of the shrinking schedule.
+    Tau(tau: f64 = 100.0) {
         key: "tau",
         label: "Shrink after",
         help: "When the shrinking step size is down to half: after this many steps (\u{3c4}).",
@@ -428,12 +482,10 @@ pub static KNOBS: [KnobSpec; 13] = [
             whole: false,
             slider: Some((1.0, 10000.0, 0.0)),
         },
-        default: Value::Number(100.0),
-        live: true,
         relevant: Some(("schedule", &["shrinking"])),
     },
-    KnobSpec {
-        name: "episodes",
+    /// K, episodes per sampled estimate.
+    Episodes(episodes: usize = 1) {
         key: "k",
         label: "Episodes",
         help: "Sampled returns and the actor-critics: how many episodes each step samples (K). More episodes, a steadier step that costs more.",
@@ -444,12 +496,10 @@ pub static KNOBS: [KnobSpec; 13] = [
             whole: true,
             slider: Some((1.0, 64.0, 1.0)),
         },
-        default: Value::Number(1.0),
-        live: true,
         relevant: Some(("critic", SAMPLING)),
     },
-    KnobSpec {
-        name: "horizon",
+    /// H, the episode cut.
+    Horizon(horizon: usize = DEFAULT_HORIZON) {
         key: "h",
         label: "Longest episode",
         help: "Sampled episodes stop after this many moves (H) if they have not ended: a cap that keeps a wandering policy's episodes finite.",
@@ -460,12 +510,10 @@ pub static KNOBS: [KnobSpec; 13] = [
             whole: true,
             slider: None,
         },
-        default: Value::Number(DEFAULT_HORIZON as f64),
-        live: true,
         relevant: Some(("critic", EPISODIC)),
     },
-    KnobSpec {
-        name: "seed",
+    /// The seed of the episode stream (a new one: "New sample").
+    Seed(seed: u64 = 1) {
         key: "seed",
         label: "Episode seed",
         help: "The number the sampled episodes' random draws start from: the same seed gives the same episodes, so a run replays exactly.",
@@ -476,22 +524,20 @@ pub static KNOBS: [KnobSpec; 13] = [
             whole: true,
             slider: None,
         },
-        default: Value::Number(1.0),
-        live: true,
         relevant: Some(("critic", EPISODIC)),
     },
-    KnobSpec {
-        name: "discount_score",
+    /// REINFORCE weighs step t by gamma^t (Theorem 1 with samples); off is the paper's line
+    /// and most practitioners' code, whose expected direction is not g*.
+    DiscountScore(discount_score: bool = true) {
         key: "ds",
         label: "Discount later moves",
         help: "Sampled returns: weigh the move made t steps into an episode by \u{3b3}^t, as Theorem 1 asks. Off is the paper's REINFORCE line, whose average is not the true gradient.",
         accepts: Accepts::Switch,
-        default: Value::Switch(true),
-        live: true,
         relevant: Some(("critic", &["sampled"])),
     },
-    KnobSpec {
-        name: "epsilon",
+    /// The value-based learners' exploration: each action gets epsilon / 4, the greedy ones
+    /// share the rest.
+    Epsilon(epsilon: f64 = DEFAULT_EPSILON) {
         key: "eps",
         label: "Exploration (\u{3b5})",
         help: "The value-based learners: how often a move is random. Each move gets \u{3b5} / 4; the best-looking moves share the rest.",
@@ -502,17 +548,20 @@ pub static KNOBS: [KnobSpec; 13] = [
             whole: false,
             slider: Some((0.0, 1.0, 0.01)),
         },
-        default: Value::Number(DEFAULT_EPSILON),
-        live: true,
         relevant: Some(("critic", LEARNERS)),
     },
-];
+}
 
 impl Knob {
     /// Its row of [`KNOBS`].
     pub fn spec(self) -> &'static KnobSpec {
-        let i = LIVE_KNOBS.iter().position(|&k| k == self).unwrap_or(0);
-        &KNOBS[2 + i]
+        // KNOBS holds the world's and the features' rows, then the live knobs in order.
+        &KNOBS[2 + self as usize]
+    }
+
+    /// Its value when nothing (no preset, no world's recommendation) says otherwise.
+    pub fn default_value(self) -> Value {
+        Settings::DEFAULT.get(self)
     }
 
     /// The knob with this run-description name.
@@ -527,6 +576,17 @@ impl Knob {
 }
 
 impl KnobSpec {
+    /// Its value when nothing (no preset, no world's recommendation) says otherwise: a live
+    /// knob's declared default; for the world and the features, their first choice (the
+    /// classic world, tabular features: what `Recipe::fresh(None)` starts).
+    pub fn default_value(&self) -> Value {
+        match (Knob::from_name(self.name), self.accepts) {
+            (Some(knob), _) => knob.default_value(),
+            (None, Accepts::Choice(&[(first, _), ..])) => Value::Name(first),
+            (None, _) => Value::Name(""),
+        }
+    }
+
     /// What it accepts, in words, for error messages.
     pub fn expected(&self) -> String {
         match self.accepts {
@@ -629,87 +689,17 @@ pub fn parse_whole(text: &str) -> Option<f64> {
     (n <= MAX_SEED).then_some(n as f64)
 }
 
-/// One knob set to one value: what the page's controls send and run descriptions record.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Change {
-    /// The estimator.
-    Critic(Critic),
-    /// The incompatible critic's basis.
-    CriticFeatures(CriticBasis),
-    /// The value baseline on or off.
-    Baseline(bool),
-    /// The step size alpha.
-    Alpha(f64),
-    /// The schedule.
-    Schedule(Schedule),
-    /// tau.
-    Tau(f64),
-    /// K, episodes per sampled estimate.
-    Episodes(usize),
-    /// H, the episode cut.
-    Horizon(usize),
-    /// A new seed for the episode stream ("New sample").
-    Seed(u64),
-    /// gamma^t in REINFORCE on or off.
-    DiscountScore(bool),
-    /// The learners' epsilon.
-    Epsilon(f64),
-}
-
 impl Change {
     /// A checked change of `knob` to `v`.
     pub fn new(knob: Knob, v: Value) -> Result<Change> {
         let spec = knob.spec();
         let v = spec.check(v)?;
-        let name = |v| match v {
-            Value::Name(n) => n,
-            _ => "",
-        };
-        let num = |v| match v {
-            Value::Number(x) => x,
-            _ => f64::NAN,
-        };
-        let bad = || spec.refuse(value_text(v));
-        Ok(match knob {
-            Knob::Critic => Change::Critic(Critic::from_name(name(v)).map_err(|_| bad())?),
-            Knob::CriticFeatures => {
-                Change::CriticFeatures(CriticBasis::from_name(name(v)).map_err(|_| bad())?)
-            }
-            Knob::Baseline => Change::Baseline(v == Value::Switch(true)),
-            Knob::Alpha => Change::Alpha(num(v)),
-            Knob::Schedule => Change::Schedule(match name(v) {
-                "shrinking" => Schedule::Shrinking,
-                _ => Schedule::Constant,
-            }),
-            Knob::Tau => Change::Tau(num(v)),
-            Knob::Episodes => Change::Episodes(num(v) as usize),
-            Knob::Horizon => Change::Horizon(num(v) as usize),
-            Knob::Seed => Change::Seed(num(v) as u64),
-            Knob::DiscountScore => Change::DiscountScore(v == Value::Switch(true)),
-            Knob::Epsilon => Change::Epsilon(num(v)),
-        })
+        Change::of_checked(knob, v).ok_or_else(|| spec.refuse(value_text(v)))
     }
 
     /// Read `knob` from its text form.
     pub fn parse(knob: Knob, text: &str) -> Result<Change> {
         Change::new(knob, knob.spec().parse(text)?)
-    }
-
-    /// Which knob this sets.
-    pub fn knob(self) -> Knob {
-        match self {
-            Change::Critic(_) => Knob::Critic,
-            Change::CriticFeatures(_) => Knob::CriticFeatures,
-            Change::Baseline(_) => Knob::Baseline,
-            Change::Alpha(_) => Knob::Alpha,
-            Change::Schedule(_) => Knob::Schedule,
-            Change::Tau(_) => Knob::Tau,
-            Change::Episodes(_) => Knob::Episodes,
-            Change::Horizon(_) => Knob::Horizon,
-            Change::Seed(_) => Knob::Seed,
-            Change::DiscountScore(_) => Knob::DiscountScore,
-            Change::Epsilon(_) => Knob::Epsilon,
-        }
     }
 
     /// The value it sets.

@@ -249,7 +249,7 @@ pub fn knobs() -> J {
                     ])
                 }),
             ),
-            ("default", value(k.default)),
+            ("default", value(k.default_value())),
             ("expected", text(&k.expected())),
         ])
     })

@@ -343,11 +343,55 @@ fn the_knob_table_checks_every_setting() {
     assert!(Settings::default().validate().is_ok());
     for k in LIVE_KNOBS {
         let spec = k.spec();
-        assert_eq!(spec.default, Settings::default().get(k), "{}", spec.name);
-        let c = Change::new(k, spec.default).unwrap();
+        assert_eq!(
+            spec.default_value(),
+            Settings::default().get(k),
+            "{}",
+            spec.name
+        );
+        let c = Change::new(k, spec.default_value()).unwrap();
         assert_eq!(Change::parse(k, &c.text()).unwrap(), c);
         assert_eq!(Knob::from_key(spec.key), Some(k));
+        assert_eq!(Knob::from_name(spec.name), Some(k));
+        assert_eq!(c.knob(), k);
     }
+    // Each knob's change sets that knob and no other (the declared rows are not crossed).
+    let other = |k: Knob| -> &'static str {
+        match k {
+            Knob::Critic => "critic=sampled",
+            Knob::CriticFeatures => "critic_features=tabular",
+            Knob::Baseline => "baseline=off",
+            Knob::Alpha => "alpha=3.5",
+            Knob::Schedule => "schedule=shrinking",
+            Knob::Tau => "tau=7",
+            Knob::Episodes => "episodes=9",
+            Knob::Horizon => "horizon=33",
+            Knob::Seed => "seed=12",
+            Knob::DiscountScore => "discount_score=off",
+            Knob::Epsilon => "epsilon=0.25",
+        }
+    };
+    for k in LIVE_KNOBS {
+        let (name, text) = other(k).split_once('=').unwrap();
+        assert_eq!(name, k.spec().name);
+        let change = Change::parse(k, text).unwrap();
+        let mut s = Settings::default();
+        assert!(s.apply(change), "{name}={text} changes the settings");
+        assert_eq!(pglab_core::settings::value_text(s.get(k)), text);
+        for j in LIVE_KNOBS.into_iter().filter(|&j| j != k) {
+            assert_eq!(
+                s.get(j),
+                Settings::default().get(j),
+                "{name} moved {}",
+                j.spec().name
+            );
+        }
+    }
+    // The world's and the features' defaults are what a fresh run starts with.
+    let fresh = pglab_core::Recipe::fresh(None);
+    assert_eq!(KNOBS[0].default_value(), Value::Name("classic"));
+    assert_eq!(fresh.world, pglab_core::WorldSpec::classic());
+    assert_eq!(KNOBS[1].default_value(), Value::Name(fresh.features.name()));
     assert_eq!(KNOBS.iter().filter(|k| k.live).count(), LIVE_KNOBS.len());
     for (k, text) in [
         (Knob::Alpha, "0x10"),
