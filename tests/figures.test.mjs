@@ -266,6 +266,19 @@ test('the contents reach every section; citations link to the references and bac
   for (const id of ['#simulation-title', '#executive-summary', '#how-it-works', '#glossary', '#references', '#for-a-phd-candidate']) assert.ok(links.includes(id), `contents lists ${id}`);
   for (const href of links) {
     await page.locator(`nav.toc a[href="${href}"]`).click();
+    // A reading level opens on the hash change, a task after the click: wait for it (the
+    // assertions below say what did not happen).
+    await page
+      .waitForFunction(
+        (id) => {
+          const el = document.getElementById(id);
+          const top = el?.getBoundingClientRect().top ?? -1e9;
+          return location.hash === `#${id}` && el.checkVisibility() && top >= -2 && top < 200;
+        },
+        href.slice(1),
+        { timeout: 5000 },
+      )
+      .catch(() => null);
     const where = await page.evaluate((id) => {
       const el = document.getElementById(id);
       const box = el.getBoundingClientRect();

@@ -515,6 +515,8 @@ test(`seeded fuzz (seed ${SEED}, ${CALLS} calls a round) of every export and fac
   try {
     await page.goto(`${suite.server.origin}/embed.html?preset=reinforce&steps=9`);
     await page.locator('.pg-grid .pg-cell').first().waitFor({ timeout: 60_000 });
+    // The link's 9 steps are replayed between frames: the widget is compared once they are in.
+    await page.waitForFunction(() => window.pglab.widget.model.stepCount === 9 && window.pglab.widget.model.replayLeft === 0);
     const widgetBefore = await page.evaluate(() => JSON.stringify(window.pglab.widget.model.sim.snapshot()));
 
     const one = await page.evaluate(fuzzRound, { seed: SEED, calls: CALLS, round: 0 });

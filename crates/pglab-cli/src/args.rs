@@ -128,10 +128,17 @@ fn knob_help(knob: Knob) -> String {
     format!("{} Accepts {}.", spec.help, spec.expected())
 }
 
+/// The --world help, from the core's list of built-in worlds.
 fn world_help() -> String {
-    "The world: classic (default), corridor, cliff, four-rooms, maze (20 x 20), field (100 x 100), or a world file (JSON, at most 4 MB); \
-write ./classic for a file named classic."
-        .to_string()
+    let names: Vec<&str> = pglab_core::gallery::BUILTIN_WORLDS
+        .iter()
+        .map(|&(name, _)| name)
+        .collect();
+    format!(
+        "The world: a built-in one ({}; classic by default), or a world file (JSON, at most 4 MB); \
+write ./classic for a file named classic.",
+        names.join(", ")
+    )
 }
 
 fn features_help() -> String {

@@ -34,10 +34,21 @@ impl CriticBasis {
     ];
 
     /// The short name (`axes` or a feature set's name).
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             CriticBasis::Axes => "axes",
             CriticBasis::Set(f) => f.name(),
+        }
+    }
+
+    /// Its label in the page's menu.
+    pub const fn label(self) -> &'static str {
+        match self {
+            CriticBasis::Axes => "Axes (up = down, left = right)",
+            CriticBasis::Set(FeatureSet::Tabular) => "Tabular, not centred",
+            CriticBasis::Set(FeatureSet::RowCol) => "Rows and columns, not centred",
+            CriticBasis::Set(FeatureSet::Coords) => "Coordinates, not centred",
+            CriticBasis::Set(FeatureSet::Aliased) => "Aliased, not centred",
         }
     }
 

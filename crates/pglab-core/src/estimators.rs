@@ -59,7 +59,7 @@ impl Critic {
     ];
 
     /// The short name used by the command line, the URL and the page.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Critic::True => "true",
             Critic::Compatible => "compatible",
@@ -71,6 +71,22 @@ impl Critic {
             Critic::SampledNatural => "sampled-natural",
             Critic::Sarsa => "sarsa",
             Critic::QLearning => "q-learning",
+        }
+    }
+
+    /// Its label in the page's menu.
+    pub const fn label(self) -> &'static str {
+        match self {
+            Critic::True => "True gradient (exact Q)",
+            Critic::Compatible => "Compatible critic",
+            Critic::Incompatible => "Incompatible critic",
+            Critic::Unweighted => "Compatible features, unweighted fit",
+            Critic::Natural => "Natural gradient",
+            Critic::Sampled => "Sampled returns (REINFORCE)",
+            Critic::SampledCompatible => "Actor-critic: compatible critic from samples",
+            Critic::SampledNatural => "Actor-critic: natural gradient from samples",
+            Critic::Sarsa => "Learner: SARSA (value-based, \u{3b5}-greedy)",
+            Critic::QLearning => "Learner: Q-learning (value-based, \u{3b5}-greedy)",
         }
     }
 
@@ -97,7 +113,7 @@ impl Critic {
     }
 
     /// True when the estimate draws random episodes.
-    pub fn is_sampled(self) -> bool {
+    pub const fn is_sampled(self) -> bool {
         matches!(
             self,
             Critic::Sampled | Critic::SampledCompatible | Critic::SampledNatural
@@ -112,6 +128,11 @@ impl Critic {
             Critic::QLearning => Some(crate::learners::Learner::QLearning),
             _ => None,
         }
+    }
+
+    /// True for the value-based learners (see [`Critic::learner`]).
+    pub const fn is_learner(self) -> bool {
+        matches!(self, Critic::Sarsa | Critic::QLearning)
     }
 
     /// True for the sampled estimators that fit a critic (an actor-critic).

@@ -32,12 +32,22 @@ impl FeatureSet {
     ];
 
     /// The short name (command line, links, page).
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             FeatureSet::Tabular => "tabular",
             FeatureSet::RowCol => "rowcol",
             FeatureSet::Coords => "coords",
             FeatureSet::Aliased => "aliased",
+        }
+    }
+
+    /// Its label in the page's menu.
+    pub const fn label(self) -> &'static str {
+        match self {
+            FeatureSet::Tabular => "Tabular",
+            FeatureSet::RowCol => "Rows and columns",
+            FeatureSet::Coords => "Coordinates",
+            FeatureSet::Aliased => "Aliased: every state looks the same",
         }
     }
 

@@ -76,7 +76,7 @@ const fn recommend(
 const LONG_HORIZON: Option<usize> = Some(1000);
 
 /// The built-in worlds, in menu order.
-const BUILTINS: [Builtin; 6] = [
+const BUILTINS: &[Builtin] = &[
     Builtin {
         name: "classic",
         label: "Classic 5 x 5",
@@ -164,8 +164,8 @@ const BUILTINS: [Builtin; 6] = [
 ];
 
 /// The built-in worlds' (name, label), in menu order.
-pub const BUILTIN_WORLDS: [(&str, &str); 6] = {
-    let mut out = [("", ""); 6];
+pub const BUILTIN_WORLDS: [(&str, &str); BUILTINS.len()] = {
+    let mut out = [("", ""); BUILTINS.len()];
     let mut i = 0;
     while i < BUILTINS.len() {
         out[i] = (BUILTINS[i].name, BUILTINS[i].label);

@@ -7,6 +7,7 @@
 use crate::critic::CriticBasis;
 use crate::error::{Error, Result};
 use crate::estimators::{Critic, SampleOptions};
+use crate::features::FeatureSet;
 use crate::json;
 
 /// Smallest step size accepted: the step-size slider's left end, so every value a link or a
@@ -316,31 +317,65 @@ pub struct KnobSpec {
     pub relevant: Option<(&'static str, &'static [&'static str])>,
 }
 
-/// The estimators, for menus.
-pub static CRITIC_CHOICES: &[(&str, &str)] = &[
-    ("true", "True gradient (exact Q)"),
-    ("compatible", "Compatible critic"),
-    ("incompatible", "Incompatible critic"),
-    ("unweighted", "Compatible features, unweighted fit"),
-    ("natural", "Natural gradient"),
-    ("sampled", "Sampled returns (REINFORCE)"),
-    (
-        "sampled-compatible",
-        "Actor-critic: compatible critic from samples",
-    ),
-    (
-        "sampled-natural",
-        "Actor-critic: natural gradient from samples",
-    ),
-    ("sarsa", "Learner: SARSA (value-based, \u{3b5}-greedy)"),
-    (
-        "q-learning",
-        "Learner: Q-learning (value-based, \u{3b5}-greedy)",
-    ),
-];
+/// The estimators, for menus: the name and label of each of `Critic::ALL`, in its order.
+pub static CRITIC_CHOICES: [(&str, &str); Critic::ALL.len()] = {
+    let mut out = [("", ""); Critic::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = (Critic::ALL[i].name(), Critic::ALL[i].label());
+        i += 1;
+    }
+    out
+};
+
+/// A kind of estimator, for the knob table's lists of names.
+#[derive(Clone, Copy)]
+enum Kind {
+    /// The gradient estimators that sample K episodes per step (where K matters).
+    Sampling,
+    /// The value-based learners.
+    Learner,
+    /// Everything that draws episodes (where H and the seed matter): both of the above.
+    Episodic,
+}
+
+/// Is `c` of kind `k`?
+const fn is_kind(c: Critic, k: Kind) -> bool {
+    match k {
+        Kind::Sampling => c.is_sampled(),
+        Kind::Learner => c.is_learner(),
+        Kind::Episodic => c.is_sampled() || c.is_learner(),
+    }
+}
+
+/// How many of `Critic::ALL` are of kind `k`.
+const fn count_kind(k: Kind) -> usize {
+    let (mut n, mut i) = (0, 0);
+    while i < Critic::ALL.len() {
+        if is_kind(Critic::ALL[i], k) {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+/// The names of the critics of kind `k`, in menu order (`N` of them: `count_kind(k)`).
+const fn names_of_kind<const N: usize>(k: Kind) -> [&'static str; N] {
+    let mut out = [""; N];
+    let (mut i, mut j) = (0, 0);
+    while i < Critic::ALL.len() {
+        if is_kind(Critic::ALL[i], k) {
+            out[j] = Critic::ALL[i].name();
+            j += 1;
+        }
+        i += 1;
+    }
+    out
+}
 
 /// The value-based learners among [`CRITIC_CHOICES`] (the page groups them apart).
-pub const LEARNERS: &[&str] = &["sarsa", "q-learning"];
+pub static LEARNERS: [&str; count_kind(Kind::Learner)] = names_of_kind(Kind::Learner);
 
 /// The menu group of a choice of `knob` (by its run-description name), if its menu has
 /// groups: the critic's estimators apart from the value-based learners, which are no policy
@@ -363,30 +398,29 @@ pub fn choice_note(knob: &str, value: &str) -> Option<&'static str> {
 }
 
 /// The gradient estimators that sample K episodes per step (where K matters).
-const SAMPLING: &[&str] = &["sampled", "sampled-compatible", "sampled-natural"];
+static SAMPLING: [&str; count_kind(Kind::Sampling)] = names_of_kind(Kind::Sampling);
 /// Everything that draws episodes (where H and the seed matter): the samplers and learners.
-const EPISODIC: &[&str] = &[
-    "sampled",
-    "sampled-compatible",
-    "sampled-natural",
-    "sarsa",
-    "q-learning",
-];
-/// The policy feature sets, for menus.
-pub static FEATURE_CHOICES: &[(&str, &str)] = &[
-    ("tabular", "Tabular"),
-    ("rowcol", "Rows and columns"),
-    ("coords", "Coordinates"),
-    ("aliased", "Aliased: every state looks the same"),
-];
-/// The incompatible critic's bases, for menus.
-pub static CRITIC_FEATURE_CHOICES: &[(&str, &str)] = &[
-    ("axes", "Axes (up = down, left = right)"),
-    ("tabular", "Tabular, not centred"),
-    ("rowcol", "Rows and columns, not centred"),
-    ("coords", "Coordinates, not centred"),
-    ("aliased", "Aliased, not centred"),
-];
+static EPISODIC: [&str; count_kind(Kind::Episodic)] = names_of_kind(Kind::Episodic);
+/// The policy feature sets, for menus (`FeatureSet::ALL`).
+pub static FEATURE_CHOICES: [(&str, &str); FeatureSet::ALL.len()] = {
+    let mut out = [("", ""); FeatureSet::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = (FeatureSet::ALL[i].name(), FeatureSet::ALL[i].label());
+        i += 1;
+    }
+    out
+};
+/// The incompatible critic's bases, for menus (`CriticBasis::ALL`).
+pub static CRITIC_FEATURE_CHOICES: [(&str, &str); CriticBasis::ALL.len()] = {
+    let mut out = [("", ""); CriticBasis::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = (CriticBasis::ALL[i].name(), CriticBasis::ALL[i].label());
+        i += 1;
+    }
+    out
+};
 /// The built-in worlds the page's menu offers: all of them (the 100 x 100 field is drawn on
 /// the page's canvas grid, issue 10).
 pub static WORLD_CHOICES: &[(&str, &str)] = &crate::gallery::BUILTIN_WORLDS;
@@ -415,7 +449,7 @@ const FEATURES_KNOB: KnobSpec = KnobSpec {
     key: "features",
     label: "Policy features",
     help: "What the policy can tell apart: Tabular gives every cell and move a parameter of its own, Rows and columns one per row and one per column, Coordinates a few numbers per move, Aliased one set for every cell. Changing it starts a new run.",
-    accepts: Accepts::Choice(FEATURE_CHOICES),
+    accepts: Accepts::Choice(&FEATURE_CHOICES),
     live: false,
     relevant: None,
 };
@@ -429,7 +463,7 @@ live_knobs! {
         key: "critic",
         label: "Gradient estimate",
         help: "How each step finds its direction: the exact gradient, a critic's estimate of it (Theorem 2), sampled episodes, or, apart, a value-based learner that is no policy gradient at all.",
-        accepts: Accepts::Choice(CRITIC_CHOICES),
+        accepts: Accepts::Choice(&CRITIC_CHOICES),
         relevant: None,
     },
     /// The basis of the incompatible critic.
@@ -437,7 +471,7 @@ live_knobs! {
         key: "cf",
         label: "Critic features",
         help: "The features the incompatible critic is fitted on. Not centred: the policy's average feature is not subtracted, so the critic is not compatible with the policy and its gradient can point the wrong way.",
-        accepts: Accepts::Choice(CRITIC_FEATURE_CHOICES),
+        accepts: Accepts::Choice(&CRITIC_FEATURE_CHOICES),
         relevant: Some(("critic", &["incompatible"])),
     },
     /// Subtract V(s) from sampled returns.
@@ -496,7 +530,7 @@ live_knobs! {
             whole: true,
             slider: Some((1.0, 64.0, 1.0)),
         },
-        relevant: Some(("critic", SAMPLING)),
+        relevant: Some(("critic", &SAMPLING)),
     },
     /// H, the episode cut.
     Horizon(horizon: usize = DEFAULT_HORIZON) {
@@ -510,7 +544,7 @@ live_knobs! {
             whole: true,
             slider: None,
         },
-        relevant: Some(("critic", EPISODIC)),
+        relevant: Some(("critic", &EPISODIC)),
     },
     /// The seed of the episode stream (a new one: "New sample").
     Seed(seed: u64 = 1) {
@@ -524,7 +558,7 @@ live_knobs! {
             whole: true,
             slider: None,
         },
-        relevant: Some(("critic", EPISODIC)),
+        relevant: Some(("critic", &EPISODIC)),
     },
     /// REINFORCE weighs step t by gamma^t (Theorem 1 with samples); off is the paper's line
     /// and most practitioners' code, whose expected direction is not g*.
@@ -548,7 +582,7 @@ live_knobs! {
             whole: false,
             slider: Some((0.0, 1.0, 0.01)),
         },
-        relevant: Some(("critic", LEARNERS)),
+        relevant: Some(("critic", &LEARNERS)),
     },
 }
 
