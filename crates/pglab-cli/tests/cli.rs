@@ -1687,3 +1687,77 @@ fn panel_n_of_a_side_by_side_link_replays_as_its_own_link() {
         assert_usage_error(&args, needle);
     }
 }
+
+/// `pglab world --world W > w.json && pglab run --world w.json` for every built-in world (with
+/// `--features`, so the class best is printed too): the file is read back as the same world,
+/// and its run starts at the built-in world's exact return.
+#[test]
+fn what_pglab_world_prints_is_a_world_file() {
+    let dir = std::env::temp_dir().join(format!("pglab-world-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for &(name, _) in pglab_core::gallery::BUILTIN_WORLDS.iter() {
+        if name == "field" {
+            // 100 x 100: the class best's ascent takes seconds; the plain line is enough.
+            continue;
+        }
+        let out = pglab(&["world", "--world", name, "--features", "rowcol"]);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        let printed: Value = serde_json::from_str(text.trim()).unwrap();
+        assert!(printed.get("optimal_return").is_some() && printed.get("class_best").is_some());
+        let file = dir.join(format!("{name}.json"));
+        std::fs::write(&file, &text).unwrap();
+        let read = WorldSpec::from_json(&text).unwrap();
+        assert_eq!(
+            read,
+            WorldSpec::builtin(name).unwrap(),
+            "{name}: the same world"
+        );
+        let path = file.to_str().unwrap();
+        let from_file = pglab(&[
+            "run",
+            "--world",
+            path,
+            "--features",
+            "rowcol",
+            "--steps",
+            "3",
+        ]);
+        assert!(
+            from_file.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&from_file.stderr)
+        );
+        let built_in = pglab(&[
+            "run",
+            "--world",
+            name,
+            "--features",
+            "rowcol",
+            "--steps",
+            "3",
+        ]);
+        // The built-in world brings its recommended run and the file the default settings,
+        // so the steps differ; at theta = 0 (line 0) both are the uniform policy on the same
+        // world: the same exact return, bit for bit.
+        let first = |o: &Output| -> f64 {
+            let text = String::from_utf8_lossy(&o.stdout).to_string();
+            let line: Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+            line["return"].as_f64().unwrap()
+        };
+        assert_eq!(
+            first(&from_file).to_bits(),
+            first(&built_in).to_bits(),
+            "{name}"
+        );
+    }
+    // A derived key of the wrong type is refused, named.
+    let bad = r#"{"rows":1,"cols":2,"start":[0,0],"gamma":0.9,"terminals":[{"at":[0,1],"reward":1,"name":"g"}],"optimal_return":"high"}"#;
+    let e = WorldSpec::from_json(bad).unwrap_err().to_string();
+    assert!(e.contains("optimal_return") && e.contains("number"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

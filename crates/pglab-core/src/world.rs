@@ -149,7 +149,9 @@ impl WorldSpec {
 
     /// Read the file format: one JSON object with `rows`, `cols`, `start`, `gamma`,
     /// `step_reward`, `terminals` (`[{at, reward, name}]`), `walls` and `swapped` (lists of
-    /// `[row, col]`). `step_reward`, `walls` and `swapped` may be left out; unknown keys are refused.
+    /// `[row, col]`). `step_reward`, `walls` and `swapped` may be left out; what `pglab world`
+    /// prints beside them (`optimal_return`, `class_best`, `class_best_method`) is read and
+    /// ignored; other keys are refused.
     pub fn from_json(text: &str) -> Result<Self> {
         WorldSpec::from_value(&json::parse(text, "the world")?)
     }
@@ -172,12 +174,34 @@ impl WorldSpec {
             "walls",
             "swapped",
         ];
-        if let Some((k, _)) = members.iter().find(|(k, _)| !KEYS.contains(&k.as_str())) {
-            return Err(world_err(format!(
-                "unknown key \"{}\" (the keys are {})",
-                json::clip(k),
-                KEYS.join(", ")
-            )));
+        for (k, value) in members {
+            if KEYS.contains(&k.as_str()) {
+                continue;
+            }
+            // What `pglab world` prints beside the world, computed from it: read back, and
+            // computed again where it is wanted, so its output is a world file too.
+            let derived = match k.as_str() {
+                "optimal_return" | "class_best" => matches!(value, Value::Number(_)),
+                "class_best_method" => matches!(value, Value::String(_)),
+                _ => {
+                    return Err(world_err(format!(
+                        "unknown key \"{}\" (the keys are {})",
+                        json::clip(k),
+                        KEYS.join(", ")
+                    )))
+                }
+            };
+            if !derived {
+                return Err(world_err(format!(
+                    "{k} (what pglab world computes) must be a {}, got {}",
+                    if k == "class_best_method" {
+                        "string"
+                    } else {
+                        "number"
+                    },
+                    show(value)
+                )));
+            }
         }
         let need = |k: &str| {
             v.get(k)
