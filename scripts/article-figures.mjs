@@ -103,6 +103,7 @@ function gradientFigure(cli) {
   const terminals = new Map(world.terminals.map((t) => [cellIndex(world, t.at), t]));
   let s = svgOpen('fig-gradient', W, H, 'The exact gradient at the uniform policy, four arrows per cell', ` data-max="${max}"`);
   let best = { v: -Infinity };
+  let worst = { v: Infinity, i: 0, a: 0 };
   for (let r = 0; r < world.rows; r++) {
     for (let c = 0; c < world.cols; c++) {
       const i = r * world.cols + c;
@@ -124,6 +125,7 @@ function gradientFigure(cli) {
         const cls = g >= 0 ? 'fig-pos' : 'fig-neg';
         s += `<line class="fig-arrow ${cls}" data-cell="${i}" data-action="${ACTIONS[a]}" data-value="${g}" x1="${r2(cx)}" y1="${r2(cy)}" x2="${r2(cx + dx * len)}" y2="${r2(cy + dy * len)}"/>`;
         if (g > best.v) best = { v: g, i, a };
+        if (g < worst.v) worst = { v: g, i, a };
       });
       s += `<circle class="fig-dot" cx="${r2(cx)}" cy="${r2(cy)}" r="2.2"/>`;
     }
@@ -138,6 +140,9 @@ function gradientFigure(cli) {
       best: fix(best.v, 5),
       bestAction: ACTIONS[best.a],
       bestCell: `(${row},\u00a0${col})`,
+      worst: fix(worst.v, 5),
+      worstAction: ACTIONS[worst.a],
+      worstCell: `(${Math.floor(worst.i / world.cols)},\u00a0${worst.i % world.cols})`,
       norm: fix(line.grad_norm, 4),
       startUp: fix(startG[0], 5),
       startRight: fix(startG[1], 5),

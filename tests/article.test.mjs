@@ -489,6 +489,13 @@ test('the figures the article cites are what the core computes', () => {
   cites('reaches 0.99, 0.999 and 0.9999 of $J^*$ at steps 63, 106 and 152');
   const ng = cli('--preset', 'natural-gradient', '--steps', '600');
   near(ng[0].alignment, 0.76, 0.005, 'natural alignment at step 0');
+  // It rises first: 0.96 at step 3, the highest of the first 100 steps; then 0.08 to 0.53 over
+  // steps 10 to 152 (the climb to 0.9999 of J*).
+  cites('0.96 at step 3');
+  near(ng[3].alignment, 0.96, 0.005, 'natural alignment at step 3');
+  assert.equal(ng.slice(0, 100).reduce((b, r, k) => (r.alignment > ng[b].alignment ? k : b), 0), 3, 'step 3 is the highest of the first 100');
+  const climb = ng.slice(10, 153).map((r) => r.alignment);
+  assert.ok(Math.min(...climb) >= 0.075 && Math.min(...climb) < 0.085 && Math.max(...climb) <= 0.535, `natural alignment over steps 10-152: ${Math.min(...climb)}..${Math.max(...climb)}`);
   const mid = ng.slice(10, 51).map((r) => r.alignment);
   assert.ok(Math.min(...mid) >= 0.085 && Math.max(...mid) <= 0.535, `natural alignment over steps 10-50: ${Math.min(...mid)}..${Math.max(...mid)}`);
   assert.ok(ng.slice(0, 500).every((r) => r.alignment > 0), 'natural steps are uphill');
@@ -504,6 +511,7 @@ test('the figures the article cites are what the core computes', () => {
   near(-2 * Math.SQRT2 / (3 * Math.SQRT2 - 4), jStar, 1e-12, 'the two closed forms');
   assert.ok(J(pStar - 1e-4) < J(pStar) && J(pStar + 1e-4) < J(pStar), 'p* is the maximum');
   cites('the return is $-12.45$ after 10 steps and $-11.662$ after 2,000');
+  cites('is $-12.45$ after 10 steps and creeps');
   cites('right has 58.56% and left 41.40%');
   const so = cli('--preset', 'stochastic-optimum', '--steps', '2001', '--trace');
   near(so[0].return, -24, 1e-9, 'uniform policy in the corridor');

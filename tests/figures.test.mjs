@@ -78,6 +78,12 @@ test('each figure quotes and draws the numbers the core computes for its state',
   assert.equal(grad.slots.best, fix(best.v, 5));
   assert.equal(grad.slots.bestAction, ['up', 'right', 'down', 'left'][best.a]);
   assert.equal(grad.slots.bestCell, `(${Math.floor(best.i / 5)},\u00a0${best.i % 5})`);
+  // The largest entry of all is downhill (the article once called the largest uphill one the largest).
+  const worst = entries.reduce((b, e) => (Math.abs(e.v) > Math.abs(b.v) ? e : b));
+  assert.ok(worst.v < 0 && Math.abs(worst.v) > best.v, 'the largest entry in size points downhill');
+  assert.equal(grad.slots.worst, fix(worst.v, 5));
+  assert.equal(grad.slots.worstAction, ['up', 'right', 'down', 'left'][worst.a]);
+  assert.equal(grad.slots.worstCell, `(${Math.floor(worst.i / 5)},\u00a0${worst.i % 5})`);
   assert.equal(grad.slots.norm, fix(Math.hypot(...g0.grad.flat()), 4));
   assert.equal(grad.slots.ret, fix(g0.return, 4));
   const start = g0.grad[world.start[0] * world.cols + world.start[1]];
@@ -140,6 +146,20 @@ test('each figure quotes and draws the numbers the core computes for its state',
     const outside = await page.evaluate((row) => Number(document.querySelector(`#figure-baseline g[data-row="${row}"]`).dataset.outside), row);
     assert.equal(inBars + outside, 1000, `${row}: 1,000 estimates`);
   }
+
+  // The tour's baseline step: at step 300 of the REINFORCE preset (K = 4, the baseline on)
+  // the estimates vary about 20 times less with the baseline; at theta = 0, 1.2 times less.
+  const rf = cli('--preset', 'reinforce', '--steps', '301', '--trace');
+  const ratio = (k) => {
+    writeFileSync(join(dir, `rf${k}.json`), JSON.stringify(rf[k].theta));
+    const v = (b) => JSON.parse(execFileSync(PGLAB, ['estimate', '--critic', 'sampled', '--baseline', b, '--episodes', '4', '--seed', '11', '--samples', '4000', '--theta', join(dir, `rf${k}.json`), '--summary'], { encoding: 'utf8', maxBuffer: 1 << 28 }).trim().split('\n').at(-1)).summary.total_variance;
+    return v('off') / v('on');
+  };
+  const [atStart, atEnd] = [ratio(0), ratio(300)];
+  assert.equal(fix(atStart, 1), '1.2', `at theta = 0 the baseline divides the variance by ${atStart}`);
+  assert.ok(atEnd > 17 && atEnd < 23, `at step 300 the baseline divides the variance by ${atEnd} ("about 20")`);
+  const tourText = await page.evaluate(() => document.querySelector('.tour').textContent.replace(/\s+/g, ' '));
+  assert.ok(tourText.includes('about 20 times less with it than without') && tourText.includes('only 1.2 times less'), 'the tour says so');
 
   // The corridor: the run's policy and return after 2,000 steps, and the closed-form top.
   const so = cli('--preset', 'stochastic-optimum', '--steps', '2001', '--trace');

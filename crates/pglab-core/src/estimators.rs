@@ -99,7 +99,7 @@ impl Critic {
             Critic::Incompatible => "The same fit on features that are not the score. The step is biased, and the run stalls at the best policy the critic's features can tell apart.",
             Critic::Unweighted => "The compatible features fit with weights d(s) / 4 instead of d(s) \u{3c0}(a|s). The step is biased: the weighting is part of Theorem 2.",
             Critic::Natural => "The compatible critic's weights w = F\u{207a} g* taken as the step: the natural gradient. It climbs, though its alignment with g* is below 1.",
-            Critic::Sampled => "REINFORCE: K sampled episodes per step, with or without the value baseline. Unbiased but noisy; the baseline removes most of the noise, and some steps go downhill.",
+            Critic::Sampled => "REINFORCE: K sampled episodes per step, with or without the value baseline. Unbiased but noisy; the baseline removes most of the noise where the values are far from zero (little at the start, where they are near zero), and some steps go downhill.",
             Critic::SampledCompatible => "An actor-critic: a compatible critic regressed on K sampled episodes' returns, then the policy gradient with its values over every action of the visited states. Noisy like REINFORCE, with the critic's error beside it.",
             Critic::SampledNatural => "An actor-critic whose step is the sampled compatible critic's weights w: a natural gradient from samples alone, noisy, its alignment with g* below 1.",
             Critic::Sarsa => "A value-based learner, not a policy gradient: SARSA updates action values w \u{b7} \u{3c6}(s, a) from one \u{3b5}-greedy episode per step and acts greedily in them. Its policy is nearly deterministic, so where the best policy is stochastic it cannot reach it, and a small change of w flips an action.",
@@ -176,7 +176,8 @@ pub struct Sampler<'a> {
 pub struct SampleOptions {
     /// K, episodes per estimate.
     pub episodes: usize,
-    /// H, the cut: an episode stops after H steps (bias at most gamma^H).
+    /// H, the cut: an episode stops after H steps (a bias of order H gamma^H |psi| max|G|:
+    /// each of the H terms loses at most gamma^H of its return).
     pub horizon: usize,
     /// Subtract b(s) = V(s) from the returns.
     pub baseline: bool,

@@ -128,7 +128,7 @@ pub static PRESETS: [Preset; 12] = [
     classic(
         "shrinking-steps",
         "Step sizes that shrink (Theorem 3)",
-        "Step sizes alpha / (1 + k / tau): they go to zero but add up to infinity, the condition under which Theorem 3 promises convergence to a local optimum. The first step, at alpha 40, leaves the trap behind and lands on a plateau where J is about 0 and the gradient tiny: J looks flat for some 400 steps while the steps shrink (the curve's hover reads alpha_k), then climbs to 0.47 by step 500.",
+        "Step sizes alpha / (1 + k / tau): they go to zero but add up to infinity, the condition under which Theorem 3 promises that the gradient goes to zero (a stationary point, not always an optimum). The first step, at alpha 40, leaves the trap behind and lands on a plateau where J is about 0 and the gradient tiny: J looks flat for some 400 steps while the steps shrink (the curve's hover reads alpha_k), then climbs to 0.47 by step 500.",
         FeatureSet::RowCol,
         shrinking(settings(Critic::Compatible, SHRINK_ALPHA, 1, 1), SHRINK_TAU),
     ),
