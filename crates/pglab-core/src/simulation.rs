@@ -251,6 +251,32 @@ impl Within {
     }
 }
 
+/// Up to `n` steps within about `max_transitions` transitions in all, `slice(budget)` taking
+/// one slice with what is left of the budget (at least 1): `None` when there is no step left,
+/// else the slice's progress. Stops after `n` steps, at the end of the budget, inside a step
+/// the budget ended in, or at a refused slice (with the steps completed before it).
+fn within_budget(
+    n: u64,
+    max_transitions: u64,
+    mut slice: impl FnMut(u64) -> Result<Option<Progress>>,
+) -> std::result::Result<Within, StoppedAfter> {
+    let mut within = Within::default();
+    while within.taken < n {
+        let budget = max_transitions.saturating_sub(within.transitions).max(1);
+        let progress = slice(budget).map_err(|error| StoppedAfter {
+            taken: within.taken,
+            error,
+        })?;
+        let Some(progress) = progress else {
+            break;
+        };
+        if !within.add(&progress) || within.transitions >= max_transitions {
+            break;
+        }
+    }
+    Ok(within)
+}
+
 /// A step refused inside [`Simulation::step_within`] or [`Simulation::replay_within`]: the
 /// steps completed before it (which stay) and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -429,18 +455,9 @@ impl Simulation {
         n: u64,
         max_transitions: u64,
     ) -> std::result::Result<Within, StoppedAfter> {
-        let mut within = Within::default();
-        while within.taken < n {
-            let budget = max_transitions.saturating_sub(within.transitions).max(1);
-            let progress = self.step_partial(budget).map_err(|error| StoppedAfter {
-                taken: within.taken,
-                error,
-            })?;
-            if !within.add(&progress) || within.transitions >= max_transitions {
-                break;
-            }
-        }
-        Ok(within)
+        within_budget(n, max_transitions, |budget| {
+            self.step_partial(budget).map(Some)
+        })
     }
 
     /// Work on one step for at most about `max_transitions` simulated transitions: a sampled
@@ -916,29 +933,15 @@ impl Simulation {
         max_transitions: u64,
     ) -> std::result::Result<Within, StoppedAfter> {
         self.muted = replay.quiet;
-        let mut within = Within::default();
-        let mut run = || -> Result<()> {
-            while within.taken < n {
-                let budget = max_transitions.saturating_sub(within.transitions).max(1);
-                let Some(progress) = self.replay_slice(replay, budget)? else {
-                    break;
-                };
-                let done = within.add(&progress);
-                if done {
-                    self.replayed += 1;
-                }
-                if !done || within.transitions >= max_transitions {
-                    break;
-                }
+        let done = within_budget(n, max_transitions, |budget| {
+            let progress = self.replay_slice(replay, budget)?;
+            if let Some(Progress::Done { .. }) = progress {
+                self.replayed += 1;
             }
-            Ok(())
-        };
-        let done = run();
+            Ok(progress)
+        });
         self.muted = false;
-        done.map(|()| within).map_err(|error| StoppedAfter {
-            taken: within.taken,
-            error,
-        })
+        done
     }
 
     /// Work on a replay for about `max_transitions` simulated transitions, at most one step

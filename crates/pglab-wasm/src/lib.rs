@@ -405,15 +405,12 @@ impl Simulation {
     pub fn step(&mut self, n: JsValue) -> Result<f64, JsError> {
         let n = whole("the number of steps", &n, 0.0, MAX_STEPS_PER_CALL)?;
         self.replay = None;
-        let live = self.live()?;
-        for taken in 0..n {
-            if let Err(e) = live.step() {
-                return Err(JsError::new(&format!(
-                    "stopped after {taken} of {n} steps: {e}"
-                )));
-            }
-        }
-        Ok(n as f64)
+        // Whole steps (no transition budget): each is `step()`'s, bit for bit.
+        let within = self
+            .live()?
+            .step_within(n, u64::MAX)
+            .map_err(|e| stopped(e, n))?;
+        Ok(within.taken as f64)
     }
 
     /// Take up to `n` steps (a whole number, 0 to 1000000) within about `maxTransitions`
