@@ -399,12 +399,12 @@ fn clip_quoted(s: &str) -> String {
         rest = &rest[open + 1..];
         match rest.find('\'') {
             Some(close) => {
-                out.push_str(&pglab_core::json::clip(&rest[..close]));
+                out.push_str(&pglab_core::error::clip(&rest[..close]));
                 out.push('\'');
                 rest = &rest[close + 1..];
             }
             None => {
-                out.push_str(&pglab_core::json::clip(rest));
+                out.push_str(&pglab_core::error::clip(rest));
                 return out;
             }
         }

@@ -20,7 +20,7 @@ use pglab_core::{
 
 use crate::args::{flag_of, Cli, Command, EpisodeArgs, EstimateArgs, RunArgs, WorldArgs};
 use crate::input::{self, usage, Failure};
-use crate::json;
+use crate::output;
 
 type Out<'a> = &'a mut dyn Write;
 
@@ -65,7 +65,7 @@ fn world(args: WorldArgs, out: Out<'_>) -> Result<(), Failure> {
     };
     line(
         out,
-        &json::world_line(world.spec(), optimal_return(&world), best.as_ref()),
+        &output::world_line(world.spec(), optimal_return(&world), best.as_ref()),
     )
 }
 
@@ -141,7 +141,7 @@ fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
                     "--panel",
                     format!(
                         "'{}' has no side-by-side part (compare=SETUP,SETUP,...)",
-                        pglab_core::json::clip(link)
+                        pglab_core::error::clip(link)
                     ),
                 )
             })?;
@@ -181,7 +181,7 @@ fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
             "--link",
             format!(
                 "'{}' names no run (it holds none of the keys {})",
-                pglab_core::json::clip(link),
+                pglab_core::error::clip(link),
                 keys.join(", ")
             ),
         )
@@ -226,7 +226,10 @@ fn run_steps(args: RunArgs, out: Out<'_>) -> Result<(), Failure> {
         if args.csv {
             line(out, &csv_row(&report.record))
         } else {
-            line(out, &json::step_line(&report, sim.world(), set, args.trace))
+            line(
+                out,
+                &output::step_line(&report, sim.world(), set, args.trace),
+            )
         }
     };
     if args.csv {
@@ -278,7 +281,10 @@ fn episodes(args: EpisodeArgs, out: Out<'_>) -> Result<(), Failure> {
             .filter(|&x| x <= pglab_core::settings::MAX_SEED);
         let shown = shown.ok_or_else(|| usage("--from", "a path's number is at most 2^53 - 1"))?;
         let path = pglab_core::trajectory::shown(&sim, shown);
-        line(out, &pglab_core::json::write(&path.to_value(sim.world())))?;
+        line(
+            out,
+            &pglab_core::text::write_json(&path.record(sim.world())),
+        )?;
     }
     Ok(())
 }
@@ -308,7 +314,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
     let (theta, flag) = match (&args.theta, &args.theta_seed) {
         (Some(path), _) => {
             let text = input::read_file(path, "--theta")?;
-            let theta = json::parse_theta(&text, set, &world)
+            let theta = output::parse_theta(&text, set, &world)
                 .map_err(|e| usage("--theta", format!("{}: {e}", input::shown(path))))?;
             (theta, "--theta")
         }
@@ -338,7 +344,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
     };
     let basis = critic_phi.as_ref().map_or(Basis::Axes, Basis::Phi);
     if args.theta.is_none() {
-        line(out, &json::theta_line(&theta, set))?;
+        line(out, &output::theta_line(&theta, set))?;
     }
     let mut rng = generator(settings.seed);
     // Running sums, not the estimates: memory of one estimate whatever --samples is.
@@ -360,14 +366,14 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
         }
         line(
             out,
-            &pglab_core::json::write(&json::layout(&est.g_hat, set)),
+            &pglab_core::text::write_json(&output::Layout(&est.g_hat, set)),
         )?;
         if let Some(acc) = summary.as_mut() {
             acc.push(&est.g_hat);
         }
     }
     if let Some(acc) = &summary {
-        line(out, &json::summary_line(acc))?;
+        line(out, &output::summary_line(acc))?;
     }
     Ok(())
 }

@@ -7,7 +7,7 @@ use std::fs::{File, Metadata};
 use std::io::Read;
 use std::path::Path;
 
-use pglab_core::json::clip;
+use pglab_core::error::clip;
 use pglab_core::settings::{parse_whole, MAX_SEED};
 use pglab_core::{Change, FeatureSet, Knob, World, WorldSpec};
 
@@ -35,7 +35,7 @@ pub fn usage(flag: &str, why: impl Display) -> Failure {
 }
 
 /// Longest file read (world files, run descriptions, theta): the core's JSON limit.
-pub const MAX_FILE_BYTES: u64 = pglab_core::json::MAX_JSON_BYTES as u64;
+pub const MAX_FILE_BYTES: u64 = pglab_core::text::MAX_JSON_BYTES as u64;
 
 /// A path as a message quotes it.
 pub fn shown(path: &Path) -> String {

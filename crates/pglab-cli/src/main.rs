@@ -15,7 +15,7 @@ use std::process::ExitCode;
 mod args;
 mod commands;
 mod input;
-mod json;
+mod output;
 
 use input::Failure;
 
@@ -31,7 +31,7 @@ fn main() -> ExitCode {
             .copied()
             .or_else(|| info.payload().downcast_ref::<String>().map(String::as_str))
             .unwrap_or("a panic");
-        let what = pglab_core::json::clip(what.lines().next().unwrap_or_default());
+        let what = pglab_core::error::clip(what.lines().next().unwrap_or_default());
         let at = info
             .location()
             .map(|l| format!(" at {}:{}", l.file(), l.line()))

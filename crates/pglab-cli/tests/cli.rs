@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use pglab_core::json::Value as Json;
 use pglab_core::settings::Schedule;
 use pglab_core::{
     Cell, Change, Critic, FeatureSet, Settings, Simulation, Terminal, World, WorldSpec,
@@ -56,19 +55,20 @@ fn lines(out: &Output) -> Vec<Value> {
         .collect()
 }
 
-/// The same lines read by the core's parser (correctly rounded: for comparing bits).
-fn exact_lines(out: &Output) -> Vec<Json> {
+/// The same lines read by the core's reader (serde_json with float_roundtrip: correctly
+/// rounded, for comparing bits).
+fn exact_lines(out: &Output) -> Vec<Value> {
     stdout_text(out)
         .lines()
-        .map(|l| pglab_core::json::parse(l, "a line").unwrap())
+        .map(|l| pglab_core::text::read_json(l, "a line").unwrap())
         .collect()
 }
 
 /// Every number of a (nested) JSON array, in order.
-fn flat(v: &Json) -> Vec<f64> {
+fn flat(v: &Value) -> Vec<f64> {
     match v {
-        Json::Number(x) => vec![*x],
-        Json::Array(items) => items.iter().flat_map(flat).collect(),
+        Value::Number(x) => vec![x.as_f64().unwrap()],
+        Value::Array(items) => items.iter().flat_map(flat).collect(),
         other => panic!("not a number or an array: {other:?}"),
     }
 }
@@ -729,7 +729,7 @@ fn a_recipe_replays_to_the_same_bits_and_a_link_prints_the_same_lines() {
     assert!(flat(line12.get("theta").unwrap()).iter().all(|&x| x == 0.0));
     assert_eq!(
         line12.get("critic"),
-        Some(&Json::String("compatible".into()))
+        Some(&Value::String("compatible".into()))
     );
     // The policy is zero on the walls (6, 7) and the terminals (4, 12), a distribution elsewhere.
     let pi = flat(last.get("policy").unwrap());
@@ -1052,7 +1052,7 @@ fn estimate_reads_back_what_it_prints_and_theorem_2_holds_with_features() {
         "--theta",
         &line_file,
     ]);
-    let grad = pglab_core::json::parse(&last, "line").unwrap();
+    let grad = pglab_core::text::read_json::<Value>(&last, "line").unwrap();
     assert_eq!(
         bits(&flat(&exact_lines(&est)[0])),
         bits(&flat(grad.get("grad").unwrap()))

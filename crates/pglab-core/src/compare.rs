@@ -6,7 +6,7 @@
 //! so `pglab run --link L --panel N` replays panel N of a page's link.
 
 use crate::error::{Error, Result};
-use crate::json::{self, Value};
+use serde::{Deserialize, Serialize};
 
 /// Most panels the side-by-side view shows.
 pub const MAX_PANELS: usize = 4;
@@ -16,7 +16,9 @@ pub const LINK_KEY: &str = "compare";
 const QUOTE: usize = 40;
 
 /// One panel's setup: its preset and the link keys (with their values) that differ from it.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// As JSON (the page's shape): `{"preset": P, "knobs": [[KEY, VALUE], ...]}`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(expecting = "a setup {preset, knobs: [[KEY, VALUE], ...]}")]
 pub struct Setup {
     /// The preset's name (the core judges it when the panel's run is read).
     pub preset: String,
@@ -24,8 +26,9 @@ pub struct Setup {
     pub knobs: Vec<(String, String)>,
 }
 
-/// The setups a link names, and what of its `compare` part was not well formed.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// The setups a link names, and what of its `compare` part was not well formed (as JSON,
+/// what the page's `readCompare` returns: `{setups, notices}`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct CompareRead {
     /// At most [`MAX_PANELS`] setups.
     pub setups: Vec<Setup>,
@@ -135,65 +138,18 @@ pub fn read(query: &str) -> Option<CompareRead> {
     Some(CompareRead { setups, notices })
 }
 
-impl Setup {
-    /// As JSON: `{"preset": P, "knobs": [[KEY, VALUE], ...]}` (the page's shape).
-    pub fn to_value(&self) -> Value {
-        Value::Object(vec![
-            ("preset".into(), Value::String(self.preset.clone())),
-            (
-                "knobs".into(),
-                Value::Array(
-                    self.knobs
-                        .iter()
-                        .map(|(k, v)| {
-                            Value::Array(vec![Value::String(k.clone()), Value::String(v.clone())])
-                        })
-                        .collect(),
-                ),
-            ),
-        ])
-    }
-}
-
-/// Setups from JSON text: an array (at most [`MAX_PANELS`]) of [`Setup::to_value`]'s shape.
+/// Setups from JSON text: an array (at most [`MAX_PANELS`]) of [`Setup`]s.
 pub fn setups_from_json(text: &str) -> Result<Vec<Setup>> {
     let what = "the side-by-side setups";
-    let bad = |why: String| Error::Parse {
-        what: what.to_string(),
-        why,
-    };
-    let Value::Array(items) = json::parse(text, what)? else {
-        return Err(bad("they must be an array".into()));
-    };
-    if items.len() > MAX_PANELS {
-        return Err(bad(format!("{} setups; at most {MAX_PANELS}", items.len())));
+    let setups: Vec<crate::text::Object<Setup>> = crate::text::read_json(text, what)?;
+    let setups: Vec<Setup> = setups.into_iter().map(|s| s.0).collect();
+    if setups.len() > MAX_PANELS {
+        return Err(Error::Parse {
+            what: what.to_string(),
+            why: format!("{} setups; at most {MAX_PANELS}", setups.len()),
+        });
     }
-    let string = |v: Option<&Value>, at: &str| match v {
-        Some(Value::String(s)) => Ok(s.clone()),
-        _ => Err(bad(format!("{at} must be a string"))),
-    };
-    items
-        .iter()
-        .enumerate()
-        .map(|(i, item)| {
-            let preset = string(item.get("preset"), &format!("[{i}].preset"))?;
-            let Some(Value::Array(knobs)) = item.get("knobs") else {
-                return Err(bad(format!("[{i}].knobs must be an array")));
-            };
-            let knobs = knobs
-                .iter()
-                .enumerate()
-                .map(|(j, kv)| match kv {
-                    Value::Array(pair) if pair.len() == 2 => Ok((
-                        string(pair.first(), &format!("[{i}].knobs[{j}][0]"))?,
-                        string(pair.get(1), &format!("[{i}].knobs[{j}][1]"))?,
-                    )),
-                    _ => Err(bad(format!("[{i}].knobs[{j}] must be [KEY, VALUE]"))),
-                })
-                .collect::<Result<Vec<_>>>()?;
-            Ok(Setup { preset, knobs })
-        })
-        .collect()
+    Ok(setups)
 }
 
 #[cfg(test)]
@@ -266,7 +222,7 @@ mod tests {
     #[test]
     fn setups_come_and_go_as_json() {
         let s = vec![setup("reinforce", &[("baseline", "off")]), setup("x", &[])];
-        let text = json::write(&Value::Array(s.iter().map(Setup::to_value).collect()));
+        let text = crate::text::write_json(&s);
         assert_eq!(
             text,
             r#"[{"preset":"reinforce","knobs":[["baseline","off"]]},{"preset":"x","knobs":[]}]"#

@@ -6,9 +6,9 @@
 //! write the same text for the same run.
 
 use crate::error::{Error, Result};
-use crate::json::Num;
 use crate::recipe::Recipe;
 use crate::simulation::{Simulation, StepRecord};
+use crate::text::Num;
 
 /// The header row: the fields of `pglab run`'s lines, in its order and with its names.
 pub const CSV_HEADER: &str = "step,return,alignment,grad_norm,critic,critic_error,step_size";

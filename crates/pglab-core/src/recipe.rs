@@ -11,7 +11,11 @@
 
 use crate::error::{Error, Result};
 use crate::features::FeatureSet;
-use crate::json::{self, Value as Json};
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Serialize};
+
+use crate::error::clip;
 use crate::preset::{preset, Preset};
 use crate::settings::{value_text, Change, Knob, Settings, Value, LIVE_KNOBS};
 use crate::world::WorldSpec;
@@ -144,7 +148,7 @@ impl Recipe {
         let rec = crate::gallery::recommended(name).ok_or_else(|| Error::InvalidSetting {
             name: "world",
             expected: "a built-in world",
-            got: format!("'{}'", json::clip(name)),
+            got: format!("'{}'", clip(name)),
         })?;
         Ok(Recipe {
             preset: None,
@@ -223,168 +227,17 @@ impl Recipe {
 
     // ---- JSON ----
 
-    /// The description as a JSON value (every start setting written, so it stands alone).
-    pub fn to_value(&self) -> Json {
-        let world = match self.world.builtin_name() {
-            Some(name) => Json::String(name.into()),
-            None => self.world.to_value(),
-        };
-        let start = LIVE_KNOBS
-            .iter()
-            .map(|&k| (k.spec().name.to_string(), json_of(self.start.get(k))))
-            .collect();
-        let changes = self
-            .changes
-            .iter()
-            .map(|&(step, edit)| {
-                let what = match edit {
-                    Edit::Set(c) => (c.knob().spec().name.to_string(), json_of(c.value())),
-                    Edit::Reset => ("reset".to_string(), Json::Bool(true)),
-                };
-                Json::Object(vec![("step".into(), Json::Number(step as f64)), what])
-            })
-            .collect();
-        Json::Object(vec![
-            (
-                "preset".into(),
-                self.preset.map_or(Json::Null, |p| Json::String(p.into())),
-            ),
-            ("world".into(), world),
-            ("features".into(), Json::String(self.features.name().into())),
-            ("start".into(), Json::Object(start)),
-            ("changes".into(), Json::Array(changes)),
-            ("steps".into(), Json::Number(self.steps as f64)),
-        ])
-    }
-
-    /// The description as compact JSON text.
+    /// The description as compact JSON text (every start setting written, so it stands
+    /// alone; see [`Recipe`]'s `Serialize`).
     pub fn to_json(&self) -> String {
-        json::write(&self.to_value())
+        crate::text::write_json(self)
     }
 
     /// Read a description from JSON text. Strict: any unknown key or bad value is an error
     /// that names it. Start settings left out take the preset's values (or the defaults).
     pub fn from_json(text: &str) -> Result<Self> {
-        const WHAT: &str = "the run description";
-        let v = json::parse(text, WHAT)?;
-        let Json::Object(members) = &v else {
-            return Err(bad(
-                WHAT,
-                format!("expected a JSON object, got {}", v.kind()),
-            ));
-        };
-        const KEYS: [&str; 6] = ["preset", "world", "features", "start", "changes", "steps"];
-        if let Some((k, _)) = members.iter().find(|(k, _)| !KEYS.contains(&k.as_str())) {
-            return Err(bad(
-                WHAT,
-                format!(
-                    "unknown key \"{}\" (the keys are {})",
-                    json::clip(k),
-                    KEYS.join(", ")
-                ),
-            ));
-        }
-        let preset = match v.get("preset") {
-            None | Some(Json::Null) => None,
-            Some(Json::String(name)) => Some(preset(name)?),
-            Some(other) => {
-                return Err(bad(
-                    WHAT,
-                    format!("preset must be a preset name or null, got {}", other.kind()),
-                ))
-            }
-        };
-        let mut r = Recipe::fresh(preset);
-        match v.get("world") {
-            None => {}
-            Some(Json::String(name)) => r.world = WorldSpec::builtin(name)?,
-            Some(w @ Json::Object(_)) => r.world = WorldSpec::from_value(w)?,
-            Some(other) => {
-                return Err(bad(
-                    WHAT,
-                    format!(
-                        "world must be a built-in name or a world object, got {}",
-                        other.kind()
-                    ),
-                ))
-            }
-        }
-        match v.get("features") {
-            None => {}
-            Some(Json::String(name)) => r.features = FeatureSet::from_name(name)?,
-            Some(other) => {
-                return Err(bad(
-                    WHAT,
-                    format!("features must be a name, got {}", other.kind()),
-                ))
-            }
-        }
-        match v.get("start") {
-            None => {}
-            Some(Json::Object(fields)) => {
-                for (k, x) in fields {
-                    let knob = Knob::from_name(k).ok_or_else(|| {
-                        bad(
-                            WHAT,
-                            format!(
-                                "start: unknown setting \"{}\" (the settings are {})",
-                                json::clip(k),
-                                knob_names()
-                            ),
-                        )
-                    })?;
-                    r.start.apply(change_of(knob, x, &format!("start.{k}"))?);
-                }
-            }
-            Some(other) => {
-                return Err(bad(
-                    WHAT,
-                    format!("start must be an object, got {}", other.kind()),
-                ))
-            }
-        }
-        r.steps = match v.get("steps") {
-            None => 0,
-            Some(Json::Number(x))
-                if x.fract() == 0.0 && (0.0..=MAX_REPLAY_STEPS as f64).contains(x) =>
-            {
-                *x as u64
-            }
-            Some(other) => {
-                return Err(bad(
-                    WHAT,
-                    format!(
-                        "steps must be a whole number from 0 to {MAX_REPLAY_STEPS}, got {}",
-                        json_text(other)
-                    ),
-                ))
-            }
-        };
-        match v.get("changes") {
-            None | Some(Json::Null) => {}
-            Some(Json::Array(items)) => {
-                if items.len() > MAX_CHANGES {
-                    return Err(bad(
-                        WHAT,
-                        format!(
-                            "changes holds {} edits; at most {MAX_CHANGES} are read",
-                            items.len()
-                        ),
-                    ));
-                }
-                for (i, item) in items.iter().enumerate() {
-                    r.changes.push(edit_of(item, i, r.steps)?);
-                }
-            }
-            Some(other) => {
-                return Err(bad(
-                    WHAT,
-                    format!("changes must be a list, got {}", other.kind()),
-                ))
-            }
-        }
-        r.validate().map_err(|e| bad(WHAT, e.to_string()))?;
-        Ok(r)
+        let file: crate::text::Object<RecipeFile> = crate::text::read_json(text, WHAT)?;
+        file.0.recipe()
     }
 
     // ---- link query ----
@@ -458,15 +311,12 @@ impl Recipe {
             let (Some(k), Some(v)) = (decode(k), decode(v)) else {
                 notices.push(format!(
                     "ignored {}: it is not valid percent-encoding",
-                    json::clip(part)
+                    clip(part)
                 ));
                 continue;
             };
             if let Some(&i) = at.get(&k) {
-                notices.push(format!(
-                    "{} was given twice; the last is used",
-                    json::clip(&k)
-                ));
+                notices.push(format!("{} was given twice; the last is used", clip(&k)));
                 pairs[i] = None;
             }
             at.insert(k.clone(), pairs.len());
@@ -478,8 +328,8 @@ impl Recipe {
             if !ours(k) && !known.contains(&k.as_str()) {
                 notices.push(format!(
                     "ignored {}={}: not a setting of a pglab run",
-                    json::clip(k),
-                    json::clip(v)
+                    clip(k),
+                    clip(v)
                 ));
             }
         }
@@ -501,7 +351,7 @@ impl Recipe {
             Some(name) => match preset(name) {
                 Ok(p) => Some(p),
                 Err(e) => {
-                    notices.push(format!("ignored preset={}: {e}", json::clip(name)));
+                    notices.push(format!("ignored preset={}: {e}", clip(name)));
                     None
                 }
             },
@@ -523,7 +373,7 @@ impl Recipe {
         if let Some(f) = get("features") {
             match FeatureSet::from_name(f) {
                 Ok(f) => r.features = f,
-                Err(e) => notices.push(format!("ignored features={}: {e}", json::clip(f))),
+                Err(e) => notices.push(format!("ignored features={}: {e}", clip(f))),
             }
         }
         for k in LIVE_KNOBS {
@@ -532,11 +382,7 @@ impl Recipe {
                     Ok(c) => {
                         r.start.apply(c);
                     }
-                    Err(e) => notices.push(format!(
-                        "ignored {}={}: {e}",
-                        k.spec().key,
-                        json::clip(text)
-                    )),
+                    Err(e) => notices.push(format!("ignored {}={}: {e}", k.spec().key, clip(text))),
                 }
             }
         }
@@ -545,7 +391,7 @@ impl Recipe {
                 Some(n) if n as u64 <= MAX_REPLAY_STEPS => r.steps = n as u64,
                 _ => notices.push(format!(
                     "ignored steps={}: steps must be a whole number from 0 to {MAX_REPLAY_STEPS}",
-                    json::clip(text)
+                    clip(text)
                 )),
             }
         }
@@ -566,20 +412,18 @@ impl Recipe {
                 match link_edit(item) {
                     Ok((at, _)) if at < last => notices.push(format!(
                         "ignored the change {}: changes must come in step order",
-                        json::clip(item)
+                        clip(item)
                     )),
                     Ok((at, _)) if at > r.steps => notices.push(format!(
                         "ignored the change {}: it comes after the last step ({})",
-                        json::clip(item),
+                        clip(item),
                         r.steps
                     )),
                     Ok((at, edit)) => {
                         last = at;
                         r.changes.push((at, edit));
                     }
-                    Err(why) => {
-                        notices.push(format!("ignored the change {}: {why}", json::clip(item)))
-                    }
+                    Err(why) => notices.push(format!("ignored the change {}: {why}", clip(item))),
                 }
             }
         }
@@ -611,7 +455,7 @@ fn link_edit(item: &str) -> std::result::Result<(u64, Edit), String> {
     let knob = Knob::from_key(key).ok_or_else(|| {
         format!(
             "{} cannot change mid-run (one of {}, or reset)",
-            json::clip(key),
+            clip(key),
             LIVE_KNOBS
                 .iter()
                 .map(|k| k.spec().key)
@@ -624,61 +468,262 @@ fn link_edit(item: &str) -> std::result::Result<(u64, Edit), String> {
         .map_err(|e| e.to_string())
 }
 
-fn json_of(v: Value) -> Json {
-    match v {
-        Value::Name(n) => Json::String(n.into()),
-        Value::Switch(b) => Json::Bool(b),
-        Value::Number(x) => Json::Number(x),
+const WHAT: &str = "the run description";
+
+/// The JSON form: `{"preset", "world", "features", "start": {knob: value}, "changes":
+/// [{"step", knob: value} or {"step", "reset": true}], "steps"}`, every key written, `world`
+/// a built-in name or a world object ([`WorldSpec`]'s format), a knob's value its name, switch
+/// or number.
+impl Serialize for Recipe {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        /// `{knob: value}` for every live knob, in the table's order.
+        struct Start<'a>(&'a Settings);
+        impl Serialize for Start<'_> {
+            fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+                let mut m = s.serialize_map(Some(LIVE_KNOBS.len()))?;
+                for &k in &LIVE_KNOBS {
+                    m.serialize_entry(k.spec().name, &self.0.get(k))?;
+                }
+                m.end()
+            }
+        }
+        /// `{"step": N, knob: value}` or `{"step": N, "reset": true}`.
+        struct At(u64, Edit);
+        impl Serialize for At {
+            fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+                let mut m = s.serialize_map(Some(2))?;
+                m.serialize_entry("step", &self.0)?;
+                match self.1 {
+                    Edit::Set(c) => m.serialize_entry(c.knob().spec().name, &c.value())?,
+                    Edit::Reset => m.serialize_entry("reset", &true)?,
+                }
+                m.end()
+            }
+        }
+        let mut m = s.serialize_map(Some(6))?;
+        m.serialize_entry("preset", &self.preset)?;
+        match self.world.builtin_name() {
+            Some(name) => m.serialize_entry("world", name)?,
+            None => m.serialize_entry("world", &self.world)?,
+        }
+        m.serialize_entry("features", self.features.name())?;
+        m.serialize_entry("start", &Start(&self.start))?;
+        let changes: Vec<At> = self.changes.iter().map(|&(n, e)| At(n, e)).collect();
+        m.serialize_entry("changes", &changes)?;
+        m.serialize_entry("steps", &self.steps)?;
+        m.end()
     }
 }
 
-fn json_text(v: &Json) -> String {
-    match v {
-        Json::Number(x) => crate::error::number_text(*x),
-        Json::String(s) => format!("\"{}\"", json::clip(s)),
-        other => other.kind().to_string(),
+/// The JSON form as read: every key optional (a preset's values, or the defaults, fill in).
+#[derive(Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a run description {preset, world, features, start, changes, steps}"
+)]
+struct RecipeFile {
+    #[serde(default)]
+    preset: Option<String>,
+    #[serde(default)]
+    world: Option<WorldField>,
+    #[serde(default)]
+    features: Option<String>,
+    #[serde(default)]
+    start: Option<Members>,
+    #[serde(default)]
+    changes: Option<Vec<Members>>,
+    #[serde(default)]
+    steps: Option<f64>,
+}
+
+impl RecipeFile {
+    /// The run it describes, judged as the link is: names, values, the order of the edits.
+    fn recipe(self) -> Result<Recipe> {
+        let preset = self.preset.as_deref().map(preset).transpose()?;
+        let mut r = Recipe::fresh(preset);
+        match self.world {
+            None => {}
+            Some(WorldField::Name(name)) => r.world = WorldSpec::builtin(&name)?,
+            Some(WorldField::Spec(spec)) => r.world = spec,
+        }
+        if let Some(name) = &self.features {
+            r.features = FeatureSet::from_name(name)?;
+        }
+        for (k, x) in self.start.map(|m| m.0).unwrap_or_default() {
+            let knob = Knob::from_name(&k).ok_or_else(|| {
+                bad(
+                    WHAT,
+                    format!(
+                        "start: unknown setting \"{}\" (the settings are {})",
+                        clip(&k),
+                        knob_names()
+                    ),
+                )
+            })?;
+            r.start.apply(change_of(knob, &x, &format!("start.{k}"))?);
+        }
+        r.steps = match self.steps {
+            None => 0,
+            Some(x) if x.fract() == 0.0 && (0.0..=MAX_REPLAY_STEPS as f64).contains(&x) => x as u64,
+            Some(x) => {
+                return Err(bad(
+                    WHAT,
+                    format!(
+                        "steps must be a whole number from 0 to {MAX_REPLAY_STEPS}, got {}",
+                        crate::error::number_text(x)
+                    ),
+                ))
+            }
+        };
+        let changes = self.changes.unwrap_or_default();
+        if changes.len() > MAX_CHANGES {
+            return Err(bad(
+                WHAT,
+                format!(
+                    "changes holds {} edits; at most {MAX_CHANGES} are read",
+                    changes.len()
+                ),
+            ));
+        }
+        for (i, item) in changes.into_iter().enumerate() {
+            r.changes.push(edit_of(item, i, r.steps)?);
+        }
+        r.validate().map_err(|e| bad(WHAT, e.to_string()))?;
+        Ok(r)
+    }
+}
+
+/// `world`: a built-in name, or a world object.
+enum WorldField {
+    Name(String),
+    Spec(WorldSpec),
+}
+
+impl<'de> Deserialize<'de> for WorldField {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = WorldField;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a built-in world's name or a world object")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<WorldField, E> {
+                Ok(WorldField::Name(v.to_string()))
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                m: A,
+            ) -> std::result::Result<WorldField, A::Error> {
+                WorldSpec::deserialize(de::value::MapAccessDeserializer::new(m))
+                    .map(WorldField::Spec)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// A knob's value as JSON holds it: a name as a string, a switch as a boolean, a number.
+enum Setting {
+    Name(String),
+    Switch(bool),
+    Number(f64),
+}
+
+impl<'de> Deserialize<'de> for Setting {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Setting;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a setting's name, switch (true or false) or number")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<Setting, E> {
+                Ok(Setting::Name(v.to_string()))
+            }
+            fn visit_bool<E: de::Error>(self, v: bool) -> std::result::Result<Setting, E> {
+                Ok(Setting::Switch(v))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> std::result::Result<Setting, E> {
+                Ok(Setting::Number(v))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> std::result::Result<Setting, E> {
+                Ok(Setting::Number(v as f64))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> std::result::Result<Setting, E> {
+                Ok(Setting::Number(v as f64))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// An object of settings (`start`, one of `changes`): its members in the order written, each
+/// key once.
+struct Members(Vec<(String, Setting)>);
+
+impl<'de> Deserialize<'de> for Members {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Members;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object of settings")
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut m: A,
+            ) -> std::result::Result<Members, A::Error> {
+                let mut members: Vec<(String, Setting)> = Vec::new();
+                while let Some(key) = m.next_key::<String>()? {
+                    if members.iter().any(|(k, _)| *k == key) {
+                        return Err(de::Error::custom(format!(
+                            "the key \"{}\" appears twice",
+                            clip(&key)
+                        )));
+                    }
+                    let value = m.next_value()?;
+                    members.push((key, value));
+                }
+                Ok(Members(members))
+            }
+        }
+        d.deserialize_map(V)
     }
 }
 
 /// A knob's value from JSON: a name as a string, a switch as a boolean, a number as a number.
-fn change_of(knob: Knob, v: &Json, what: &str) -> Result<Change> {
+fn change_of(knob: Knob, v: &Setting, what: &str) -> Result<Change> {
     let spec = knob.spec();
     let value = match v {
-        Json::String(s) => spec
+        Setting::Name(s) => spec
             .parse(s)
-            .map_err(|e| bad("the run description", format!("{what}: {e}")))?,
-        Json::Bool(b) => Value::Switch(*b),
-        Json::Number(x) => Value::Number(*x),
-        other => {
-            return Err(bad(
-                "the run description",
-                format!("{what} must be {}, got {}", spec.expected(), other.kind()),
-            ))
-        }
+            .map_err(|e| bad(WHAT, format!("{what}: {e}")))?,
+        Setting::Switch(b) => Value::Switch(*b),
+        Setting::Number(x) => Value::Number(*x),
     };
-    Change::new(knob, value).map_err(|e| bad("the run description", format!("{what}: {e}")))
+    Change::new(knob, value).map_err(|e| bad(WHAT, format!("{what}: {e}")))
 }
 
 /// One element of `changes`: `{"step": N, KNOB: VALUE}` or `{"step": N, "reset": true}`.
-fn edit_of(item: &Json, i: usize, steps: u64) -> Result<(u64, Edit)> {
+fn edit_of(item: Members, i: usize, steps: u64) -> Result<(u64, Edit)> {
     let what = format!("changes[{i}]");
     let shape = || {
         bad(
-            "the run description",
+            WHAT,
             format!("{what} must be {{\"step\": N, SETTING: VALUE}} or {{\"step\": N, \"reset\": true}}"),
         )
     };
-    let Json::Object(members) = item else {
-        return Err(shape());
-    };
+    let members = item.0;
     if members.len() != 2 {
         return Err(shape());
     }
-    let step = match item.get("step") {
-        Some(Json::Number(x)) if x.fract() == 0.0 && *x >= 0.0 && *x <= steps as f64 => *x as u64,
+    let step = match members.iter().find(|(k, _)| k == "step") {
+        Some((_, Setting::Number(x))) if x.fract() == 0.0 && *x >= 0.0 && *x <= steps as f64 => {
+            *x as u64
+        }
         Some(_) => {
             return Err(bad(
-                "the run description",
+                WHAT,
                 format!("{what}.step must be a whole number from 0 to the step count ({steps})"),
             ))
         }
@@ -690,16 +735,16 @@ fn edit_of(item: &Json, i: usize, steps: u64) -> Result<(u64, Edit)> {
         .ok_or_else(shape)?;
     if key == "reset" {
         return match v {
-            Json::Bool(true) => Ok((step, Edit::Reset)),
+            Setting::Switch(true) => Ok((step, Edit::Reset)),
             _ => Err(shape()),
         };
     }
     let knob = Knob::from_name(key).ok_or_else(|| {
         bad(
-            "the run description",
+            WHAT,
             format!(
                 "{what}: unknown setting \"{}\" (the settings are {}, or reset)",
-                json::clip(key),
+                clip(key),
                 knob_names()
             ),
         )
@@ -776,7 +821,7 @@ mod tests {
             r#"{"world": {"rows": 1e308, "cols": 2, "start": [0, 0], "gamma": 0.9, "terminals": []}}"#,
         ] {
             let e = Recipe::from_json(text).unwrap_err().to_string();
-            assert!(e.ends_with("got 1e308"), "{e}");
+            assert!(e.contains("got 1e308"), "{e}");
         }
     }
 

@@ -8,7 +8,6 @@ use crate::critic::CriticBasis;
 use crate::error::{Error, Result};
 use crate::estimators::{Critic, SampleOptions};
 use crate::features::FeatureSet;
-use crate::json;
 
 /// Smallest step size accepted: the step-size slider's left end, so every value a link or a
 /// file may carry is one the slider can show (below it a run barely moves in 100,000 steps).
@@ -264,8 +263,10 @@ impl Settings {
     }
 }
 
-/// A knob's value, as the table and the codecs see it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A knob's value, as the table and the codecs see it (in JSON: a string, a boolean or a
+/// number).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(untagged)]
 pub enum Value {
     /// One of the knob's choices.
     Name(&'static str),
@@ -651,7 +652,7 @@ impl KnobSpec {
         Error::Knob {
             name: self.name,
             expected: self.expected(),
-            got: json::clip(&got.to_string()),
+            got: crate::error::clip(&got.to_string()),
         }
     }
 
@@ -703,7 +704,7 @@ impl KnobSpec {
                 let x = if whole {
                     parse_whole(text)
                 } else {
-                    crate::json::parse_decimal(text)
+                    crate::text::parse_decimal(text)
                 };
                 let v = Value::Number(x.ok_or_else(|| self.refuse(format!("'{text}'")))?);
                 // Out of range: the text as written ("1e-400", not the 0 it parses to).
@@ -754,7 +755,7 @@ pub fn value_text(v: Value) -> String {
     match v {
         Value::Name(n) => n.to_string(),
         Value::Switch(b) => if b { "on" } else { "off" }.to_string(),
-        Value::Number(x) => json::Num(x).to_string(),
+        Value::Number(x) => crate::text::Num(x).to_string(),
     }
 }
 

@@ -11,13 +11,14 @@
 //! is [`episode_seed`] of the run's seed and k, so the same clicks draw the same paths on
 //! every machine.
 
-use crate::json::Value;
+use serde::Serialize;
+
 use crate::policy::sample_action;
 use crate::policy::Policy;
 use crate::rng::generator;
 use crate::settings::MAX_SEED;
 use crate::simulation::Simulation;
-use crate::world::{CellKind, World};
+use crate::world::{Cell, CellKind, World};
 
 /// How an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,55 +55,70 @@ impl Trajectory {
         self.actions.len()
     }
 
-    /// The path as one JSON object, the same for the page and `pglab episode`: `{seed,
-    /// horizon, moves, cells: [[row, col]], actions, rewards, return, end: "terminal" | "cut",
-    /// terminal: {row, col, reward, name} | null}`. `cells` holds the T + 1 cells visited
-    /// (the start first), `actions` (0 up, 1 right, 2 down, 3 left) and `rewards` the T
-    /// moves, `return` G_0. Numbers are finite (a world's rewards are), written shortest
-    /// round-trip by [`crate::json::write`], so both read the same bits.
-    pub fn to_value(&self, world: &World) -> Value {
-        let n = |x: f64| Value::Number(x);
-        let at = |row: usize, col: usize| Value::Array(vec![n(row as f64), n(col as f64)]);
-        let cells = self
-            .states
-            .iter()
-            .map(|&s| {
-                let c = world.cell(s);
-                at(c.row, c.col)
-            })
-            .collect();
+    /// The path as the page and `pglab episode` write it (see [`EpisodeRecord`]).
+    pub fn record<'a>(&'a self, world: &'a World) -> EpisodeRecord<'a> {
         let (end, terminal) = match self.end {
-            End::Cut => ("cut", Value::Null),
+            End::Cut => ("cut", None),
             End::Terminal(i) => (
                 "terminal",
-                world.terminals().get(i).map_or(Value::Null, |t| {
-                    Value::Object(vec![
-                        ("row".into(), n(t.at.row as f64)),
-                        ("col".into(), n(t.at.col as f64)),
-                        ("reward".into(), n(t.reward)),
-                        ("name".into(), Value::String(t.name.clone())),
-                    ])
+                world.terminals().get(i).map(|t| TerminalReached {
+                    row: t.at.row,
+                    col: t.at.col,
+                    reward: t.reward,
+                    name: &t.name,
                 }),
             ),
         };
-        Value::Object(vec![
-            ("seed".into(), n(self.seed as f64)),
-            ("horizon".into(), n(self.horizon as f64)),
-            ("moves".into(), n(self.moves() as f64)),
-            ("cells".into(), Value::Array(cells)),
-            (
-                "actions".into(),
-                Value::Array(self.actions.iter().map(|&a| n(a as f64)).collect()),
-            ),
-            (
-                "rewards".into(),
-                Value::Array(self.rewards.iter().map(|&r| n(r)).collect()),
-            ),
-            ("return".into(), n(self.ret)),
-            ("end".into(), Value::String(end.into())),
-            ("terminal".into(), terminal),
-        ])
+        EpisodeRecord {
+            seed: self.seed,
+            horizon: self.horizon,
+            moves: self.moves(),
+            cells: self.states.iter().map(|&s| world.cell(s)).collect(),
+            actions: &self.actions,
+            rewards: &self.rewards,
+            ret: self.ret,
+            end,
+            terminal,
+        }
     }
+}
+
+/// A path as one JSON object, the same for the page and `pglab episode`. Numbers are finite
+/// (a world's rewards are) and written shortest round-trip, so both read the same bits.
+#[derive(Debug, Serialize)]
+pub struct EpisodeRecord<'a> {
+    /// The seed its generator started from.
+    pub seed: u64,
+    /// H, the cut.
+    pub horizon: usize,
+    /// T, the number of moves.
+    pub moves: usize,
+    /// The T + 1 cells visited, `[row, col]`, the start first.
+    pub cells: Vec<Cell>,
+    /// a_0, ..., a_{T-1} (0 up, 1 right, 2 down, 3 left).
+    pub actions: &'a [usize],
+    /// r_1, ..., r_T.
+    pub rewards: &'a [f64],
+    /// G_0.
+    #[serde(rename = "return")]
+    pub ret: f64,
+    /// `"terminal"` or `"cut"`.
+    pub end: &'static str,
+    /// The terminal entered, or `null` for a cut path.
+    pub terminal: Option<TerminalReached<'a>>,
+}
+
+/// The terminal an episode entered: `{row, col, reward, name}`.
+#[derive(Debug, Serialize)]
+pub struct TerminalReached<'a> {
+    /// Its row.
+    pub row: usize,
+    /// Its column.
+    pub col: usize,
+    /// What entering it paid.
+    pub reward: f64,
+    /// Its name.
+    pub name: &'a str,
 }
 
 /// The `shown`-th path shown of a run (0 first): drawn under the run's current policy from

@@ -6,7 +6,8 @@
 //! is one JSON object (see [`WorldSpec::from_json`]).
 
 use crate::error::{Error, Result};
-use crate::json::{self, Value};
+use crate::text::Object;
+use serde::{de::Error as _, Deserialize, Deserializer, Serialize, Serializer};
 
 /// The four moves, always in this order: up, right, down, left.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,15 +51,67 @@ impl Cell {
     }
 }
 
+/// A cell in a file is `[row, col]`.
+impl Serialize for Cell {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        [self.row, self.col].serialize(s)
+    }
+}
+
+/// `[row, col]`, whole numbers from 0 to [`MAX_SIDE`] (whether the cell is on the grid is
+/// [`World::new`]'s to say, with the cell).
+impl<'de> Deserialize<'de> for Cell {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let [row, col] = <[f64; 2]>::deserialize(d)?;
+        match (whole(row, 0), whole(col, 0)) {
+            (Some(row), Some(col)) => Ok(Cell::new(row, col)),
+            _ => Err(D::Error::custom(format!(
+                "expected [row, col] with whole numbers from 0 to {MAX_SIDE}, got [{}, {}]",
+                crate::error::number_text(row),
+                crate::error::number_text(col)
+            ))),
+        }
+    }
+}
+
+/// `x` as a whole number from `lo` to [`MAX_SIDE`].
+fn whole(x: f64, lo: usize) -> Option<usize> {
+    (x.fract() == 0.0 && (lo as f64..=MAX_SIDE as f64).contains(&x)).then_some(x as usize)
+}
+
+/// A grid side in a file: a whole number from 1 to [`MAX_SIDE`].
+struct Side(usize);
+
+impl<'de> Deserialize<'de> for Side {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let x = f64::deserialize(d)?;
+        whole(x, 1).map(Side).ok_or_else(|| {
+            D::Error::custom(format!(
+                "expected a whole number from 1 to {MAX_SIDE}, got {}",
+                crate::error::number_text(x)
+            ))
+        })
+    }
+}
+
 /// A terminal cell: entering it pays `reward` (on top of the step reward) and ends the episode.
-#[derive(Debug, Clone, PartialEq)]
+/// In a file: `{at, reward, name}` (`name` may be left out).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a terminal {at, reward, name}")]
 pub struct Terminal {
     /// Where it is.
     pub at: Cell,
     /// Paid on entering.
     pub reward: f64,
     /// What people call it ("goal", "trap").
+    #[serde(default = "Terminal::unnamed")]
     pub name: String,
+}
+
+impl Terminal {
+    fn unnamed() -> String {
+        "terminal".to_string()
+    }
 }
 
 /// What a cell is.
@@ -78,7 +131,9 @@ pub enum CellKind {
 ///
 /// Two specs are equal when they describe the same world: walls and swapped cells are sets,
 /// so their order does not count (a link's world code lists them row by row; a file may not).
-#[derive(Debug, Clone)]
+/// Serialized, it is the file format (every key written, in this order).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(from = "Object<WorldFile>")]
 pub struct WorldSpec {
     /// Grid rows (1..=100).
     pub rows: usize,
@@ -96,6 +151,49 @@ pub struct WorldSpec {
     pub walls: Vec<Cell>,
     /// Live cells whose moves are mirrored.
     pub swapped: Vec<Cell>,
+}
+
+/// The file format as read: [`WorldSpec`]'s keys, three of them optional, and what `pglab
+/// world` prints beside them (computed from the world: read back and ignored, so its output
+/// is a world file too). Any other key is refused.
+#[derive(Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a world object {rows, cols, start, gamma, step_reward, terminals, walls, swapped}"
+)]
+struct WorldFile {
+    rows: Side,
+    cols: Side,
+    start: Cell,
+    gamma: f64,
+    #[serde(default)]
+    step_reward: f64,
+    terminals: Vec<Object<Terminal>>,
+    #[serde(default)]
+    walls: Vec<Cell>,
+    #[serde(default)]
+    swapped: Vec<Cell>,
+    #[serde(default, rename = "optimal_return")]
+    _optimal_return: Option<f64>,
+    #[serde(default, rename = "class_best")]
+    _class_best: Option<f64>,
+    #[serde(default, rename = "class_best_method")]
+    _class_best_method: Option<String>,
+}
+
+impl From<Object<WorldFile>> for WorldSpec {
+    fn from(Object(f): Object<WorldFile>) -> Self {
+        WorldSpec {
+            rows: f.rows.0,
+            cols: f.cols.0,
+            start: f.start,
+            gamma: f.gamma,
+            step_reward: f.step_reward,
+            terminals: f.terminals.into_iter().map(|t| t.0).collect(),
+            walls: f.walls,
+            swapped: f.swapped,
+        }
+    }
 }
 
 impl PartialEq for WorldSpec {
@@ -153,159 +251,12 @@ impl WorldSpec {
     /// prints beside them (`optimal_return`, `class_best`, `class_best_method`) is read and
     /// ignored; other keys are refused.
     pub fn from_json(text: &str) -> Result<Self> {
-        WorldSpec::from_value(&json::parse(text, "the world")?)
+        crate::text::read_json(text, "the world")
     }
 
-    /// [`WorldSpec::from_json`] on a parsed value.
-    pub fn from_value(v: &Value) -> Result<Self> {
-        let Value::Object(members) = v else {
-            return Err(world_err(format!(
-                "a world is a JSON object, got {}",
-                v.kind()
-            )));
-        };
-        const KEYS: [&str; 8] = [
-            "rows",
-            "cols",
-            "start",
-            "gamma",
-            "step_reward",
-            "terminals",
-            "walls",
-            "swapped",
-        ];
-        for (k, value) in members {
-            if KEYS.contains(&k.as_str()) {
-                continue;
-            }
-            // What `pglab world` prints beside the world, computed from it: read back, and
-            // computed again where it is wanted, so its output is a world file too.
-            let derived = match k.as_str() {
-                "optimal_return" | "class_best" => matches!(value, Value::Number(_)),
-                "class_best_method" => matches!(value, Value::String(_)),
-                _ => {
-                    return Err(world_err(format!(
-                        "unknown key \"{}\" (the keys are {})",
-                        json::clip(k),
-                        KEYS.join(", ")
-                    )))
-                }
-            };
-            if !derived {
-                return Err(world_err(format!(
-                    "{k} (what pglab world computes) must be a {}, got {}",
-                    if k == "class_best_method" {
-                        "string"
-                    } else {
-                        "number"
-                    },
-                    show(value)
-                )));
-            }
-        }
-        let need = |k: &str| {
-            v.get(k)
-                .ok_or_else(|| world_err(format!("the key \"{k}\" is missing")))
-        };
-        let side = |k: &str| -> Result<usize> {
-            match need(k)? {
-                Value::Number(x) if x.fract() == 0.0 && (1.0..=MAX_SIDE as f64).contains(x) => {
-                    Ok(*x as usize)
-                }
-                other => Err(world_err(format!(
-                    "{k} must be a whole number from 1 to {MAX_SIDE}, got {}",
-                    show(other)
-                ))),
-            }
-        };
-        let number = |k: &str, default: Option<f64>| -> Result<f64> {
-            match (v.get(k), default) {
-                (None, Some(d)) => Ok(d),
-                (None, None) => Err(world_err(format!("the key \"{k}\" is missing"))),
-                (Some(Value::Number(x)), _) => Ok(*x),
-                (Some(other), _) => Err(world_err(format!(
-                    "{k} must be a number, got {}",
-                    show(other)
-                ))),
-            }
-        };
-        let cells = |k: &str| -> Result<Vec<Cell>> {
-            match v.get(k) {
-                None => Ok(Vec::new()),
-                Some(Value::Array(items)) => items
-                    .iter()
-                    .enumerate()
-                    .map(|(i, c)| cell_of(c, &format!("{k}[{i}]")))
-                    .collect(),
-                Some(other) => Err(world_err(format!(
-                    "{k} must be a list of [row, col], got {}",
-                    show(other)
-                ))),
-            }
-        };
-        let terminals = match need("terminals")? {
-            Value::Array(items) => items
-                .iter()
-                .enumerate()
-                .map(|(i, t)| terminal_of(t, i))
-                .collect::<Result<Vec<_>>>()?,
-            other => {
-                return Err(world_err(format!(
-                    "terminals must be a list of {{at, reward, name}}, got {}",
-                    show(other)
-                )))
-            }
-        };
-        Ok(WorldSpec {
-            rows: side("rows")?,
-            cols: side("cols")?,
-            start: cell_of(need("start")?, "start")?,
-            gamma: number("gamma", None)?,
-            step_reward: number("step_reward", Some(0.0))?,
-            terminals,
-            walls: cells("walls")?,
-            swapped: cells("swapped")?,
-        })
-    }
-
-    /// The file format, as a JSON value (every key written).
-    pub fn to_value(&self) -> Value {
-        let cell = |c: &Cell| {
-            Value::Array(vec![
-                Value::Number(c.row as f64),
-                Value::Number(c.col as f64),
-            ])
-        };
-        let list = |cs: &[Cell]| Value::Array(cs.iter().map(cell).collect());
-        Value::Object(vec![
-            ("rows".into(), Value::Number(self.rows as f64)),
-            ("cols".into(), Value::Number(self.cols as f64)),
-            ("start".into(), cell(&self.start)),
-            ("gamma".into(), Value::Number(self.gamma)),
-            ("step_reward".into(), Value::Number(self.step_reward)),
-            (
-                "terminals".into(),
-                Value::Array(
-                    self.terminals
-                        .iter()
-                        .map(|t| {
-                            Value::Object(vec![
-                                ("at".into(), cell(&t.at)),
-                                ("reward".into(), Value::Number(t.reward)),
-                                ("name".into(), Value::String(t.name.clone())),
-                            ])
-                        })
-                        .collect(),
-                ),
-            ),
-            ("walls".into(), list(&self.walls)),
-            ("swapped".into(), list(&self.swapped)),
-        ])
-    }
-
-    /// The file format as compact JSON text.
+    /// The file format as compact JSON text (every key written).
     pub fn to_json(&self) -> String {
-        json::write(&self.to_value())
+        crate::text::write_json(self)
     }
 
     /// Why this world cannot be built (the message [`World::new`] gives), with the cell it is
@@ -329,81 +280,6 @@ fn terminal(row: usize, col: usize, reward: f64, name: &str) -> Terminal {
 
 fn world_err(why: String) -> Error {
     Error::InvalidWorld(why)
-}
-
-/// A value quoted in a message: short, never the whole input.
-fn show(v: &Value) -> String {
-    match v {
-        Value::Number(x) => crate::error::number_text(*x),
-        Value::String(s) => format!("\"{}\"", json::clip(s)),
-        other => other.kind().to_string(),
-    }
-}
-
-fn cell_of(v: &Value, what: &str) -> Result<Cell> {
-    let whole = |x: &Value| match x {
-        Value::Number(n) if n.fract() == 0.0 && (0.0..=MAX_SIDE as f64).contains(n) => {
-            Some(*n as usize)
-        }
-        _ => None,
-    };
-    match v {
-        Value::Array(rc) if rc.len() == 2 => match (whole(&rc[0]), whole(&rc[1])) {
-            (Some(row), Some(col)) => Ok(Cell::new(row, col)),
-            _ => Err(world_err(format!(
-                "{what} must be [row, col] with whole numbers from 0 to 99"
-            ))),
-        },
-        other => Err(world_err(format!(
-            "{what} must be [row, col], got {}",
-            show(other)
-        ))),
-    }
-}
-
-fn terminal_of(v: &Value, i: usize) -> Result<Terminal> {
-    let what = format!("terminals[{i}]");
-    let Value::Object(members) = v else {
-        return Err(world_err(format!(
-            "{what} must be {{at, reward, name}}, got {}",
-            show(v)
-        )));
-    };
-    if let Some((k, _)) = members
-        .iter()
-        .find(|(k, _)| !["at", "reward", "name"].contains(&k.as_str()))
-    {
-        return Err(world_err(format!(
-            "{what}: unknown key \"{}\" (the keys are at, reward, name)",
-            json::clip(k)
-        )));
-    }
-    let at = cell_of(
-        v.get("at")
-            .ok_or_else(|| world_err(format!("{what}.at is missing")))?,
-        &format!("{what}.at"),
-    )?;
-    let reward = match v.get("reward") {
-        Some(Value::Number(x)) => *x,
-        Some(other) => {
-            return Err(world_err(format!(
-                "{what}.reward must be a number, got {}",
-                show(other)
-            )))
-        }
-        None => return Err(world_err(format!("{what}.reward is missing"))),
-    };
-    let name = match v.get("name") {
-        Some(Value::String(s)) => s.clone(),
-        None => "terminal".to_string(),
-        Some(other) => {
-            return Err(world_err(format!(
-                "{what}.name must be a string, got {}",
-                show(other)
-            )))
-        }
-    };
-    Ok(Terminal { at, reward, name })
 }
 
 /// A validated gridworld. Construct with [`World::new`], [`World::classic`] or [`World::corridor`].
@@ -520,7 +396,7 @@ impl World {
             claim(inside(*w, &what)?, CellKind::Wall, what)?;
         }
         for (i, t) in spec.terminals.iter().enumerate() {
-            let what = format!("terminals[{i}] (\"{}\")", json::clip(&t.name));
+            let what = format!("terminals[{i}] (\"{}\")", crate::error::clip(&t.name));
             let here = |e: Error| (e, (t.at.row < rows && t.at.col < cols).then_some(t.at));
             finite_reward(t.reward, &format!("terminals[{i}].reward")).map_err(here)?;
             if t.name.chars().count() > MAX_NAME || t.name.chars().any(char::is_control) {

@@ -12,8 +12,9 @@
 
 use std::fmt::Write as _;
 
+use crate::error::clip;
 use crate::error::{Error, Result};
-use crate::json::{self, Num};
+use crate::text::Num;
 use crate::world::{Cell, Terminal, WorldSpec};
 
 /// What every world code begins with (the format's version).
@@ -75,7 +76,7 @@ pub fn decode(code: &str) -> Result<WorldSpec> {
     let bad = |what: &str| Error::InvalidSetting {
         name: "world",
         expected: "a world code W1_ROWSxCOLS_ROW,COL_GAMMA_REWARD_TERMINALS_WALLS_SWAPPED",
-        got: format!("{what} in '{}'", json::clip(code)),
+        got: format!("{what} in '{}'", clip(code)),
     };
     let body = code
         .strip_prefix(PREFIX)
@@ -88,17 +89,17 @@ pub fn decode(code: &str) -> Result<WorldSpec> {
         t.parse::<usize>()
             .ok()
             .filter(|&n| n <= 10_000)
-            .ok_or_else(|| bad(&format!("{what} '{}'", json::clip(t))))
+            .ok_or_else(|| bad(&format!("{what} '{}'", clip(t))))
     };
     let number = |t: &str, what: &str| -> Result<f64> {
-        crate::json::parse_decimal(t)
+        crate::text::parse_decimal(t)
             .filter(|x| x.is_finite())
-            .ok_or_else(|| bad(&format!("{what} '{}'", json::clip(t))))
+            .ok_or_else(|| bad(&format!("{what} '{}'", clip(t))))
     };
     let cell = |t: &str, what: &str| -> Result<Cell> {
         let (r, c) = t
             .split_once(',')
-            .ok_or_else(|| bad(&format!("{what} '{}'", json::clip(t))))?;
+            .ok_or_else(|| bad(&format!("{what} '{}'", clip(t))))?;
         Ok(Cell::new(whole(r, what)?, whole(c, what)?))
     };
     let (rows, cols) = size.split_once('x').ok_or_else(|| bad("the size"))?;
@@ -116,14 +117,14 @@ pub fn decode(code: &str) -> Result<WorldSpec> {
     for item in terminals.split('~').filter(|t| !t.is_empty()) {
         let parts: Vec<&str> = item.split(',').collect();
         let [r, c, reward, name] = parts[..] else {
-            return Err(bad(&format!("terminal '{}'", json::clip(item))));
+            return Err(bad(&format!("terminal '{}'", clip(item))));
         };
         let bytes = (0..name.len() / 2)
             .map(|i| u8::from_str_radix(name.get(2 * i..2 * i + 2).unwrap_or("?"), 16).ok())
             .collect::<Option<Vec<u8>>>()
             .filter(|_| name.len() % 2 == 0)
             .and_then(|b| String::from_utf8(b).ok())
-            .ok_or_else(|| bad(&format!("terminal name '{}'", json::clip(name))))?;
+            .ok_or_else(|| bad(&format!("terminal name '{}'", clip(name))))?;
         spec.terminals.push(Terminal {
             at: Cell::new(whole(r, "a terminal's row")?, whole(c, "a terminal's col")?),
             reward: number(reward, "a terminal's reward")?,

@@ -164,7 +164,7 @@ fn the_core_and_the_binding_have_no_import_cycle() {
 
 /// The core's layers, lowest first: a module uses only its own layer's modules and below.
 const LAYERS: [&[&str]; 8] = [
-    &["error", "json", "rng", "linalg", "history"],
+    &["error", "text", "rng", "linalg", "history"],
     &["world", "world_code"],
     &["features", "policy"],
     &["exact", "sparse", "critic"],
