@@ -26,7 +26,7 @@ const MAX_TRANSITIONS = Number.MAX_SAFE_INTEGER;
 
 /**
  * How a Stepper takes steps: the run's own next steps. A replay (replay.js) passes its own:
- * `replay(n)`, `replayWithin`, `replayPartial` and the clock of its next change of settings (a chunk of
+ * `replayWithin`, `replayPartial` and the clock of its next change of settings (a chunk of
  * whole steps never runs past one, and the cost is measured afresh after it).
  */
 export const RUN_STEPS = {
@@ -79,6 +79,13 @@ export class Stepper {
     return !this.pending && per !== null && per <= FRAME_MS;
   }
 
+  /** A call into the core took `ms` for `transitions` sampled transitions: the cost of one. */
+  #measure(ms, transitions) {
+    if (transitions <= 0) return;
+    this.perTransition = Math.max(ms, TICK_MS) / transitions;
+    this.lastSlice = transitions;
+  }
+
   /** Transitions that fit `ms` at the measured cost (at least one: a slice is one episode or more). */
   transitionsFor(ms) {
     const per = this.perTransition ?? FIRST_GUESS_MS;
@@ -110,10 +117,7 @@ export class Stepper {
         const c1 = performance.now();
         const done = sim && !sim.freed ? sim.clock() - before : 0;
         if (typeof w === 'string') error = w;
-        else if (w.transitions > 0) {
-          this.perTransition = Math.max(c1 - c0, TICK_MS) / w.transitions;
-          this.lastSlice = w.transitions;
-        }
+        else this.#measure(c1 - c0, w.transitions);
         if (typeof w !== 'string' && !w.done) {
           // The budget ran out inside a step: it was dearer than the ones before. It goes on
           // in slices, and its cost (this call's, an upper bound) is measured afresh.
@@ -136,10 +140,7 @@ export class Stepper {
           this.pending = null;
           break;
         }
-        if (p.transitions > 0) {
-          this.perTransition = Math.max(c1 - c0, TICK_MS) / p.transitions;
-          this.lastSlice = p.transitions;
-        }
+        this.#measure(c1 - c0, p.transitions);
         const workMs = (this.pending?.workMs ?? 0) + (c1 - c0);
         if (p.done) {
           this.pending = null;

@@ -183,9 +183,15 @@ pub struct WorldArgs {
 /// are its own).
 pub(crate) const RUN_SETTINGS: [&str; 4] = ["preset", "world", "features", "learner"];
 
-/// A knob's flag: its run-description name with dashes (`critic_features`: `--critic-features`).
+/// A knob's long flag name: its run-description name with dashes (`critic_features`:
+/// `critic-features`).
+fn long_of(knob: Knob) -> String {
+    knob.spec().name.replace('_', "-")
+}
+
+/// A knob's flag as typed: `--critic-features`.
 pub fn flag_of(knob: Knob) -> String {
-    format!("--{}", knob.spec().name.replace('_', "-"))
+    format!("--{}", long_of(knob))
 }
 
 /// What a knob's flag takes, for its help line.
@@ -227,7 +233,7 @@ impl Args for KnobFlags {
         LIVE_KNOBS.iter().fold(cmd, |cmd, &knob| {
             cmd.arg(
                 Arg::new(knob.spec().name)
-                    .long(flag_of(knob).trim_start_matches('-').to_string())
+                    .long(long_of(knob))
                     .value_name(value_name(knob))
                     .help(knob_help(knob))
                     .allow_hyphen_values(true)
