@@ -120,6 +120,21 @@ Examples:
   pglab episode --link 'world=cliff&steps=200' --from 3 --count 5"
     )]
     Episode(EpisodeArgs),
+    /// Print the run description a run file or a link reads as: one line of the core's JSON.
+    #[command(
+        after_help = "The line is the run description as the core writes it (the page's \
+Download run writes the same format): preset, world (a built-in name or a world object), \
+features, start (every setting), changes and steps, each as the file or the link gave it or, \
+left out, as the preset (or the defaults) has it. run --recipe reads it back as the same run. \
+The file or link is read as run --recipe and run --link read it, strictly: what they refuse, \
+this refuses, exit 2.
+
+Examples:
+  pglab describe --link 'preset=reinforce&steps=27&changes=12:baseline=off' > run.json
+  pglab describe --recipe run.json
+  pglab describe --link 'compare=reinforce~baseline:off,true-gradient' --panel 1"
+    )]
+    Describe(DescribeArgs),
 }
 
 /// Help for a knob flag, from the knob table.
@@ -335,6 +350,25 @@ pub struct EpisodeArgs {
     pub count: Option<String>,
 }
 
+#[derive(Debug, Args)]
+#[command(group = clap::ArgGroup::new("run").required(true).args(["recipe", "link"]))]
+pub struct DescribeArgs {
+    /// A run description (the core's JSON, at most 4 MB), as run --recipe reads it.
+    #[arg(long, value_name = "FILE", allow_hyphen_values = true)]
+    pub recipe: Option<PathBuf>,
+    /// A permalink: its query string, with or without '?' and the address before it.
+    #[arg(
+        long,
+        value_name = "QUERY",
+        conflicts_with = "recipe",
+        allow_hyphen_values = true
+    )]
+    pub link: Option<String>,
+    /// With --link: panel N (1 to 4) of the link's side-by-side part instead.
+    #[arg(long, value_name = "N", requires = "link", allow_hyphen_values = true)]
+    pub panel: Option<String>,
+}
+
 pub enum ParseOutcome {
     /// Help or version was printed; exit with this code.
     Exit(ExitCode),
@@ -354,7 +388,7 @@ pub fn parse() -> Result<Cli, ParseOutcome> {
             }
             // A bare `pglab` is a usage error, in one line like every other.
             ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => ParseOutcome::Error(
-                "a command is needed: run, world, estimate or episode (pglab --help explains each)"
+                "a command is needed: run, world, estimate, episode or describe (pglab --help explains each)"
                     .into(),
             ),
             _ => ParseOutcome::Error(one_line(&e.render().to_string())),

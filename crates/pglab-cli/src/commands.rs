@@ -1,4 +1,4 @@
-//! The three commands. Each checks everything it was given before it prints anything, so a
+//! The commands. Each checks everything it was given before it prints anything, so a
 //! bad value leaves stdout empty.
 
 use std::io::Write;
@@ -18,7 +18,9 @@ use pglab_core::{
     Recipe, Settings, Simulation, World, WorldSpec,
 };
 
-use crate::args::{flag_of, Cli, Command, EpisodeArgs, EstimateArgs, RunArgs, WorldArgs};
+use crate::args::{
+    flag_of, Cli, Command, DescribeArgs, EpisodeArgs, EstimateArgs, RunArgs, WorldArgs,
+};
 use crate::input::{self, usage, Failure};
 use crate::json;
 
@@ -33,6 +35,7 @@ pub fn run(cli: Cli, out: Out<'_>) -> Result<(), Failure> {
         Command::Run(args) => run_steps(args, out),
         Command::Estimate(args) => estimate_at(args, out),
         Command::Episode(args) => episodes(args, out),
+        Command::Describe(args) => describe(args, out),
     }
 }
 
@@ -77,10 +80,7 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
         .map(|t| input::whole("--steps", t, 0))
         .transpose()?;
     if let Some(path) = &args.recipe {
-        let text = input::read_file(path, "--recipe")?;
-        let recipe = Recipe::from_json(&text)
-            .map_err(|e| usage("--recipe", format!("{}: {e}", input::shown(path))))?;
-        return Ok((recipe, extra.unwrap_or(0)));
+        return Ok((read_recipe(path)?, extra.unwrap_or(0)));
     }
     if let Some(link) = &args.link {
         return Ok((read_link(link, args.panel.as_deref())?, extra.unwrap_or(0)));
@@ -116,6 +116,29 @@ fn run_recipe(args: &RunArgs) -> Result<(Recipe, u64), Failure> {
         }
     }
     Ok((recipe, extra.unwrap_or(DEFAULT_STEPS)))
+}
+
+/// A run description file, read strictly by the core.
+fn read_recipe(path: &std::path::Path) -> Result<Recipe, Failure> {
+    let text = input::read_file(path, "--recipe")?;
+    Recipe::from_json(&text).map_err(|e| usage("--recipe", format!("{}: {e}", input::shown(path))))
+}
+
+/// The run description a file or a link reads as, checked as `run` checks it (the settings,
+/// the edits' order, the world), printed as the core writes it.
+fn describe(args: DescribeArgs, out: Out<'_>) -> Result<(), Failure> {
+    let (recipe, flag) = match (&args.recipe, &args.link) {
+        (Some(path), _) => (read_recipe(path)?, "--recipe"),
+        (None, Some(link)) => (read_link(link, args.panel.as_deref())?, "--link"),
+        (None, None) => {
+            return Err(Failure::Usage(
+                "one of '--recipe FILE' or '--link QUERY' is required".into(),
+            ))
+        }
+    };
+    recipe.validate().map_err(|e| usage(flag, e))?;
+    World::new(recipe.world.clone()).map_err(|e| usage(flag, e))?;
+    line(out, &recipe.to_json())
 }
 
 /// The link keys the pages read themselves, which are no setting of a run: the side-by-side

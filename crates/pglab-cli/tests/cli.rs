@@ -1761,3 +1761,177 @@ fn what_pglab_world_prints_is_a_world_file() {
     assert!(e.contains("optimal_return") && e.contains("number"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `fixtures/`: the corpus of links, run descriptions and world files (docs/testing.md).
+fn fixture(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(path)
+}
+
+/// The 64-bit FNV-1a hash of theta's little-endian bytes, in hex (scripts/fixtures.sh's).
+fn theta_hash(theta: &[f64]) -> String {
+    let h = theta
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+    format!("{h:016x}")
+}
+
+/// What the binary prints for the replay `args` name, against the outcome
+/// scripts/fixtures.sh recorded: `describe`'s line, and the extra line of `run ... --steps 1
+/// --trace` (theta's length and hash, and J's text as printed). One phrase per difference.
+fn printed_differences(args: &[&str], want: &Value) -> Vec<String> {
+    let run = |cmd: &[&str]| {
+        let out = pglab(&[cmd, args].concat());
+        match out.status.success() {
+            true => Ok(String::from_utf8(out.stdout).unwrap()),
+            false => Err(format!(
+                "pglab {} exits {:?}: {}",
+                cmd.join(" "),
+                out.status.code(),
+                String::from_utf8_lossy(&out.stderr).trim()
+            )),
+        }
+    };
+    let mut out = Vec::new();
+    match run(&["describe"]) {
+        Ok(text) if text.trim_end() == want["recipe"] => {}
+        Ok(text) => out.push(format!("describe prints {}", text.trim_end())),
+        Err(e) => out.push(e),
+    }
+    let text = match run(&["run", "--steps", "1", "--trace"]) {
+        Ok(text) => text,
+        Err(e) => return [out, vec![e]].concat(),
+    };
+    let last = text.lines().last().unwrap_or_default();
+    let line: Value = serde_json::from_str(last).unwrap();
+    let theta: Vec<f64> = match &line["theta"] {
+        Value::Array(items) if items.iter().all(Value::is_array) => items
+            .iter()
+            .flat_map(|r| r.as_array().unwrap().iter().map(f))
+            .collect(),
+        v => v.as_array().unwrap().iter().map(f).collect(),
+    };
+    let (len, hash) = (theta.len(), theta_hash(&theta));
+    if Some(len as u64) != want["theta"]["len"].as_u64() || hash != want["theta"]["fnv1a64"] {
+        out.push(format!(
+            "theta is {len} numbers hashing to {hash}, recorded {}",
+            want["theta"]
+        ));
+    }
+    // J as printed: the text between "return": and the next comma.
+    let ret = last
+        .split_once(",\"return\":")
+        .and_then(|(_, rest)| rest.split(',').next());
+    if ret != want["return"].as_str() {
+        out.push(format!(
+            "J is printed {}, recorded {}",
+            ret.unwrap_or("(no return)"),
+            want["return"]
+        ));
+    }
+    out
+}
+
+#[test]
+fn the_fixture_corpus_prints_what_expected_json_recorded() {
+    let expected: Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture("expected.json")).unwrap()).unwrap();
+    let mut failures = Vec::new();
+    let mut check = |name: String, what: Vec<String>| {
+        if !what.is_empty() {
+            failures.push(format!("{name}:\n    {}", what.join("\n    ")));
+        }
+    };
+    let links = expected["links"].as_array().unwrap();
+    for want in links {
+        let link = want["link"].as_str().unwrap();
+        let name = format!("link {}", clipped(link));
+        check(name.clone(), printed_differences(&["--link", link], want));
+        for (i, panel) in want["panels"].as_array().into_iter().flatten().enumerate() {
+            let n = (i + 1).to_string();
+            check(
+                format!("{name}, panel {n}"),
+                printed_differences(&["--link", link, "--panel", &n], panel),
+            );
+        }
+    }
+    let recipes = expected["recipes"].as_object().unwrap();
+    for (file, want) in recipes {
+        let path = fixture(&format!("recipes/{file}"));
+        let what = printed_differences(&["--recipe", path.to_str().unwrap()], want);
+        check(format!("fixtures/recipes/{file}"), what);
+    }
+    let worlds = expected["worlds"].as_object().unwrap();
+    for (file, want) in worlds {
+        let path = fixture(&format!("worlds/{file}"));
+        let out = pglab(&["world", "--world", path.to_str().unwrap()]);
+        let line = String::from_utf8_lossy(&out.stdout).trim_end().to_string();
+        let world = want["world"].as_str().unwrap();
+        let recorded = format!(
+            "{},\"optimal_return\":{}}}",
+            world.strip_suffix('}').unwrap(),
+            want["optimal_return"].as_str().unwrap()
+        );
+        if line != recorded {
+            let err = String::from_utf8_lossy(&out.stderr);
+            check(
+                format!("fixtures/worlds/{file}"),
+                vec![format!(
+                    "pglab world prints {line}{err}\n      recorded {recorded}"
+                )],
+            );
+        }
+    }
+    assert!(links.len() >= 10 && recipes.len() >= 10 && worlds.len() >= 10);
+    assert!(
+        failures.is_empty(),
+        "{} fixtures print other than fixtures/expected.json recorded (scripts/fixtures.sh; rerun it only if the change is meant):\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn describe_prints_the_run_description_a_link_or_a_file_reads_as() {
+    let link = "preset=reinforce&steps=27&changes=12:baseline=off;18:seed=3141;20:reset";
+    let printed = stdout_text(&pglab(&["describe", "--link", link]));
+    assert_eq!(printed.lines().count(), 1);
+    let read = pglab_core::Recipe::from_query(link, &[], 1_000_000);
+    assert_eq!(printed.trim_end(), read.recipe.unwrap().to_json());
+    // run --recipe reads it back as the run the link describes, line for line.
+    let scratch = Scratch::new("describe");
+    let file = scratch.file("run.json", &printed);
+    let by_file = pglab(&["run", "--recipe", &file, "--steps", "1", "--trace"]);
+    let by_link = pglab(&["run", "--link", link, "--steps", "1", "--trace"]);
+    assert_eq!(stdout_text(&by_file), stdout_text(&by_link));
+    // A file describes itself; a panel is its setup's run.
+    assert_eq!(
+        stdout_text(&pglab(&["describe", "--recipe", &file])),
+        printed
+    );
+    let panel = pglab(&[
+        "describe",
+        "--link",
+        "compare=reinforce~baseline:off,true-gradient",
+        "--panel",
+        "1",
+    ]);
+    assert!(stdout_text(&panel).contains(r#""preset":"reinforce""#));
+    // Strict as run is: what it refuses, this refuses, in one line.
+    assert_usage_error(
+        &["describe", "--link", "preset=nope"],
+        "unknown preset 'nope'",
+    );
+    assert_usage_error(
+        &["describe", "--link", "steps=5&changes=9:reset"],
+        "after the last step",
+    );
+    let bad = scratch.file("bad.json", r#"{"colour": "red"}"#);
+    assert_usage_error(&["describe", "--recipe", &bad], "unknown key \"colour\"");
+    assert_usage_error(&["describe"], "--recipe");
+    assert_usage_error(&["describe", "--recipe", &file, "--link", link], "--link");
+}

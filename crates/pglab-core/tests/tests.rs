@@ -11,6 +11,7 @@ mod tests {
     mod curve;
     mod estimators;
     mod exact;
+    mod fixtures;
     mod instruments;
     mod layers;
     mod learners;
