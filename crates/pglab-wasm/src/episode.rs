@@ -5,10 +5,10 @@
 
 use pglab_core as core;
 
-use core::json::Value as J;
+use crate::view::CoreJson;
 
 /// The `shown`-th path shown of `sim` (0 first), as [`core::trajectory::Trajectory::to_value`]
 /// writes it.
-pub(crate) fn of(sim: &core::Simulation, shown: u64) -> J {
-    core::trajectory::shown(sim, shown).to_value(sim.world())
+pub(crate) fn of(sim: &core::Simulation, shown: u64) -> CoreJson {
+    CoreJson(core::trajectory::shown(sim, shown).to_value(sim.world()))
 }

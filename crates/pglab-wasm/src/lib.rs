@@ -16,7 +16,6 @@ mod fields;
 mod input;
 mod instruments;
 mod spread;
-mod tree;
 mod view;
 
 use input::{number, text, whole};
@@ -111,7 +110,10 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
             "the link is {units} characters long; links longer than {} are not read",
             core::recipe::MAX_QUERY_BYTES
         );
-        return view::to_js(&view::link(None, &[notice]));
+        return view::to_js(&view::Link {
+            recipe: None,
+            notices: &[notice],
+        });
     }
     let query = text("the link", &query, MAX_TEXT)?;
     let known = input::names("known keys", &known)?;
@@ -126,7 +128,10 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
         )?,
     };
     let read = core::Recipe::from_query(&query, &known, max_steps);
-    view::to_js(&view::link(read.recipe.map(|r| r.to_json()), &read.notices))
+    view::to_js(&view::Link {
+        recipe: read.recipe.map(|r| r.to_json()),
+        notices: &read.notices,
+    })
 }
 
 /// Read a link's side-by-side part (`compare=SETUP,SETUP,...`, the core's codec):
@@ -142,17 +147,14 @@ pub fn read_compare(query: JsValue) -> Result<JsValue, JsError> {
     let Some(read) = core::compare::read(&query) else {
         return Ok(JsValue::NULL);
     };
-    let setups = core::json::Value::Array(read.setups.iter().map(|s| s.to_value()).collect());
-    let notices = core::json::Value::Array(
-        read.notices
-            .into_iter()
-            .map(core::json::Value::String)
+    view::to_js(&view::Compare {
+        setups: read
+            .setups
+            .iter()
+            .map(|s| view::CoreJson(s.to_value()))
             .collect(),
-    );
-    view::to_js(&core::json::Value::Object(vec![
-        ("setups".into(), setups),
-        ("notices".into(), notices),
-    ]))
+        notices: read.notices,
+    })
 }
 
 /// The side-by-side part of a link for these setups (JSON text of readCompare's `setups`):
@@ -564,13 +566,14 @@ impl Simulation {
                 .as_bool()
                 .ok_or_else(|| input::wrong("withCells", "true or false", &with_cells))?,
         };
-        view::to_js(&view::snapshot(
+        view::snapshot(
             self.shown(),
             &self.inner,
             self.selected,
             after,
             with_cells,
-        ))
+            |v| view::to_js(v),
+        )
     }
 
     /// The return curves of the segments before the run's last resets that it keeps, oldest

@@ -1,258 +1,442 @@
-//! The plain view models handed to JavaScript, written as the core's JSON and parsed by the
-//! browser's `JSON.parse` (smaller than a serde serializer in the module, and as fast).
-//! Field names are camelCase for the page.
+//! The plain view models handed to JavaScript. Each is a Rust type that derives `Serialize`,
+//! so the types below are the schema the page reads (camelCase where the page's names are):
+//! `serde_json` writes them as text and the browser's `JSON.parse` reads it (fast, and no
+//! getter of the page runs). A non-finite number is written as `null`, an `Option` that is
+//! `None` as `null`; a key is left out only where a field says so.
 
 use pglab_core as core;
+use serde::{Serialize, Serializer};
 use wasm_bindgen::prelude::*;
 
-use core::json::Value as J;
-use core::settings::{Accepts, Value, KNOBS, LIVE_KNOBS};
-use core::{CellKind, N_ACTIONS};
+use core::settings::{Accepts, KNOBS, LIVE_KNOBS};
+use core::N_ACTIONS;
 
-use crate::tree::obj;
+use crate::instruments::{Curve, Instruments};
 
-pub(crate) fn to_js(value: &J) -> Result<JsValue, JsError> {
-    js_sys::JSON::parse(&core::json::write(value))
-        .map_err(|_| JsError::new("could not build the view model"))
-}
-
-fn num(x: f64) -> J {
-    J::Number(x)
-}
-fn text(s: &str) -> J {
-    J::String(s.to_string())
-}
-fn opt(x: Option<f64>) -> J {
-    x.map_or(J::Null, J::Number)
-}
-fn nums(v: &[f64]) -> J {
-    J::Array(v.iter().map(|&x| J::Number(x)).collect())
-}
-fn list<T>(items: impl IntoIterator<Item = T>, f: impl Fn(T) -> J) -> J {
-    J::Array(items.into_iter().map(f).collect())
+/// A view model as a JavaScript value: its JSON text parsed by `JSON.parse`.
+pub(crate) fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
+    let text =
+        serde_json::to_string(value).map_err(|_| JsError::new("could not write the view model"))?;
+    js_sys::JSON::parse(&text).map_err(|_| JsError::new("could not build the view model"))
 }
 
-/// What `readLink` returns: `{recipe, notices}`.
-pub fn link(recipe: Option<String>, notices: &[String]) -> J {
-    obj(vec![
-        ("recipe", recipe.map_or(J::Null, J::String)),
-        ("notices", list(notices, |n| text(n))),
-    ])
+/// A value the core hands over as its own JSON tree (an episode's path, a compare setup),
+/// written as it stands: the one place the binding reads `pglab_core::json`, so a core that
+/// derives `Serialize` changes only this.
+pub(crate) struct CoreJson(pub core::json::Value);
+
+impl Serialize for CoreJson {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        Tree(&self.0).serialize(s)
+    }
 }
 
-/// What `checkWorld` returns: `{ok, message, cell, world}`. `ok` for a world that can be
-/// run, and then `world` is its file text as the core writes it; otherwise `message` says why
-/// not and `cell` is the `[row, col]` it is about, or null when it is about no one cell.
-pub fn world_check(read: core::Result<core::WorldSpec>) -> J {
-    let (ok, message, cell, world) = match read {
-        Err(e) => (false, J::String(e.to_string()), J::Null, J::Null),
-        Ok(spec) => match spec.problem() {
-            Some((why, cell)) => (
-                false,
-                J::String(why),
-                cell.map_or(J::Null, |c| nums(&[c.row as f64, c.col as f64])),
-                J::Null,
-            ),
-            None => (true, J::Null, J::Null, J::String(spec.to_json())),
-        },
+/// A borrowed node of a [`CoreJson`].
+struct Tree<'a>(&'a core::json::Value);
+
+impl Serialize for Tree<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use core::json::Value as J;
+        match self.0 {
+            J::Null => s.serialize_unit(),
+            J::Bool(b) => s.serialize_bool(*b),
+            // A whole number as the core writes it, `3` rather than `3.0` (-0 keeps its sign).
+            J::Number(x)
+                if x.fract() == 0.0 && x.abs() < 9e15 && x.to_bits() != (-0.0f64).to_bits() =>
+            {
+                s.serialize_i64(*x as i64)
+            }
+            J::Number(x) => s.serialize_f64(*x),
+            J::String(t) => s.serialize_str(t),
+            J::Array(items) => s.collect_seq(items.iter().map(Tree)),
+            J::Object(members) => s.collect_map(members.iter().map(|(k, v)| (k, Tree(v)))),
+        }
+    }
+}
+
+/// A cell as `[row, col]`.
+type At = [usize; 2];
+
+fn at(c: core::Cell) -> At {
+    [c.row, c.col]
+}
+
+/// What `readLink` returns.
+#[derive(Serialize)]
+pub(crate) struct Link<'a> {
+    /// The run description as JSON text, or null when the query holds no key of ours.
+    pub recipe: Option<String>,
+    /// What was ignored and why.
+    pub notices: &'a [String],
+}
+
+/// What `readCompare` returns.
+#[derive(Serialize)]
+pub(crate) struct Compare {
+    /// The setups, `{preset, knobs: [[key, value], ...]}` as the core writes them.
+    pub setups: Vec<CoreJson>,
+    /// What was ignored and why.
+    pub notices: Vec<String>,
+}
+
+/// What `checkWorld` returns: `world` for a world that can run, else `message` and `cell`.
+#[derive(Serialize)]
+pub(crate) struct WorldCheck {
+    /// Whether the world can be run.
+    ok: bool,
+    /// Why it cannot, or null.
+    message: Option<String>,
+    /// The cell the message is about, or null when it is about no one cell.
+    cell: Option<At>,
+    /// The world's file text as the core writes it, or null.
+    world: Option<String>,
+}
+
+/// The check of a world file read.
+pub(crate) fn world_check(read: core::Result<core::WorldSpec>) -> WorldCheck {
+    let no = |message: String, cell: Option<At>| WorldCheck {
+        ok: false,
+        message: Some(message),
+        cell,
+        world: None,
     };
-    obj(vec![
-        ("ok", J::Bool(ok)),
-        ("message", message),
-        ("cell", cell),
-        ("world", world),
-    ])
+    match read {
+        Err(e) => no(e.to_string(), None),
+        Ok(spec) => match spec.problem() {
+            Some((why, cell)) => no(why, cell.map(at)),
+            None => WorldCheck {
+                ok: true,
+                message: None,
+                cell: None,
+                world: Some(spec.to_json()),
+            },
+        },
+    }
 }
 
-/// What `stepPartial` returns: `{done, episodes, of, transitions}`. A step that is done has
-/// sampled all of its episodes (none for an exact estimator: 0 of 0).
-pub fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> J {
-    obj(progress_fields(sim, p))
+/// What `stepPartial` and `replayPartial` return. A step that is done has sampled all of its
+/// episodes (none for an exact estimator: 0 of 0).
+#[derive(Serialize)]
+pub(crate) struct Progress {
+    /// Whether the step was taken (or, in a replay, there was none left).
+    done: bool,
+    /// Episodes sampled so far.
+    episodes: usize,
+    /// K, or 0 for an exact estimator.
+    of: usize,
+    /// Transitions this call simulated.
+    transitions: u64,
+    /// A replay's steps still to take; absent for `stepPartial`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    left: Option<u64>,
 }
 
-/// The fields of [`progress`].
-fn progress_fields(
-    sim: &core::Simulation,
-    p: &core::simulation::Progress,
-) -> Vec<(&'static str, J)> {
-    use core::simulation::Progress;
-    let (done, episodes, of, transitions) = match *p {
-        Progress::Working {
+/// What a slice of a step did.
+pub(crate) fn progress(sim: &core::Simulation, p: &core::simulation::Progress) -> Progress {
+    use core::simulation::Progress as P;
+    match *p {
+        P::Working {
             episodes,
             of,
             transitions,
-        } => (false, episodes, of, transitions),
-        Progress::Done { transitions, .. } => {
+        } => Progress {
+            done: false,
+            episodes,
+            of,
+            transitions,
+            left: None,
+        },
+        P::Done { transitions, .. } => {
             let s = sim.settings();
             let of = if s.critic.is_sampled() { s.episodes } else { 0 };
-            (true, of, of, transitions)
+            Progress {
+                done: true,
+                episodes: of,
+                of,
+                transitions,
+                left: None,
+            }
         }
-    };
-    vec![
-        ("done", J::Bool(done)),
-        ("episodes", num(episodes as f64)),
-        ("of", num(of as f64)),
-        ("transitions", num(transitions as f64)),
-    ]
+    }
 }
 
-/// A slice of a replay (`replayPartial`): `progress`'s fields, `done` and no episodes when
-/// there was no step left, and `left`, the steps still to take.
-pub fn replay_progress(
+/// A slice of a replay: [`progress`], `done` and no episodes when there was no step left,
+/// and `left`.
+pub(crate) fn replay_progress(
     sim: &core::Simulation,
     p: Option<&core::simulation::Progress>,
     left: u64,
-) -> J {
-    let mut fields = match p {
-        Some(p) => progress_fields(sim, p),
-        None => vec![
-            ("done", J::Bool(true)),
-            ("episodes", num(0.0)),
-            ("of", num(0.0)),
-            ("transitions", num(0.0)),
-        ],
-    };
-    fields.push(("left", num(left as f64)));
-    obj(fields)
+) -> Progress {
+    let made = p.map(|p| progress(sim, p)).unwrap_or(Progress {
+        done: true,
+        episodes: 0,
+        of: 0,
+        transitions: 0,
+        left: None,
+    });
+    Progress {
+        left: Some(left),
+        ..made
+    }
 }
 
-/// What `stepWithin` or `replayWithin` did: `{taken, transitions, done, episodes, of}` (`done`
-/// false when the budget ended inside a step, `episodes` of `of` sampled so far), and `left`,
-/// a replay's steps still to take.
-pub fn within(w: &core::Within, left: Option<u64>) -> J {
+/// What `stepWithin` and `replayWithin` return.
+#[derive(Serialize)]
+pub(crate) struct Within {
+    /// Whole steps taken.
+    taken: u64,
+    /// Transitions simulated.
+    transitions: u64,
+    /// False when the budget ended inside a step (it stays under way).
+    done: bool,
+    /// Episodes of the step under way sampled so far (0 when done).
+    episodes: usize,
+    /// K of the step under way (0 when done).
+    of: usize,
+    /// A replay's steps still to take; absent for `stepWithin`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    left: Option<u64>,
+}
+
+/// What a budgeted run of steps did, with a replay's `left`.
+pub(crate) fn within(w: &core::Within, left: Option<u64>) -> Within {
     let (episodes, of) = w.pending.unwrap_or((0, 0));
-    let mut fields = vec![
-        ("taken", num(w.taken as f64)),
-        ("transitions", num(w.transitions as f64)),
-        ("done", J::Bool(w.pending.is_none())),
-        ("episodes", num(episodes as f64)),
-        ("of", num(of as f64)),
-    ];
-    if let Some(left) = left {
-        fields.push(("left", num(left as f64)));
+    Within {
+        taken: w.taken,
+        transitions: w.transitions,
+        done: w.pending.is_none(),
+        episodes,
+        of,
+        left,
     }
-    obj(fields)
 }
 
 /// A knob value: a string, a boolean or a number.
-fn value(v: Value) -> J {
-    match v {
-        Value::Name(n) => text(n),
-        Value::Switch(b) => J::Bool(b),
-        Value::Number(x) => num(x),
+#[derive(Serialize, Clone, Copy)]
+#[serde(untagged)]
+enum KnobValue {
+    /// A choice's name.
+    Name(&'static str),
+    /// A switch.
+    Switch(bool),
+    /// A number.
+    Number(f64),
+}
+
+impl From<core::settings::Value> for KnobValue {
+    fn from(v: core::settings::Value) -> Self {
+        match v {
+            core::settings::Value::Name(n) => KnobValue::Name(n),
+            core::settings::Value::Switch(b) => KnobValue::Switch(b),
+            core::settings::Value::Number(x) => KnobValue::Number(x),
+        }
     }
 }
 
-/// The live settings, by the knob table's names.
-fn settings(s: &core::Settings) -> J {
-    J::Object(
-        LIVE_KNOBS
-            .iter()
-            .map(|&k| (k.spec().name.to_string(), value(s.get(k))))
-            .collect(),
-    )
+/// The live settings as an object keyed by the knob table's names, in its order.
+struct Settings(core::Settings);
+
+impl Serialize for Settings {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(
+            LIVE_KNOBS
+                .iter()
+                .map(|&k| (k.spec().name, KnobValue::from(self.0.get(k)))),
+        )
+    }
 }
 
-/// The presets for menus: `[{name, title, story, world, features, settings}]`.
-pub fn presets() -> J {
-    list(&core::PRESETS, |p| {
-        obj(vec![
-            ("name", text(p.name)),
-            ("title", text(p.title)),
-            ("story", text(p.story)),
-            ("world", text(p.world)),
-            ("features", text(p.features.name())),
-            ("settings", settings(&p.settings)),
-        ])
-    })
+/// A preset for menus.
+#[derive(Serialize)]
+pub(crate) struct Preset {
+    /// Its name (the link's `preset=`).
+    name: &'static str,
+    /// The menu's label.
+    title: &'static str,
+    /// What it shows.
+    story: &'static str,
+    /// Its world's name.
+    world: &'static str,
+    /// Its feature set's name.
+    features: &'static str,
+    /// Its settings.
+    settings: Settings,
 }
 
-/// The built-in worlds with their recommended runs, shaped like the presets so the page
-/// reads both alike: `[{name, title, purpose, story, world, features, settings}]`, `title`
-/// the World menu's label and `world` the name again.
-pub fn worlds() -> J {
-    list(&core::gallery::BUILTIN_WORLDS, |&(name, label)| {
-        let rec = core::gallery::recommended(name);
-        obj(vec![
-            ("name", text(name)),
-            ("title", text(label)),
-            (
-                "purpose",
-                core::gallery::purpose(name).map_or(J::Null, text),
-            ),
-            ("story", rec.map_or(J::Null, |r| text(r.story))),
-            ("world", text(name)),
-            ("features", rec.map_or(J::Null, |r| text(r.features.name()))),
-            ("settings", rec.map_or(J::Null, |r| settings(&r.settings()))),
-        ])
-    })
+/// The presets, in menu order.
+pub(crate) fn presets() -> Vec<Preset> {
+    core::PRESETS
+        .iter()
+        .map(|p| Preset {
+            name: p.name,
+            title: p.title,
+            story: p.story,
+            world: p.world,
+            features: p.features.name(),
+            settings: Settings(p.settings),
+        })
+        .collect()
 }
 
-/// The knob table: `[{name, key, label, help, live, kind, choices, min, max, openMin, whole,
-/// slider, when, default, expected}]`; `slider` is `[min, max, step]`, step 0 meaning
-/// logarithmic; `when` is `{knob, values}` (it matters only when that knob has one of those
-/// values) or `null` (it always matters).
-pub fn knobs() -> J {
-    list(&KNOBS, |k| {
-        let (kind, choices, range) = match k.accepts {
-            Accepts::Choice(c) => (
-                "choice",
-                list(c, |&(v, l)| {
-                    let group = core::settings::choice_group(k.name, v);
-                    let note = core::settings::choice_note(k.name, v);
-                    obj(vec![
-                        ("value", text(v)),
-                        ("label", text(l)),
-                        ("group", group.map_or(J::Null, text)),
-                        ("note", note.map_or(J::Null, text)),
-                    ])
-                }),
-                None,
-            ),
-            Accepts::Switch => ("switch", J::Array(Vec::new()), None),
-            Accepts::Number {
-                min,
-                max,
-                open_min,
-                whole,
-                slider,
-            } => (
-                "number",
-                J::Array(Vec::new()),
-                Some((min, max, open_min, whole, slider)),
-            ),
-        };
-        obj(vec![
-            ("name", text(k.name)),
-            ("key", text(k.key)),
-            ("label", text(k.label)),
-            ("help", text(k.help)),
-            ("live", J::Bool(k.live)),
-            ("kind", text(kind)),
-            ("choices", choices),
-            ("min", opt(range.map(|r| r.0))),
-            ("max", opt(range.map(|r| r.1))),
-            ("openMin", J::Bool(range.is_some_and(|r| r.2))),
-            ("whole", J::Bool(range.is_some_and(|r| r.3))),
-            (
-                "slider",
-                range
-                    .and_then(|r| r.4)
-                    .map_or(J::Null, |(a, b, c)| nums(&[a, b, c])),
-            ),
-            (
-                "when",
-                k.relevant.map_or(J::Null, |(knob, values)| {
-                    obj(vec![
-                        ("knob", text(knob)),
-                        ("values", list(values, |v| text(v))),
-                    ])
-                }),
-            ),
-            ("default", value(k.default_value())),
-            ("expected", text(&k.expected())),
-        ])
-    })
+/// A built-in world with its recommended run, shaped like a [`Preset`] so the page reads
+/// both alike.
+#[derive(Serialize)]
+pub(crate) struct BuiltinWorld {
+    /// Its name.
+    name: &'static str,
+    /// The World menu's label.
+    title: &'static str,
+    /// What it is for, or null.
+    purpose: Option<&'static str>,
+    /// The recommended run's story, or null without one.
+    story: Option<&'static str>,
+    /// The name again.
+    world: &'static str,
+    /// The recommended run's feature set, or null.
+    features: Option<&'static str>,
+    /// The recommended run's settings, or null.
+    settings: Option<Settings>,
+}
+
+/// The built-in worlds, in menu order.
+pub(crate) fn worlds() -> Vec<BuiltinWorld> {
+    core::gallery::BUILTIN_WORLDS
+        .iter()
+        .map(|&(name, label)| {
+            let rec = core::gallery::recommended(name);
+            BuiltinWorld {
+                name,
+                title: label,
+                purpose: core::gallery::purpose(name),
+                story: rec.map(|r| r.story),
+                world: name,
+                features: rec.map(|r| r.features.name()),
+                settings: rec.map(|r| Settings(r.settings())),
+            }
+        })
+        .collect()
+}
+
+/// What values a knob takes.
+#[derive(Serialize)]
+#[serde(rename_all = "lowercase")]
+enum KnobKind {
+    /// One of its `choices`.
+    Choice,
+    /// True or false.
+    Switch,
+    /// A number from `min` to `max`.
+    Number,
+}
+
+/// One choice of a choice knob.
+#[derive(Serialize)]
+struct Choice {
+    /// The value (the link's text).
+    value: &'static str,
+    /// The menu's label.
+    label: &'static str,
+    /// The menu group it is shown in, or null.
+    group: Option<&'static str>,
+    /// A note beside it, or null.
+    note: Option<&'static str>,
+}
+
+/// When a knob matters: only while `knob` has one of `values`.
+#[derive(Serialize)]
+struct When {
+    /// The knob it depends on.
+    knob: &'static str,
+    /// The values of that knob for which it matters.
+    values: &'static [&'static str],
+}
+
+/// One row of the knob table, for building controls.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+pub(crate) struct Knob {
+    /// Its name (`set`'s first argument).
+    name: &'static str,
+    /// Its key in a link.
+    key: &'static str,
+    /// The control's label.
+    label: &'static str,
+    /// What it does.
+    help: &'static str,
+    /// Whether it can change during a run.
+    live: bool,
+    /// What values it takes.
+    kind: KnobKind,
+    /// A choice knob's choices (empty for the others).
+    choices: Vec<Choice>,
+    /// A number's least value, or null.
+    min: Option<f64>,
+    /// A number's greatest value, or null.
+    max: Option<f64>,
+    /// Whether `min` itself is refused.
+    open_min: bool,
+    /// Whether only whole numbers are taken.
+    whole: bool,
+    /// A number's slider `[min, max, step]` (step 0: logarithmic), or null.
+    slider: Option<[f64; 3]>,
+    /// When it matters, or null when it always does.
+    when: Option<When>,
+    /// Its default value.
+    default: KnobValue,
+    /// What it accepts, in words.
+    expected: String,
+}
+
+/// The knob table, in its order.
+pub(crate) fn knobs() -> Vec<Knob> {
+    KNOBS
+        .iter()
+        .map(|k| {
+            let (kind, choices, range) = match k.accepts {
+                Accepts::Choice(c) => (
+                    KnobKind::Choice,
+                    c.iter()
+                        .map(|&(value, label)| Choice {
+                            value,
+                            label,
+                            group: core::settings::choice_group(k.name, value),
+                            note: core::settings::choice_note(k.name, value),
+                        })
+                        .collect(),
+                    None,
+                ),
+                Accepts::Switch => (KnobKind::Switch, Vec::new(), None),
+                Accepts::Number {
+                    min,
+                    max,
+                    open_min,
+                    whole,
+                    slider,
+                } => (
+                    KnobKind::Number,
+                    Vec::new(),
+                    Some((min, max, open_min, whole, slider)),
+                ),
+            };
+            Knob {
+                name: k.name,
+                key: k.key,
+                label: k.label,
+                help: k.help,
+                live: k.live,
+                kind,
+                choices,
+                min: range.map(|r| r.0),
+                max: range.map(|r| r.1),
+                open_min: range.is_some_and(|r| r.2),
+                whole: range.is_some_and(|r| r.3),
+                slider: range.and_then(|r| r.4).map(|(a, b, c)| [a, b, c]),
+                when: k.relevant.map(|(knob, values)| When { knob, values }),
+                default: k.default_value().into(),
+                expected: k.expected(),
+            }
+        })
+        .collect()
 }
 
 /// The largest |x| over the live pairs of per-pair vectors (0 when there are none).
@@ -270,95 +454,151 @@ fn live_max(world: &core::World, vs: &[&[f64]]) -> f64 {
     m
 }
 
-/// The last step as the grid draws it, or `null` before the first step: `{step, critic,
-/// scale, episodes, of}`. `scale` is the largest |g*| or |g_hat| per pair over the grid (one
-/// scale for every cell); `episodes` the cells (state indices) of the first sampled episodes,
-/// `of` K (0 for exact estimators).
-fn last_step(sim: &core::Simulation, g_star: &[f64], g_hat: &[f64]) -> J {
-    let Some(last) = sim.last_step() else {
-        return J::Null;
-    };
-    let sampled = last.record.critic.is_sampled();
-    obj(vec![
-        ("step", num(last.record.step as f64)),
-        ("critic", text(last.record.critic.name())),
-        ("scale", num(live_max(sim.world(), &[g_star, g_hat]))),
-        (
-            "episodes",
-            list(last.episodes.iter(), |cells| {
-                J::Array(cells.iter().map(|&c| num(f64::from(c))).collect())
-            }),
-        ),
-        (
-            "of",
-            num(if sampled {
-                sim.settings().episodes as f64
-            } else {
-                0.0
-            }),
-        ),
-    ])
+/// The last step as the grid draws it.
+#[derive(Serialize)]
+struct LastStep<'a> {
+    /// Its step k.
+    step: u64,
+    /// The estimator it used.
+    critic: &'static str,
+    /// The largest |g*| or |g_hat| per pair over the grid (one scale for every cell).
+    scale: f64,
+    /// The cells (state indices) of its first sampled episodes.
+    episodes: Vec<&'a [u32]>,
+    /// K, or 0 for an exact estimator.
+    of: usize,
 }
 
-/// What the critic's features look like at cell `s`: `{basis, moves}`, `moves[a]` the
-/// components x(s, a) is built from (moves that list the same component share it), or
-/// `null` without a critic. `basis` is `score` (the compatible features, built from the
-/// policy's), `axes` or the feature set the incompatible critic uses.
-fn critic_features(sim: &core::Simulation, s: usize) -> J {
-    let Some(basis) = sim.critic_basis() else {
-        return J::Null;
-    };
+/// The last step of `sim`, or None before the first step.
+fn last_step<'a>(sim: &'a core::Simulation, g_star: &[f64], g_hat: &[f64]) -> Option<LastStep<'a>> {
+    let last = sim.last_step()?;
+    Some(LastStep {
+        step: last.record.step,
+        critic: last.record.critic.name(),
+        scale: live_max(sim.world(), &[g_star, g_hat]),
+        episodes: last.episodes.iter().collect(),
+        of: match last.record.critic.is_sampled() {
+            true => sim.settings().episodes,
+            false => 0,
+        },
+    })
+}
+
+/// What the critic's features look like at one cell.
+#[derive(Serialize)]
+struct CriticFeatures {
+    /// `score` (the compatible features, built from the policy's), `axes` or the feature set
+    /// the incompatible critic uses.
+    basis: &'static str,
+    /// The policy's feature set.
+    features: &'static str,
+    /// Per move, the components x(s, a) is built from (moves that list one share it).
+    moves: Vec<Vec<usize>>,
+}
+
+/// The critic's features at cell `s`, or None without a critic.
+fn critic_features(sim: &core::Simulation, s: usize) -> Option<CriticFeatures> {
+    let basis = sim.critic_basis()?;
     let name = match basis {
         core::critic::Basis::Score(_) => "score",
         core::critic::Basis::Axes => "axes",
         core::critic::Basis::Phi(f) => f.set().name(),
     };
-    obj(vec![
-        ("basis", text(name)),
-        ("features", text(sim.features().set().name())),
-        (
-            "moves",
-            list(0..N_ACTIONS, |a| {
-                list(basis.components(sim.world(), s, a), |i| num(i as f64))
-            }),
-        ),
-    ])
+    Some(CriticFeatures {
+        basis: name,
+        features: sim.features().set().name(),
+        moves: (0..N_ACTIONS)
+            .map(|a| basis.components(sim.world(), s, a))
+            .collect(),
+    })
 }
 
-/// One cell as the inspector and the SVG grid read it: `{row, col, kind, name, reward,
-/// probs, adv, q, v, d, fw, gStar, gHat}`, the per-move lists empty off the live cells (and
-/// `fw`, `gStar`, `gHat` empty when there is no critic or no step yet).
-fn cell_view(sim: &core::Simulation, s: usize, fw: &[f64], g_star: &[f64], g_hat: &[f64]) -> J {
+/// What a cell is.
+#[derive(Serialize)]
+#[serde(rename_all = "lowercase")]
+enum CellKind {
+    /// A decision state.
+    Open,
+    /// A decision state whose moves are mirrored.
+    Swapped,
+    /// Impassable.
+    Wall,
+    /// Where an episode ends.
+    Terminal,
+}
+
+/// One cell as the inspector and the SVG grid read it. The per-move lists (up, right, down,
+/// left) are empty off the live cells, and `fw`, `gStar`, `gHat` also without a critic or
+/// before the first step.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct CellView<'a> {
+    /// Its row (0 at the top).
+    row: usize,
+    /// Its column.
+    col: usize,
+    /// What it is.
+    kind: CellKind,
+    /// A terminal's name, or null.
+    name: Option<&'a str>,
+    /// A terminal's reward, or null.
+    reward: Option<f64>,
+    /// pi(a | s).
+    probs: &'a [f64],
+    /// A(s, a).
+    adv: &'a [f64],
+    /// Q(s, a).
+    q: &'a [f64],
+    /// V(s) (0 where the core has none).
+    v: f64,
+    /// d(s) (0 where the core has none).
+    d: f64,
+    /// The critic the next step fits, centred as it stands in for A.
+    fw: &'a [f64],
+    /// The last step's g* per move, as the change phi(s, a) . g* makes in its logit.
+    g_star: &'a [f64],
+    /// The last step's g_hat per move, likewise.
+    g_hat: &'a [f64],
+}
+
+/// Cell `s` of `sim`, `fw`, `g_star` and `g_hat` read per move as [`CellView`] says.
+fn cell_view<'a>(
+    sim: &'a core::Simulation,
+    s: usize,
+    fw: &'a [f64],
+    g_star: &'a [f64],
+    g_hat: &'a [f64],
+) -> CellView<'a> {
     let world = sim.world();
     let eval = sim.evaluation();
     let c = world.cell(s);
     let live = world.is_live(s);
     // Empty off the live cells, and for a vector that is not there (no critic, no step).
-    let pick = |v: &[f64]| match v.get(s * N_ACTIONS..(s + 1) * N_ACTIONS) {
-        Some(x) if live => nums(x),
-        _ => J::Array(Vec::new()),
+    let pick = |v: &'a [f64]| match v.get(s * N_ACTIONS..(s + 1) * N_ACTIONS) {
+        Some(x) if live => x,
+        _ => &[],
     };
     let (kind, terminal) = match world.kind(s) {
-        CellKind::Open => ("open", None),
-        CellKind::Swapped => ("swapped", None),
-        CellKind::Wall => ("wall", None),
-        CellKind::Terminal(i) => ("terminal", world.terminals().get(i)),
+        core::CellKind::Open => (CellKind::Open, None),
+        core::CellKind::Swapped => (CellKind::Swapped, None),
+        core::CellKind::Wall => (CellKind::Wall, None),
+        core::CellKind::Terminal(i) => (CellKind::Terminal, world.terminals().get(i)),
     };
-    obj(vec![
-        ("row", num(c.row as f64)),
-        ("col", num(c.col as f64)),
-        ("kind", text(kind)),
-        ("name", terminal.map_or(J::Null, |t| text(&t.name))),
-        ("reward", opt(terminal.map(|t| t.reward))),
-        ("probs", pick(sim.policy().probs())),
-        ("adv", pick(&eval.adv)),
-        ("q", pick(&eval.q)),
-        ("v", num(eval.v.get(s).copied().unwrap_or(0.0))),
-        ("d", num(eval.d.get(s).copied().unwrap_or(0.0))),
-        ("fw", pick(fw)),
-        ("gStar", pick(g_star)),
-        ("gHat", pick(g_hat)),
-    ])
+    CellView {
+        row: c.row,
+        col: c.col,
+        kind,
+        name: terminal.map(|t| t.name.as_str()),
+        reward: terminal.map(|t| t.reward),
+        probs: pick(sim.policy().probs()),
+        adv: pick(&eval.adv),
+        q: pick(&eval.q),
+        v: eval.v.get(s).copied().unwrap_or(0.0),
+        d: eval.d.get(s).copied().unwrap_or(0.0),
+        fw: pick(fw),
+        g_star: pick(g_star),
+        g_hat: pick(g_hat),
+    }
 }
 
 /// The largest d(s) over the live cells (0 when there are none): the shading's scale.
@@ -371,33 +611,79 @@ fn d_max(world: &core::World, d: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// What changes only with the world, for a grid drawn from `fields()`: `{rows, cols, start,
-/// gamma, stepReward, world, terminals: [{row, col, reward, name}], walls: [[row, col]],
-/// swapped: [[row, col]]}`, the lists in the world file's order.
-pub(crate) fn layout(world: &core::World) -> J {
-    let at = |c: &core::Cell| nums(&[c.row as f64, c.col as f64]);
-    obj(vec![
-        ("rows", num(world.rows() as f64)),
-        ("cols", num(world.cols() as f64)),
-        ("start", at(&world.start())),
-        ("gamma", num(world.gamma())),
-        ("stepReward", num(world.step_reward())),
-        ("world", world.spec().builtin_name().map_or(J::Null, text)),
-        ("terminals", terminals(world)),
-        ("walls", list(world.walls(), at)),
-        ("swapped", list(world.swapped(), at)),
-    ])
+/// A terminal cell.
+#[derive(Serialize)]
+struct Terminal<'a> {
+    /// Its row.
+    row: usize,
+    /// Its column.
+    col: usize,
+    /// Paid on entering.
+    reward: f64,
+    /// What people call it ("goal", "trap").
+    name: &'a str,
 }
 
-fn terminals(world: &core::World) -> J {
-    list(world.terminals(), |t| {
-        obj(vec![
-            ("row", num(t.at.row as f64)),
-            ("col", num(t.at.col as f64)),
-            ("reward", num(t.reward)),
-            ("name", text(&t.name)),
-        ])
-    })
+/// The world's fields that both a [`Layout`] and a [`Snapshot`] begin with.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct WorldView<'a> {
+    /// Rows of the grid.
+    rows: usize,
+    /// Columns of the grid.
+    cols: usize,
+    /// The start cell.
+    start: At,
+    /// The discount.
+    gamma: f64,
+    /// The reward of every move.
+    step_reward: f64,
+    /// The built-in world's name, or null for a world of one's own.
+    world: Option<&'static str>,
+    /// The terminals, in the world file's order.
+    terminals: Vec<Terminal<'a>>,
+}
+
+fn world_view(world: &core::World) -> WorldView<'_> {
+    WorldView {
+        rows: world.rows(),
+        cols: world.cols(),
+        start: at(world.start()),
+        gamma: world.gamma(),
+        step_reward: world.step_reward(),
+        world: world.spec().builtin_name(),
+        terminals: world
+            .terminals()
+            .iter()
+            .map(|t| Terminal {
+                row: t.at.row,
+                col: t.at.col,
+                reward: t.reward,
+                name: &t.name,
+            })
+            .collect(),
+    }
+}
+
+/// What changes only with the world, for a grid drawn from `fields()`.
+#[derive(Serialize)]
+pub(crate) struct Layout<'a> {
+    /// Size, start, gamma, step reward, name and terminals.
+    #[serde(flatten)]
+    world: WorldView<'a>,
+    /// The walls, in the world file's order.
+    walls: Vec<At>,
+    /// The swapped cells, in the world file's order.
+    swapped: Vec<At>,
+}
+
+/// The layout of `world`.
+pub(crate) fn layout(world: &core::World) -> Layout<'_> {
+    Layout {
+        world: world_view(world),
+        walls: world.walls().iter().copied().map(at).collect(),
+        swapped: world.swapped().iter().copied().map(at).collect(),
+    }
 }
 
 /// Most cells of a world whose class best the page finds by ascent on its thread (a few
@@ -412,39 +698,51 @@ thread_local! {
         const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// The cache's key of a world and policy class: the world's spec and the class.
+/// The cache's key of a world and policy class: the world's file text and the class.
 fn class_best_key(world: &core::World, class: core::PolicyClass) -> String {
-    format!("{}|{class:?}", core::json::write(&world.spec().to_value()))
+    format!("{}|{class:?}", world.spec().to_json())
 }
 
-/// `{value, method, key, reachesOptimal, bound}` of a class best, or null.
-fn class_best_json(found: Option<core::ClassBest>) -> J {
-    found.map_or(J::Null, |b| {
-        J::Object(vec![
-            ("value".into(), num(b.value)),
-            ("method".into(), text(&b.method())),
-            ("key".into(), text(b.method_key())),
-            ("reachesOptimal".into(), J::Bool(b.reaches_optimal)),
-            (
-                "bound".into(),
-                J::Bool(b.found == core::Found::EpsilonSoftBound),
-            ),
-        ])
-    })
+/// The best return of a policy class, the curve's second reference line.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct ClassBest {
+    /// sup J over the class (or its bound).
+    value: f64,
+    /// How it was found, in words.
+    method: String,
+    /// How it was found, as a key for the page.
+    key: &'static str,
+    /// Whether the class reaches J* (the curve then draws J* alone).
+    reaches_optimal: bool,
+    /// Whether `value` is a bound (the epsilon-soft learners'), not a value reached.
+    bound: bool,
 }
 
-/// The curve's second reference line ([`class_best_json`] of the run's policy class), and
-/// the class's key when it is left to the worker: `(classBest, classBestWanted)`. The line is
-/// null when the class is one the page does not search on its thread (an ascent on a world
-/// above [`ASCENT_MAX_CELLS`] cells: then the key is given) or whose search failed.
-fn class_best(sim: &core::Simulation) -> (J, J) {
+impl From<core::ClassBest> for ClassBest {
+    fn from(b: core::ClassBest) -> Self {
+        ClassBest {
+            value: b.value,
+            method: b.method(),
+            key: b.method_key(),
+            reaches_optimal: b.reaches_optimal,
+            bound: b.found == core::Found::EpsilonSoftBound,
+        }
+    }
+}
+
+/// The curve's second reference line of the run's policy class, and the class's key when it
+/// is left to the worker: `(classBest, classBestWanted)`. The line is None when the class is
+/// one the page does not search on its thread (an ascent on a world above
+/// [`ASCENT_MAX_CELLS`] cells: then the key is given) or whose search failed.
+fn class_best(sim: &core::Simulation) -> (Option<ClassBest>, Option<String>) {
     let s = sim.settings();
     let class = core::PolicyClass::of_run(s.critic, sim.features().set(), s.epsilon);
     let world = sim.world();
     let key = class_best_key(world, class);
     let dear = core::class_best::needs_ascent(world, class) && world.n_states() > ASCENT_MAX_CELLS;
     if dear {
-        return (J::Null, text(&key));
+        return (None, Some(key));
     }
     let found = CLASS_BESTS.with(|cache| {
         if let Some((_, b)) = cache.borrow().iter().find(|(k, _)| *k == key) {
@@ -458,7 +756,16 @@ fn class_best(sim: &core::Simulation) -> (J, J) {
         cache.push((key, b.clone()));
         b
     });
-    (class_best_json(found), J::Null)
+    (found.map(ClassBest::from), None)
+}
+
+/// What `classBestFor` returns.
+#[derive(Serialize)]
+struct ClassBestFor {
+    /// The class's key, as in a snapshot's `classBestWanted`.
+    key: String,
+    /// The class best as in a snapshot's `classBest`, or null when the search failed.
+    best: Option<ClassBest>,
 }
 
 /// The class best of a run description's world and policy class (its features, and the
@@ -475,40 +782,180 @@ pub fn class_best_for(recipe: JsValue) -> Result<JsValue, JsError> {
     let s = core::spread::settings_at_end(&recipe);
     let class = core::PolicyClass::of_run(s.critic, recipe.features, s.epsilon);
     let best = core::class_best(&world, class, core::AscentOptions::default()).ok();
-    to_js(&obj(vec![
-        ("key", text(&class_best_key(&world, class))),
-        ("best", class_best_json(best)),
-    ]))
+    to_js(&ClassBestFor {
+        key: class_best_key(&world, class),
+        best: best.map(ClassBest::from),
+    })
 }
 
-/// Everything the page draws: rows, cols, start, gamma, stepReward, world, terminals,
-/// cells (each a [`cell_view`], or empty when `with_cells` is false), cell (the selected
-/// one's, or null), dMax (the largest d over the live cells), features,
-/// parameters, selected, selectedFw, criticFeatures, scales, lastStep, step, clock, ret,
-/// optimal, reachedOptimal, classBest and classBestWanted ([`class_best`]), alignment, criticError, stepSize, gradNorm, lastCritic,
-/// settings, preset, history, events (`{step, kind, message, setting, merges}`),
-/// eventsTotal, and the instruments' downhill, recorded and marks.
+/// The largest |Q| and the largest |A| or |f_w| over the grid, so bars of different cells
+/// compare.
+#[derive(Serialize)]
+struct Scales {
+    /// The largest |Q(s, a)| over the live pairs.
+    q: f64,
+    /// The largest |A(s, a)| or |f_w(s, a)| over the live pairs.
+    adv: f64,
+}
+
+/// What happened, as the log names it.
+#[derive(Serialize)]
+#[serde(rename_all = "kebab-case")]
+enum EventKind {
+    /// A preset was loaded.
+    Loaded,
+    /// J came within 1% of J*.
+    Optimal,
+    /// A setting changed.
+    Changed,
+    /// theta back to 0.
+    Reset,
+    /// A fresh seed.
+    NewSample,
+    /// The run continued from an earlier step.
+    Branched,
+    /// A change was undone.
+    Undone,
+}
+
+impl From<&core::EventKind> for EventKind {
+    fn from(k: &core::EventKind) -> Self {
+        use core::EventKind as K;
+        match k {
+            K::Loaded { .. } => EventKind::Loaded,
+            K::ReachedOptimal { .. } => EventKind::Optimal,
+            K::Changed { .. } => EventKind::Changed,
+            K::Reset => EventKind::Reset,
+            K::NewSample { .. } => EventKind::NewSample,
+            K::Branched { .. } => EventKind::Branched,
+            K::Undone { .. } | K::Rejoined { .. } => EventKind::Undone,
+        }
+    }
+}
+
+/// One line of the event log.
+#[derive(Serialize)]
+struct Event {
+    /// The step count when it happened.
+    step: u64,
+    /// What happened.
+    kind: EventKind,
+    /// The log's sentence.
+    message: String,
+    /// The setting that changed (its label), or null.
+    setting: Option<&'static str>,
+    /// Whether it replaces the line before it (the same setting changed again at one step).
+    merges: bool,
+}
+
+impl From<&core::Event> for Event {
+    fn from(e: &core::Event) -> Self {
+        Event {
+            step: e.step,
+            kind: (&e.kind).into(),
+            message: e.message(),
+            setting: match e.kind {
+                core::EventKind::Changed { setting, .. } => Some(setting),
+                _ => None,
+            },
+            merges: e.merges,
+        }
+    }
+}
+
+/// Everything the page draws, each frame. `sim` is the state shown and `run` the run itself
+/// (they differ while the timeline shows an earlier step): the curve, the log and the marks
+/// are the run's, the rest the state shown's.
 ///
-/// Per cell, `fw` is the critic the next step fits (centred, as it stands in for A; empty
-/// without a critic), and `gStar` / `gHat` the last step's g* and g_hat read per move as
-/// the change phi(s, a) . g they make in that move's logit per unit step
-/// ([`core::Features::logit_change`]: for the table, g's own (s, a) component); empty
-/// before the first step. `scales` is `{q, adv}`: the largest |Q| and the largest |A| or
-/// |f_w| over the grid, so bars of different cells compare.
-///
-/// `events_after` of the events ever logged are left out (the caller has them already).
-///
-/// `sim` is the state shown, `run` the run itself (they differ while the timeline shows an
-/// earlier step): the curve, the log and the marks are the run's. `viewing` is the clock
-/// shown, or `null` at the run's end; `runClock`, `runStep` and `runRet` the run's clock, step and J;
-/// `undoable` whether the run has a change to undo.
-pub(crate) fn snapshot(
+/// Per cell, `fw` is the critic the next step fits and `gStar` / `gHat` the last step's g*
+/// and g_hat read per move as the change phi(s, a) . g they make in that move's logit per
+/// unit step ([`core::Features::logit_change`]: for the table, g's own (s, a) component).
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+pub(crate) struct Snapshot<'a> {
+    /// Size, start, gamma, step reward, name and terminals.
+    #[serde(flatten)]
+    world: WorldView<'a>,
+    /// Every cell, row-major (empty when a large grid reads `fields()` instead).
+    cells: Vec<CellView<'a>>,
+    /// The selected cell, or null.
+    cell: Option<CellView<'a>>,
+    /// The largest d over the live cells.
+    d_max: f64,
+    /// The policy's feature set.
+    features: &'static str,
+    /// K, the number of parameters.
+    parameters: usize,
+    /// The selected cell's index, or null.
+    selected: Option<usize>,
+    /// The critic's estimate of A at the selected cell, if live and there is a critic.
+    selected_fw: Option<&'a [f64]>,
+    /// The critic's features at the selected cell, if live and there is a critic.
+    critic_features: Option<CriticFeatures>,
+    /// One scale for the bars of every cell.
+    scales: Scales,
+    /// The last step, or null before the first.
+    last_step: Option<LastStep<'a>>,
+    /// Steps since the start or the last reset.
+    step: u64,
+    /// Steps since the start, across resets.
+    clock: u64,
+    /// J(theta).
+    ret: f64,
+    /// J*.
+    optimal: f64,
+    /// Whether J has come within 1% of J*.
+    reached_optimal: bool,
+    /// The policy class's best return, or null (see `classBestWanted`).
+    class_best: Option<ClassBest>,
+    /// The class's key when the page's worker is to find its best, else null.
+    class_best_wanted: Option<String>,
+    /// The last step's cos(g_hat, g*), or null.
+    alignment: Option<f64>,
+    /// The last step's critic error, or null.
+    critic_error: Option<f64>,
+    /// The last step's step size, or the next one's before the first.
+    step_size: f64,
+    /// |g*| at theta.
+    grad_norm: f64,
+    /// The estimator of the last step, or the next one's before the first.
+    last_critic: &'static str,
+    /// The live settings.
+    settings: Settings,
+    /// The preset's name, or null.
+    preset: Option<&'static str>,
+    /// The run's return curve since its last reset, decimated.
+    history: Curve,
+    /// The run's log lines after `eventsAfter`.
+    events: Vec<Event>,
+    /// Events the run ever logged.
+    events_total: u64,
+    /// The clock shown, or null at the run's end.
+    viewing: Option<u64>,
+    /// The run's clock.
+    run_clock: u64,
+    /// The run's step count.
+    run_step: u64,
+    /// The run's J.
+    run_ret: f64,
+    /// Whether the run has a change to undo.
+    undoable: bool,
+    /// The instruments' fields.
+    #[serde(flatten)]
+    instruments: Instruments,
+}
+
+/// The [`Snapshot`] of `sim` shown in `run`, handed to `out` (it borrows what it is built
+/// from). `events_after` of the events ever logged are left out (the caller has them
+/// already); `with_cells` false leaves `cells` empty.
+pub(crate) fn snapshot<R>(
     sim: &core::Simulation,
     run: &core::Simulation,
     selected: Option<usize>,
     events_after: u64,
     with_cells: bool,
-) -> J {
+    out: impl FnOnce(&Snapshot<'_>) -> R,
+) -> R {
     let world = sim.world();
     let eval = sim.evaluation();
     let fit = sim.critic_fit();
@@ -520,141 +967,79 @@ pub(crate) fn snapshot(
     let cell = |s: usize| cell_view(sim, s, fw, &g_star, &g_hat);
     // Every cell as an object only when asked: a large grid reads `fields()` instead.
     let cells = match with_cells {
-        true => list(0..world.n_states(), cell),
-        false => J::Array(Vec::new()),
+        true => (0..world.n_states()).map(cell).collect(),
+        false => Vec::new(),
     };
     // The critic the next step uses, at the selected cell: its estimate of A there.
     let live_selected = selected.filter(|&s| world.is_live(s));
-    let selected_fw = live_selected
-        .and_then(|s| fw.get(s * N_ACTIONS..(s + 1) * N_ACTIONS))
-        .map_or(J::Null, nums);
-    let scales = obj(vec![
-        ("q", num(live_max(world, &[&eval.q]))),
-        ("adv", num(live_max(world, &[&eval.adv, fw]))),
-    ]);
-    let points = run.history().points();
-    let history = obj(vec![
-        ("steps", list(&points, |p| num(p.step as f64))),
-        ("returns", list(&points, |p| num(p.ret))),
-        ("alignments", list(&points, |p| opt(p.alignment))),
-    ]);
     let total = run.events_total();
     let kept = run.events().count() as u64;
     // The first kept event's ordinal among all events ever logged.
     let first = total.saturating_sub(kept);
     let skip = events_after.saturating_sub(first).min(kept) as usize;
-    let events = list(run.events().skip(skip), |e| {
-        let kind = match e.kind {
-            core::EventKind::Loaded { .. } => "loaded",
-            core::EventKind::ReachedOptimal { .. } => "optimal",
-            core::EventKind::Changed { .. } => "changed",
-            core::EventKind::Reset => "reset",
-            core::EventKind::NewSample { .. } => "new-sample",
-            core::EventKind::Branched { .. } => "branched",
-            core::EventKind::Undone { .. } | core::EventKind::Rejoined { .. } => "undone",
-        };
-        let setting = match &e.kind {
-            core::EventKind::Changed { setting, .. } => text(setting),
-            _ => J::Null,
-        };
-        obj(vec![
-            ("step", num(e.step as f64)),
-            ("kind", text(kind)),
-            ("message", text(&e.message())),
-            ("setting", setting),
-            ("merges", J::Bool(e.merges)),
-        ])
-    });
     let s = sim.settings();
     let last = sim.last_record();
-    let start = world.start();
-    let (best, best_wanted) = class_best(sim);
-    let mut fields = vec![
-        ("rows", num(world.rows() as f64)),
-        ("cols", num(world.cols() as f64)),
-        ("start", nums(&[start.row as f64, start.col as f64])),
-        ("gamma", num(world.gamma())),
-        ("stepReward", num(world.step_reward())),
-        ("world", world.spec().builtin_name().map_or(J::Null, text)),
-        ("terminals", terminals(world)),
-        ("cells", cells),
-        ("cell", selected.map_or(J::Null, cell)),
-        ("dMax", num(d_max(world, &eval.d))),
-        ("features", text(sim.features().set().name())),
-        ("parameters", num(sim.features().dim() as f64)),
-        ("selected", opt(selected.map(|s| s as f64))),
-        ("selectedFw", selected_fw),
-        (
-            "criticFeatures",
-            live_selected.map_or(J::Null, |s| critic_features(sim, s)),
-        ),
-        ("scales", scales),
-        ("lastStep", last_step(sim, &g_star, &g_hat)),
-        ("step", num(sim.step_count() as f64)),
-        ("clock", num(sim.clock() as f64)),
-        ("ret", num(sim.ret())),
-        ("optimal", num(sim.optimal_return())),
-        ("reachedOptimal", J::Bool(sim.reached_optimal())),
-        ("classBest", best),
-        ("classBestWanted", best_wanted),
-        ("alignment", opt(last.and_then(|r| r.alignment))),
-        ("criticError", opt(last.and_then(|r| r.critic_error))),
-        (
-            "stepSize",
-            num(last.map_or(s.step_size(sim.step_count()), |r| r.step_size)),
-        ),
-        ("gradNorm", num(core::estimators::norm(sim.gradient()))),
-        (
-            "lastCritic",
-            text(last.map_or(s.critic, |r| r.critic).name()),
-        ),
-        ("settings", settings(s)),
-        ("preset", sim.preset().map_or(J::Null, |p| text(p.name))),
-        ("history", history),
-        ("events", events),
-        ("eventsTotal", num(total as f64)),
-        (
-            "viewing",
-            match std::ptr::eq(sim, run) {
-                true => J::Null,
-                false => num(sim.clock() as f64),
-            },
-        ),
-        ("runClock", num(run.clock() as f64)),
-        ("runStep", num(run.step_count() as f64)),
-        ("runRet", num(run.ret())),
-        ("undoable", J::Bool(run.can_undo())),
-    ];
-    fields.extend(crate::instruments::curve_fields(run));
-    obj(fields)
+    let (class_best, class_best_wanted) = class_best(sim);
+    out(&Snapshot {
+        world: world_view(world),
+        cells,
+        cell: selected.map(cell),
+        d_max: d_max(world, &eval.d),
+        features: sim.features().set().name(),
+        parameters: sim.features().dim(),
+        selected,
+        selected_fw: live_selected.and_then(|s| fw.get(s * N_ACTIONS..(s + 1) * N_ACTIONS)),
+        critic_features: live_selected.and_then(|s| critic_features(sim, s)),
+        scales: Scales {
+            q: live_max(world, &[&eval.q]),
+            adv: live_max(world, &[&eval.adv, fw]),
+        },
+        last_step: last_step(sim, &g_star, &g_hat),
+        step: sim.step_count(),
+        clock: sim.clock(),
+        ret: sim.ret(),
+        optimal: sim.optimal_return(),
+        reached_optimal: sim.reached_optimal(),
+        class_best,
+        class_best_wanted,
+        alignment: last.and_then(|r| r.alignment),
+        critic_error: last.and_then(|r| r.critic_error),
+        step_size: last.map_or(s.step_size(sim.step_count()), |r| r.step_size),
+        grad_norm: core::estimators::norm(sim.gradient()),
+        last_critic: last.map_or(s.critic, |r| r.critic).name(),
+        settings: Settings(*s),
+        preset: sim.preset().map(|p| p.name),
+        history: Curve::of(&run.history().points()),
+        events: run.events().skip(skip).map(Event::from).collect(),
+        events_total: total,
+        viewing: (!std::ptr::eq(sim, run)).then(|| sim.clock()),
+        run_clock: run.clock(),
+        run_step: run.step_count(),
+        run_ret: run.ret(),
+        undoable: run.can_undo(),
+        instruments: Instruments::of(run),
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn field<'a>(v: &'a J, k: &str) -> &'a J {
-        v.get(k).unwrap_or_else(|| panic!("no {k}"))
-    }
-
     #[test]
     fn world_check_names_the_cell_or_gives_the_world() {
         let ok = world_check(Ok(core::WorldSpec::classic()));
-        assert_eq!(field(&ok, "ok"), &J::Bool(true));
-        assert_eq!(
-            field(&ok, "world"),
-            &J::String(core::WorldSpec::classic().to_json())
-        );
+        assert!(ok.ok);
+        assert_eq!(ok.world, Some(core::WorldSpec::classic().to_json()));
         let mut stranded = core::WorldSpec::classic();
         stranded.gamma = 1.0;
         stranded.walls = vec![core::Cell::new(0, 1), core::Cell::new(1, 0)];
         let bad = world_check(Ok(stranded));
-        assert_eq!(field(&bad, "ok"), &J::Bool(false));
-        assert_eq!(field(&bad, "cell"), &nums(&[0.0, 0.0]));
-        assert_eq!(field(&bad, "world"), &J::Null);
+        assert!(!bad.ok);
+        assert_eq!(bad.cell, Some([0, 0]));
+        assert_eq!(bad.world, None);
         let unreadable = world_check(core::WorldSpec::from_json("{\"rows\": 5,"));
-        assert_eq!(field(&unreadable, "ok"), &J::Bool(false));
-        assert_eq!(field(&unreadable, "cell"), &J::Null);
-        assert!(matches!(field(&unreadable, "message"), J::String(m) if !m.is_empty()));
+        assert!(!unreadable.ok);
+        assert_eq!(unreadable.cell, None);
+        assert!(unreadable.message.is_some_and(|m| !m.is_empty()));
     }
 }
