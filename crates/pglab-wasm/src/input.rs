@@ -7,7 +7,7 @@
 //! every read that can run the caller's code (a Proxy trap, a getter, `Array.isArray` on a
 //! revoked Proxy) goes through a catching import, and a throw becomes a clean error.
 
-use pglab_core::json::clip;
+use pglab_core::error::clip;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 

@@ -11,7 +11,6 @@
 use pglab_core as core;
 use wasm_bindgen::prelude::*;
 
-mod episode;
 mod fields;
 mod input;
 mod instruments;
@@ -147,14 +146,7 @@ pub fn read_compare(query: JsValue) -> Result<JsValue, JsError> {
     let Some(read) = core::compare::read(&query) else {
         return Ok(JsValue::NULL);
     };
-    view::to_js(&view::Compare {
-        setups: read
-            .setups
-            .iter()
-            .map(|s| view::CoreJson(s.to_value()))
-            .collect(),
-        notices: read.notices,
-    })
+    view::to_js(&read)
 }
 
 /// The side-by-side part of a link for these setups (JSON text of readCompare's `setups`):
@@ -367,7 +359,7 @@ impl Simulation {
             other => {
                 return Err(JsError::new(&format!(
                     "restartWith takes world or features, got \"{}\"",
-                    core::json::clip(other)
+                    core::error::clip(other)
                 )))
             }
         };
@@ -469,7 +461,7 @@ impl Simulation {
         let knob = core::Knob::from_name(&name).ok_or_else(|| {
             JsError::new(&format!(
                 "unknown setting \"{}\"; the settings are {}",
-                core::json::clip(&name),
+                core::error::clip(&name),
                 core::settings::LIVE_KNOBS
                     .iter()
                     .map(|k| k.spec().name)
@@ -622,7 +614,9 @@ impl Simulation {
     /// | "cut", terminal: {row, col, reward, name} | null}`. Changes nothing in the run.
     pub fn episode(&self, shown: JsValue) -> Result<JsValue, JsError> {
         let shown = whole("the episode's number", &shown, 0.0, MAX_SAFE_INTEGER)?;
-        view::to_js(&episode::of(self.shown(), shown))
+        // The core's path, as `pglab episode` prints it.
+        let sim = self.shown();
+        view::to_js(&core::trajectory::shown(sim, shown).record(sim.world()))
     }
 
     /// theta as a Float64Array of K entries, a copy.

@@ -20,40 +20,6 @@ pub(crate) fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError
     js_sys::JSON::parse(&text).map_err(|_| JsError::new("could not build the view model"))
 }
 
-/// A value the core hands over as its own JSON tree (an episode's path, a compare setup),
-/// written as it stands: the one place the binding reads `pglab_core::json`, so a core that
-/// derives `Serialize` changes only this.
-pub(crate) struct CoreJson(pub core::json::Value);
-
-impl Serialize for CoreJson {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        Tree(&self.0).serialize(s)
-    }
-}
-
-/// A borrowed node of a [`CoreJson`].
-struct Tree<'a>(&'a core::json::Value);
-
-impl Serialize for Tree<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use core::json::Value as J;
-        match self.0 {
-            J::Null => s.serialize_unit(),
-            J::Bool(b) => s.serialize_bool(*b),
-            // A whole number as the core writes it, `3` rather than `3.0` (-0 keeps its sign).
-            J::Number(x)
-                if x.fract() == 0.0 && x.abs() < 9e15 && x.to_bits() != (-0.0f64).to_bits() =>
-            {
-                s.serialize_i64(*x as i64)
-            }
-            J::Number(x) => s.serialize_f64(*x),
-            J::String(t) => s.serialize_str(t),
-            J::Array(items) => s.collect_seq(items.iter().map(Tree)),
-            J::Object(members) => s.collect_map(members.iter().map(|(k, v)| (k, Tree(v)))),
-        }
-    }
-}
-
 /// A cell as `[row, col]`.
 type At = [usize; 2];
 
@@ -68,15 +34,6 @@ pub(crate) struct Link<'a> {
     pub recipe: Option<String>,
     /// What was ignored and why.
     pub notices: &'a [String],
-}
-
-/// What `readCompare` returns.
-#[derive(Serialize)]
-pub(crate) struct Compare {
-    /// The setups, `{preset, knobs: [[key, value], ...]}` as the core writes them.
-    pub setups: Vec<CoreJson>,
-    /// What was ignored and why.
-    pub notices: Vec<String>,
 }
 
 /// What `checkWorld` returns: `world` for a world that can run, else `message` and `cell`.
