@@ -1931,7 +1931,7 @@ fn describe_prints_the_run_description_a_link_or_a_file_reads_as() {
         "after the last step",
     );
     let bad = scratch.file("bad.json", r#"{"colour": "red"}"#);
-    assert_usage_error(&["describe", "--recipe", &bad], "unknown field `colour`");
+    assert_usage_error(&["describe", "--recipe", &bad], "unknown key \"colour\"");
     assert_usage_error(&["describe"], "--recipe");
     assert_usage_error(&["describe", "--recipe", &file, "--link", link], "--link");
 }

@@ -53,19 +53,43 @@ pub fn read_json<T: DeserializeOwned>(text: &str, what: &str) -> Result<T> {
     Ok(value)
 }
 
-/// serde_json's message in words (a type named as a reader knows it) and its place written as
-/// the rest of pglab's messages write it.
+/// serde_json's message in a reader's words (JSON's keys, not Rust's fields; a type named as
+/// a reader knows it) and its place written as the rest of pglab's messages write it.
 fn message(e: &serde_json::Error) -> String {
-    let text = e
-        .to_string()
-        .replace("expected f64", "expected a number")
-        .replace("expected usize", "expected a whole number")
-        .replace("expected u64", "expected a whole number");
+    let text = e.to_string();
     let at = format!(" at line {} column {}", e.line(), e.column());
-    match text.strip_suffix(&at) {
-        Some(why) => format!("{why} (line {}, column {})", e.line(), e.column()),
-        None => text,
+    let (why, place) = match text.strip_suffix(&at) {
+        Some(why) => (why, format!(" (line {}, column {})", e.line(), e.column())),
+        None => (text.as_str(), String::new()),
+    };
+    format!("{}{place}", in_words(why))
+}
+
+/// `missing field `k`` as `the key "k" is missing`, `unknown field `k`, expected one of `a`,
+/// `b`` as `unknown key "k" (the keys are a, b)`, `duplicate field` as a key that appears
+/// twice, and `f64` or `usize` as a number or a whole number.
+fn in_words(why: &str) -> String {
+    let quoted = |rest: &str| -> Option<(String, String)> {
+        let (name, after) = rest.strip_prefix('`')?.split_once('`')?;
+        Some((clip(name), after.to_string()))
+    };
+    if let Some((k, _)) = why.strip_prefix("missing field ").and_then(quoted) {
+        return format!("the key \"{k}\" is missing");
     }
+    if let Some((k, _)) = why.strip_prefix("duplicate field ").and_then(quoted) {
+        return format!("the key \"{k}\" appears twice");
+    }
+    if let Some((k, after)) = why.strip_prefix("unknown field ").and_then(quoted) {
+        let keys = after
+            .trim_start_matches(", expected one of ")
+            .trim_start_matches(", expected ")
+            .replace("` or `", ", ")
+            .replace('`', "");
+        return format!("unknown key \"{k}\" (the keys are {keys})");
+    }
+    why.replace("expected f64", "expected a number")
+        .replace("expected usize", "expected a whole number")
+        .replace("expected u64", "expected a whole number")
 }
 
 /// A value as compact JSON text, numbers as [`Num`] writes them (a non-finite one as `null`).
@@ -297,6 +321,35 @@ mod tests {
         let deep = "[".repeat(100) + &"]".repeat(100);
         let e = read(&deep).unwrap_err().to_string();
         assert!(e.contains("nested too deeply"), "{e}");
+        // serde's words for keys are JSON's.
+        #[derive(serde::Deserialize, Debug)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct Two {
+            rows: f64,
+            cols: f64,
+        }
+        for (text, says) in [
+            (
+                r#"{"rows": 1}"#,
+                r#"the key "cols" is missing (line 1, column 11)"#,
+            ),
+            (
+                r#"{"rows": 1, "cols": 2, "x": 3}"#,
+                r#"x: unknown key "x" (the keys are rows, cols)"#,
+            ),
+            (
+                r#"{"rows": 1, "rows": 2}"#,
+                r#"the key "rows" appears twice"#,
+            ),
+            (
+                r#"{"rows": "a"}"#,
+                r#"rows: invalid type: string "a", expected a number"#,
+            ),
+        ] {
+            let e = read_json::<Two>(text, "t").unwrap_err().to_string();
+            assert!(e.contains(says), "{e}");
+        }
         let long = " ".repeat(MAX_JSON_BYTES + 1);
         assert!(read(&long).unwrap_err().to_string().contains("bytes"));
     }
