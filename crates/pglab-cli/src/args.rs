@@ -145,7 +145,7 @@ fn knob_help(knob: Knob) -> String {
 
 /// The --world help, from the core's list of built-in worlds.
 fn world_help() -> String {
-    let names: Vec<&str> = pglab_core::gallery::BUILTIN_WORLDS
+    let names: Vec<&str> = pglab_core::settings::gallery::BUILTIN_WORLDS
         .iter()
         .map(|&(name, _)| name)
         .collect();

@@ -3,15 +3,15 @@
 
 use std::io::Write;
 
-use pglab_core::class_best::{class_best, AscentOptions, PolicyClass};
-use pglab_core::critic::Basis;
 use pglab_core::estimators::estimate;
-use pglab_core::export::{csv_row, CSV_HEADER};
-use pglab_core::learners::Learner;
-use pglab_core::recipe::MAX_REPLAY_STEPS;
+use pglab_core::estimators::learners::Learner;
+use pglab_core::exact::critic::Basis;
+use pglab_core::instruments::class_best::{class_best, AscentOptions, PolicyClass};
+use pglab_core::instruments::export::{csv_row, CSV_HEADER};
 use pglab_core::rng::{generator, normal_theta};
 use pglab_core::settings::Change;
 use pglab_core::settings::LIVE_KNOBS;
+use pglab_core::simulation::recipe::MAX_REPLAY_STEPS;
 use pglab_core::Critic;
 use pglab_core::{
     evaluate, optimal_return, policy_gradient, preset, CriticBasis, Features, Knob, Oracle, Policy,
@@ -143,7 +143,7 @@ fn describe(args: DescribeArgs, out: Out<'_>) -> Result<(), Failure> {
 
 /// The link keys the pages read themselves, which are no setting of a run: the side-by-side
 /// part (`web/js/main.js`) and the embedded page's controls (`web/embed/embed.js`).
-const PAGE_KEYS: [&str; 2] = [pglab_core::compare::LINK_KEY, "controls"];
+const PAGE_KEYS: [&str; 2] = [pglab_core::simulation::compare::LINK_KEY, "controls"];
 
 /// A permalink's query (the address before '?' and a '#' fragment are dropped), read
 /// strictly: a part the core could not apply (an unknown key or preset, a bad value, a change
@@ -159,7 +159,7 @@ fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
         None => (query, String::new()),
         // Panel N of the side-by-side part: the link of its own setup.
         Some(text) => {
-            let read = pglab_core::compare::read(query).ok_or_else(|| {
+            let read = pglab_core::simulation::compare::read(query).ok_or_else(|| {
                 usage(
                     "--panel",
                     format!(
@@ -196,7 +196,7 @@ fn read_link(link: &str, panel: Option<&str>) -> Result<Recipe, Failure> {
         return Err(refused(&lead, first, read.ignored));
     }
     read.recipe.ok_or_else(|| {
-        let keys: Vec<&str> = pglab_core::recipe::LINK_KEYS
+        let keys: Vec<&str> = pglab_core::simulation::recipe::LINK_KEYS
             .into_iter()
             .chain(LIVE_KNOBS.iter().map(|k| k.spec().key))
             .collect();
@@ -303,7 +303,7 @@ fn episodes(args: EpisodeArgs, out: Out<'_>) -> Result<(), Failure> {
             .checked_add(k)
             .filter(|&x| x <= pglab_core::settings::MAX_SEED);
         let shown = shown.ok_or_else(|| usage("--from", "a path's number is at most 2^53 - 1"))?;
-        let path = pglab_core::trajectory::shown(&sim, shown);
+        let path = pglab_core::instruments::trajectory::shown(&sim, shown);
         line(
             out,
             &pglab_core::text::write_json(&path.record(sim.world())),
@@ -373,7 +373,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
     // Running sums, not the estimates: memory of one estimate whatever --samples is.
     let mut summary = args
         .summary
-        .then(|| pglab_core::spread::Accumulator::new(&grad));
+        .then(|| pglab_core::instruments::spread::Accumulator::new(&grad));
     for i in 0..samples {
         let est = estimate(
             settings.critic,

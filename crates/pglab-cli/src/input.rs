@@ -133,7 +133,7 @@ pub fn whole(flag: &str, text: &str, min: u64) -> Result<u64, Failure> {
 /// The built-in world `--world` names, if it names one rather than a file.
 pub fn builtin_name(given: &Path) -> Option<&'static str> {
     let text = given.to_str()?;
-    pglab_core::gallery::BUILTIN_WORLDS
+    pglab_core::settings::gallery::BUILTIN_WORLDS
         .iter()
         .map(|&(n, _)| n)
         .find(|&n| n == text)

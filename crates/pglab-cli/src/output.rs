@@ -123,7 +123,7 @@ pub fn theta_line(theta: &[f64], set: FeatureSet) -> String {
 }
 
 /// The last line of `pglab estimate --summary`: `{"summary": {...}}`.
-pub fn summary_line(s: &pglab_core::spread::Accumulator) -> String {
+pub fn summary_line(s: &pglab_core::instruments::spread::Accumulator) -> String {
     #[derive(Serialize)]
     struct Summary {
         samples: u64,

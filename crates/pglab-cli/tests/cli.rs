@@ -174,7 +174,7 @@ fn the_gallery_worlds_run_by_name_and_by_their_link_codes() {
     file.remove("optimal_return");
     let path = scratch.file("maze.json", &serde_json::to_string(&file).unwrap());
     let spec = WorldSpec::from_json(&serde_json::to_string(&file).unwrap()).unwrap();
-    let link = format!("world={}&steps=0", pglab_core::world_code::encode(&spec));
+    let link = format!("world={}&steps=0", pglab_core::world::code::encode(&spec));
     let by_file = pglab(&["run", "--world", &path, "--steps", "3"]);
     let by_link = pglab(&["run", "--link", &link, "--steps", "3"]);
     assert_eq!(lines(&by_file), lines(&by_link));
@@ -227,7 +227,10 @@ fn run_with_a_built_in_world_and_no_preset_starts_its_recommended_run() {
     );
     // A world file, even the cliff's own, keeps the default preset's settings.
     let scratch = Scratch::new("recommended");
-    let path = scratch.file("cliff.json", &pglab_core::gallery::cliff().to_json());
+    let path = scratch.file(
+        "cliff.json",
+        &pglab_core::settings::gallery::cliff().to_json(),
+    );
     let by_file = lines(&pglab(&["run", "--world", &path, "--steps", "2"]));
     assert!(by_file.iter().all(|r| r["critic"] == "true"));
 }
@@ -1515,7 +1518,7 @@ fn episode_prints_the_paths_the_page_draws_from_the_runs_policy() {
     assert_eq!(out.len(), 20);
     let start = world.start();
     for (k, path) in out.iter().enumerate() {
-        let seed = pglab_core::trajectory::episode_seed(sim.settings().seed, k as u64);
+        let seed = pglab_core::instruments::trajectory::episode_seed(sim.settings().seed, k as u64);
         assert_eq!(path["seed"].as_u64().unwrap(), seed);
         let cells: Vec<(usize, usize)> = path["cells"]
             .as_array()
@@ -1695,7 +1698,7 @@ fn panel_n_of_a_side_by_side_link_replays_as_its_own_link() {
 fn what_pglab_world_prints_is_a_world_file() {
     let dir = std::env::temp_dir().join(format!("pglab-world-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for &(name, _) in pglab_core::gallery::BUILTIN_WORLDS.iter() {
+    for &(name, _) in pglab_core::settings::gallery::BUILTIN_WORLDS.iter() {
         if name == "field" {
             // 100 x 100: the class best's ascent takes seconds; the plain line is enough.
             continue;

@@ -15,8 +15,8 @@ mod bench_worlds;
 use std::hint::black_box;
 use std::time::Instant;
 
+use pglab_core::exact::sparse::{Numeric, Ordering, Symbolic};
 use pglab_core::simulation::Simulation;
-use pglab_core::sparse::{Numeric, Ordering, Symbolic};
 use pglab_core::{evaluate, evaluate_with, Method, Recipe, World};
 
 /// Median milliseconds of `f` over at least 7 runs and about `budget` seconds.

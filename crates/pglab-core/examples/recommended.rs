@@ -7,7 +7,7 @@
 //! closed form -(6 + 4 sqrt 2) for the aliased corridor (tests/tests/recommended.rs).
 #![allow(missing_docs, clippy::unwrap_used)]
 
-use pglab_core::gallery::BUILTIN_WORLDS;
+use pglab_core::settings::gallery::BUILTIN_WORLDS;
 use pglab_core::{FeatureSet, Recipe, Simulation};
 
 fn main() {

@@ -26,41 +26,38 @@
 #![deny(missing_docs)]
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
-pub mod class_best;
-pub mod compare;
-pub mod critic;
+// The layers, lowest first; a module uses only its own layer's and those below (checked by
+// tests/tests/layers.rs, with no import cycle).
 pub mod error;
-pub mod estimators;
-pub mod exact;
-pub mod export;
-pub mod features;
-pub mod gallery;
 pub mod history;
-pub mod learners;
 pub mod linalg;
-pub mod policy;
-pub mod preset;
-pub mod recipe;
 pub mod rng;
-pub mod settings;
-pub mod simulation;
-pub mod sparse;
-pub mod spread;
 pub mod text;
-pub mod trajectory;
-pub mod world;
-pub mod world_code;
 
-pub use class_best::{class_best, AscentOptions, ClassBest, Found, PolicyClass};
-pub use critic::{CriticBasis, CriticFit};
+pub mod world;
+
+pub mod policy;
+
+pub mod exact;
+
+pub mod estimators;
+
+pub mod settings;
+
+pub mod simulation;
+
+pub mod instruments;
+
 pub use error::{Error, Result};
 pub use estimators::{Critic, Episodes, Estimate, Oracle, SampleOptions, Sampler};
+pub use exact::critic::{CriticBasis, CriticFit};
 pub use exact::{evaluate, evaluate_with, optimal_return, policy_gradient, Evaluation, Method};
-pub use features::{FeatureSet, Features};
+pub use instruments::class_best::{class_best, AscentOptions, ClassBest, Found, PolicyClass};
+pub use policy::features::{FeatureSet, Features};
 pub use policy::Policy;
-pub use preset::{preset, Preset, PRESETS, PRESET_NAMES};
-pub use recipe::{Edit, LinkRead, Recipe};
+pub use settings::preset::{preset, Preset, PRESETS, PRESET_NAMES};
 pub use settings::{Change, Knob, Schedule, Settings, KNOBS};
+pub use simulation::recipe::{Edit, LinkRead, Recipe};
 pub use simulation::{
     Event, EventKind, LastStep, Progress, Replay, Simulation, StepRecord, StepReport, StoppedAfter,
     Within, CHECKPOINT_EVERY, MAX_SEGMENTS,

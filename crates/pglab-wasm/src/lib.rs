@@ -94,7 +94,7 @@ pub const MAX_CSV_ROWS: u64 = 100_000;
 fn too_long_link(query: &JsValue) -> Option<u32> {
     let units = input::string_length(query)?;
     // One more for the '?' the core strips.
-    (units as usize > core::recipe::MAX_QUERY_BYTES + 1).then_some(units)
+    (units as usize > core::simulation::recipe::MAX_QUERY_BYTES + 1).then_some(units)
 }
 
 /// Read a link's query string (`?` optional): `{recipe, notices}` where `recipe` is the run
@@ -107,7 +107,7 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
     if let Some(units) = too_long_link(&query) {
         let notice = format!(
             "the link is {units} characters long; links longer than {} are not read",
-            core::recipe::MAX_QUERY_BYTES
+            core::simulation::recipe::MAX_QUERY_BYTES
         );
         return view::to_js(&view::Link {
             recipe: None,
@@ -118,12 +118,12 @@ pub fn read_link(query: JsValue, known: JsValue, max_steps: JsValue) -> Result<J
     let known = input::names("known keys", &known)?;
     let known: Vec<&str> = known.iter().map(String::as_str).collect();
     let max_steps = match max_steps.is_undefined() {
-        true => core::recipe::MAX_REPLAY_STEPS,
+        true => core::simulation::recipe::MAX_REPLAY_STEPS,
         false => whole(
             "maxSteps",
             &max_steps,
             0.0,
-            core::recipe::MAX_REPLAY_STEPS as f64,
+            core::simulation::recipe::MAX_REPLAY_STEPS as f64,
         )?,
     };
     let read = core::Recipe::from_query(&query, &known, max_steps);
@@ -143,7 +143,7 @@ pub fn read_compare(query: JsValue) -> Result<JsValue, JsError> {
         return Ok(JsValue::NULL);
     }
     let query = text("the link", &query, MAX_TEXT)?;
-    let Some(read) = core::compare::read(&query) else {
+    let Some(read) = core::simulation::compare::read(&query) else {
         return Ok(JsValue::NULL);
     };
     view::to_js(&read)
@@ -154,8 +154,8 @@ pub fn read_compare(query: JsValue) -> Result<JsValue, JsError> {
 #[wasm_bindgen(js_name = compareLink)]
 pub fn compare_link(setups: JsValue) -> Result<String, JsError> {
     let json = text("the setups", &setups, MAX_TEXT)?;
-    let setups = core::compare::setups_from_json(&json).map_err(js_err)?;
-    Ok(core::compare::write(&setups))
+    let setups = core::simulation::compare::setups_from_json(&json).map_err(js_err)?;
+    Ok(core::simulation::compare::write(&setups))
 }
 
 /// One setup's run as a link of its own (`preset=P&KEY=VALUE...`), from the JSON text of one
@@ -163,7 +163,8 @@ pub fn compare_link(setups: JsValue) -> Result<String, JsError> {
 #[wasm_bindgen(js_name = setupQuery)]
 pub fn setup_query(setup: JsValue) -> Result<String, JsError> {
     let json = text("the setup", &setup, MAX_TEXT)?;
-    let setups = core::compare::setups_from_json(&format!("[{json}]")).map_err(js_err)?;
+    let setups =
+        core::simulation::compare::setups_from_json(&format!("[{json}]")).map_err(js_err)?;
     match setups.as_slice() {
         [one] => Ok(one.query()),
         _ => Err(JsError::new("the setup must be one object")),
@@ -383,7 +384,7 @@ impl Simulation {
     /// the core, so every step is there, bit for bit. Throws for a run longer than 100,000
     /// steps (before any work) or a refused step.
     pub fn csv(&self) -> Result<String, JsError> {
-        core::export::csv_of(&self.inner.recipe(), MAX_CSV_ROWS).map_err(js_err)
+        core::instruments::export::csv_of(&self.inner.recipe(), MAX_CSV_ROWS).map_err(js_err)
     }
 
     /// The permalink query of this run (without the `?`).
@@ -616,7 +617,7 @@ impl Simulation {
         let shown = whole("the episode's number", &shown, 0.0, MAX_SAFE_INTEGER)?;
         // The core's path, as `pglab episode` prints it.
         let sim = self.shown();
-        view::to_js(&core::trajectory::shown(sim, shown).record(sim.world()))
+        view::to_js(&core::instruments::trajectory::shown(sim, shown).record(sim.world()))
     }
 
     /// theta as a Float64Array of K entries, a copy.

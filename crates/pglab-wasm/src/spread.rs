@@ -1,6 +1,6 @@
 //! The spread of estimates for the page's worker: [`Spread`] draws REINFORCE estimates at one
 //! theta a chunk at a time, [`Seeds`] replays a run description over several seeds. Both are
-//! the core's (`pglab_core::spread`), so the page and `pglab estimate --summary` share one
+//! the core's (`pglab_core::instruments::spread`), so the page and `pglab estimate --summary` share one
 //! definition of the alignment, the total variance and the band.
 
 use pglab_core as core;
@@ -37,7 +37,7 @@ fn or_nan(x: Option<f64>) -> f64 {
 /// REINFORCE estimates at one theta, drawn in chunks.
 #[wasm_bindgen]
 pub struct Spread {
-    inner: core::spread::Sampling,
+    inner: core::instruments::spread::Sampling,
 }
 
 #[wasm_bindgen]
@@ -52,7 +52,7 @@ impl Spread {
         let baseline = baseline
             .as_bool()
             .ok_or_else(|| crate::input::wrong("baseline", "true or false", &baseline))?;
-        core::spread::Sampling::reinforce(&recipe, &theta, baseline)
+        core::instruments::spread::Sampling::reinforce(&recipe, &theta, baseline)
             .map(|inner| Spread { inner })
             .map_err(js_err)
     }
@@ -101,7 +101,7 @@ impl Spread {
 /// A run description replayed over several seeds, in chunks.
 #[wasm_bindgen]
 pub struct Seeds {
-    inner: core::spread::SeedRuns,
+    inner: core::instruments::spread::SeedRuns,
 }
 
 #[wasm_bindgen]
@@ -117,7 +117,7 @@ impl Seeds {
                 "several seeds replay at most 100,000 steps; this run is longer",
             ));
         }
-        core::spread::SeedRuns::new(&recipe, count as usize)
+        core::instruments::spread::SeedRuns::new(&recipe, count as usize)
             .map(|inner| Seeds { inner })
             .map_err(js_err)
     }

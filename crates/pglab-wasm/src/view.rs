@@ -257,14 +257,14 @@ pub(crate) struct BuiltinWorld {
 
 /// The built-in worlds, in menu order.
 pub(crate) fn worlds() -> Vec<BuiltinWorld> {
-    core::gallery::BUILTIN_WORLDS
+    core::settings::gallery::BUILTIN_WORLDS
         .iter()
         .map(|&(name, label)| {
-            let rec = core::gallery::recommended(name);
+            let rec = core::settings::gallery::recommended(name);
             BuiltinWorld {
                 name,
                 title: label,
-                purpose: core::gallery::purpose(name),
+                purpose: core::settings::gallery::purpose(name),
                 story: rec.map(|r| r.story),
                 world: name,
                 features: rec.map(|r| r.features.name()),
@@ -457,9 +457,9 @@ struct CriticFeatures {
 fn critic_features(sim: &core::Simulation, s: usize) -> Option<CriticFeatures> {
     let basis = sim.critic_basis()?;
     let name = match basis {
-        core::critic::Basis::Score(_) => "score",
-        core::critic::Basis::Axes => "axes",
-        core::critic::Basis::Phi(f) => f.set().name(),
+        core::exact::critic::Basis::Score(_) => "score",
+        core::exact::critic::Basis::Axes => "axes",
+        core::exact::critic::Basis::Phi(f) => f.set().name(),
     };
     Some(CriticFeatures {
         basis: name,
@@ -697,7 +697,8 @@ fn class_best(sim: &core::Simulation) -> (Option<ClassBest>, Option<String>) {
     let class = core::PolicyClass::of_run(s.critic, sim.features().set(), s.epsilon);
     let world = sim.world();
     let key = class_best_key(world, class);
-    let dear = core::class_best::needs_ascent(world, class) && world.n_states() > ASCENT_MAX_CELLS;
+    let dear = core::instruments::class_best::needs_ascent(world, class)
+        && world.n_states() > ASCENT_MAX_CELLS;
     if dear {
         return (None, Some(key));
     }
@@ -736,7 +737,7 @@ pub fn class_best_for(recipe: JsValue) -> Result<JsValue, JsError> {
     let recipe = core::Recipe::from_json(&json).map_err(crate::js_err)?;
     recipe.validate().map_err(crate::js_err)?;
     let world = core::World::new(recipe.world.clone()).map_err(crate::js_err)?;
-    let s = core::spread::settings_at_end(&recipe);
+    let s = core::instruments::spread::settings_at_end(&recipe);
     let class = core::PolicyClass::of_run(s.critic, recipe.features, s.epsilon);
     let best = core::class_best(&world, class, core::AscentOptions::default()).ok();
     to_js(&ClassBestFor {

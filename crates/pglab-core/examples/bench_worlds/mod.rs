@@ -39,7 +39,7 @@ pub fn open_field(k: usize) -> World {
 /// columns, walls elsewhere except the carved passages; start top-left, goal at the far
 /// room, a trap at a middle room.
 pub fn maze(k: usize, seed: u64) -> World {
-    World::new(pglab_core::gallery::maze(k, seed)).expect("the maze is valid")
+    World::new(pglab_core::settings::gallery::maze(k, seed)).expect("the maze is valid")
 }
 
 /// Every benchmark world with its name.

@@ -2,8 +2,8 @@
 //! whose compatible critic is regressed on sampled returns.
 
 use crate::util::{dot, norm, At};
-use pglab_core::critic::Basis;
 use pglab_core::estimators::{cosine, estimate, reinforce};
+use pglab_core::exact::critic::Basis;
 use pglab_core::rng::generator;
 use pglab_core::{Critic, FeatureSet, SampleOptions, Sampler, World};
 
@@ -196,9 +196,9 @@ fn critic_error_is_the_plain_relative_error_for_projections_and_bounded_for_samp
     for set in [FeatureSet::RowCol, FeatureSet::Coords, FeatureSet::Aliased] {
         for seed in [21, 22, 23] {
             let at = At::random(&World::classic(), set, seed, 1.0);
-            let fit = pglab_core::critic::fit_critic(
+            let fit = pglab_core::exact::critic::fit_critic(
                 Basis::Score(&at.features),
-                pglab_core::critic::Weighting::OnPolicy,
+                pglab_core::exact::critic::Weighting::OnPolicy,
                 &at.world,
                 &at.policy,
                 &at.eval,

@@ -4,11 +4,11 @@
 //! compared with random policies, and the epsilon-greedy bests against enumerations.
 
 use crate::util::{iterative, j_of, norm, random_vec, walled_world};
-use pglab_core::class_best::{
+use pglab_core::estimators::learners::epsilon_greedy_row;
+use pglab_core::instruments::class_best::{
     class_best, corridor_best, corridor_return, epsilon_soft_moves, gibbs_ascent, needs_ascent,
     AscentOptions, Found, PolicyClass,
 };
-use pglab_core::learners::epsilon_greedy_row;
 use pglab_core::{
     evaluate, optimal_return, policy_gradient, Critic, FeatureSet, Features, Policy, World,
     WorldSpec, N_ACTIONS,
@@ -309,7 +309,7 @@ fn shared_features_learners_are_bounded_by_the_table() {
     let f = Features::new(FeatureSet::RowCol, &world);
     for seed in 0..200 {
         let w = random_vec(f.dim(), seed, 1.0);
-        let policy = pglab_core::learners::epsilon_greedy(&world, &f, &w, eps);
+        let policy = pglab_core::estimators::learners::epsilon_greedy(&world, &f, &w, eps);
         let j = evaluate(&world, &policy).unwrap().j;
         assert!(
             j <= bound.value + 1e-12,

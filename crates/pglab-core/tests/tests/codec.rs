@@ -132,7 +132,10 @@ fn a_link_of_many_bad_parts_keeps_twenty_notices_and_counts_the_rest() {
     let read = Recipe::from_query(&q, &[], 1_000_000);
     let r = read.recipe.expect("the link names a run");
     assert_eq!(r.start.alpha, 3.0, "the good parts are read");
-    assert_eq!(read.notices.len(), pglab_core::recipe::MAX_NOTICES + 1);
+    assert_eq!(
+        read.notices.len(),
+        pglab_core::simulation::recipe::MAX_NOTICES + 1
+    );
     assert_eq!(read.notices[0], "ignored q0=: not a setting of a pglab run");
     assert_eq!(
         read.notices[19],

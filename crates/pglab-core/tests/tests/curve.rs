@@ -1,7 +1,7 @@
 //! What the return curve and the exports read from the core: the CSV of a run against the
 //! steps as taken, one log line per drag, the change marks of the curve, the downhill count.
 
-use pglab_core::export::{csv_of, csv_row, CSV_HEADER};
+use pglab_core::instruments::export::{csv_of, csv_row, CSV_HEADER};
 use pglab_core::{Change, Critic, Edit, EventKind, Recipe, Simulation, StepRecord};
 
 /// A run with changes at several steps and a reset, as the page would make it, with the

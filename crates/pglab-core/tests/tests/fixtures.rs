@@ -10,8 +10,8 @@
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 
-use pglab_core::compare;
-use pglab_core::recipe::MAX_REPLAY_STEPS;
+use pglab_core::simulation::compare;
+use pglab_core::simulation::recipe::MAX_REPLAY_STEPS;
 use pglab_core::{optimal_return, Recipe, Simulation, World, WorldSpec};
 use serde_json::Value;
 

@@ -3,8 +3,8 @@
 //! the kept episodes, each against an independent computation.
 
 use crate::util::*;
-use pglab_core::critic::Basis;
 use pglab_core::estimators::{sample_action, MAX_KEPT_CELLS, MAX_KEPT_EPISODES};
+use pglab_core::exact::critic::Basis;
 use pglab_core::rng::generator;
 use pglab_core::{
     Cell, Change, Critic, FeatureSet, Features, Policy, Settings, Simulation, Terminal, World,

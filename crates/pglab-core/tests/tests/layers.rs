@@ -74,6 +74,95 @@ fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
         .collect()
 }
 
+/// Every module of the crate at `src` down to its files (`world`, `world::code`; a `mod.rs`
+/// is its directory's module) and the other modules its code names: `crate::a::b` is the
+/// longest module path it starts with, `super::x` the sibling `x` (or the parent).
+fn file_edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let mut files: Vec<(String, String)> = Vec::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
+                continue;
+            }
+            let rel = path.strip_prefix(src).unwrap().with_extension("");
+            let mut parts: Vec<String> = rel
+                .components()
+                .map(|c| c.as_os_str().to_str().unwrap().to_string())
+                .collect();
+            if parts.last().map(String::as_str) == Some("mod") {
+                parts.pop();
+            }
+            if parts == ["lib"] || parts == ["main"] {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // A file's unit tests (at its end) are not its uses: their `super` is the file.
+            let text = text.split("#[cfg(test)]").next().unwrap_or("");
+            let text: String = text
+                .lines()
+                .map(|l| l.split("//").next().unwrap_or(""))
+                .collect::<Vec<_>>()
+                .join("\n");
+            files.push((parts.join("::"), text));
+        }
+    }
+    let names: BTreeSet<String> = files.iter().map(|(m, _)| m.clone()).collect();
+    let path_at = |text: &str| -> Vec<String> {
+        let mut segs = Vec::new();
+        let mut rest = text;
+        loop {
+            let seg: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            if seg.is_empty() {
+                break;
+            }
+            rest = &rest[seg.len()..];
+            segs.push(seg);
+            match rest.strip_prefix("::") {
+                Some(r) => rest = r,
+                None => break,
+            }
+        }
+        segs
+    };
+    let longest = |segs: &[String]| {
+        (1..=segs.len())
+            .rev()
+            .map(|n| segs[..n].join("::"))
+            .find(|m| names.contains(m))
+    };
+    files
+        .iter()
+        .map(|(m, text)| {
+            let parent: Vec<String> = m.split("::").map(String::from).collect();
+            let parent = &parent[..parent.len() - 1];
+            let mut uses = BTreeSet::new();
+            for (i, _) in text.match_indices("crate::") {
+                if let Some(u) = longest(&path_at(&text[i + "crate::".len()..])) {
+                    uses.insert(u);
+                }
+            }
+            for (i, _) in text.match_indices("super::") {
+                let mut segs = parent.to_vec();
+                segs.extend(path_at(&text[i + "super::".len()..]));
+                if let Some(u) = longest(&segs) {
+                    uses.insert(u);
+                }
+            }
+            uses.remove(m);
+            (m.clone(), uses)
+        })
+        .collect()
+}
+
 /// The strongly connected sets of two or more modules.
 fn cycles(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
     struct Walk<'a> {
@@ -162,16 +251,39 @@ fn the_core_and_the_binding_have_no_import_cycle() {
     }
 }
 
+#[test]
+fn no_file_of_the_core_or_the_binding_is_in_an_import_cycle() {
+    for name in ["pglab-core", "pglab-wasm", "pglab-cli"] {
+        let e = file_edges(&crate_src(name));
+        assert!(e.len() >= 4, "{name}: only {} modules found", e.len());
+        assert_eq!(
+            cycles(&e),
+            Vec::<Vec<String>>::new(),
+            "{name}: import cycles among files"
+        );
+    }
+    // The directories' files are seen, and their uses: the timeline is a part of the run.
+    let core = file_edges(&crate_src("pglab-core"));
+    assert!(
+        core["simulation::timeline"].contains("settings"),
+        "{core:?}"
+    );
+    assert!(
+        core["simulation"].contains("simulation::recipe"),
+        "{core:?}"
+    );
+}
+
 /// The core's layers, lowest first: a module uses only its own layer's modules and below.
 const LAYERS: [&[&str]; 8] = [
     &["error", "text", "rng", "linalg", "history"],
-    &["world", "world_code"],
-    &["features", "policy"],
-    &["exact", "sparse", "critic"],
-    &["estimators", "learners"],
-    &["gallery", "settings", "preset", "class_best"],
-    &["recipe", "compare", "simulation"],
-    &["spread", "export", "trajectory"],
+    &["world"],
+    &["policy"],
+    &["exact"],
+    &["estimators"],
+    &["settings"],
+    &["simulation"],
+    &["instruments"],
 ];
 
 #[test]

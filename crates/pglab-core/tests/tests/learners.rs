@@ -2,8 +2,8 @@
 //! corridor their epsilon-greedy policies against the stochastic optimum the gradient finds.
 
 use crate::util::{dense_solve, random_vec};
+use pglab_core::estimators::learners::{epsilon_greedy, learn_episode, Learner, LearnerOptions};
 use pglab_core::estimators::sample_action;
-use pglab_core::learners::{epsilon_greedy, learn_episode, Learner, LearnerOptions};
 use pglab_core::rng::generator;
 use pglab_core::{
     evaluate, Cell, FeatureSet, Features, Simulation, Terminal, World, WorldSpec, N_ACTIONS,

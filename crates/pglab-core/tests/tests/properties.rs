@@ -1,7 +1,7 @@
 //! Invariants over many random inputs (proptest).
 
 use crate::util::*;
-use pglab_core::critic::Basis;
+use pglab_core::exact::critic::Basis;
 use pglab_core::policy::softmax_row;
 use pglab_core::settings::Schedule;
 use pglab_core::{Critic, CriticBasis, FeatureSet, Recipe, Settings, Simulation, World, WorldSpec};

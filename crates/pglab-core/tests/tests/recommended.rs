@@ -2,7 +2,7 @@
 //! the way from J(theta_0) to the best return of its policy class within 2,000 steps, and
 //! what its story says about the run is what the run does.
 
-use pglab_core::gallery::{recommended, BUILTIN_WORLDS};
+use pglab_core::settings::gallery::{recommended, BUILTIN_WORLDS};
 use pglab_core::{
     optimal_return, AscentOptions, Critic, FeatureSet, PolicyClass, Recipe, Settings, Simulation,
     World, WorldSpec,
@@ -109,7 +109,7 @@ fn every_built_in_world_has_a_recommended_run_and_a_purpose() {
         let rec = recommended(name).unwrap_or_else(|| panic!("{name} recommends no run"));
         rec.settings().validate().unwrap();
         assert!(!rec.story.is_empty());
-        assert!(pglab_core::gallery::purpose(name).is_some_and(|p| p.len() < 40));
+        assert!(pglab_core::settings::gallery::purpose(name).is_some_and(|p| p.len() < 40));
         let r = Recipe::recommended(name).unwrap();
         assert_eq!(r.world.builtin_name(), Some(name));
         assert_eq!(
@@ -160,11 +160,11 @@ fn choosing_a_world_brings_its_recommended_run_and_a_world_of_its_own_keeps_the_
     let here = Recipe::fresh(Some(pglab_core::preset("reinforce").unwrap()));
     let cliff = here.with_world(now, "cliff").unwrap();
     assert_eq!(cliff, Recipe::recommended("cliff").unwrap());
-    let json = pglab_core::gallery::cliff().to_json();
+    let json = pglab_core::settings::gallery::cliff().to_json();
     let own = here.with_world(now, &json).unwrap();
     assert_eq!(own.preset, Some("reinforce"));
     assert_eq!((own.start, own.features), (now, FeatureSet::Tabular));
-    assert_eq!(own.world, pglab_core::gallery::cliff());
+    assert_eq!(own.world, pglab_core::settings::gallery::cliff());
     assert!(here.with_world(now, "mars").is_err());
 }
 

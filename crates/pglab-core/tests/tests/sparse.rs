@@ -3,9 +3,9 @@
 //! by finite differences through the sparse path; singular systems refused.
 
 use crate::util::*;
-use pglab_core::gallery::maze;
+use pglab_core::exact::sparse::{Numeric, Ordering, Symbolic};
 use pglab_core::rng::{generator, uniform01};
-use pglab_core::sparse::{Numeric, Ordering, Symbolic};
+use pglab_core::settings::gallery::maze;
 use pglab_core::{
     evaluate, evaluate_with, policy_gradient, Cell, Error, Evaluation, FeatureSet, Features,
     Method, Policy, Terminal, World, WorldSpec, N_ACTIONS,

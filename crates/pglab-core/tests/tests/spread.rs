@@ -1,10 +1,12 @@
 //! The spread of estimates (the page's "Sample the estimator" and `pglab estimate --summary`)
 //! and the seed band ("Several seeds"), each against a computation written here.
 
-use pglab_core::critic::Basis;
 use pglab_core::estimators::estimate;
+use pglab_core::exact::critic::Basis;
+use pglab_core::instruments::spread::{
+    quantile, settings_at_end, summarize, Accumulator, Sampling, SeedRuns,
+};
 use pglab_core::rng::generator;
-use pglab_core::spread::{quantile, settings_at_end, summarize, Accumulator, Sampling, SeedRuns};
 use pglab_core::{
     evaluate, policy_gradient, Change, Critic, Edit, Features, Oracle, Policy, Settings,
     Simulation, World,

@@ -3,8 +3,8 @@
 //! biased critics; the corridor's stochastic optimum against its closed form.
 
 use crate::util::*;
-use pglab_core::critic::{fit_critic, Basis, Weighting};
 use pglab_core::estimators::estimate;
+use pglab_core::exact::critic::{fit_critic, Basis, Weighting};
 use pglab_core::rng::generator;
 use pglab_core::{
     Critic, CriticBasis, FeatureSet, Features, SampleOptions, Settings, Simulation, World,

@@ -1,9 +1,9 @@
 //! The gallery of built-in worlds and the compact world code of links.
 
 use crate::util::random_world;
-use pglab_core::gallery;
-use pglab_core::gallery::BUILTIN_WORLDS;
-use pglab_core::world_code::{decode, encode};
+use pglab_core::settings::gallery;
+use pglab_core::settings::gallery::BUILTIN_WORLDS;
+use pglab_core::world::code::{decode, encode};
 use pglab_core::{optimal_return, Cell, Recipe, Simulation, World, WorldSpec};
 
 /// `spec` with its walls and swapped cells in row-major order (the code's order).

@@ -8,8 +8,8 @@
 
 use crate::error::Result;
 use crate::exact::Evaluation;
-use crate::features::{FeatureSet, Features};
 use crate::linalg::{completed_psd_solve, min_norm_psd_solve, min_norm_psd_solve_dyn};
+use crate::policy::features::{FeatureSet, Features};
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};
 

@@ -16,11 +16,11 @@
 use crate::error::{Error, Result};
 use crate::estimators::{cosine, reinforce, Critic, Sampler};
 use crate::exact::{evaluate, policy_gradient, Evaluation};
-use crate::features::Features;
+use crate::policy::features::Features;
 use crate::policy::Policy;
-use crate::recipe::{Edit, Recipe};
 use crate::rng::{generator, Generator};
 use crate::settings::{Change, Settings, MAX_SEED};
+use crate::simulation::recipe::{Edit, Recipe};
 use crate::simulation::{Replay, Simulation};
 use crate::world::World;
 

@@ -1,12 +1,14 @@
 //! The linear Gibbs (softmax) policy: pi(a|s) = exp(theta . phi(s, a)) / sum_b exp(theta . phi(s, b)).
 //!
-//! theta lives in R^K, K set by the features ([`crate::features`]); with `tabular` features
+//! theta lives in R^K, K set by the features ([`crate::policy::features`]); with `tabular` features
 //! it is the table `theta[s * 4 + a]`, one entry per cell and action.
+
+pub mod features;
 
 use rand_core::RngCore;
 
 use crate::error::Result;
-use crate::features::Features;
+use crate::policy::features::Features;
 use crate::rng::uniform01;
 use crate::world::{World, N_ACTIONS};
 
@@ -39,7 +41,7 @@ impl Policy {
     pub fn new(world: &World, features: &Features, theta: &[f64]) -> Result<Self> {
         features.check_theta(theta)?;
         let mut probs = vec![0.25; world.n_states() * N_ACTIONS];
-        let tabular = features.set() == crate::features::FeatureSet::Tabular;
+        let tabular = features.set() == crate::policy::features::FeatureSet::Tabular;
         for &s in world.live_states() {
             let logits: [f64; N_ACTIONS] = if tabular {
                 // The tabular fast path: the logits are theta's own row.

@@ -6,7 +6,7 @@
 //! write the same text for the same run.
 
 use crate::error::{Error, Result};
-use crate::recipe::Recipe;
+use crate::simulation::recipe::Recipe;
 use crate::simulation::{Simulation, StepRecord};
 use crate::text::Num;
 

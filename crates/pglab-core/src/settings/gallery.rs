@@ -5,7 +5,7 @@
 
 use crate::error::{clip, Error, Result};
 use crate::estimators::Critic;
-use crate::features::FeatureSet;
+use crate::policy::features::FeatureSet;
 use crate::rng::{generator, uniform01};
 use crate::world::{Cell, Terminal, WorldSpec};
 
@@ -110,7 +110,7 @@ const BUILTINS: &[Builtin] = &[
         label: "Cliff walk 4 x 12",
         purpose: "where the plain gradient falls",
         size: (4, 12),
-        build: crate::gallery::cliff,
+        build: crate::settings::gallery::cliff,
         recommended: recommend(
             FeatureSet::Tabular,
             Critic::Natural,
@@ -124,7 +124,7 @@ const BUILTINS: &[Builtin] = &[
         label: "Four rooms 11 x 11",
         purpose: "through the doorways",
         size: (11, 11),
-        build: crate::gallery::four_rooms,
+        build: crate::settings::gallery::four_rooms,
         recommended: recommend(
             FeatureSet::Tabular,
             Critic::True,
@@ -138,7 +138,7 @@ const BUILTINS: &[Builtin] = &[
         label: "Maze 20 x 20",
         purpose: "one long way round",
         size: (20, 20),
-        build: crate::gallery::gallery_maze,
+        build: crate::settings::gallery::gallery_maze,
         recommended: recommend(
             FeatureSet::Tabular,
             Critic::True,
@@ -152,7 +152,7 @@ const BUILTINS: &[Builtin] = &[
         label: "Open field 100 x 100",
         purpose: "10,000 cells",
         size: (100, 100),
-        build: crate::gallery::field,
+        build: crate::settings::gallery::field,
         recommended: recommend(
             FeatureSet::Tabular,
             Critic::Natural,

@@ -7,16 +7,16 @@
 //!   or {"step", "reset": true}], "steps"}`; `world` is a built-in name or a world object.
 //! - the link query: `preset=..&world=..&features=..&critic=..&alpha=..&steps=N&changes=12:baseline=off;20:reset`.
 //!   Settings equal to the preset's (or, without one, the defaults) are left out. `world` is a
-//!   built-in name or a [`crate::world_code`] (JSON is read too).
+//!   built-in name or a [`crate::world::code`] (JSON is read too).
 
 use crate::error::{Error, Result};
-use crate::features::FeatureSet;
+use crate::policy::features::FeatureSet;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
 use crate::error::clip;
-use crate::preset::{preset, Preset};
+use crate::settings::preset::{preset, Preset};
 use crate::settings::{value_text, Change, Knob, Settings, Value, LIVE_KNOBS};
 use crate::world::WorldSpec;
 
@@ -139,17 +139,18 @@ impl Recipe {
         }
     }
 
-    /// The recommended run of built-in world `name` ([`crate::gallery::Recommended`]), no
+    /// The recommended run of built-in world `name` ([`crate::settings::gallery::Recommended`]), no
     /// steps and no preset: what choosing that world starts (the page's World menu,
     /// `pglab run --world NAME` without `--preset`). Its link names the world and every
     /// setting that differs from the defaults, so it replays the same anywhere.
     pub fn recommended(name: &str) -> Result<Self> {
         let world = WorldSpec::builtin(name)?;
-        let rec = crate::gallery::recommended(name).ok_or_else(|| Error::InvalidSetting {
-            name: "world",
-            expected: "a built-in world",
-            got: format!("'{}'", clip(name)),
-        })?;
+        let rec =
+            crate::settings::gallery::recommended(name).ok_or_else(|| Error::InvalidSetting {
+                name: "world",
+                expected: "a built-in world",
+                got: format!("'{}'", clip(name)),
+            })?;
         Ok(Recipe {
             preset: None,
             world,
@@ -255,7 +256,7 @@ impl Recipe {
             // stays under 2,000 characters; as JSON it would be 40 KB).
             let w = match self.world.builtin_name() {
                 Some(name) => name.to_string(),
-                None => crate::world_code::encode(&self.world),
+                None => crate::world::code::encode(&self.world),
             };
             parts.push(format!("world={}", encode(&w)));
         }
@@ -360,8 +361,8 @@ impl Recipe {
         if let Some(w) = get("world") {
             let spec = if w.starts_with('{') {
                 WorldSpec::from_json(w)
-            } else if w.starts_with(crate::world_code::PREFIX) {
-                crate::world_code::decode(w)
+            } else if w.starts_with(crate::world::code::PREFIX) {
+                crate::world::code::decode(w)
             } else {
                 WorldSpec::builtin(w)
             };

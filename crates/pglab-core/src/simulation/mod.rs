@@ -2,22 +2,25 @@
 //! history. The simulation never holds a non-finite theta: a step that would produce one is
 //! refused and the last good state kept.
 
+pub mod compare;
+pub mod recipe;
+
 use std::collections::VecDeque;
 
-use crate::critic::{fit_critic, relative_error, Basis, CriticBasis, CriticFit, Weighting};
 use crate::error::{Error, Result};
+use crate::estimators::learners::{epsilon_greedy, learn_episode, LearnerOptions};
 use crate::estimators::{
     cosine, estimate, norm, Critic, Episodes, Estimate, Oracle, Reinforce, Sampler,
 };
+use crate::exact::critic::{fit_critic, relative_error, Basis, CriticBasis, CriticFit, Weighting};
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
-use crate::features::{FeatureSet, Features};
 use crate::history::{History, Point};
-use crate::learners::{epsilon_greedy, learn_episode, LearnerOptions};
+use crate::policy::features::{FeatureSet, Features};
 use crate::policy::Policy;
-use crate::preset::{preset, Preset};
-use crate::recipe::{Edit, Recipe};
 use crate::rng::{generator, Generator};
+use crate::settings::preset::{preset, Preset};
 use crate::settings::{value_text, Change, Settings};
+use crate::simulation::recipe::{Edit, Recipe};
 use crate::world::{World, WorldSpec};
 
 mod timeline;

@@ -32,12 +32,12 @@
 //!
 //! Pure and deterministic: the same world and class give the same bits on every target.
 
-use crate::critic::{fit_critic, Basis, Weighting};
 use crate::error::{Error, Result};
+use crate::estimators::learners::epsilon_greedy_row;
 use crate::estimators::Critic;
+use crate::exact::critic::{fit_critic, Basis, Weighting};
 use crate::exact::{evaluate, optimal_return, policy_gradient, Evaluation};
-use crate::features::{FeatureSet, Features};
-use crate::learners::epsilon_greedy_row;
+use crate::policy::features::{FeatureSet, Features};
 use crate::policy::Policy;
 use crate::rng::normal_theta;
 use crate::world::{World, WorldSpec, N_ACTIONS};

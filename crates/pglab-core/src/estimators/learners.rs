@@ -9,7 +9,7 @@
 use rand_core::RngCore;
 
 use crate::error::{Error, Result};
-use crate::features::Features;
+use crate::policy::features::Features;
 use crate::policy::sample_action;
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};

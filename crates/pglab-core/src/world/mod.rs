@@ -5,6 +5,8 @@
 //! states: they have no actions, V = 0 and d = 0. Everything else is "live". The file format
 //! is one JSON object (see [`WorldSpec::from_json`]).
 
+pub mod code;
+
 use crate::error::{Error, Result};
 use crate::text::Object;
 use serde::{de::Error as _, Deserialize, Deserializer, Serialize, Serializer};
@@ -590,7 +592,7 @@ impl World {
     pub fn live_states(&self) -> &[usize] {
         &self.live
     }
-    /// The slot the exact solver keeps its state for this world in (`crate::sparse`
+    /// The slot the exact solver keeps its state for this world in (`crate::exact::sparse`
     /// fills it; the world only carries it).
     pub(crate) fn solver_slot(&self) -> &SolverSlot {
         &self.solver
@@ -667,7 +669,7 @@ mod tests {
 }
 
 /// A slot for state an upper layer keeps per world: the sparse solver's symbolic analysis
-/// and buffers (`crate::sparse`), built on the first sparse solve, a function of the world's
+/// and buffers (`crate::exact::sparse`), built on the first sparse solve, a function of the world's
 /// fields. The world does not know its type: it carries it, shares it with its clones, and
 /// leaves it out of equality.
 #[derive(Default, Clone)]

@@ -4,10 +4,13 @@
 //! builds its controls from it, the command line and the link codec check values with it, and
 //! an error message quotes it. A [`Change`] is one knob set to one value.
 
-use crate::critic::CriticBasis;
+pub mod gallery;
+pub mod preset;
+
 use crate::error::{Error, Result};
 use crate::estimators::{Critic, SampleOptions};
-use crate::features::FeatureSet;
+use crate::exact::critic::CriticBasis;
+use crate::policy::features::FeatureSet;
 
 /// Smallest step size accepted: the step-size slider's left end, so every value a link or a
 /// file may carry is one the slider can show (below it a run barely moves in 100,000 steps).
@@ -393,7 +396,7 @@ pub fn choice_group(knob: &str, value: &str) -> Option<&'static str> {
 /// beside the label: what each built-in world is for.
 pub fn choice_note(knob: &str, value: &str) -> Option<&'static str> {
     match knob {
-        "world" => crate::gallery::purpose(value),
+        "world" => crate::settings::gallery::purpose(value),
         _ => None,
     }
 }
@@ -424,7 +427,7 @@ pub static CRITIC_FEATURE_CHOICES: [(&str, &str); CriticBasis::ALL.len()] = {
 };
 /// The built-in worlds the page's menu offers: all of them (the 100 x 100 field is drawn on
 /// the page's canvas grid, issue 10).
-pub static WORLD_CHOICES: &[(&str, &str)] = &crate::gallery::BUILTIN_WORLDS;
+pub static WORLD_CHOICES: &[(&str, &str)] = &crate::settings::gallery::BUILTIN_WORLDS;
 /// The step-size schedules, for menus.
 pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
     ("constant", "Constant"),
@@ -759,7 +762,7 @@ pub fn value_text(v: Value) -> String {
     }
 }
 
-impl crate::gallery::Recommended {
+impl crate::settings::gallery::Recommended {
     /// Every live setting of the recommended run: the defaults with its estimator, step
     /// size and episode cut.
     pub fn settings(&self) -> Settings {

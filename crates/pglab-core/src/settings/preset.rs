@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::estimators::Critic;
-use crate::features::FeatureSet;
+use crate::policy::features::FeatureSet;
 use crate::settings::{Schedule, Settings};
 
 /// A named starting point for a run from theta = 0.

@@ -5,12 +5,14 @@
 //! g*), the sampling one only a [`Sampler`] (the world to simulate, the policy, a baseline).
 //! Adding an estimator means adding a [`Critic`] variant and one pure function here.
 
+pub mod learners;
+
 use rand_core::RngCore;
 
-use crate::critic::{fit_critic, fit_from_samples, Basis, CriticFit, Weighting};
 use crate::error::Result;
+use crate::exact::critic::{fit_critic, fit_from_samples, Basis, CriticFit, Weighting};
 use crate::exact::Evaluation;
-use crate::features::Features;
+use crate::policy::features::Features;
 /// The draw of a move from pi(.|s), where it is defined ([`crate::policy`]).
 pub use crate::policy::sample_action;
 use crate::policy::Policy;
@@ -37,7 +39,7 @@ pub enum Critic {
     /// Actor-critic along the sampled compatible critic's weights w (a natural gradient).
     SampledNatural,
     /// Not a gradient estimator: epsilon-greedy SARSA on linear action values w . phi, the
-    /// value-based learner the paper sets against the policy gradient (see [`crate::learners`]).
+    /// value-based learner the paper sets against the policy gradient (see [`crate::estimators::learners`]).
     Sarsa,
     /// Not a gradient estimator: epsilon-greedy Q-learning on linear action values.
     QLearning,
@@ -122,10 +124,10 @@ impl Critic {
 
     /// The value-based learner this is, if it is one (its "step" is one episode of TD
     /// updates of the action values, not theta + alpha g_hat).
-    pub fn learner(self) -> Option<crate::learners::Learner> {
+    pub fn learner(self) -> Option<crate::estimators::learners::Learner> {
         match self {
-            Critic::Sarsa => Some(crate::learners::Learner::Sarsa),
-            Critic::QLearning => Some(crate::learners::Learner::QLearning),
+            Critic::Sarsa => Some(crate::estimators::learners::Learner::Sarsa),
+            Critic::QLearning => Some(crate::estimators::learners::Learner::QLearning),
             _ => None,
         }
     }

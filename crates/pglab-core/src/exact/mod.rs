@@ -5,9 +5,12 @@
 //! - d: (I - gamma P_pi)^T d = e_start, so d(s) = sum_t gamma^t Pr(s_t = s) (not normalised);
 //! - J(theta) = V(start); Theorem 1: g* = sum_s d(s) sum_a pi(a|s) A(s, a) psi(s, a).
 
+pub mod critic;
+pub mod sparse;
+
 use crate::error::{Error, Result};
-use crate::features::Features;
 use crate::linalg::BandLu;
+use crate::policy::features::Features;
 use crate::policy::Policy;
 use crate::world::{World, N_ACTIONS};
 
@@ -34,7 +37,7 @@ pub enum Method {
     /// The banded LU of [`crate::linalg::BandLu`] over every cell: O(n cols^2), best on
     /// small or narrow worlds.
     Banded,
-    /// The sparse multifrontal LU of [`crate::sparse`] over the live cells, in a
+    /// The sparse multifrontal LU of [`crate::exact::sparse`] over the live cells, in a
     /// nested-dissection order: O(n^1.5), best on large worlds.
     Sparse,
 }
@@ -79,7 +82,7 @@ pub fn evaluate_with(world: &World, policy: &Policy, method: Method) -> Result<E
             let mut e = vec![0.0; n];
             e[world.start_index()] = 1.0;
             let (mut v, mut d) = (vec![0.0; n], vec![0.0; n]);
-            crate::sparse::cache(world).solve(world, policy, &r, &e, &mut v, &mut d)?;
+            crate::exact::sparse::cache(world).solve(world, policy, &r, &e, &mut v, &mut d)?;
             (v, d)
         }
     };

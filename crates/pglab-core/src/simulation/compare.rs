@@ -52,7 +52,7 @@ impl Setup {
 
 /// `encodeURIComponent`: every byte but `A-Z a-z 0-9 - _ . ! * ' ( )` as `%XX`, and `~` too.
 fn component(text: &str) -> String {
-    crate::recipe::percent_encode(text, |b| {
+    crate::simulation::recipe::percent_encode(text, |b| {
         b.is_ascii_alphanumeric()
             || matches!(b, b'-' | b'_' | b'.' | b'!' | b'*' | b'\'' | b'(' | b')')
     })
@@ -61,7 +61,7 @@ fn component(text: &str) -> String {
 /// `decodeURIComponent`: `%XX` as a byte (a `+` stays a `+`); `None` on a malformed escape or
 /// bad UTF-8.
 fn decode(text: &str) -> Option<String> {
-    crate::recipe::percent_decode(text, false)
+    crate::simulation::recipe::percent_decode(text, false)
 }
 
 fn quote(s: &str) -> String {
