@@ -219,22 +219,63 @@ fn value_name(knob: Knob) -> &'static str {
     }
 }
 
-/// `run`'s knob flags, one per live knob of the core's table: a knob added there is a flag
-/// here, with the table's help, refused beside --recipe and --link. Each takes text, checked
-/// by the table (`input::knob`).
-#[derive(Debug, Clone, Default)]
-pub struct KnobFlags {
-    /// What each knob's flag was given, in `LIVE_KNOBS` order.
-    pub given: Vec<(Knob, Option<String>)>,
+/// Which knobs a command takes as flags, each flag made from the core's table.
+pub trait KnobSet {
+    /// The knobs, in the order their flags are listed.
+    const KNOBS: &'static [Knob];
+    /// The knob flags that must be given.
+    const REQUIRED: &'static [Knob] = &[];
+    /// The flags each knob flag refuses beside it.
+    const CONFLICTS: &'static [&'static str] = &[];
 }
 
-impl FromArgMatches for KnobFlags {
+/// `run`: every live knob, each refused beside --recipe and --link (a replay's settings are
+/// its own).
+#[derive(Debug, Clone, Default)]
+pub struct RunKnobs;
+
+impl KnobSet for RunKnobs {
+    const KNOBS: &'static [Knob] = &LIVE_KNOBS;
+    const CONFLICTS: &'static [&'static str] = &["recipe", "link"];
+}
+
+/// `estimate`: the knobs an estimate at one theta depends on; the estimator is required.
+#[derive(Debug, Clone, Default)]
+pub struct EstimateKnobs;
+
+impl KnobSet for EstimateKnobs {
+    const KNOBS: &'static [Knob] = &[
+        Knob::Critic,
+        Knob::Baseline,
+        Knob::Episodes,
+        Knob::Horizon,
+        Knob::CriticFeatures,
+        Knob::Seed,
+        Knob::DiscountScore,
+    ];
+    const REQUIRED: &'static [Knob] = &[Knob::Critic];
+}
+
+/// A command's knob flags, one per knob of its [`KnobSet`], each with the table's name and
+/// help: a knob added to the table is a flag of `run` with no other change. Each takes text,
+/// checked by the table (`input::knob`).
+#[derive(Debug, Clone)]
+pub struct KnobFlags<S> {
+    /// What each knob's flag was given, in the set's order.
+    pub given: Vec<(Knob, Option<String>)>,
+    set: std::marker::PhantomData<S>,
+}
+
+impl<S: KnobSet> FromArgMatches for KnobFlags<S> {
     fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
-        let given = LIVE_KNOBS
+        let given = S::KNOBS
             .iter()
             .map(|&k| (k, matches.get_one::<String>(k.spec().name).cloned()))
             .collect();
-        Ok(KnobFlags { given })
+        Ok(KnobFlags {
+            given,
+            set: std::marker::PhantomData,
+        })
     }
 
     fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
@@ -243,22 +284,23 @@ impl FromArgMatches for KnobFlags {
     }
 }
 
-impl Args for KnobFlags {
+impl<S: KnobSet> Args for KnobFlags<S> {
     fn augment_args(cmd: clap::Command) -> clap::Command {
-        LIVE_KNOBS.iter().fold(cmd, |cmd, &knob| {
+        S::KNOBS.iter().fold(cmd, |cmd, &knob| {
             cmd.arg(
                 Arg::new(knob.spec().name)
                     .long(long_of(knob))
                     .value_name(value_name(knob))
                     .help(knob_help(knob))
                     .allow_hyphen_values(true)
-                    .conflicts_with_all(["recipe", "link"]),
+                    .required(S::REQUIRED.contains(&knob))
+                    .conflicts_with_all(S::CONFLICTS),
             )
         })
     }
 
     fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
-        KnobFlags::augment_args(cmd)
+        KnobFlags::<S>::augment_args(cmd)
     }
 }
 
@@ -275,7 +317,7 @@ pub struct RunArgs {
     pub features: Option<String>,
     /// Every live knob's flag, from the knob table (`--alpha`, `--critic-features`, ...).
     #[command(flatten)]
-    pub knobs: KnobFlags,
+    pub knobs: KnobFlags<RunKnobs>,
     /// Instead of a policy gradient, a value-based learner: sarsa or q-learning (epsilon-greedy
     /// in linear action values w . phi(s, a)); the same as --critic sarsa|q-learning with the
     /// learner's step size 0.1 unless --alpha says. A step is one episode of TD updates, and
@@ -304,27 +346,16 @@ pub struct RunArgs {
 #[derive(Debug, Args)]
 #[command(group = clap::ArgGroup::new("at").required(true).args(["theta", "theta_seed"]))]
 pub struct EstimateArgs {
-    #[arg(long, value_name = "C", help = knob_help(Knob::Critic), required = true, allow_hyphen_values = true)]
-    pub critic: String,
-    #[arg(long, value_name = "on|off", help = knob_help(Knob::Baseline), allow_hyphen_values = true)]
-    pub baseline: Option<String>,
-    #[arg(long, value_name = "K", help = knob_help(Knob::Episodes), allow_hyphen_values = true)]
-    pub episodes: Option<String>,
-    #[arg(long, value_name = "H", help = knob_help(Knob::Horizon), allow_hyphen_values = true)]
-    pub horizon: Option<String>,
+    /// The estimator (required) and the knobs an estimate depends on, from the knob table.
+    #[command(flatten)]
+    pub knobs: KnobFlags<EstimateKnobs>,
     #[arg(long, value_name = "W", help = world_help(), allow_hyphen_values = true)]
     pub world: Option<PathBuf>,
     #[arg(long, value_name = "F", help = features_help(), allow_hyphen_values = true)]
     pub features: Option<String>,
-    #[arg(long, value_name = "B", help = knob_help(Knob::CriticFeatures), allow_hyphen_values = true)]
-    pub critic_features: Option<String>,
     /// M, how many independent estimates to print (one generator, continued).
     #[arg(long, value_name = "M", required = true, allow_hyphen_values = true)]
     pub samples: String,
-    #[arg(long, value_name = "S", help = knob_help(Knob::Seed), allow_hyphen_values = true)]
-    pub seed: Option<String>,
-    #[arg(long, value_name = "on|off", help = knob_help(Knob::DiscountScore), allow_hyphen_values = true)]
-    pub discount_score: Option<String>,
     /// theta as JSON in the trace layout (at most 4 MB).
     #[arg(long, value_name = "FILE", allow_hyphen_values = true)]
     pub theta: Option<PathBuf>,

@@ -318,16 +318,7 @@ fn estimate_at(args: EstimateArgs, out: Out<'_>) -> Result<(), Failure> {
     let set = input::features("--features", args.features.as_deref())?
         .unwrap_or(pglab_core::FeatureSet::Tabular);
     let mut settings = Settings::default();
-    let flags = [
-        (Knob::Critic, Some(args.critic.as_str())),
-        (Knob::CriticFeatures, args.critic_features.as_deref()),
-        (Knob::Baseline, args.baseline.as_deref()),
-        (Knob::Episodes, args.episodes.as_deref()),
-        (Knob::Horizon, args.horizon.as_deref()),
-        (Knob::Seed, args.seed.as_deref()),
-        (Knob::DiscountScore, args.discount_score.as_deref()),
-    ];
-    for (knob, text) in flags {
+    for (knob, text) in args.knobs.given.iter().map(|(k, t)| (*k, t.as_deref())) {
         if let Some(change) = input::knob(&flag_of(knob), knob, text)? {
             settings.apply(change);
         }
