@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 
 /// An n x n matrix stored by diagonals within half-bandwidth `bw`, factored in place as LU.
 #[derive(Debug, Clone)]
-pub struct BandLu {
+pub(crate) struct BandLu {
     n: usize,
     bw: usize,
     /// Row-major band: entry (i, j), |i - j| <= bw, at `i * (2 bw + 1) + (j + bw - i)`.
@@ -33,7 +33,7 @@ impl BandLu {
     }
 
     /// Add `x` to entry (i, j); |i - j| must be within the band.
-    pub fn add(&mut self, i: usize, j: usize, x: f64) {
+    pub(crate) fn add(&mut self, i: usize, j: usize, x: f64) {
         debug_assert!(i.abs_diff(j) <= self.bw);
         let k = self.at(i, j);
         self.band[k] += x;
@@ -126,7 +126,7 @@ impl BandLu {
 /// Pivoted Cholesky gives G = B B^T with B of full column rank r; then
 /// G^+ = B (B^T B)^-2 B^T. Directions whose remaining diagonal falls below `1e-11 * max diag`
 /// are the null space (the compatible features sum to zero over actions, so G always has one).
-pub fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f64; K] {
+pub(crate) fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f64; K] {
     let max_diag = (0..K).map(|i| g[i][i]).fold(0.0, f64::max);
     let mut w = [0.0; K];
     if !(max_diag.is_finite() && max_diag > 0.0) {
@@ -232,7 +232,7 @@ pub fn min_norm_psd_solve<const K: usize>(g: &[[f64; K]; K], b: &[f64; K]) -> [f
 /// w = z - N (N^T N)^-1 N^T z. About K^3 / 3 + (K - r) r^2 multiply-adds.
 ///
 /// `g` is taken by value: it is factored in place.
-pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
+pub(crate) fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
     let k = b.len();
     debug_assert_eq!(g.len(), k * k);
     let Some(ch) = PivotedCholesky::new(g, k) else {
@@ -278,7 +278,7 @@ pub fn min_norm_psd_solve_dyn(g: Vec<f64>, b: &[f64]) -> Vec<f64> {
 /// The orthogonal projector onto the null space of a K x K Gram matrix `g` (row-major, lower
 /// triangle read), as a full row-major K x K matrix: P = Q Q^T with Q = N C^-T, where N spans
 /// the null space (as in [`min_norm_psd_solve_dyn`]) and C C^T = N^T N.
-pub fn null_space_projector(g: Vec<f64>, k: usize) -> Vec<f64> {
+pub(crate) fn null_space_projector(g: Vec<f64>, k: usize) -> Vec<f64> {
     let mut p = vec![0.0; k * k];
     let Some(ch) = PivotedCholesky::new(g, k) else {
         // G = 0: everything is null.
@@ -324,7 +324,7 @@ pub fn null_space_projector(g: Vec<f64>, k: usize) -> Vec<f64> {
 /// component in range(P) (P b = 0 and P G = 0), so it is the minimum-norm one. One plain
 /// Cholesky, no pivoting and no projection. `None` when a pivot falls below
 /// `1e-11 * max diag` (the null space is larger than P says; use [`min_norm_psd_solve_dyn`]).
-pub fn completed_psd_solve(g: &[f64], b: &[f64], p: &[f64]) -> Option<Vec<f64>> {
+pub(crate) fn completed_psd_solve(g: &[f64], b: &[f64], p: &[f64]) -> Option<Vec<f64>> {
     let k = b.len();
     debug_assert!(g.len() == k * k && p.len() == k * k);
     let max_diag = (0..k).map(|i| g[i * k + i]).fold(0.0, f64::max);

@@ -19,7 +19,7 @@ pub fn uniform01(rng: &mut impl RngCore) -> f64 {
 }
 
 /// A standard normal draw (Box-Muller, with `libm` so every target agrees).
-pub fn standard_normal(rng: &mut impl RngCore) -> f64 {
+pub(crate) fn standard_normal(rng: &mut impl RngCore) -> f64 {
     // 1 - u lies in (0, 1], so the log is finite.
     let u1 = 1.0 - uniform01(rng);
     let u2 = uniform01(rng);

@@ -16,7 +16,7 @@ use crate::error::{clip, Error, Result};
 /// Longest JSON text accepted (a 100 x 100 world with every cell listed fits easily).
 pub const MAX_JSON_BYTES: usize = 4 << 20;
 /// Deepest nesting accepted.
-pub const MAX_DEPTH: usize = 32;
+pub(crate) const MAX_DEPTH: usize = 32;
 
 fn bad(what: &str, why: impl Into<String>) -> Error {
     Error::Parse {
@@ -92,7 +92,7 @@ fn in_words(why: &str) -> String {
         .replace("expected u64", "expected a whole number")
 }
 
-/// A value as compact JSON text, numbers as [`Num`] writes them (a non-finite one as `null`).
+/// A value as compact JSON text, numbers as `Num` writes them (a non-finite one as `null`).
 pub fn write_json<T: Serialize + ?Sized>(value: &T) -> String {
     let mut out = Vec::with_capacity(256);
     let mut ser = serde_json::Serializer::with_formatter(&mut out, Numbers);
@@ -203,7 +203,7 @@ fn scan(text: &str, what: &str) -> Result<()> {
 
 /// A number as the link format and messages write it: shortest round trip, integers without
 /// a fraction, the exponent form beyond 1e21 and below 1e-7.
-pub struct Num(pub f64);
+pub(crate) struct Num(pub f64);
 
 impl std::fmt::Display for Num {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -219,7 +219,7 @@ impl std::fmt::Display for Num {
 }
 
 /// A decimal number: `-?digits(.digits)?(e[+-]?digits)?`, finite.
-pub fn parse_decimal(text: &str) -> Option<f64> {
+pub(crate) fn parse_decimal(text: &str) -> Option<f64> {
     let b = text.as_bytes();
     let mut i = usize::from(b.first() == Some(&b'-'));
     let digits = |i: &mut usize| {

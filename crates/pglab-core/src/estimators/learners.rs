@@ -53,7 +53,7 @@ pub struct LearnerOptions {
 }
 
 /// Q_w(s, a) for the four actions of s.
-pub fn action_values(features: &Features, w: &[f64], s: usize) -> [f64; N_ACTIONS] {
+pub(crate) fn action_values(features: &Features, w: &[f64], s: usize) -> [f64; N_ACTIONS] {
     std::array::from_fn(|a| features.dot(w, s, a))
 }
 

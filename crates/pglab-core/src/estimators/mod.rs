@@ -133,12 +133,12 @@ impl Critic {
     }
 
     /// True for the value-based learners (see [`Critic::learner`]).
-    pub const fn is_learner(self) -> bool {
+    pub(crate) const fn is_learner(self) -> bool {
         matches!(self, Critic::Sarsa | Critic::QLearning)
     }
 
     /// True for the sampled estimators that fit a critic (an actor-critic).
-    pub fn fits_from_samples(self) -> bool {
+    pub(crate) fn fits_from_samples(self) -> bool {
         matches!(self, Critic::SampledCompatible | Critic::SampledNatural)
     }
 }
@@ -256,13 +256,13 @@ pub fn estimate(
 }
 
 /// Theorem 1: the exact policy gradient g* = sum_s d(s) sum_a pi(a|s) A(s, a) psi(s, a).
-pub fn true_gradient(oracle: Oracle<'_>) -> Vec<f64> {
+pub(crate) fn true_gradient(oracle: Oracle<'_>) -> Vec<f64> {
     oracle.grad.to_vec()
 }
 
 /// Theorem 2's form: the policy gradient with a critic's centred values f in place of A,
 /// g_hat = sum_s d(s) sum_a pi(a|s) f(s, a) psi(s, a).
-pub fn critic_gradient(oracle: Oracle<'_>, f: &[f64]) -> Vec<f64> {
+pub(crate) fn critic_gradient(oracle: Oracle<'_>, f: &[f64]) -> Vec<f64> {
     let Oracle {
         world,
         features,
@@ -295,7 +295,7 @@ fn visited_gradient(
 
 /// The natural gradient: the compatible critic's weights themselves, w = F^+ g*, where
 /// F = sum_s d(s) sum_a pi psi psi^T is the (discounted) Fisher information of the policy.
-pub fn natural_gradient(compatible: &CriticFit) -> Vec<f64> {
+pub(crate) fn natural_gradient(compatible: &CriticFit) -> Vec<f64> {
     compatible.w.clone()
 }
 
@@ -305,7 +305,7 @@ pub fn natural_gradient(compatible: &CriticFit) -> Vec<f64> {
 /// gamma^t is accumulated forward along the episode (never as gamma^H / gamma^(H - t), which
 /// underflows to 0 for long episodes and would zero the whole estimate).
 ///
-/// All K episodes at once: [`Reinforce`] run to the end, the same operations in the same order.
+/// All K episodes at once: `Reinforce` run to the end, the same operations in the same order.
 pub fn reinforce(sampler: Sampler<'_>, opts: SampleOptions, rng: &mut impl RngCore) -> Vec<f64> {
     let mut acc = Reinforce::new(sampler, opts);
     acc.run(sampler, u64::MAX, rng);
@@ -322,7 +322,7 @@ pub fn reinforce(sampler: Sampler<'_>, opts: SampleOptions, rng: &mut impl RngCo
 /// the same, bit for bit, however it is sliced. The sampler (world, policy, baseline) must be
 /// the same at every call; the caller starts over when it changes.
 #[derive(Debug, Clone)]
-pub struct Reinforce {
+pub(crate) struct Reinforce {
     opts: SampleOptions,
     /// For an actor-critic: per pair (s * 4 + a), sum over visits of gamma^t and of
     /// gamma^t G_t, instead of the score sum `g`.
@@ -356,7 +356,7 @@ impl Reinforce {
     }
 
     /// The same for any sampled `critic` (REINFORCE, or an actor-critic).
-    pub fn for_critic(critic: Critic, sampler: Sampler<'_>, opts: SampleOptions) -> Self {
+    pub(crate) fn for_critic(critic: Critic, sampler: Sampler<'_>, opts: SampleOptions) -> Self {
         let cap = opts.horizon.min(1024);
         let pairs = critic.fits_from_samples().then(|| {
             let n = sampler.world.n_states() * N_ACTIONS;
@@ -448,7 +448,7 @@ impl Reinforce {
     }
 
     /// Episodes sampled so far.
-    pub fn episodes_done(&self) -> usize {
+    pub(crate) fn episodes_done(&self) -> usize {
         self.episodes_done
     }
 
@@ -476,7 +476,7 @@ impl Reinforce {
     }
 
     /// Take the cells of the first episodes sampled so far (see [`Episodes`]), leaving none.
-    pub fn take_episodes(&mut self) -> Episodes {
+    pub(crate) fn take_episodes(&mut self) -> Episodes {
         std::mem::take(&mut self.episodes_seen)
     }
 

@@ -236,7 +236,7 @@ pub fn fit_critic(
 /// A fit with weights and targets that come from samples (an actor-critic): per pair the
 /// weight c(s, a) >= 0 and the target y(s, a). The error is left `None`: it needs the exact
 /// A, which a sample-based critic does not see ([`relative_error`] can fill it in).
-pub fn fit_from_samples(
+pub(crate) fn fit_from_samples(
     basis: Basis<'_>,
     world: &World,
     policy: &Policy,
@@ -443,7 +443,12 @@ fn centre(world: &World, policy: &Policy, f: &mut [f64]) {
 /// It differs where f_w is not that projection: the unweighted fit, and the critics fitted to
 /// sampled returns, whose f_w on a move almost never taken is of the order of V / pi(a|s) while
 /// A there tends to 0 as the policy settles (|f_w - A| / |A| then grows without bound).
-pub fn relative_error(world: &World, policy: &Policy, eval: &Evaluation, f: &[f64]) -> Option<f64> {
+pub(crate) fn relative_error(
+    world: &World,
+    policy: &Policy,
+    eval: &Evaluation,
+    f: &[f64],
+) -> Option<f64> {
     let (mut num, mut aa, mut ff) = (0.0, 0.0, 0.0);
     for &s in world.live_states() {
         for a in 0..N_ACTIONS {

@@ -34,7 +34,7 @@ pub struct Evaluation {
 /// the choice is only about speed, and [`Method::for_world`] makes it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
-    /// The banded LU of [`crate::linalg::BandLu`] over every cell: O(n cols^2), best on
+    /// The banded LU of `linalg::BandLu` over every cell: O(n cols^2), best on
     /// small or narrow worlds.
     Banded,
     /// The sparse multifrontal LU of [`crate::exact::sparse`] over the live cells, in a
@@ -180,7 +180,7 @@ pub fn optimal_return(world: &World) -> f64 {
 ///
 /// With gamma = 1 this is a shortest-path problem: the world guarantees every live cell can
 /// reach a terminal and a step reward of at most 0, so the sweeps still converge from V = 0.
-pub fn optimal_values(world: &World) -> Vec<f64> {
+pub(crate) fn optimal_values(world: &World) -> Vec<f64> {
     let n = world.n_states();
     let gamma = world.gamma();
     let mut v = vec![0.0; n];

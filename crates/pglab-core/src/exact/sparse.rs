@@ -27,7 +27,7 @@
 //! ends with gamma = 1 makes M numerically singular) or not finite is an [`Error`], never a
 //! NaN in the answer.
 //!
-//! **Why a nested-dissection order.** On a k x k grid the band of [`crate::linalg::BandLu`]
+//! **Why a nested-dissection order.** On a k x k grid the band of `linalg::BandLu`
 //! costs O(k^4) = O(n^2); eliminating the two halves of the grid before the row (or column)
 //! that separates them, recursively, costs O(n^1.5) with O(n log n) fill (George, 1973).
 //! Separators are whole grid lines, so walls, terminals and swapped cells only remove

@@ -271,7 +271,7 @@ impl Sampling {
 
 /// Seed `i` of a band: every seed of the description (its start and each seed change) plus
 /// `i`, wrapping within 0..=MAX_SEED. Seed 0 is the description itself.
-pub fn shifted_seeds(recipe: &Recipe, i: u64) -> Recipe {
+pub(crate) fn shifted_seeds(recipe: &Recipe, i: u64) -> Recipe {
     let shift = |s: u64| (s + i) % (MAX_SEED + 1);
     let mut r = recipe.clone();
     r.start.seed = shift(r.start.seed);
@@ -283,7 +283,7 @@ pub fn shifted_seeds(recipe: &Recipe, i: u64) -> Recipe {
     r
 }
 
-/// A run description replayed with several seeds ([`shifted_seeds`] 0, 1, ...), a few steps
+/// A run description replayed with several seeds (`shifted_seeds` 0, 1, ...), a few steps
 /// at a time, keeping J at every step of each.
 #[derive(Debug)]
 pub struct SeedRuns {

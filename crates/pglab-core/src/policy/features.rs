@@ -186,7 +186,7 @@ impl Features {
 
     /// The projector (row-major K x K) onto the null space shared by every compatible Fisher
     /// matrix of this layout, when it is kept (not for block sets or K above 256).
-    pub fn score_null_projector(&self) -> Option<&[f64]> {
+    pub(crate) fn score_null_projector(&self) -> Option<&[f64]> {
         self.score_null.as_deref()
     }
 
@@ -220,7 +220,7 @@ impl Features {
 
     /// out += x phi(s, a).
     #[inline]
-    pub fn add_phi(&self, out: &mut [f64], s: usize, a: usize, x: f64) {
+    pub(crate) fn add_phi(&self, out: &mut [f64], s: usize, a: usize, x: f64) {
         if self.set == FeatureSet::Tabular {
             out[s * N_ACTIONS + a] += x;
             return;
@@ -273,7 +273,7 @@ impl Features {
     }
 
     /// theta must have K finite entries.
-    pub fn check_theta(&self, theta: &[f64]) -> Result<()> {
+    pub(crate) fn check_theta(&self, theta: &[f64]) -> Result<()> {
         if theta.len() != self.dim {
             return Err(Error::Shape {
                 what: "theta",

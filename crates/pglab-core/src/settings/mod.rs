@@ -21,11 +21,11 @@ pub const MAX_ALPHA: f64 = 1000.0;
 /// Most episodes per sampled estimate.
 pub const MAX_EPISODES: usize = 10_000;
 /// Longest episode cut.
-pub const MAX_HORIZON: usize = 10_000;
+pub(crate) const MAX_HORIZON: usize = 10_000;
 /// The default episode cut H: gamma^200 = 7e-10 for gamma = 0.9, far below sampling noise.
-pub const DEFAULT_HORIZON: usize = 200;
+pub(crate) const DEFAULT_HORIZON: usize = 200;
 /// The learners' default exploration rate.
-pub const DEFAULT_EPSILON: f64 = 0.1;
+pub(crate) const DEFAULT_EPSILON: f64 = 0.1;
 /// Largest seed: every whole number below 2^53 is exact in a JavaScript number.
 pub const MAX_SEED: u64 = (1 << 53) - 1;
 
@@ -159,7 +159,7 @@ macro_rules! live_knobs {
         impl Settings {
             /// The settings when nothing (no preset, no world's recommendation) says
             /// otherwise: every knob at its declared default (the true gradient at alpha 20).
-            pub const DEFAULT: Settings = Settings { $( $field: $default, )* };
+            pub(crate) const DEFAULT: Settings = Settings { $( $field: $default, )* };
 
             /// The value of one knob.
             pub fn get(&self, knob: Knob) -> Value {
@@ -322,7 +322,7 @@ pub struct KnobSpec {
 }
 
 /// The estimators, for menus: the name and label of each of `Critic::ALL`, in its order.
-pub static CRITIC_CHOICES: [(&str, &str); Critic::ALL.len()] = {
+pub(crate) static CRITIC_CHOICES: [(&str, &str); Critic::ALL.len()] = {
     let mut out = [("", ""); Critic::ALL.len()];
     let mut i = 0;
     while i < out.len() {
@@ -379,7 +379,7 @@ const fn names_of_kind<const N: usize>(k: Kind) -> [&'static str; N] {
 }
 
 /// The value-based learners among [`CRITIC_CHOICES`] (the page groups them apart).
-pub static LEARNERS: [&str; count_kind(Kind::Learner)] = names_of_kind(Kind::Learner);
+pub(crate) static LEARNERS: [&str; count_kind(Kind::Learner)] = names_of_kind(Kind::Learner);
 
 /// The menu group of a choice of `knob` (by its run-description name), if its menu has
 /// groups: the critic's estimators apart from the value-based learners, which are no policy
@@ -406,7 +406,7 @@ static SAMPLING: [&str; count_kind(Kind::Sampling)] = names_of_kind(Kind::Sampli
 /// Everything that draws episodes (where H and the seed matter): the samplers and learners.
 static EPISODIC: [&str; count_kind(Kind::Episodic)] = names_of_kind(Kind::Episodic);
 /// The policy feature sets, for menus (`FeatureSet::ALL`).
-pub static FEATURE_CHOICES: [(&str, &str); FeatureSet::ALL.len()] = {
+pub(crate) static FEATURE_CHOICES: [(&str, &str); FeatureSet::ALL.len()] = {
     let mut out = [("", ""); FeatureSet::ALL.len()];
     let mut i = 0;
     while i < out.len() {
@@ -416,7 +416,7 @@ pub static FEATURE_CHOICES: [(&str, &str); FeatureSet::ALL.len()] = {
     out
 };
 /// The incompatible critic's bases, for menus (`CriticBasis::ALL`).
-pub static CRITIC_FEATURE_CHOICES: [(&str, &str); CriticBasis::ALL.len()] = {
+pub(crate) static CRITIC_FEATURE_CHOICES: [(&str, &str); CriticBasis::ALL.len()] = {
     let mut out = [("", ""); CriticBasis::ALL.len()];
     let mut i = 0;
     while i < out.len() {
@@ -427,9 +427,9 @@ pub static CRITIC_FEATURE_CHOICES: [(&str, &str); CriticBasis::ALL.len()] = {
 };
 /// The built-in worlds the page's menu offers: all of them (the 100 x 100 field is drawn on
 /// the page's canvas grid, issue 10).
-pub static WORLD_CHOICES: &[(&str, &str)] = &crate::settings::gallery::BUILTIN_WORLDS;
+pub(crate) static WORLD_CHOICES: &[(&str, &str)] = &crate::settings::gallery::BUILTIN_WORLDS;
 /// The step-size schedules, for menus.
-pub static SCHEDULE_CHOICES: &[(&str, &str)] = &[
+pub(crate) static SCHEDULE_CHOICES: &[(&str, &str)] = &[
     ("constant", "Constant"),
     ("shrinking", "Shrinking: \u{3b1} / (1 + k / \u{3c4})"),
 ];

@@ -21,21 +21,21 @@ use crate::rng::{generator, Generator};
 use crate::settings::preset::{preset, Preset};
 use crate::settings::{value_text, Change, Settings};
 use crate::simulation::recipe::{Edit, Recipe};
-use crate::world::{World, WorldSpec};
+use crate::world::World;
 
 mod timeline;
+pub use timeline::CHECKPOINT_EVERY;
 use timeline::{Branch, Checkpoint};
-pub use timeline::{CHECKPOINT_EVERY, CHECKPOINT_FLOATS};
 
 /// Points kept on the return curve, however long the run.
 pub const HISTORY_POINTS: usize = 1024;
 /// Events kept in the log (older ones are dropped; the count of all is kept).
 pub const EVENT_LOG_LEN: usize = 200;
 /// "Reaching optimal" means J >= J* - 0.01 |J*| (0.99 J* when J* > 0).
-pub const OPTIMAL_FRACTION: f64 = 0.99;
+pub(crate) const OPTIMAL_FRACTION: f64 = 0.99;
 
 /// True when `j` is within 1% of |J*| below J*.
-pub fn near_optimal(j: f64, optimal: f64) -> bool {
+pub(crate) fn near_optimal(j: f64, optimal: f64) -> bool {
     j >= optimal - (1.0 - OPTIMAL_FRACTION) * optimal.abs()
 }
 
@@ -1213,9 +1213,4 @@ fn critic_phi(basis: CriticBasis, world: &World) -> Option<Features> {
         CriticBasis::Axes => None,
         CriticBasis::Set(f) => Some(Features::new(f, world)),
     }
-}
-
-/// A world by built-in name, for the command line and tests.
-pub fn builtin_world(name: &str) -> Result<World> {
-    World::new(WorldSpec::builtin(name)?)
 }

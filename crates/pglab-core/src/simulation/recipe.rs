@@ -23,7 +23,7 @@ use crate::world::WorldSpec;
 /// Longest replay accepted.
 pub const MAX_REPLAY_STEPS: u64 = 1_000_000;
 /// Most timed edits a run description may hold.
-pub const MAX_CHANGES: usize = 100_000;
+pub(crate) const MAX_CHANGES: usize = 100_000;
 /// Longest link query read.
 pub const MAX_QUERY_BYTES: usize = 1 << 20;
 

@@ -19,11 +19,11 @@
 use super::*;
 
 /// Clock ticks between checkpoints (doubled while the checkpoints would exceed
-/// [`CHECKPOINT_FLOATS`]): a jump replays at most this many steps.
+/// `CHECKPOINT_FLOATS`): a jump replays at most this many steps.
 pub const CHECKPOINT_EVERY: u64 = 16;
 /// Most parameters all checkpoints of a run hold together (16 MB of theta): on a world
 /// with many parameters the checkpoints thin out instead of filling the memory.
-pub const CHECKPOINT_FLOATS: usize = 1 << 21;
+pub(crate) const CHECKPOINT_FLOATS: usize = 1 << 21;
 
 /// The state after a step that the next steps depend on, beside the world and features.
 #[derive(Debug, Clone)]

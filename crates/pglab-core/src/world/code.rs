@@ -18,7 +18,7 @@ use crate::text::Num;
 use crate::world::{Cell, Terminal, WorldSpec};
 
 /// What every world code begins with (the format's version).
-pub const PREFIX: &str = "W1_";
+pub(crate) const PREFIX: &str = "W1_";
 
 const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-.";
 

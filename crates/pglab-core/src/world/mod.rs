@@ -33,7 +33,7 @@ pub const ACTIONS: [Action; N_ACTIONS] = [Action::Up, Action::Right, Action::Dow
 /// Largest side a world may have.
 pub const MAX_SIDE: usize = 100;
 /// Largest |reward| a world may pay (larger ones only overflow the solve).
-pub const MAX_REWARD: f64 = 1e6;
+pub(crate) const MAX_REWARD: f64 = 1e6;
 /// Longest terminal name.
 pub const MAX_NAME: usize = 24;
 
