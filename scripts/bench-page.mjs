@@ -56,7 +56,9 @@ if (!existsSync(`${DIST}/index.html`)) {
 
 // --root DIR measures another build of the site (e.g. one without the article).
 const rootArg = process.argv.indexOf('--root');
-const server = await serveStatic(rootArg > 0 ? process.argv[rootArg + 1] : DIST);
+/** The build measured: its pages are served and its files' sizes read. */
+const ROOT = rootArg > 0 ? process.argv[rootArg + 1] : DIST;
+const server = await serveStatic(ROOT);
 const browser = await launch();
 const results = {};
 
@@ -128,7 +130,7 @@ try {
     throw new BigOnly();
   }
   // Sizes: the wasm, and every file the page actually requests, gzipped at level 9.
-  const wasm = readFileSync(`${DIST}/pkg/pglab_wasm_bg.wasm`);
+  const wasm = readFileSync(`${ROOT}/pkg/pglab_wasm_bg.wasm`);
   results.wasmRaw = wasm.length;
   results.wasmGzip = gzipSync(wasm, { level: 9 }).length;
 
@@ -199,7 +201,7 @@ try {
   const perFile = [];
   for (const u of new Set(files)) {
     const path = decodeURIComponent(new URL(u).pathname);
-    const file = `${DIST}${path.endsWith('/') ? `${path}index.html` : path}`;
+    const file = `${ROOT}${path.endsWith('/') ? `${path}index.html` : path}`;
     if (!existsSync(file)) continue;
     const gz = gzipSync(readFileSync(file), { level: 9 }).length;
     total += gz;
