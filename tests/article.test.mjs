@@ -15,10 +15,10 @@ const RENDER = path.join(ROOT, 'scripts', 'render-article.mjs');
 const SRC = path.join(ROOT, 'web', 'article');
 
 // The real preset keys and titles, read from the core (so a renamed preset fails here).
-const PRESET_RS = readFileSync(path.join(ROOT, 'crates', 'pglab-core', 'src', 'preset.rs'), 'utf8');
+const PRESET_RS = readFileSync(path.join(ROOT, 'crates', 'pglab-core', 'src', 'settings', 'preset.rs'), 'utf8');
 function presetKeys() {
   const m = PRESET_RS.match(/PRESET_NAMES:\s*\[&str;\s*\d+\]\s*=\s*\[([\s\S]*?)\]/);
-  assert.ok(m, 'PRESET_NAMES found in crates/pglab-core/src/preset.rs');
+  assert.ok(m, 'PRESET_NAMES found in crates/pglab-core/src/settings/preset.rs');
   return [...m[1].matchAll(/"([^"]+)"/g)].map((x) => x[1]);
 }
 function presetTitles() {
@@ -30,7 +30,7 @@ function presetTitles() {
 const PRESETS = presetKeys();
 const TITLES = presetTitles();
 // The estimator names the core accepts, and the lists article.js validates tour buttons with.
-const CORE_CRITICS = [...readFileSync(path.join(ROOT, 'crates', 'pglab-core', 'src', 'estimators.rs'), 'utf8').matchAll(/Critic::\w+ => "(\w+)"/g)].map((m) => m[1]);
+const CORE_CRITICS = [...readFileSync(path.join(ROOT, 'crates', 'pglab-core', 'src', 'estimators', 'mod.rs'), 'utf8').matchAll(/Critic::\w+ => "(\w+)"/g)].map((m) => m[1]);
 const ARTICLE_JS = readFileSync(path.join(SRC, 'article.js'), 'utf8');
 function jsList(name) {
   const m = ARTICLE_JS.match(new RegExp(`const ${name} = \\[([\\s\\S]*?)\\];`));

@@ -16,7 +16,7 @@
 //     Nothing scrolls: the page keeps the simulation beside the step (see web/styles/lab.css).
 
 const STORE_KEY = 'pglab.article.level';
-// The core's PRESET_NAMES (crates/pglab-core/src/preset.rs) and the critics a tour step may
+// The core's PRESET_NAMES (crates/pglab-core/src/settings/preset.rs) and the critics a tour step may
 // set; tests/article.test.mjs checks both against their sources.
 const PRESETS = [
   'true-gradient', 'compatible-critic', 'incompatible-critic', 'reinforce',

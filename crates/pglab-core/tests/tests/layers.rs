@@ -6,10 +6,11 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// Each top-level module of the crate at `src` (a file `m.rs`, with `m/*.rs` folded in) and
-/// the other modules its code names as `crate::m`.
-fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
-    let mut code: BTreeMap<String, String> = BTreeMap::new();
+/// Every file of the crate at `src` but `lib.rs` and `main.rs`: its module path (`world`,
+/// `world::code`; a `mod.rs` is its directory's module) and its code without comments (doc
+/// links among them are not uses), and without its unit tests (at its end) unless `tests`.
+fn sources(src: &Path, tests: bool) -> Vec<(Vec<String>, String)> {
+    let mut out = Vec::new();
     let mut stack = vec![src.to_path_buf()];
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
@@ -21,27 +22,41 @@ fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
             if path.extension().and_then(|e| e.to_str()) != Some("rs") {
                 continue;
             }
-            let rel = path.strip_prefix(src).unwrap();
-            let top = rel
+            let rel = path.strip_prefix(src).unwrap().with_extension("");
+            let mut parts: Vec<String> = rel
                 .components()
-                .next()
-                .unwrap()
-                .as_os_str()
-                .to_str()
-                .unwrap();
-            let top = top.trim_end_matches(".rs").to_string();
-            if top == "lib" || top == "main" {
+                .map(|c| c.as_os_str().to_str().unwrap().to_string())
+                .collect();
+            if parts.last().map(String::as_str) == Some("mod") {
+                parts.pop();
+            }
+            if parts == ["lib"] || parts == ["main"] {
                 continue;
             }
             let text = std::fs::read_to_string(&path).unwrap();
-            // Comments (doc links among them) are not uses.
+            let text = if tests {
+                text.as_str()
+            } else {
+                // A file's unit tests are not its uses: their `super` is the file.
+                text.split("#[cfg(test)]").next().unwrap_or("")
+            };
             let text: String = text
                 .lines()
                 .map(|l| l.split("//").next().unwrap_or(""))
                 .collect::<Vec<_>>()
                 .join("\n");
-            code.entry(top).or_default().push_str(&text);
+            out.push((parts, text));
         }
+    }
+    out
+}
+
+/// Each top-level module of the crate at `src` (a file `m.rs`, with `m/*.rs` folded in) and
+/// the other modules its code names as `crate::m`.
+fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let mut code: BTreeMap<String, String> = BTreeMap::new();
+    for (parts, text) in sources(src, true) {
+        code.entry(parts[0].clone()).or_default().push_str(&text);
     }
     let names: BTreeSet<String> = code.keys().cloned().collect();
     code.iter()
@@ -78,40 +93,10 @@ fn edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
 /// is its directory's module) and the other modules its code names: `crate::a::b` is the
 /// longest module path it starts with, `super::x` the sibling `x` (or the parent).
 fn file_edges(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
-    let mut files: Vec<(String, String)> = Vec::new();
-    let mut stack = vec![src.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-                continue;
-            }
-            if path.extension().and_then(|e| e.to_str()) != Some("rs") {
-                continue;
-            }
-            let rel = path.strip_prefix(src).unwrap().with_extension("");
-            let mut parts: Vec<String> = rel
-                .components()
-                .map(|c| c.as_os_str().to_str().unwrap().to_string())
-                .collect();
-            if parts.last().map(String::as_str) == Some("mod") {
-                parts.pop();
-            }
-            if parts == ["lib"] || parts == ["main"] {
-                continue;
-            }
-            let text = std::fs::read_to_string(&path).unwrap();
-            // A file's unit tests (at its end) are not its uses: their `super` is the file.
-            let text = text.split("#[cfg(test)]").next().unwrap_or("");
-            let text: String = text
-                .lines()
-                .map(|l| l.split("//").next().unwrap_or(""))
-                .collect::<Vec<_>>()
-                .join("\n");
-            files.push((parts.join("::"), text));
-        }
-    }
+    let files: Vec<(String, String)> = sources(src, false)
+        .into_iter()
+        .map(|(parts, text)| (parts.join("::"), text))
+        .collect();
     let names: BTreeSet<String> = files.iter().map(|(m, _)| m.clone()).collect();
     let path_at = |text: &str| -> Vec<String> {
         let mut segs = Vec::new();
