@@ -62,8 +62,22 @@ fn message(e: &serde_json::Error) -> String {
         Some(why) => (why, format!(" (line {}, column {})", e.line(), e.column())),
         None => (text.as_str(), String::new()),
     };
-    format!("{}{place}", in_words(why))
+    format!("{}{place}", short(&in_words(why)))
 }
+
+/// At most [`MAX_MESSAGE`] characters of serde's words, which quote a value of the wrong type
+/// whole (a 4 MB string given for a number would be a 4 MB message).
+fn short(why: &str) -> String {
+    if why.chars().count() <= MAX_MESSAGE {
+        return why.to_string();
+    }
+    let mut t: String = why.chars().take(MAX_MESSAGE).collect();
+    t.push('\u{2026}');
+    t
+}
+
+/// The longest message [`read_json`] passes on from serde, in characters.
+const MAX_MESSAGE: usize = 200;
 
 /// `missing field `k`` as `the key "k" is missing`, `unknown field `k`, expected one of `a`,
 /// `b`` as `unknown key "k" (the keys are a, b)`, `duplicate field` as a key that appears
@@ -350,6 +364,14 @@ mod tests {
             let e = read_json::<Two>(text, "t").unwrap_err().to_string();
             assert!(e.contains(says), "{e}");
         }
+        // A long value of the wrong type is not quoted whole.
+        let huge = format!(r#"{{"rows": "{}"}}"#, "x".repeat(100_000));
+        let e = read_json::<Two>(&huge, "t").unwrap_err().to_string();
+        assert!(
+            e.starts_with("cannot read t: rows: invalid type: string \"xxx"),
+            "{e}"
+        );
+        assert!(e.len() < 400, "{} characters", e.len());
         let long = " ".repeat(MAX_JSON_BYTES + 1);
         assert!(read(&long).unwrap_err().to_string().contains("bytes"));
     }
